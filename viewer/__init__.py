@@ -1,0 +1,46 @@
+"""Shading Viewer: flat, Gouraud and Phong shading, a software renderer beside VTK.
+
+The public API (see ARCHITECTURE.md, "Contract: Python API")::
+
+    import viewer
+    scene = viewer.load_scene("assets/scenes/gouraud_highlight.toml")
+    img = viewer.render(scene)            # (H, W, 3) uint8, row 0 at the top
+    ref = viewer.render_reference(scene)  # pyvista off screen, same conventions
+    r = viewer.Renderer(scene); r.render(); r.stats
+
+Heavy modules (numba kernels, pyvista) load on first use, so
+``import viewer`` stays cheap.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .scene import Scene, SceneError, load_scene
+
+__all__ = [
+    "Renderer",
+    "Scene",
+    "SceneError",
+    "load_scene",
+    "render",
+    "render_analytic",
+    "render_reference",
+]
+__version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> Any:
+    if name in ("Renderer", "render"):
+        from .render import pipeline
+
+        return getattr(pipeline, name)
+    if name == "render_analytic":
+        from .render.analytic import render_analytic
+
+        return render_analytic
+    if name == "render_reference":
+        from .reference import render_reference
+
+        return render_reference
+    raise AttributeError(f"module 'viewer' has no attribute {name!r}")

@@ -1,0 +1,146 @@
+r"""The Phong illumination model, term by term (the contract's semantics).
+
+All vectors are unit length and in view space (eye at the origin, looking
+down -z). With :math:`I_l` = light colour x intensity, per colour channel
+
+.. math::
+
+    I = k_a C + \sum_l \left[ k_d \max(N\cdot L, 0)\, C\, I_l
+        + k_s\, S\, C_s\, I_l \right]
+
+    S = \max(R\cdot V, 0)^n,\quad R = 2 (N\cdot L) N - L \qquad \text{("phong")}
+
+    S = \max(N\cdot H, 0)^n,\quad H = \frac{L + V}{\lVert L + V \rVert} \qquad \text{("blinn-phong")}
+
+and :math:`S = 0` wherever :math:`N\cdot L \le 0`. The result is clamped to
+[0, 1] and written as round(255 I). ``L`` points from the surface to the
+light; ``V`` from the surface to the eye: ``normalize(-P)`` in perspective,
+``(0, 0, 1)`` in parallel projection, where the eye is at infinity (as VTK's
+shader does). ``N`` is flipped on back faces by the caller (two-sided
+lighting).
+
+This module is the readable float64 reference: the numba kernels in
+``shading.py`` compute the same thing in float32 and are tested against it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..scene.schema import CameraConfig, Illumination, LightConfig, LightKind, MaterialConfig
+from .transform import camera_basis, normalize
+
+DIRECTIONAL, POINT = 0, 1
+
+
+@dataclass(frozen=True)
+class ViewLights:
+    """The scene's lights in view space, as the shading kernels take them."""
+
+    kind: np.ndarray  # (k,) int32: 0 directional, 1 point
+    vec: np.ndarray  # (k, 3) float64: unit L for directional, position for point
+    color: np.ndarray  # (k, 3) float64: colour * intensity (I_l)
+
+
+def view_lights(lights: tuple[LightConfig, ...], cam: CameraConfig) -> ViewLights:
+    """Put every light into view space.
+
+    A directional light travels from ``position`` towards ``focal_point``,
+    so L (surface to light) is ``normalize(position - focal_point)``.
+    ``follow_camera`` lights are given in view coordinates already.
+    """
+    rot, eye = camera_basis(cam)
+    kind, vec, color = [], [], []
+    for light in lights:
+        pos = np.asarray(light.position, dtype=np.float64)
+        foc = np.asarray(light.focal_point, dtype=np.float64)
+        if light.kind is LightKind.DIRECTIONAL:
+            d = pos - foc
+            if not light.follow_camera:
+                d = rot @ d
+            kind.append(DIRECTIONAL)
+            vec.append(d / np.linalg.norm(d))
+        else:
+            kind.append(POINT)
+            vec.append(pos if light.follow_camera else rot @ (pos - eye))
+        color.append(np.asarray(light.color, dtype=np.float64) * light.intensity)
+    return ViewLights(
+        np.array(kind, dtype=np.int32), np.array(vec, dtype=np.float64), np.array(color)
+    )
+
+
+def view_vectors(P: np.ndarray, parallel: bool) -> np.ndarray:
+    """(..., 3) V: surface to eye."""
+    if parallel:
+        return np.broadcast_to(np.array([0.0, 0.0, 1.0]), P.shape).copy()
+    return normalize(-P)
+
+
+@dataclass
+class Terms:
+    """Every quantity of the equation at each point, per light (for tests and the inspector)."""
+
+    L: np.ndarray  # (k, ..., 3)
+    NdotL: np.ndarray  # (k, ...)
+    R_or_H: np.ndarray  # (k, ..., 3): R for phong, H for blinn-phong
+    spec_dot: np.ndarray  # (k, ...): R.V or N.H
+    ambient: np.ndarray  # (..., 3)
+    diffuse: np.ndarray  # (k, ..., 3)
+    specular: np.ndarray  # (k, ..., 3)
+
+    @property
+    def total(self) -> np.ndarray:
+        """Unclamped I, (..., 3)."""
+        return self.ambient + self.diffuse.sum(axis=0) + self.specular.sum(axis=0)
+
+
+def terms(
+    P: np.ndarray,
+    N: np.ndarray,
+    lights: ViewLights,
+    material: MaterialConfig,
+    illumination: Illumination,
+    parallel: bool = False,
+) -> Terms:
+    """Evaluate the model at points ``P`` (..., 3) with normals ``N`` (..., 3), float64."""
+    P = np.asarray(P, dtype=np.float64)
+    N = np.asarray(N, dtype=np.float64)
+    V = view_vectors(P, parallel)
+    C = np.asarray(material.color)
+    Cs = np.asarray(material.specular_color)
+    n = material.shininess
+    Ls, NLs, RHs, SDs, Ds, Ss = [], [], [], [], [], []
+    for kind, vec, Il in zip(lights.kind, lights.vec, lights.color, strict=True):
+        L = np.broadcast_to(vec, P.shape) if kind == DIRECTIONAL else normalize(vec - P)
+        NL = np.sum(N * L, axis=-1)
+        lit = NL > 0.0
+        if Illumination(illumination) is Illumination.PHONG:
+            RH = 2.0 * NL[..., None] * N - L
+            sd = np.sum(RH * V, axis=-1)
+        else:
+            RH = normalize(L + V)
+            sd = np.sum(N * RH, axis=-1)
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            S = np.where(lit, np.power(np.maximum(sd, 0.0), n), 0.0)
+        Ls.append(L)
+        NLs.append(NL)
+        RHs.append(RH)
+        SDs.append(sd)
+        Ds.append(material.diffuse * np.maximum(NL, 0.0)[..., None] * C * Il)
+        Ss.append(material.specular * S[..., None] * Cs * Il)
+    ambient = np.broadcast_to(material.ambient * C, P.shape).copy()
+    return Terms(
+        np.array(Ls), np.array(NLs), np.array(RHs), np.array(SDs), ambient, np.array(Ds), np.array(Ss)
+    )
+
+
+def shade(P, N, lights, material, illumination, parallel=False) -> np.ndarray:
+    """Clamped I in [0, 1], (..., 3) float64."""
+    return np.clip(terms(P, N, lights, material, illumination, parallel).total, 0.0, 1.0)
+
+
+def to_8bit(intensity: np.ndarray) -> np.ndarray:
+    """round(255 I) as uint8, I clamped to [0, 1] first."""
+    return np.rint(np.clip(intensity, 0.0, 1.0) * 255.0).astype(np.uint8)

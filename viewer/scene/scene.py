@@ -1,0 +1,171 @@
+"""Scene: the evented container of one validated scene configuration.
+
+``Scene.update(partial)`` merges a partial dict in the schema (lists merge
+by index), validates the result as a whole, and either replaces the
+configuration and reports the dotted keys that changed, or raises
+:class:`SceneError` and leaves the scene exactly as it was.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from .schema import SceneConfig, SceneError, diff, parse_scene, replace_lights, to_dict
+
+Listener = Callable[[set[str]], None]
+
+
+class Scene:
+    """One scene: its configuration, where relative mesh paths resolve, and listeners.
+
+    Parameters
+    ----------
+    config
+        A validated :class:`SceneConfig`, or a dict in the schema.
+    base_dir
+        The folder that a relative ``mesh.source`` path is relative to
+        (the scene file's folder; the working directory for a dict).
+    """
+
+    def __init__(self, config: SceneConfig | dict | None = None, base_dir: str | Path = "."):
+        self.base_dir = Path(base_dir)
+        if config is None:
+            config = SceneConfig()
+        elif isinstance(config, dict):
+            config = parse_scene(config)
+        self._check_mesh(config)
+        self._config = config
+        self._listeners: list[Listener] = []
+
+    # -------------------------------------------------------------- access
+    @property
+    def config(self) -> SceneConfig:
+        return self._config
+
+    def __getattr__(self, name: str) -> Any:
+        # scene.camera, scene.lights, ... read through to the frozen config
+        if name.startswith("_"):
+            raise AttributeError(name)
+        try:
+            return getattr(self._config, name)
+        except AttributeError:
+            raise AttributeError(f"Scene has no attribute {name!r}") from None
+
+    # ------------------------------------------------------------- changes
+    def update(self, partial: dict) -> set[str]:
+        """Merge ``partial`` into the scene; return the dotted keys that changed.
+
+        Nothing changes when a value is rejected: the error is raised before
+        the new configuration replaces the old one.
+        """
+        new = parse_scene(partial, base=self._config)
+        return self._replace(new)
+
+    def set_lights(self, lights: list[dict]) -> set[str]:
+        """Replace the whole light list (to add or remove lights)."""
+        return self._replace(replace_lights(self._config, lights))
+
+    def set_config(self, config: SceneConfig, base_dir: str | Path | None = None) -> set[str]:
+        """Replace everything (opening another scene into the same Scene object)."""
+        old_base = self.base_dir
+        if base_dir is not None:
+            self.base_dir = Path(base_dir)
+        try:
+            return self._replace(config)
+        except SceneError:
+            self.base_dir = old_base
+            raise
+
+    def _replace(self, new: SceneConfig) -> set[str]:
+        if new.mesh != self._config.mesh:
+            self._check_mesh(new)
+        changed = diff(self._config, new)
+        self._config = new
+        if changed:
+            for listener in list(self._listeners):
+                listener(changed)
+        return changed
+
+    def _check_mesh(self, config: SceneConfig) -> None:
+        # imported here: sources pulls in pyvista lazily only for files
+        from .sources import load_mesh
+
+        load_mesh(config.mesh, self.base_dir)
+
+    def connect(self, listener: Listener) -> None:
+        """Call ``listener(changed_keys)`` after every change."""
+        self._listeners.append(listener)
+
+    def disconnect(self, listener: Listener) -> None:
+        self._listeners.remove(listener)
+
+    # ------------------------------------------------------------- output
+    def to_dict(self) -> dict:
+        return to_dict(self._config)
+
+    def to_toml(self) -> str:
+        """The whole scene as TOML; ``load_scene`` of it gives the same config."""
+        return dumps_toml(self.to_dict())
+
+    def copy(self) -> Scene:
+        s = Scene.__new__(Scene)
+        s.base_dir, s._config, s._listeners = self.base_dir, self._config, []
+        return s
+
+    def __repr__(self) -> str:
+        return f"Scene(mesh={self._config.mesh.source!r}, shading={self._config.render.shading})"
+
+
+def load_scene(source: str | Path | dict | Scene) -> Scene:
+    """A Scene from a TOML file, a dict in the schema, or an existing Scene (copied)."""
+    if isinstance(source, Scene):
+        return source.copy()
+    if isinstance(source, dict):
+        return Scene(parse_scene(source))
+    path = Path(source)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SceneError(f"scene file {str(path)!r}: not found") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise SceneError(f"scene file {str(path)!r}: cannot be read ({e})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(f"scene file {str(path)!r}: invalid TOML ({e})") from None
+    return Scene(parse_scene(data), base_dir=path.parent)
+
+
+# ------------------------------------------------------------ TOML output
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, str):
+        esc = v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\t", "\\t")
+        return f'"{esc}"'
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {v!r} as TOML")
+
+
+def dumps_toml(data: dict) -> str:
+    """Write the schema's shape of dict (scalars, then tables, then arrays of tables)."""
+    lines: list[str] = []
+    for k, v in data.items():
+        if not isinstance(v, dict | list) or (isinstance(v, list) and v and not isinstance(v[0], dict)):
+            lines.append(f"{k} = {_toml_value(v)}")
+    for k, v in data.items():
+        if isinstance(v, dict):
+            lines += ["", f"[{k}]"] + [f"{kk} = {_toml_value(vv)}" for kk, vv in v.items()]
+    for k, v in data.items():
+        if isinstance(v, list) and v and isinstance(v[0], dict):
+            for item in v:
+                lines += ["", f"[[{k}]]"] + [f"{kk} = {_toml_value(vv)}" for kk, vv in item.items()]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,435 @@
+"""The scene schema: defaults, enums and validation.
+
+A scene is a nested dict (or a TOML file) with the sections ``mesh``,
+``transform``, ``camera``, ``lights`` (a list), ``material`` and ``render``
+plus an optional ``title`` and ``description``. Every key is optional; the
+defaults are the ones written in ``ARCHITECTURE.md``.
+
+Validation turns the dict into frozen dataclasses (hashable, so the
+renderer can key its stage caches on them). Every rejection raises
+:class:`SceneError` with one line that names the key, the value and what is
+allowed, e.g. ``camera.view_angle = 200.0: must be in (0, 180)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from enum import Enum
+from typing import Any
+
+
+class SceneError(ValueError):
+    """A scene value was rejected; the message names key, value and rule."""
+
+
+class Choice(str, Enum):
+    """An enum whose values are the schema strings; shared by schema, GUI and VTK mapping."""
+
+    @classmethod
+    def parse(cls, key: str, value: Any) -> Choice:
+        if isinstance(value, cls):
+            return value
+        for member in cls:
+            if value == member.value:
+                return member
+        allowed = ", ".join(repr(m.value) for m in cls)
+        raise SceneError(f"{key} = {value!r}: must be one of {allowed}")
+
+    def __str__(self) -> str:
+        return self.value
+
+
+class Shading(Choice):
+    FLAT = "flat"
+    GOURAUD = "gouraud"
+    PHONG = "phong"
+
+
+class Illumination(Choice):
+    PHONG = "phong"
+    BLINN_PHONG = "blinn-phong"
+
+
+class LightKind(Choice):
+    DIRECTIONAL = "directional"
+    POINT = "point"
+
+
+class Projection(Choice):
+    PERSPECTIVE = "perspective"
+    PARALLEL = "parallel"
+
+
+class NormalWeighting(Choice):
+    UNIFORM = "uniform"
+    AREA = "area"
+    ANGLE = "angle"
+
+
+class NormalsMode(Choice):
+    COMPUTED = "computed"
+    FILE = "file"
+    ANALYTIC = "analytic"
+
+
+class NormalMatrix(Choice):
+    """How normals follow the model transform (lesson 10)."""
+
+    INVERSE_TRANSPOSE = "inverse-transpose"
+    MODEL = "model"
+
+
+Vec3 = tuple[float, float, float]
+
+MAX_SIZE = 16384
+
+
+# ----------------------------------------------------------------- sections
+@dataclass(frozen=True)
+class MeshConfig:
+    source: str = "sphere"
+    resolution: int = 16
+    crease_angle: float = 180.0
+    normal_weighting: NormalWeighting = NormalWeighting.UNIFORM
+    normals: NormalsMode = NormalsMode.COMPUTED
+
+
+@dataclass(frozen=True)
+class TransformConfig:
+    scale: Vec3 = (1.0, 1.0, 1.0)
+    rotate: Vec3 = (0.0, 0.0, 0.0)
+    translate: Vec3 = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    position: Vec3 = (0.0, 0.0, 5.0)
+    focal_point: Vec3 = (0.0, 0.0, 0.0)
+    view_up: Vec3 = (0.0, 1.0, 0.0)
+    view_angle: float = 30.0
+    clipping_range: tuple[float, float] = (0.1, 100.0)
+    projection: Projection = Projection.PERSPECTIVE
+    parallel_scale: float = 1.0
+
+
+@dataclass(frozen=True)
+class LightConfig:
+    kind: LightKind = LightKind.DIRECTIONAL
+    position: Vec3 = (1.0, 1.0, 1.0)
+    focal_point: Vec3 = (0.0, 0.0, 0.0)
+    color: Vec3 = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    follow_camera: bool = False
+
+
+@dataclass(frozen=True)
+class MaterialConfig:
+    color: Vec3 = (0.8, 0.3, 0.2)
+    ambient: float = 0.1
+    diffuse: float = 0.7
+    specular: float = 0.5
+    shininess: float = 32.0
+    specular_color: Vec3 = (1.0, 1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class RenderConfig:
+    shading: Shading = Shading.PHONG
+    illumination: Illumination = Illumination.PHONG
+    perspective_correct: bool = True
+    cull_backfaces: bool = False
+    size: tuple[int, int] = (640, 480)
+    background: Vec3 = (0.0, 0.0, 0.0)
+    normal_matrix: NormalMatrix = NormalMatrix.INVERSE_TRANSPOSE
+    renormalize: bool = True
+
+
+@dataclass(frozen=True)
+class SceneConfig:
+    title: str = ""
+    description: str = ""
+    mesh: MeshConfig = MeshConfig()
+    transform: TransformConfig = TransformConfig()
+    camera: CameraConfig = CameraConfig()
+    lights: tuple[LightConfig, ...] = (LightConfig(),)
+    material: MaterialConfig = MaterialConfig()
+    render: RenderConfig = RenderConfig()
+
+
+SECTIONS = {
+    "mesh": MeshConfig,
+    "transform": TransformConfig,
+    "camera": CameraConfig,
+    "material": MaterialConfig,
+    "render": RenderConfig,
+}
+
+
+# ----------------------------------------------------------- value parsers
+def _number(key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise SceneError(f"{key} = {value!r}: must be a number")
+    x = float(value)
+    if not math.isfinite(x):
+        raise SceneError(f"{key} = {value!r}: must be a finite number")
+    return x
+
+
+def _vector(key: str, value: Any, n: int = 3) -> tuple[float, ...]:
+    if isinstance(value, str) or not hasattr(value, "__len__") or len(value) != n:
+        raise SceneError(f"{key} = {value!r}: must be a list of {n} numbers")
+    return tuple(_number(f"{key}[{i}]", v) for i, v in enumerate(value))
+
+
+def _boolean(key: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise SceneError(f"{key} = {value!r}: must be true or false")
+    return value
+
+
+def _string(key: str, value: Any) -> str:
+    if not isinstance(value, str):
+        raise SceneError(f"{key} = {value!r}: must be a string")
+    return value
+
+
+def _integer(key: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        if isinstance(value, float) and value.is_integer():
+            return int(value)
+        raise SceneError(f"{key} = {value!r}: must be a whole number")
+    return int(value)
+
+
+def _require(ok: bool, key: str, value: Any, rule: str) -> None:
+    if not ok:
+        raise SceneError(f"{key} = {value!r}: {rule}")
+
+
+def _color(key: str, value: Any) -> Vec3:
+    c = _vector(key, value)
+    _require(all(0.0 <= v <= 1.0 for v in c), key, value, "each channel must be in [0, 1]")
+    return c
+
+
+def _nonneg(key: str, value: Any) -> float:
+    x = _number(key, value)
+    _require(x >= 0.0, key, value, "must be >= 0")
+    return x
+
+
+def _parse_field(section: str, name: str, default: Any, value: Any) -> Any:
+    """Parse one value according to the type of its default, then its section's rules."""
+    key = f"{section}.{name}" if section else name
+    if isinstance(default, Choice):
+        return type(default).parse(key, value)
+    if isinstance(default, bool):
+        return _boolean(key, value)
+    if isinstance(default, int):
+        return _integer(key, value)
+    if isinstance(default, float):
+        return _number(key, value)
+    if isinstance(default, str):
+        return _string(key, value)
+    if isinstance(default, tuple):
+        if name == "size":
+            v = _vector(key, value, 2)
+            w, h = (_integer(f"{key}[{i}]", x) for i, x in enumerate(v))
+            _require(
+                1 <= w <= MAX_SIZE and 1 <= h <= MAX_SIZE,
+                key,
+                value,
+                f"width and height must be whole numbers in [1, {MAX_SIZE}]",
+            )
+            return (w, h)
+        if name in ("color", "specular_color", "background"):
+            return _color(key, value)
+        return _vector(key, value, len(default))
+    raise AssertionError(f"no parser for {key}")  # pragma: no cover
+
+
+def _parse_section(section: str, cls: type, data: Any, base: Any) -> Any:
+    """Merge ``data`` (a dict of this section's keys) over ``base`` (a dataclass)."""
+    if not isinstance(data, dict):
+        raise SceneError(f"{section} = {data!r}: must be a table of keys")
+    names = {f.name: f for f in fields(cls)}
+    values = {n: getattr(base, n) for n in names}
+    for k, v in data.items():
+        if k not in names:
+            allowed = ", ".join(sorted(names))
+            raise SceneError(f"{section}.{k} = {v!r}: unknown key; allowed keys: {allowed}")
+        values[k] = _parse_field(section, k, getattr(cls(), k), v)
+    obj = cls(**values)
+    _check_section(section, obj)
+    return obj
+
+
+# ----------------------------------------------------- cross-field rules
+def _norm(v: Vec3) -> float:
+    return math.sqrt(sum(x * x for x in v))
+
+
+def _check_section(section: str, obj: Any) -> None:
+    if isinstance(obj, MeshConfig):
+        _require(obj.resolution >= 3, f"{section}.resolution", obj.resolution, "must be >= 3")
+        _require(
+            obj.resolution <= 4096, f"{section}.resolution", obj.resolution, "must be <= 4096"
+        )
+        _require(
+            0.0 <= obj.crease_angle <= 180.0,
+            f"{section}.crease_angle",
+            obj.crease_angle,
+            "must be in [0, 180] degrees",
+        )
+        _require(bool(obj.source.strip()), f"{section}.source", obj.source, "must not be empty")
+    elif isinstance(obj, TransformConfig):
+        _require(
+            all(abs(s) > 0.0 for s in obj.scale),
+            f"{section}.scale",
+            list(obj.scale),
+            "every factor must be non-zero",
+        )
+    elif isinstance(obj, CameraConfig):
+        d = tuple(f - p for f, p in zip(obj.focal_point, obj.position, strict=True))
+        dn = _norm(d)
+        _require(
+            dn > 0.0,
+            f"{section}.focal_point",
+            list(obj.focal_point),
+            "must differ from camera.position (zero-length view direction)",
+        )
+        un = _norm(obj.view_up)
+        _require(un > 0.0, f"{section}.view_up", list(obj.view_up), "must not be zero")
+        cross = (
+            d[1] * obj.view_up[2] - d[2] * obj.view_up[1],
+            d[2] * obj.view_up[0] - d[0] * obj.view_up[2],
+            d[0] * obj.view_up[1] - d[1] * obj.view_up[0],
+        )
+        # sin of the angle between up and the view direction; 1e-6 rad is ~0 for a camera
+        _require(
+            _norm(cross) > 1e-6 * dn * un,
+            f"{section}.view_up",
+            list(obj.view_up),
+            "must not be parallel to the view direction (focal_point - position)",
+        )
+        _require(
+            0.0 < obj.view_angle < 180.0,
+            f"{section}.view_angle",
+            obj.view_angle,
+            "must be in (0, 180) degrees",
+        )
+        near, far = obj.clipping_range
+        _require(near > 0.0, f"{section}.clipping_range", list(obj.clipping_range), "near must be > 0")
+        _require(
+            near < far, f"{section}.clipping_range", list(obj.clipping_range), "near must be < far"
+        )
+        _require(
+            obj.parallel_scale > 0.0,
+            f"{section}.parallel_scale",
+            obj.parallel_scale,
+            "must be > 0",
+        )
+    elif isinstance(obj, LightConfig):
+        if obj.kind is LightKind.DIRECTIONAL:
+            d = tuple(f - p for f, p in zip(obj.focal_point, obj.position, strict=True))
+            _require(
+                _norm(d) > 0.0,
+                f"{section}.focal_point",
+                list(obj.focal_point),
+                "must differ from the light's position (a directional light needs a direction)",
+            )
+        _nonneg(f"{section}.intensity", obj.intensity)
+    elif isinstance(obj, MaterialConfig):
+        for name in ("ambient", "diffuse", "specular", "shininess"):
+            _nonneg(f"{section}.{name}", getattr(obj, name))
+
+
+# ------------------------------------------------------------ whole scene
+def parse_scene(data: Any, base: SceneConfig | None = None) -> SceneConfig:
+    """Validate a scene dict, merging it over ``base`` (default: the schema defaults).
+
+    Lists (``lights``) merge by index: element i updates light i; extra
+    elements are new lights built from the defaults.
+    """
+    base = base or SceneConfig()
+    if not isinstance(data, dict):
+        raise SceneError(f"scene = {data!r}: must be a table of sections")
+    known = {"title", "description", "lights", *SECTIONS}
+    values: dict[str, Any] = {f.name: getattr(base, f.name) for f in fields(SceneConfig)}
+    for k, v in data.items():
+        if k not in known:
+            raise SceneError(
+                f"{k} = {v!r}: unknown key; allowed keys: {', '.join(sorted(known))}"
+            )
+        if k in ("title", "description"):
+            values[k] = _string(k, v)
+        elif k == "lights":
+            values[k] = _parse_lights(v, base.lights)
+        else:
+            values[k] = _parse_section(k, SECTIONS[k], v, getattr(base, k))
+    return SceneConfig(**values)
+
+
+def _parse_lights(data: Any, base: tuple[LightConfig, ...]) -> tuple[LightConfig, ...]:
+    if isinstance(data, dict) or isinstance(data, str) or not hasattr(data, "__iter__"):
+        raise SceneError(f"lights = {data!r}: must be a list of light tables")
+    data = list(data)
+    lights = list(base)
+    for i, item in enumerate(data):
+        prior = lights[i] if i < len(lights) else LightConfig()
+        light = _parse_section(f"lights[{i}]", LightConfig, item, prior)
+        if i < len(lights):
+            lights[i] = light
+        else:
+            lights.append(light)
+    if not lights:
+        raise SceneError("lights = []: the scene needs at least one light")
+    return tuple(lights)
+
+
+def replace_lights(config: SceneConfig, data: list) -> SceneConfig:
+    """A new config whose lights are exactly ``data`` (no merge): add and remove."""
+    if not isinstance(data, list | tuple) or not data:
+        raise SceneError(f"lights = {data!r}: the scene needs at least one light")
+    lights = _parse_lights(data, ())
+    return SceneConfig(**{**{f.name: getattr(config, f.name) for f in fields(config)}, "lights": lights})
+
+
+def to_dict(config: SceneConfig) -> dict:
+    """The config as a plain dict in the schema (enums as strings, tuples as lists)."""
+
+    def plain(v: Any) -> Any:
+        if isinstance(v, Choice):
+            return v.value
+        if isinstance(v, tuple):
+            return [plain(x) for x in v]
+        if hasattr(v, "__dataclass_fields__"):
+            return {f.name: plain(getattr(v, f.name)) for f in fields(v)}
+        return v
+
+    return plain(config)
+
+
+def diff(old: SceneConfig, new: SceneConfig) -> set[str]:
+    """The dotted keys whose values differ, e.g. {"camera.position", "lights[0].color"}."""
+    changed: set[str] = set()
+    for f in fields(SceneConfig):
+        a, b = getattr(old, f.name), getattr(new, f.name)
+        if a == b:
+            continue
+        if f.name == "lights":
+            for i in range(max(len(a), len(b))):
+                if i >= len(a) or i >= len(b):
+                    changed.add(f"lights[{i}]")
+                    continue
+                for g in fields(LightConfig):
+                    if getattr(a[i], g.name) != getattr(b[i], g.name):
+                        changed.add(f"lights[{i}].{g.name}")
+        elif hasattr(a, "__dataclass_fields__"):
+            for g in fields(a):
+                if getattr(a, g.name) != getattr(b, g.name):
+                    changed.add(f"{f.name}.{g.name}")
+        else:
+            changed.add(f.name)
+    return changed
