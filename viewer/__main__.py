@@ -1,0 +1,122 @@
+"""Command line: ``python -m viewer [SCENE.toml | MESHFILE] [--screenshot OUT.png ...]``.
+
+Without ``--screenshot`` it opens the app. With it, nothing is shown: the
+requested panel is rendered off screen and written to OUT.png. Exit status
+is 0 on success and 2 on bad input, with one line on stderr that says what
+is wrong, and no output file written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+PANELS = ("software", "reference", "diff", "side-by-side")
+SCENE_SUFFIXES = (".toml",)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, no usage block
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--size {text!r}: must look like 640x480") from None
+    return w, h
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m viewer", description=__doc__.splitlines()[0])
+    p.add_argument("scene", nargs="?", help="a scene (.toml) or any mesh file pyvista can read")
+    p.add_argument("--screenshot", metavar="OUT.png", help="export without showing a window")
+    p.add_argument("--panel", choices=PANELS, default="software")
+    p.add_argument("--shading", choices=("flat", "gouraud", "phong"))
+    p.add_argument("--size", type=_size, metavar="WxH")
+    p.add_argument("--reference-model", choices=("phong", "flat", "vtk-gouraud", "true-gouraud"))
+    return p
+
+
+def scene_from_argument(arg: str | None):
+    """A Scene from a .toml scene file, a mesh file (framed by the camera), or the default."""
+    from .scene import Scene, load_scene
+    from .scene.camera import frame_camera
+    from .scene.schema import SceneError
+    from .scene.sources import load_mesh
+
+    if arg is None:
+        return Scene()
+    path = Path(arg)
+    if path.suffix.lower() in SCENE_SUFFIXES:
+        return load_scene(path)
+    if not path.exists():
+        raise SceneError(f"{arg!r}: no such scene or mesh file")
+    scene = Scene({"mesh": {"source": str(path.resolve())}})
+    mesh = load_mesh(scene.config.mesh, scene.base_dir)
+    scene.update({"camera": frame_camera(mesh.positions)})
+    return scene
+
+
+def export(scene, out: str, panel: str, reference_model: str | None = None) -> None:
+    """Render ``panel`` of ``scene`` and write it to ``out`` (atomically)."""
+    from .imageio import caption, side_by_side, write_png
+    from .render.pipeline import Renderer
+
+    shading = scene.config.render.shading.value
+    if panel == "software":
+        img = Renderer(scene).render()
+    else:
+        from .reference import describe, render_reference
+
+        ref = render_reference(scene, reference_model)
+        if panel == "reference":
+            img = ref
+        else:
+            sw = Renderer(scene).render()
+            if panel == "diff":
+                from .analysis.metrics import compare, diff_panel
+
+                img = diff_panel(compare(sw, ref, background=scene.config.render.background))
+            else:
+                img = side_by_side(
+                    [
+                        caption(sw, f"Software - {shading}"),
+                        caption(ref, f"VTK - {describe(scene, reference_model)}"),
+                    ]
+                )
+    write_png(out, img)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    from .imageio import ExportError
+    from .scene.schema import SceneError
+
+    try:
+        scene = scene_from_argument(args.scene)
+        override: dict = {}
+        if args.shading:
+            override["shading"] = args.shading
+        if args.size:
+            override["size"] = list(args.size)
+        if override:
+            scene.update({"render": override})
+        if args.screenshot is None:
+            from .qt.app import run_app
+
+            return run_app(scene, args.scene)
+        export(scene, args.screenshot, args.panel, args.reference_model)
+    except (SceneError, ExportError) as e:
+        print(f"python -m viewer: error: {e}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("python -m viewer: error: not enough memory for this image size", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,72 @@
+"""Image files: PNG writing with nothing partial left behind, and captions for exports.
+
+Exports are written to a temporary file in the target folder and renamed
+into place, so a failed or interrupted export never leaves a truncated PNG.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+
+class ExportError(OSError):
+    """An image could not be written; the message says where and why."""
+
+
+def write_png(path: str | Path, image: np.ndarray) -> Path:
+    """Write an (H, W, 3) or (H, W, 4) uint8 image atomically; return the path."""
+    from PIL import Image
+
+    path = Path(path)
+    img = np.ascontiguousarray(image, dtype=np.uint8)
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise ExportError(f"export path {str(path)!r}: folder {str(folder)!r} does not exist")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=".png", dir=folder)
+    except OSError as e:
+        raise ExportError(f"export path {str(path)!r}: cannot write there ({e.strerror})") from None
+    try:
+        with os.fdopen(fd, "wb") as f:
+            Image.fromarray(img).save(f, format="PNG")
+        os.replace(tmp, path)
+    except BaseException as e:
+        Path(tmp).unlink(missing_ok=True)
+        if isinstance(e, OSError):
+            raise ExportError(f"export path {str(path)!r}: {e.strerror or e}") from None
+        raise
+    return path
+
+
+def caption(image: np.ndarray, text: str, scale: int = 1) -> np.ndarray:
+    """A copy of ``image`` with ``text`` in a dark band along its top edge."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    pil = Image.fromarray(np.ascontiguousarray(image, dtype=np.uint8))
+    try:
+        font = ImageFont.load_default(size=12 * scale)
+    except TypeError:  # Pillow < 10.1 has one bitmap size only
+        font = ImageFont.load_default()
+    draw = ImageDraw.Draw(pil, "RGBA")
+    left, top, right, bottom = draw.textbbox((0, 0), text, font=font)
+    pad = 4 * scale
+    draw.rectangle((0, 0, right - left + 2 * pad, bottom - top + 2 * pad), fill=(0, 0, 0, 170))
+    draw.text((pad - left, pad - top), text, fill=(255, 255, 255, 255), font=font)
+    return np.asarray(pil)
+
+
+def side_by_side(images: list[np.ndarray], gap: int = 4, fill: int = 64) -> np.ndarray:
+    """Images of one height joined left to right with a thin separator."""
+    h = max(i.shape[0] for i in images)
+    parts = []
+    for k, im in enumerate(images):
+        if k:
+            parts.append(np.full((h, gap, 3), fill, np.uint8))
+        pad = np.zeros((h, im.shape[1], 3), np.uint8)
+        pad[: im.shape[0]] = im[..., :3]
+        parts.append(pad)
+    return np.concatenate(parts, axis=1)
