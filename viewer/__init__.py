@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from . import render  # callable package: viewer.render(scene), see viewer/render/__init__.py
 from .scene import Scene, SceneError, load_scene
 
 __all__ = [
@@ -31,10 +32,10 @@ __version__ = "0.1.0"
 
 
 def __getattr__(name: str) -> Any:
-    if name in ("Renderer", "render"):
-        from .render import pipeline
+    if name == "Renderer":
+        from .render.pipeline import Renderer
 
-        return getattr(pipeline, name)
+        return Renderer
     if name == "render_analytic":
         from .render.analytic import render_analytic
 

@@ -49,7 +49,10 @@ def test_defaults_match_the_contract():
         ({"transform": {"rotate": [0, float("inf"), 0]}}, "transform.rotate[1]"),
         ({"lights": [{"intensity": -1}]}, "lights[0].intensity"),
         ({"lights": [{"kind": "spot"}]}, "lights[0].kind"),
-        ({"lights": [{}, {"position": [0, 0, 0], "focal_point": [0, 0, 0]}]}, "lights[1].focal_point"),
+        (
+            {"lights": [{}, {"position": [0, 0, 0], "focal_point": [0, 0, 0]}]},
+            "lights[1].focal_point",
+        ),
         ({"lights": {"kind": "point"}}, "lights"),
         ({"camera": {"position": [0, 0]}}, "camera.position"),
         ({"camera": {"position": "far"}}, "camera.position"),

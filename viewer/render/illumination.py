@@ -10,7 +10,8 @@ down -z). With :math:`I_l` = light colour x intensity, per colour channel
 
     S = \max(R\cdot V, 0)^n,\quad R = 2 (N\cdot L) N - L \qquad \text{("phong")}
 
-    S = \max(N\cdot H, 0)^n,\quad H = \frac{L + V}{\lVert L + V \rVert} \qquad \text{("blinn-phong")}
+    S = \max(N\cdot H, 0)^n,\quad H = (L + V) / \lVert L + V \rVert
+    \qquad \text{("blinn-phong")}
 
 and :math:`S = 0` wherever :math:`N\cdot L \le 0`. The result is clamped to
 [0, 1] and written as round(255 I). ``L`` points from the surface to the
@@ -132,7 +133,13 @@ def terms(
         Ss.append(material.specular * S[..., None] * Cs * Il)
     ambient = np.broadcast_to(material.ambient * C, P.shape).copy()
     return Terms(
-        np.array(Ls), np.array(NLs), np.array(RHs), np.array(SDs), ambient, np.array(Ds), np.array(Ss)
+        np.array(Ls),
+        np.array(NLs),
+        np.array(RHs),
+        np.array(SDs),
+        ambient,
+        np.array(Ds),
+        np.array(Ss),
     )
 
 
@@ -142,5 +149,5 @@ def shade(P, N, lights, material, illumination, parallel=False) -> np.ndarray:
 
 
 def to_8bit(intensity: np.ndarray) -> np.ndarray:
-    """round(255 I) as uint8, I clamped to [0, 1] first."""
-    return np.rint(np.clip(intensity, 0.0, 1.0) * 255.0).astype(np.uint8)
+    """round(255 I) as uint8 (halves round up, as the kernels do), I clamped to [0, 1] first."""
+    return np.floor(np.clip(intensity, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)

@@ -91,7 +91,9 @@ def to_view(points_world: np.ndarray, cam: CameraConfig) -> np.ndarray:
     return (np.asarray(points_world, dtype=np.float64) - eye) @ rot.T
 
 
-def normal_matrix(linear: np.ndarray, mode: NormalMatrix = NormalMatrix.INVERSE_TRANSPOSE) -> np.ndarray:
+def normal_matrix(
+    linear: np.ndarray, mode: NormalMatrix = NormalMatrix.INVERSE_TRANSPOSE
+) -> np.ndarray:
     """(3, 3) matrix that maps normals under the linear map ``linear``.
 
     The inverse transpose keeps normals perpendicular to transformed

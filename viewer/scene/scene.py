@@ -159,7 +159,9 @@ def dumps_toml(data: dict) -> str:
     """Write the schema's shape of dict (scalars, then tables, then arrays of tables)."""
     lines: list[str] = []
     for k, v in data.items():
-        if not isinstance(v, dict | list) or (isinstance(v, list) and v and not isinstance(v[0], dict)):
+        if not isinstance(v, dict | list) or (
+            isinstance(v, list) and v and not isinstance(v[0], dict)
+        ):
             lines.append(f"{k} = {_toml_value(v)}")
     for k, v in data.items():
         if isinstance(v, dict):

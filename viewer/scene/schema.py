@@ -273,9 +273,7 @@ def _norm(v: Vec3) -> float:
 def _check_section(section: str, obj: Any) -> None:
     if isinstance(obj, MeshConfig):
         _require(obj.resolution >= 3, f"{section}.resolution", obj.resolution, "must be >= 3")
-        _require(
-            obj.resolution <= 4096, f"{section}.resolution", obj.resolution, "must be <= 4096"
-        )
+        _require(obj.resolution <= 4096, f"{section}.resolution", obj.resolution, "must be <= 4096")
         _require(
             0.0 <= obj.crease_angle <= 180.0,
             f"{section}.crease_angle",
@@ -320,7 +318,9 @@ def _check_section(section: str, obj: Any) -> None:
             "must be in (0, 180) degrees",
         )
         near, far = obj.clipping_range
-        _require(near > 0.0, f"{section}.clipping_range", list(obj.clipping_range), "near must be > 0")
+        _require(
+            near > 0.0, f"{section}.clipping_range", list(obj.clipping_range), "near must be > 0"
+        )
         _require(
             near < far, f"{section}.clipping_range", list(obj.clipping_range), "near must be < far"
         )
@@ -359,9 +359,7 @@ def parse_scene(data: Any, base: SceneConfig | None = None) -> SceneConfig:
     values: dict[str, Any] = {f.name: getattr(base, f.name) for f in fields(SceneConfig)}
     for k, v in data.items():
         if k not in known:
-            raise SceneError(
-                f"{k} = {v!r}: unknown key; allowed keys: {', '.join(sorted(known))}"
-            )
+            raise SceneError(f"{k} = {v!r}: unknown key; allowed keys: {', '.join(sorted(known))}")
         if k in ("title", "description"):
             values[k] = _string(k, v)
         elif k == "lights":
@@ -393,7 +391,9 @@ def replace_lights(config: SceneConfig, data: list) -> SceneConfig:
     if not isinstance(data, list | tuple) or not data:
         raise SceneError(f"lights = {data!r}: the scene needs at least one light")
     lights = _parse_lights(data, ())
-    return SceneConfig(**{**{f.name: getattr(config, f.name) for f in fields(config)}, "lights": lights})
+    return SceneConfig(
+        **{**{f.name: getattr(config, f.name) for f in fields(config)}, "lights": lights}
+    )
 
 
 def to_dict(config: SceneConfig) -> dict:

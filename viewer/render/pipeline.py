@@ -1,0 +1,286 @@
+"""Renderer: the stage graph that re-runs only what a change needs.
+
+=============  ==========================================  ==============================
+stage          inputs (its cache key)                      output
+=============  ==========================================  ==============================
+geometry       mesh source, resolution                     object-space Mesh
+normals        geometry + crease angle, weighting, mode    NormalMesh (split at creases)
+transform      normals + transform, camera, size,          view-space positions/normals,
+               normal matrix, renormalise                  clip coordinates, face normals
+raster         transform + culling                         clipped triangles, G-buffer
+shade          raster + lights, material, shading,         the image
+               illumination, perspective correction
+=============  ==========================================  ==============================
+
+Each stage's key is the tuple of the frozen config values it reads plus the
+key of the stage before it, so one rule invalidates every cache: a stage
+re-runs exactly when its key differs from the one it last ran with. A light
+drag changes only the shade key (no re-rasterization); a camera orbit
+changes the transform key but not the normals key.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..scene.mesh import Mesh, NormalMesh
+from ..scene.schema import Illumination, Projection, Shading
+from . import geometry as geo
+from .clip import Clipped, clip_triangles, extend
+from .illumination import ViewLights, view_lights
+from .raster import GBuffer, rasterize
+from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_gbuffer, shade_points
+from .transform import camera_basis, normalize, projection_matrix, to_view
+
+STAGES = ("geometry", "normals", "transform", "raster", "shade")
+
+
+def _readonly(*arrays: np.ndarray) -> None:
+    for a in arrays:
+        a.flags.writeable = False
+
+
+@dataclass
+class ViewGeometry:
+    """Output of the transform stage, per original vertex / triangle."""
+
+    P: np.ndarray  # (k, 3) float64 view-space positions
+    N: np.ndarray  # (k, 3) float64 view-space vertex normals
+    clip: np.ndarray  # (k, 4) float64 clip coordinates
+    face_normals: np.ndarray  # (m, 3) float64 unit view-space face normals
+    centroids: np.ndarray  # (m, 3) float64 view-space centroids
+    front: np.ndarray  # (m,) bool: faces the viewer
+    parallel: bool
+
+
+@dataclass
+class Raster:
+    """Output of the raster stage: the clipped triangle list and the G-buffer."""
+
+    clipped: Clipped
+    P: np.ndarray  # (v, 3) extended (original + clip-generated) view positions
+    N: np.ndarray  # (v, 3) extended normals, renormalised
+    inv_w: np.ndarray  # (v,) 1 / clip w
+    front: np.ndarray  # (t,) bool per clipped triangle
+    gbuffer: GBuffer
+    visible: np.ndarray  # (t,) bool: covers at least one pixel
+
+
+@dataclass
+class Frame:
+    """Everything the last render produced, for the analysis tools."""
+
+    mesh: Mesh | None = None
+    normal_mesh: NormalMesh | None = None
+    view: ViewGeometry | None = None
+    raster: Raster | None = None
+    lights: ViewLights | None = None
+    vertex_colors: tuple[np.ndarray, np.ndarray] | None = None  # Gouraud front, back
+    tri_colors: np.ndarray | None = None  # flat, per clipped triangle
+    image: np.ndarray | None = None
+
+
+@dataclass
+class _Cache:
+    keys: dict[str, Any] = field(default_factory=dict)
+
+
+class Renderer:
+    """The software renderer of one Scene.
+
+    ``render()`` returns the (H, W, 3) uint8 image, row 0 at the top, and
+    re-runs only the stages whose inputs changed since the last call.
+    ``stats`` describes the last call: ``stages_run``, ``stages_skipped``,
+    ``ms`` per stage and in total, triangle counts, covered pixels, and
+    which illumination terms were evaluated.
+    """
+
+    def __init__(self, scene, count_writes: bool = False):
+        self.scene = scene
+        self.frame = Frame()
+        self.stats: dict[str, Any] = {}
+        self.count_writes = count_writes
+        self._keys: dict[str, Any] = {}
+        self._last_shading = ""
+
+    # ------------------------------------------------------------ keys
+    def _stage_keys(self, shading: Shading | None = None) -> dict[str, Any]:
+        c = self.scene.config
+        r = c.render
+        k_geo = (c.mesh.source, c.mesh.resolution, str(self.scene.base_dir))
+        k_nrm = (k_geo, c.mesh)
+        k_xf = (k_nrm, c.transform, c.camera, r.size, r.normal_matrix, r.renormalize)
+        k_ras = (k_xf, r.cull_backfaces, self.count_writes)
+        k_sh = (
+            k_ras,
+            c.lights,
+            c.material,
+            shading or r.shading,
+            r.illumination,
+            r.perspective_correct,
+            r.background,
+        )
+        return dict(zip(STAGES, (k_geo, k_nrm, k_xf, k_ras, k_sh), strict=True))
+
+    def invalidate(self) -> None:
+        """Forget every cache (the next render runs all stages)."""
+        self._keys.clear()
+
+    # ---------------------------------------------------------- render
+    def render(self, shading: Shading | str | None = None) -> np.ndarray:
+        """Render the scene (optionally with another shading model, from the same G-buffer)."""
+        shading = Shading.parse("render.shading", shading) if shading is not None else None
+        keys = self._stage_keys(shading)
+        run, ms = [], {}
+        dirty = False
+        t_all = time.perf_counter()
+        for stage in STAGES:
+            dirty = dirty or self._keys.get(stage) != keys[stage]
+            if not dirty:
+                continue
+            t0 = time.perf_counter()
+            getattr(self, f"_run_{stage}")(shading)
+            ms[stage] = (time.perf_counter() - t0) * 1e3
+            self._keys[stage] = keys[stage]
+            run.append(stage)
+        ms["total"] = (time.perf_counter() - t_all) * 1e3
+        self._update_stats(run, ms)
+        return self.frame.image
+
+    # ---------------------------------------------------------- stages
+    def _run_geometry(self, _shading) -> None:
+        self.frame.mesh = geo.geometry(self.scene.config.mesh, self.scene.base_dir)
+
+    def _run_normals(self, _shading) -> None:
+        self.frame.normal_mesh = geo.normals(self.frame.mesh, self.scene.config.mesh)
+
+    def _run_transform(self, _shading) -> None:
+        c = self.scene.config
+        nm = self.frame.normal_mesh
+        world, n_world = geo.to_world(nm, c.transform, c.render.normal_matrix, c.render.renormalize)
+        P = to_view(world, c.camera)
+        rot, _ = camera_basis(c.camera)
+        N = n_world @ rot.T
+        w, h = c.render.size
+        proj = projection_matrix(c.camera, w / h)
+        clip = P @ proj[:3, :3].T + proj[:3, 3]
+        clip = np.concatenate([clip, (P @ proj[3, :3] + proj[3, 3])[:, None]], axis=1)
+        tri = nm.triangles
+        p0, p1, p2 = P[tri[:, 0]], P[tri[:, 1]], P[tri[:, 2]]
+        fn = normalize(np.cross(p1 - p0, p2 - p0))
+        parallel = c.camera.projection is Projection.PARALLEL
+        # a plane faces the eye when the eye is on its positive side; the test is
+        # the same at any point of the plane, so p0 serves for the whole triangle
+        facing = fn[:, 2] if parallel else -np.einsum("ij,ij->i", fn, p0)
+        view = ViewGeometry(P, N, clip, fn, (p0 + p1 + p2) / 3.0, facing >= 0.0, parallel)
+        _readonly(view.P, view.N, view.clip, view.face_normals, view.front)
+        self.frame.view = view
+
+    def _run_raster(self, _shading) -> None:
+        c = self.scene.config
+        v = self.frame.view
+        tri = self.frame.normal_mesh.triangles
+        w, h = c.render.size
+        keep = v.front | (not c.render.cull_backfaces)
+        cl = clip_triangles(v.clip, tri, keep, w, h)
+        clip = np.concatenate([v.clip, cl.new_clip]) if cl.new_clip.size else v.clip
+        P = extend(v.P, tri, cl)
+        N = extend(v.N, tri, cl)
+        if c.render.renormalize and cl.new_source.size:
+            N = np.concatenate([N[: v.N.shape[0]], normalize(N[v.N.shape[0] :])])
+        inv_w = 1.0 / clip[:, 3]
+        sx = (clip[:, 0] * inv_w + 1.0) * (0.5 * w)
+        sy = (1.0 - clip[:, 1] * inv_w) * (0.5 * h)
+        key = P[:, 2] if v.parallel else inv_w
+        gb = rasterize(np.stack([sx, sy], axis=1), key, cl.triangles, w, h, self.count_writes)
+        counts = np.bincount(gb.tri[gb.tri >= 0], minlength=cl.triangles.shape[0])
+        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, counts > 0)
+        self.frame.raster = ras
+
+    def _run_shade(self, shading) -> None:
+        c = self.scene.config
+        r = c.render
+        shading = shading or r.shading
+        v, ras = self.frame.view, self.frame.raster
+        lights = view_lights(c.lights, c.camera)
+        mat, n_int = material_vector(c.material)
+        blinn = r.illumination is Illumination.BLINN_PHONG
+        args = (lights.kind, lights.vec, lights.color, mat, n_int, blinn, v.parallel)
+        tris = ras.clipped.triangles
+        t = tris.shape[0]
+        empty3 = np.zeros((0, 3), np.float32)
+        tri_color, vc_front, vc_back = empty3, empty3, empty3
+        self.frame.vertex_colors = self.frame.tri_colors = None
+        if shading is Shading.FLAT:
+            # one evaluation per visible original triangle: centroid and face normal
+            src = ras.clipped.source
+            orig = np.unique(src[ras.visible])
+            colors = np.zeros((v.front.shape[0], 3), np.float32)
+            if orig.size:
+                colors[orig] = shade_points(
+                    v.centroids[orig], v.face_normals[orig], ~v.front[orig], *args
+                )
+            tri_color = colors[src] if t else empty3
+            self.frame.tri_colors = tri_color
+            mode = FLAT
+        elif shading is Shading.GOURAUD:
+            # light only the vertices of visible triangles, once per facing they are seen with
+            k = ras.P.shape[0]
+            vc_front = np.zeros((k, 3), np.float32)
+            vc_back = np.zeros((k, 3), np.float32)
+            for facing, out in ((True, vc_front), (False, vc_back)):
+                sel = ras.visible & (ras.front == facing)
+                ids = np.unique(tris[sel])
+                if ids.size:
+                    flip = np.full(ids.size, not facing)
+                    out[ids] = shade_points(ras.P[ids], ras.N[ids], flip, *args)
+            self.frame.vertex_colors = (vc_front, vc_back)
+            mode = GOURAUD
+        else:
+            mode = PHONG
+        bg = np.floor(np.clip(np.asarray(r.background), 0, 1) * 255 + 0.5).astype(np.uint8)
+        gb = ras.gbuffer
+        img = shade_gbuffer(
+            gb.tri, gb.b1, gb.b2, tris, ras.inv_w,
+            r.perspective_correct and not v.parallel, mode,
+            tri_color, vc_front, vc_back, ras.front,
+            ras.P, ras.N, r.renormalize, *args, bg,
+        )  # fmt: skip
+        self.frame.lights = lights
+        self.frame.image = img
+        self._last_shading = shading.value
+
+    # ----------------------------------------------------------- stats
+    def _update_stats(self, run: list[str], ms: dict[str, float]) -> None:
+        f = self.frame
+        c = self.scene.config
+        m = f.normal_mesh.triangles.shape[0] if f.normal_mesh is not None else 0
+        ras = f.raster
+        culled_back = int(np.count_nonzero(~f.view.front)) if c.render.cull_backfaces else 0
+        self.stats = {
+            "stages_run": run,
+            "stages_skipped": [s for s in STAGES if s not in run],
+            "ms": ms,
+            "triangles": m,
+            "triangles_culled_backface": culled_back,
+            "triangles_culled_frustum": ras.clipped.n_culled_frustum,
+            "triangles_clipped": ras.clipped.n_clipped,
+            "triangles_rasterized": int(ras.clipped.triangles.shape[0]),
+            "triangles_visible": int(np.count_nonzero(ras.visible)),
+            "covered_pixels": int(np.count_nonzero(ras.gbuffer.tri >= 0)),
+            "terms": {
+                "ambient": c.material.ambient > 0,
+                "diffuse": c.material.diffuse > 0,
+                "specular": c.material.specular > 0,
+            },
+            "shading": self._last_shading,
+        }
+
+
+def render(scene, shading: Shading | str | None = None) -> np.ndarray:
+    """Render ``scene`` once with the software pipeline: (H, W, 3) uint8, row 0 at the top."""
+    return Renderer(scene).render(shading)

@@ -1,0 +1,214 @@
+"""Edge-function rasterizer writing a G-buffer (a visibility buffer).
+
+Coverage follows the GPU rules, so it can match VTK pixel for pixel:
+
+* screen coordinates (x right, y down) are snapped to 1/256 pixel
+  (8 sub-pixel bits) and the edge functions are evaluated in exact int64
+  arithmetic, stepped incrementally along rows and columns;
+* a pixel is covered when its centre (c + 0.5, r + 0.5) is inside the
+  triangle; a centre exactly on an edge belongs to the triangle only if
+  the edge is a *top* or a *left* edge (the top-left rule), so two
+  triangles sharing an edge never both cover, nor both miss, a pixel;
+* within a row the covered span is solved for exactly from the three edge
+  inequalities, so the work is proportional to covered pixels, not to the
+  bounding box (slivers cost nothing).
+
+The G-buffer stores, per pixel, the triangle id (-1 for background), two
+*screen-space* barycentrics (b1, b2; b0 = 1 - b1 - b2) and a depth key.
+Shading turns these into perspective-correct weights when asked, so one
+G-buffer serves flat, Gouraud and Phong, with or without perspective
+correction, and a light drag never re-rasterizes.
+
+The depth key is larger-is-closer: 1/w in perspective (affine in screen
+space, and its float precision is relative, so near/far ratios of 1e9
+still separate surfaces 1e-3 of the viewing distance apart), and view z
+in parallel projection. Ties go to the later triangle (GL_LEQUAL, as VTK).
+
+The rows are split into horizontal bands processed by parallel threads;
+each band walks the triangle list in order, so the result is deterministic.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+
+SUBPIXEL_BITS = 8
+SUBPIXEL = 1 << SUBPIXEL_BITS
+HALF = SUBPIXEL // 2
+BAND_ROWS = 16
+
+
+@dataclass(frozen=True)
+class GBuffer:
+    """Per-pixel visibility: which triangle, where in it, how deep."""
+
+    tri: np.ndarray  # (H, W) int32, -1 where nothing is drawn
+    b1: np.ndarray  # (H, W) float32 screen-space barycentric of vertex 1
+    b2: np.ndarray  # (H, W) float32 screen-space barycentric of vertex 2
+    depth: np.ndarray  # (H, W) float32 depth key (1/w or view z), larger is closer
+    writes: np.ndarray | None = None  # (H, W) int32 coverage count, when asked for
+
+    @property
+    def mask(self) -> np.ndarray:
+        return self.tri >= 0
+
+
+@nb.njit(cache=True)
+def _ceil_div(a, b):
+    # b > 0; Python floor division rounds towards -inf, so negate twice
+    return -((-a) // b)
+
+
+@nb.njit(cache=True)
+def _setup(X, Y, tris, width, height):
+    """Per-triangle constants: oriented corners, area, bounding box, edge steps, fill bias."""
+    t = tris.shape[0]
+    order = np.empty((t, 3), np.int32)  # corner order after orientation
+    area = np.zeros(t, np.int64)  # twice the area, in 1/256^2 pixel units; 0 = skip
+    box = np.empty((t, 4), np.int64)  # c0, c1, r0, r1 (inclusive pixel range)
+    ea = np.empty((t, 3), np.int64)  # edge function step per column
+    eb = np.empty((t, 3), np.int64)  # edge function step per row
+    bias = np.empty((t, 3), np.int64)  # 0 for top-left edges, -1 for the others
+    for i in range(t):
+        v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
+        a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
+        o0, o1, o2 = 0, 1, 2
+        if a2 < 0:  # make every triangle clockwise on screen (y down): positive area
+            o1, o2 = 2, 1
+            a2 = -a2
+        if a2 == 0:
+            continue  # degenerate after snapping: covers no pixel centre
+        order[i, 0], order[i, 1], order[i, 2] = o0, o1, o2
+        idx = (tris[i, o0], tris[i, o1], tris[i, o2])
+        xmin = min(X[idx[0]], min(X[idx[1]], X[idx[2]]))
+        xmax = max(X[idx[0]], max(X[idx[1]], X[idx[2]]))
+        ymin = min(Y[idx[0]], min(Y[idx[1]], Y[idx[2]]))
+        ymax = max(Y[idx[0]], max(Y[idx[1]], Y[idx[2]]))
+        # pixels whose centres 256c + 128 can lie in [xmin, xmax]
+        c0 = max(_ceil_div(xmin - HALF, SUBPIXEL), 0)
+        c1 = min((xmax - HALF) // SUBPIXEL, width - 1)
+        r0 = max(_ceil_div(ymin - HALF, SUBPIXEL), 0)
+        r1 = min((ymax - HALF) // SUBPIXEL, height - 1)
+        if c0 > c1 or r0 > r1:
+            continue
+        area[i] = a2
+        box[i, 0], box[i, 1], box[i, 2], box[i, 3] = c0, c1, r0, r1
+        for e in range(3):
+            # edge e is opposite corner e and runs from corner e+1 to corner e+2
+            a = idx[(e + 1) % 3]
+            b = idx[(e + 2) % 3]
+            dx = X[b] - X[a]
+            dy = Y[b] - Y[a]
+            ea[i, e] = -dy * SUBPIXEL
+            eb[i, e] = dx * SUBPIXEL
+            # clockwise on a y-down screen: a top edge runs horizontally to the right,
+            # a left edge runs upwards (dy < 0)
+            top_left = (dy == 0 and dx > 0) or dy < 0
+            bias[i, e] = 0 if top_left else -1
+    return order, area, box, ea, eb, bias
+
+
+@nb.njit(cache=True, parallel=True)
+def _raster(X, Y, key, tris, width, height, count_writes):
+    order, area, box, ea, eb, bias = _setup(X, Y, tris, width, height)
+    tri_buf = np.full((height, width), -1, np.int32)
+    b1_buf = np.zeros((height, width), np.float32)
+    b2_buf = np.zeros((height, width), np.float32)
+    depth = np.full((height, width), -np.inf, np.float32)
+    writes = np.zeros((height if count_writes else 1, width if count_writes else 1), np.int32)
+    n_bands = (height + BAND_ROWS - 1) // BAND_ROWS
+    for band in nb.prange(n_bands):
+        br0 = band * BAND_ROWS
+        br1 = min(br0 + BAND_ROWS, height) - 1
+        e = np.empty(3, np.int64)
+        for i in range(tris.shape[0]):
+            if area[i] == 0 or box[i, 3] < br0 or box[i, 2] > br1:
+                continue
+            c0, c1 = box[i, 0], box[i, 1]
+            r0, r1 = max(box[i, 2], br0), min(box[i, 3], br1)
+            o = order[i]
+            vid0, vid1, vid2 = tris[i, o[0]], tris[i, o[1]], tris[i, o[2]]
+            swapped = o[1] == 2
+            inv_area = 1.0 / float(area[i])
+            k0, k1, k2 = key[vid0], key[vid1], key[vid2]
+            # edge functions at the centre of pixel (c0, r0), exact in int64
+            px = c0 * SUBPIXEL + HALF
+            py = r0 * SUBPIXEL + HALF
+            for k in range(3):
+                a = (vid0, vid1, vid2)[(k + 1) % 3]
+                b = (vid0, vid1, vid2)[(k + 2) % 3]
+                e[k] = (X[b] - X[a]) * (py - Y[a]) - (Y[b] - Y[a]) * (px - X[a]) + bias[i, k]
+            for r in range(r0, r1 + 1):
+                # the exact covered span of this row: e_k + ea_k * (c - c0) >= 0 for all k
+                lo, hi = c0, c1
+                for k in range(3):
+                    a = ea[i, k]
+                    if a > 0:
+                        lo = max(lo, c0 + _ceil_div(-e[k], a))
+                    elif a < 0:
+                        hi = min(hi, c0 + e[k] // (-a))
+                    elif e[k] < 0:
+                        hi = lo - 1
+                if lo <= hi:
+                    # undo the bias: barycentrics come from the true edge values
+                    w0 = e[0] - bias[i, 0] + ea[i, 0] * (lo - c0)
+                    w1 = e[1] - bias[i, 1] + ea[i, 1] * (lo - c0)
+                    w2 = e[2] - bias[i, 2] + ea[i, 2] * (lo - c0)
+                    for c in range(lo, hi + 1):
+                        l0 = w0 * inv_area
+                        l1 = w1 * inv_area
+                        l2 = w2 * inv_area
+                        z = l0 * k0 + l1 * k1 + l2 * k2
+                        if count_writes:
+                            writes[r, c] += 1
+                        if z >= depth[r, c]:
+                            depth[r, c] = z
+                            tri_buf[r, c] = i
+                            # store the weights of the triangle's own corners 1 and 2
+                            if swapped:
+                                b1_buf[r, c] = l2
+                                b2_buf[r, c] = l1
+                            else:
+                                b1_buf[r, c] = l1
+                                b2_buf[r, c] = l2
+                        w0 += ea[i, 0]
+                        w1 += ea[i, 1]
+                        w2 += ea[i, 2]
+                for k in range(3):
+                    e[k] += eb[i, k]
+    return tri_buf, b1_buf, b2_buf, depth, writes
+
+
+def rasterize(
+    screen_xy: np.ndarray,
+    key: np.ndarray,
+    triangles: np.ndarray,
+    width: int,
+    height: int,
+    count_writes: bool = False,
+) -> GBuffer:
+    """Rasterize triangles into a G-buffer.
+
+    Parameters
+    ----------
+    screen_xy : (n, 2) float64 screen coordinates (pixels, y down)
+    key : (n,) float64 depth key per vertex, affine in screen space, larger is closer
+    triangles : (t, 3) int32
+    count_writes : also count, per pixel, the fragments that passed the coverage test
+    """
+    # snap to the sub-pixel grid (round half away from zero, as fixed-point hardware)
+    fixed = np.rint(np.asarray(screen_xy, dtype=np.float64) * SUBPIXEL).astype(np.int64)
+    tris = np.ascontiguousarray(triangles, dtype=np.int32)
+    tri, b1, b2, depth, writes = _raster(
+        np.ascontiguousarray(fixed[:, 0]),
+        np.ascontiguousarray(fixed[:, 1]),
+        np.ascontiguousarray(key, dtype=np.float64),
+        tris,
+        int(width),
+        int(height),
+        bool(count_writes),
+    )
+    return GBuffer(tri, b1, b2, depth, writes if count_writes else None)

@@ -1,0 +1,201 @@
+r"""Flat, Gouraud and Phong shading on top of the G-buffer (numba kernels).
+
+The three algorithms of the lecture differ in *where* the illumination
+model of :mod:`viewer.render.illumination` is evaluated:
+
+* **flat**: once per triangle, at its centroid, with the face normal;
+* **Gouraud**: once per vertex with the vertex normal; the clamped
+  colours are interpolated across the triangle;
+* **Phong**: the normal and the view-space position are interpolated,
+  the normal renormalised, and the model evaluated at every pixel.
+
+Interpolation weights come from the G-buffer's screen-space barycentrics
+:math:`(b_0, b_1, b_2)`. Perspective-correct interpolation divides by each
+vertex's clip w and renormalises,
+:math:`\lambda_i = (b_i / w_i) / \sum_j b_j / w_j`, which is linear in
+*view* space; screen-space interpolation (the lecture's scanline
+algorithm) uses :math:`b_i` directly.
+
+The kernels compute in float64 scalars (numba does not vectorise this
+branchy loop, so float32 would gain nothing) and skip what the material
+does not need: no diffuse work when kd = 0, no specular power when ks = 0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+FLAT, GOURAUD, PHONG = 0, 1, 2
+
+
+@nb.njit(cache=True, inline="always")
+def _spec_pow(x, n, n_int):
+    """x ** n; by repeated squaring when n is a whole number (n_int >= 0)."""
+    if n_int < 0:
+        return math.pow(x, n)
+    result = 1.0
+    base = x
+    k = n_int
+    while k > 0:
+        if k & 1:
+            result *= base
+        base *= base
+        k >>= 1
+    return result
+
+
+@nb.njit(cache=True)
+def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel, out):
+    """The contract's equation at one point; writes unclamped (r, g, b) into ``out``.
+
+    mat = (Cr, Cg, Cb, Csr, Csg, Csb, ka, kd, ks, n).
+    """
+    cr, cg, cb = mat[0], mat[1], mat[2]
+    ka, kd, ks, n = mat[6], mat[7], mat[8], mat[9]
+    r = ka * cr
+    g = ka * cg
+    b = ka * cb
+    if parallel:
+        vx, vy, vz = 0.0, 0.0, 1.0
+    else:
+        inv = math.sqrt(px * px + py * py + pz * pz)
+        inv = 1.0 / inv if inv > 0.0 else 0.0
+        vx, vy, vz = -px * inv, -py * inv, -pz * inv
+    for j in range(lk.shape[0]):
+        if lk[j] == 0:  # directional: L is stored
+            lx, ly, lz = lv[j, 0], lv[j, 1], lv[j, 2]
+        else:  # point: L = normalize(position - P)
+            lx, ly, lz = lv[j, 0] - px, lv[j, 1] - py, lv[j, 2] - pz
+            d = math.sqrt(lx * lx + ly * ly + lz * lz)
+            d = 1.0 / d if d > 0.0 else 0.0
+            lx, ly, lz = lx * d, ly * d, lz * d
+        ndl = nx * lx + ny * ly + nz * lz
+        if ndl <= 0.0:
+            continue  # unlit side: no diffuse, and S = 0 by the contract
+        if kd > 0.0:
+            f = kd * ndl
+            r += f * cr * lc[j, 0]
+            g += f * cg * lc[j, 1]
+            b += f * cb * lc[j, 2]
+        if ks > 0.0:
+            if blinn:
+                hx, hy, hz = lx + vx, ly + vy, lz + vz
+                h = math.sqrt(hx * hx + hy * hy + hz * hz)
+                s = (nx * hx + ny * hy + nz * hz) / h if h > 0.0 else 0.0
+            else:
+                rx = 2.0 * ndl * nx - lx
+                ry = 2.0 * ndl * ny - ly
+                rz = 2.0 * ndl * nz - lz
+                s = rx * vx + ry * vy + rz * vz
+            if s < 0.0:
+                s = 0.0
+            sp = ks * _spec_pow(s, n, n_int)
+            r += sp * mat[3] * lc[j, 0]
+            g += sp * mat[4] * lc[j, 1]
+            b += sp * mat[5] * lc[j, 2]
+    out[0], out[1], out[2] = r, g, b
+
+
+@nb.njit(cache=True, parallel=True)
+def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn, parallel):
+    """Clamped colours (n, 3) float32 at points P (n, 3) with normals N (n, 3).
+
+    ``flip`` (n,) bool negates the normal (back faces, two-sided lighting).
+    """
+    m = P.shape[0]
+    out = np.empty((m, 3), np.float32)
+    for i in nb.prange(m):
+        s = -1.0 if flip[i] else 1.0
+        rgb = np.empty(3)
+        _illuminate(
+            P[i, 0], P[i, 1], P[i, 2], s * N[i, 0], s * N[i, 1], s * N[i, 2],
+            lk, lv, lc, mat, n_int, blinn, parallel, rgb,
+        )  # fmt: skip
+        for c in range(3):
+            out[i, c] = min(max(rgb[c], 0.0), 1.0)
+    return out
+
+
+@nb.njit(cache=True, inline="always")
+def _to_byte(x):
+    if x <= 0.0:
+        return 0
+    if x >= 1.0:
+        return 255
+    return int(x * 255.0 + 0.5)  # round half up; x >= 0 here
+
+
+@nb.njit(cache=True, parallel=True)
+def shade_gbuffer(
+    tri_buf, b1_buf, b2_buf, tris, inv_w, persp, mode,
+    tri_color, vcol_front, vcol_back, tri_front,
+    P, N, renorm, lk, lv, lc, mat, n_int, blinn, parallel, background,
+):  # fmt: skip
+    """Resolve the G-buffer into an (H, W, 3) uint8 image.
+
+    mode FLAT reads ``tri_color`` (t, 3); GOURAUD interpolates
+    ``vcol_front`` / ``vcol_back`` (k, 3) by the triangle's facing; PHONG
+    interpolates P and N (k, 3) and lights each pixel.
+    """
+    h, w = tri_buf.shape
+    img = np.empty((h, w, 3), np.uint8)
+    for r in nb.prange(h):
+        rgb = np.empty(3)
+        for c in range(w):
+            t = tri_buf[r, c]
+            if t < 0:
+                img[r, c, 0], img[r, c, 1], img[r, c, 2] = (
+                    background[0],
+                    background[1],
+                    background[2],
+                )
+                continue
+            if mode == FLAT:
+                for k in range(3):
+                    img[r, c, k] = _to_byte(tri_color[t, k])
+                continue
+            i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+            l1 = float(b1_buf[r, c])
+            l2 = float(b2_buf[r, c])
+            l0 = 1.0 - l1 - l2
+            if persp:
+                l0 *= inv_w[i0]
+                l1 *= inv_w[i1]
+                l2 *= inv_w[i2]
+                s = l0 + l1 + l2
+                l0, l1, l2 = l0 / s, l1 / s, l2 / s
+            if mode == GOURAUD:
+                vc = vcol_front if tri_front[t] else vcol_back
+                for k in range(3):
+                    img[r, c, k] = _to_byte(l0 * vc[i0, k] + l1 * vc[i1, k] + l2 * vc[i2, k])
+                continue
+            px = l0 * P[i0, 0] + l1 * P[i1, 0] + l2 * P[i2, 0]
+            py = l0 * P[i0, 1] + l1 * P[i1, 1] + l2 * P[i2, 1]
+            pz = l0 * P[i0, 2] + l1 * P[i1, 2] + l2 * P[i2, 2]
+            nx = l0 * N[i0, 0] + l1 * N[i1, 0] + l2 * N[i2, 0]
+            ny = l0 * N[i0, 1] + l1 * N[i1, 1] + l2 * N[i2, 1]
+            nz = l0 * N[i0, 2] + l1 * N[i1, 2] + l2 * N[i2, 2]
+            if renorm:
+                d = math.sqrt(nx * nx + ny * ny + nz * nz)
+                d = 1.0 / d if d > 0.0 else 0.0
+                nx, ny, nz = nx * d, ny * d, nz * d
+            if not tri_front[t]:
+                nx, ny, nz = -nx, -ny, -nz
+            _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel, rgb)
+            for k in range(3):
+                img[r, c, k] = _to_byte(rgb[k])
+    return img
+
+
+def material_vector(material, terms_on=(True, True, True)) -> tuple[np.ndarray, int]:
+    """Pack the material for the kernels; ``n_int`` >= 0 when the exponent is whole."""
+    ka = material.ambient if terms_on[0] else 0.0
+    kd = material.diffuse if terms_on[1] else 0.0
+    ks = material.specular if terms_on[2] else 0.0
+    n = float(material.shininess)
+    mat = np.array([*material.color, *material.specular_color, ka, kd, ks, n], dtype=np.float64)
+    n_int = int(n) if n.is_integer() and n < 2**31 else -1
+    return mat, n_int
