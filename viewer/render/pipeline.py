@@ -106,6 +106,7 @@ class Renderer:
         self.count_writes = count_writes
         self._keys: dict[str, Any] = {}
         self._last_shading = ""
+        self._shade_counts: dict[str, int] = {}
 
     # ------------------------------------------------------------ keys
     def _stage_keys(self, shading: Shading | None = None) -> dict[str, Any]:
@@ -215,15 +216,18 @@ class Renderer:
         empty3 = np.zeros((0, 3), np.float32)
         tri_color, vc_front, vc_back = empty3, empty3, empty3
         self.frame.vertex_colors = self.frame.tri_colors = None
+        n_spec = n_lit = 0  # specular powers evaluated; points lit outside the pixel loop
         if shading is Shading.FLAT:
             # one evaluation per visible original triangle: centroid and face normal
             src = ras.clipped.source
             orig = np.unique(src[ras.visible])
             colors = np.zeros((v.front.shape[0], 3), np.float32)
             if orig.size:
-                colors[orig] = shade_points(
+                colors[orig], n = shade_points(
                     v.centroids[orig], v.face_normals[orig], ~v.front[orig], *args
                 )
+                n_spec += n
+                n_lit += orig.size
             tri_color = colors[src] if t else empty3
             self.frame.tri_colors = tri_color
             mode = FLAT
@@ -237,14 +241,16 @@ class Renderer:
                 ids = np.unique(tris[sel])
                 if ids.size:
                     flip = np.full(ids.size, not facing)
-                    out[ids] = shade_points(ras.P[ids], ras.N[ids], flip, *args)
+                    out[ids], n = shade_points(ras.P[ids], ras.N[ids], flip, *args)
+                    n_spec += n
+                    n_lit += ids.size
             self.frame.vertex_colors = (vc_front, vc_back)
             mode = GOURAUD
         else:
             mode = PHONG
         bg = np.floor(np.clip(np.asarray(r.background), 0, 1) * 255 + 0.5).astype(np.uint8)
         gb = ras.gbuffer
-        img = shade_gbuffer(
+        img, n = shade_gbuffer(
             gb.tri, gb.b1, gb.b2, tris, ras.inv_w,
             r.perspective_correct and not v.parallel, mode,
             tri_color, vc_front, vc_back, ras.front,
@@ -252,6 +258,10 @@ class Renderer:
         )  # fmt: skip
         self.frame.lights = lights
         self.frame.image = img
+        self._shade_counts = {
+            "specular_evaluations": int(n_spec + n),
+            "points_lit": int(n_lit) if mode != PHONG else int(np.count_nonzero(gb.tri >= 0)),
+        }
         self._last_shading = shading.value
 
     # ----------------------------------------------------------- stats
@@ -278,6 +288,7 @@ class Renderer:
                 "specular": c.material.specular > 0,
             },
             "shading": self._last_shading,
+            **self._shade_counts,
         }
 
 

@@ -51,13 +51,15 @@ def _spec_pow(x, n, n_int):
 def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel, out):
     """The contract's equation at one point; writes unclamped (r, g, b) into ``out``.
 
-    mat = (Cr, Cg, Cb, Csr, Csg, Csb, ka, kd, ks, n).
+    mat = (Cr, Cg, Cb, Csr, Csg, Csb, ka, kd, ks, n). Returns how many times
+    the specular power was evaluated (for ``Renderer.stats``).
     """
     cr, cg, cb = mat[0], mat[1], mat[2]
     ka, kd, ks, n = mat[6], mat[7], mat[8], mat[9]
     r = ka * cr
     g = ka * cg
     b = ka * cb
+    n_spec = 0
     if parallel:
         vx, vy, vz = 0.0, 0.0, 1.0
     else:
@@ -93,30 +95,34 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel,
             if s < 0.0:
                 s = 0.0
             sp = ks * _spec_pow(s, n, n_int)
+            n_spec += 1
             r += sp * mat[3] * lc[j, 0]
             g += sp * mat[4] * lc[j, 1]
             b += sp * mat[5] * lc[j, 2]
     out[0], out[1], out[2] = r, g, b
+    return n_spec
 
 
 @nb.njit(cache=True, parallel=True)
 def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn, parallel):
-    """Clamped colours (n, 3) float32 at points P (n, 3) with normals N (n, 3).
+    """Clamped colours (n, 3) float32 at points P (n, 3) with normals N (n, 3),
+    and the number of specular power evaluations.
 
     ``flip`` (n,) bool negates the normal (back faces, two-sided lighting).
     """
     m = P.shape[0]
     out = np.empty((m, 3), np.float32)
+    spec = np.zeros(m, np.int64)
     for i in nb.prange(m):
         s = -1.0 if flip[i] else 1.0
         rgb = np.empty(3)
-        _illuminate(
+        spec[i] = _illuminate(
             P[i, 0], P[i, 1], P[i, 2], s * N[i, 0], s * N[i, 1], s * N[i, 2],
             lk, lv, lc, mat, n_int, blinn, parallel, rgb,
         )  # fmt: skip
         for c in range(3):
             out[i, c] = min(max(rgb[c], 0.0), 1.0)
-    return out
+    return out, spec.sum()
 
 
 @nb.njit(cache=True, inline="always")
@@ -138,10 +144,12 @@ def shade_gbuffer(
 
     mode FLAT reads ``tri_color`` (t, 3); GOURAUD interpolates
     ``vcol_front`` / ``vcol_back`` (k, 3) by the triangle's facing; PHONG
-    interpolates P and N (k, 3) and lights each pixel.
+    interpolates P and N (k, 3) and lights each pixel. Returns the image and
+    the number of specular power evaluations.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
+    spec_rows = np.zeros(h, np.int64)
     for r in nb.prange(h):
         rgb = np.empty(3)
         for c in range(w):
@@ -184,10 +192,12 @@ def shade_gbuffer(
                 nx, ny, nz = nx * d, ny * d, nz * d
             if not tri_front[t]:
                 nx, ny, nz = -nx, -ny, -nz
-            _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel, rgb)
+            spec_rows[r] += _illuminate(
+                px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel, rgb
+            )
             for k in range(3):
                 img[r, c, k] = _to_byte(rgb[k])
-    return img
+    return img, spec_rows.sum()
 
 
 def material_vector(material, terms_on=(True, True, True)) -> tuple[np.ndarray, int]:
