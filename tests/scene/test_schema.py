@@ -40,7 +40,7 @@ def test_defaults_match_the_contract():
         ({"render": {"illumination": "cook-torrance"}}, "render.illumination"),
         ({"render": {"cull_backfaces": "yes"}}, "render.cull_backfaces"),
         ({"mesh": {"source": "no_such_mesh.obj"}}, "mesh.source"),
-        ({"mesh": {"resolution": 2}}, "mesh.resolution"),
+        ({"mesh": {"resolution": 0}}, "mesh.resolution"),
         ({"mesh": {"crease_angle": 200}}, "mesh.crease_angle"),
         ({"mesh": {"normal_weighting": "random"}}, "mesh.normal_weighting"),
         ({"mesh": {"colour": 1}}, "mesh.colour"),

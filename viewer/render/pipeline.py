@@ -34,7 +34,8 @@ from .clip import Clipped, clip_triangles, extend
 from .illumination import ViewLights, view_lights
 from .raster import GBuffer, rasterize
 from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_gbuffer, shade_points
-from .transform import camera_basis, normalize, projection_matrix, to_view
+from .transform import normalize
+from .vertex import transform_vertices
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
 
@@ -162,23 +163,14 @@ class Renderer:
     def _run_transform(self, _shading) -> None:
         c = self.scene.config
         nm = self.frame.normal_mesh
-        world, n_world = geo.to_world(nm, c.transform, c.render.normal_matrix, c.render.renormalize)
-        P = to_view(world, c.camera)
-        rot, _ = camera_basis(c.camera)
-        N = n_world @ rot.T
         w, h = c.render.size
-        proj = projection_matrix(c.camera, w / h)
-        clip = P @ proj[:3, :3].T + proj[:3, 3]
-        clip = np.concatenate([clip, (P @ proj[3, :3] + proj[3, 3])[:, None]], axis=1)
-        tri = nm.triangles
-        p0, p1, p2 = P[tri[:, 0]], P[tri[:, 1]], P[tri[:, 2]]
-        fn = normalize(np.cross(p1 - p0, p2 - p0))
+        P, N, clip, fn, centroids, front = transform_vertices(
+            nm.positions, nm.normals, nm.triangles, c.transform, c.camera, w / h,
+            c.render.normal_matrix, c.render.renormalize,
+        )  # fmt: skip
         parallel = c.camera.projection is Projection.PARALLEL
-        # a plane faces the eye when the eye is on its positive side; the test is
-        # the same at any point of the plane, so p0 serves for the whole triangle
-        facing = fn[:, 2] if parallel else -np.einsum("ij,ij->i", fn, p0)
-        view = ViewGeometry(P, N, clip, fn, (p0 + p1 + p2) / 3.0, facing >= 0.0, parallel)
-        _readonly(view.P, view.N, view.clip, view.face_normals, view.front)
+        view = ViewGeometry(P, N, clip, fn, centroids, front, parallel)
+        _readonly(view.P, view.N, view.clip, view.face_normals, view.centroids, view.front)
         self.frame.view = view
 
     def _run_raster(self, _shading) -> None:
@@ -193,7 +185,10 @@ class Renderer:
         N = extend(v.N, tri, cl)
         if c.render.renormalize and cl.new_source.size:
             N = np.concatenate([N[: v.N.shape[0]], normalize(N[v.N.shape[0] :])])
-        inv_w = 1.0 / clip[:, 3]
+        # vertices with w <= 0 (at or behind the eye) belong only to clipped or culled
+        # triangles, which never read them; keep them finite anyway
+        w_ = clip[:, 3]
+        inv_w = np.divide(1.0, w_, out=np.zeros_like(w_), where=w_ > 0.0)
         sx = (clip[:, 0] * inv_w + 1.0) * (0.5 * w)
         sy = (1.0 - clip[:, 1] * inv_w) * (0.5 * h)
         key = P[:, 2] if v.parallel else inv_w

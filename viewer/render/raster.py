@@ -9,9 +9,11 @@ Coverage follows the GPU rules, so it can match VTK pixel for pixel:
   triangle; a centre exactly on an edge belongs to the triangle only if
   the edge is a *top* or a *left* edge (the top-left rule), so two
   triangles sharing an edge never both cover, nor both miss, a pixel;
-* within a row the covered span is solved for exactly from the three edge
-  inequalities, so the work is proportional to covered pixels, not to the
-  bounding box (slivers cost nothing).
+* within a row of a wide triangle the covered span is solved for exactly
+  from the three edge inequalities, so the work is proportional to covered
+  pixels, not to the bounding box (long slivers cost nothing); narrow
+  triangles, the common case, step the edge functions across their box,
+  which is cheaper than three integer divisions per row.
 
 The G-buffer stores, per pixel, the triangle id (-1 for background), two
 *screen-space* barycentrics (b1, b2; b0 = 1 - b1 - b2) and a depth key.
@@ -30,6 +32,7 @@ each band walks the triangle list in order, so the result is deterministic.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numba as nb
@@ -39,6 +42,7 @@ SUBPIXEL_BITS = 8
 SUBPIXEL = 1 << SUBPIXEL_BITS
 HALF = SUBPIXEL // 2
 BAND_ROWS = 16
+NARROW = 24  # boxes narrower than this are scanned; wider ones solve their spans
 
 
 @dataclass(frozen=True)
@@ -62,7 +66,7 @@ def _ceil_div(a, b):
     return -((-a) // b)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, parallel=True)
 def _setup(X, Y, tris, width, height):
     """Per-triangle constants: oriented corners, area, bounding box, edge steps, fill bias."""
     t = tris.shape[0]
@@ -72,7 +76,7 @@ def _setup(X, Y, tris, width, height):
     ea = np.empty((t, 3), np.int64)  # edge function step per column
     eb = np.empty((t, 3), np.int64)  # edge function step per row
     bias = np.empty((t, 3), np.int64)  # 0 for top-left edges, -1 for the others
-    for i in range(t):
+    for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
         o0, o1, o2 = 0, 1, 2
@@ -111,22 +115,50 @@ def _setup(X, Y, tris, width, height):
     return order, area, box, ea, eb, bias
 
 
+@nb.njit(cache=True)
+def _bin(area, box, n_bands):
+    """Triangle ids per horizontal band, in triangle order (a counting sort).
+
+    Each band then walks only the triangles that overlap it, instead of
+    testing every triangle's bounding box.
+    """
+    count = np.zeros(n_bands + 1, np.int64)
+    for i in range(area.shape[0]):
+        if area[i] != 0:
+            for b in range(box[i, 2] // BAND_ROWS, box[i, 3] // BAND_ROWS + 1):
+                count[b + 1] += 1
+    start = np.cumsum(count)
+    fill = start[:-1].copy()
+    ids = np.empty(start[-1], np.int32)
+    for i in range(area.shape[0]):
+        if area[i] != 0:
+            for b in range(box[i, 2] // BAND_ROWS, box[i, 3] // BAND_ROWS + 1):
+                ids[fill[b]] = i
+                fill[b] += 1
+    return start, ids
+
+
 @nb.njit(cache=True, parallel=True)
 def _raster(X, Y, key, tris, width, height, count_writes):
     order, area, box, ea, eb, bias = _setup(X, Y, tris, width, height)
-    tri_buf = np.full((height, width), -1, np.int32)
-    b1_buf = np.zeros((height, width), np.float32)
-    b2_buf = np.zeros((height, width), np.float32)
-    depth = np.full((height, width), -np.inf, np.float32)
+    # cleared band by band in the parallel loop; b1, b2 are read only where tri >= 0
+    tri_buf = np.empty((height, width), np.int32)
+    b1_buf = np.empty((height, width), np.float32)
+    b2_buf = np.empty((height, width), np.float32)
+    depth = np.empty((height, width), np.float32)
     writes = np.zeros((height if count_writes else 1, width if count_writes else 1), np.int32)
     n_bands = (height + BAND_ROWS - 1) // BAND_ROWS
+    start, ids = _bin(area, box, n_bands)
     for band in nb.prange(n_bands):
         br0 = band * BAND_ROWS
         br1 = min(br0 + BAND_ROWS, height) - 1
+        tri_buf[br0 : br1 + 1] = -1
+        depth[br0 : br1 + 1] = -np.inf
+        b1_buf[br0 : br1 + 1] = 0.0
+        b2_buf[br0 : br1 + 1] = 0.0
         e = np.empty(3, np.int64)
-        for i in range(tris.shape[0]):
-            if area[i] == 0 or box[i, 3] < br0 or box[i, 2] > br1:
-                continue
+        for j in range(start[band], start[band + 1]):
+            i = ids[j]
             c0, c1 = box[i, 0], box[i, 1]
             r0, r1 = max(box[i, 2], br0), min(box[i, 3], br1)
             o = order[i]
@@ -143,15 +175,31 @@ def _raster(X, Y, key, tris, width, height, count_writes):
                 e[k] = (X[b] - X[a]) * (py - Y[a]) - (Y[b] - Y[a]) * (px - X[a]) + bias[i, k]
             for r in range(r0, r1 + 1):
                 # the exact covered span of this row: e_k + ea_k * (c - c0) >= 0 for all k
-                lo, hi = c0, c1
-                for k in range(3):
-                    a = ea[i, k]
-                    if a > 0:
-                        lo = max(lo, c0 + _ceil_div(-e[k], a))
-                    elif a < 0:
-                        hi = min(hi, c0 + e[k] // (-a))
-                    elif e[k] < 0:
-                        hi = lo - 1
+                if c1 - c0 < NARROW:
+                    # narrow box: step the edge functions across it (no division)
+                    lo, hi = c1 + 1, c1
+                    t0, t1, t2 = e[0], e[1], e[2]
+                    for c in range(c0, c1 + 1):
+                        if (t0 | t1 | t2) >= 0:  # all three signs non-negative
+                            if lo > c1:
+                                lo = c
+                            hi = c
+                        elif lo <= c1:
+                            break  # a row of a triangle is one span: it has ended
+                        t0 += ea[i, 0]
+                        t1 += ea[i, 1]
+                        t2 += ea[i, 2]
+                else:
+                    # wide box: solve each edge inequality for its end of the span
+                    lo, hi = c0, c1
+                    for k in range(3):
+                        a = ea[i, k]
+                        if a > 0:
+                            lo = max(lo, c0 + _ceil_div(-e[k], a))
+                        elif a < 0:
+                            hi = min(hi, c0 + e[k] // (-a))
+                        elif e[k] < 0:
+                            hi = lo - 1
                 if lo <= hi:
                     # undo the bias: barycentrics come from the true edge values
                     w0 = e[0] - bias[i, 0] + ea[i, 0] * (lo - c0)
@@ -182,6 +230,28 @@ def _raster(X, Y, key, tris, width, height, count_writes):
     return tri_buf, b1_buf, b2_buf, depth, writes
 
 
+@nb.njit(cache=True, parallel=True)
+def _snap(xy):
+    """Screen coordinates to 1/256-pixel integers, rounding halves up.
+
+    Vertices far outside the guard band (or not finite) belong only to
+    culled or clipped triangles, which never read them; they are clamped so
+    the conversion stays defined.
+    """
+    n = xy.shape[0]
+    X = np.empty(n, np.int64)
+    Y = np.empty(n, np.int64)
+    lim = 2.0**40
+    for i in nb.prange(n):
+        x = xy[i, 0] * SUBPIXEL
+        y = xy[i, 1] * SUBPIXEL
+        x = min(max(x, -lim), lim) if x == x else lim
+        y = min(max(y, -lim), lim) if y == y else lim
+        X[i] = np.int64(math.floor(x + 0.5))
+        Y[i] = np.int64(math.floor(y + 0.5))
+    return X, Y
+
+
 def rasterize(
     screen_xy: np.ndarray,
     key: np.ndarray,
@@ -199,12 +269,11 @@ def rasterize(
     triangles : (t, 3) int32
     count_writes : also count, per pixel, the fragments that passed the coverage test
     """
-    # snap to the sub-pixel grid (round half away from zero, as fixed-point hardware)
-    fixed = np.rint(np.asarray(screen_xy, dtype=np.float64) * SUBPIXEL).astype(np.int64)
+    X, Y = _snap(np.ascontiguousarray(screen_xy, dtype=np.float64))
     tris = np.ascontiguousarray(triangles, dtype=np.int32)
     tri, b1, b2, depth, writes = _raster(
-        np.ascontiguousarray(fixed[:, 0]),
-        np.ascontiguousarray(fixed[:, 1]),
+        X,
+        Y,
         np.ascontiguousarray(key, dtype=np.float64),
         tris,
         int(width),

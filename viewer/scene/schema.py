@@ -272,7 +272,7 @@ def _norm(v: Vec3) -> float:
 
 def _check_section(section: str, obj: Any) -> None:
     if isinstance(obj, MeshConfig):
-        _require(obj.resolution >= 3, f"{section}.resolution", obj.resolution, "must be >= 3")
+        _require(obj.resolution >= 1, f"{section}.resolution", obj.resolution, "must be >= 1")
         _require(obj.resolution <= 4096, f"{section}.resolution", obj.resolution, "must be <= 4096")
         _require(
             0.0 <= obj.crease_angle <= 180.0,

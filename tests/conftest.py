@@ -1,0 +1,33 @@
+"""Shared test helpers: scenes from dicts, meshes written to OBJ files, strict numpy."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from viewer.scene import Scene
+
+
+def write_obj(path, positions, triangles, normals=None):
+    """A Wavefront OBJ with 1-based faces (and per-vertex normals when given)."""
+    lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in np.asarray(positions, float)]
+    if normals is not None:
+        lines += [f"vn {x!r} {y!r} {z!r}" for x, y, z in np.asarray(normals, float)]
+        lines += [f"f {a + 1}//{a + 1} {b + 1}//{b + 1} {c + 1}//{c + 1}" for a, b, c in triangles]
+    else:
+        lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in triangles]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def make_scene(**sections) -> Scene:
+    """A Scene from keyword sections: make_scene(mesh={...}, render={...})."""
+    return Scene(sections)
+
+
+@pytest.fixture
+def strict_numpy():
+    """A silent NaN or overflow in numpy code under test fails the test."""
+    old = np.seterr(all="raise", under="ignore")
+    yield
+    np.seterr(**old)
