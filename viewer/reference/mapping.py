@@ -1,0 +1,184 @@
+"""Which VTK rendering stands for which of our shading models, and why.
+
+VTK (OpenGL2 backend) lights every fragment: its ``interpolation='gouraud'``
+compiles to the same shader as ``'phong'`` (VTK issue 18159), and its
+``'flat'`` rebuilds the face normal per fragment from screen-space
+derivatives and still evaluates the light per fragment. So the reference
+offers four models, one table row each (:data:`MAPPING`):
+
+=============  ===================  =====================================================
+model          VTK setup            equal to ours when
+=============  ===================  =====================================================
+phong          interpolation phong  always (our phong shading, phong illumination)
+flat           interpolation flat   directional lights and ks = 0 (else VTK varies L, V
+                                    and so the colour across each face; we evaluate once)
+vtk-gouraud    interpolation        never for Gouraud: it *is* per-pixel Phong, shown to
+               gouraud              make the point (pixel-identical to ``phong``)
+true-gouraud   our vertex colours   always for our gouraud: the colours are ours, VTK
+               as RGB point         only rasterizes and interpolates them (perspective-
+               scalars, lighting    correct, 8-bit vertex colours)
+               off
+=============  ===================  =====================================================
+
+``model=None`` follows ``scene.render.shading``: flat -> flat, gouraud ->
+true-gouraud, phong -> phong. VTK has no Blinn-Phong: a lit model always
+shows VTK's Phong (R.V) illumination, and :func:`describe` says so.
+
+This module imports neither VTK nor Qt: the GUI uses :func:`describe` for
+its panel labels.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..render.illumination import shade, to_8bit, view_lights
+from ..render.transform import camera_basis, to_view
+from ..scene.schema import Choice, Illumination, LightKind, Projection, SceneConfig, Shading
+
+#: VTK clamps ``vtkProperty::SpecularPower`` to [0, 128] (vtkSetClampMacro).
+VTK_MAX_SPECULAR_POWER = 128.0
+
+
+class RefModel(Choice):
+    """A reference rendering: the values are what ``render_reference(model=...)`` takes."""
+
+    PHONG = "phong"
+    FLAT = "flat"
+    VTK_GOURAUD = "vtk-gouraud"
+    TRUE_GOURAUD = "true-gouraud"
+
+
+@dataclass(frozen=True)
+class VtkSetup:
+    """How one :class:`RefModel` is drawn by VTK."""
+
+    interpolation: str  # vtkProperty interpolation: "flat" | "gouraud" | "phong"
+    lit: bool  # VTK evaluates the lights (False: colours come from point scalars)
+    vertex_colors: bool  # draws our per-vertex Gouraud colours as RGB point scalars
+    label: str  # short name for a panel title
+    note: str  # one line: what VTK computes and when it equals ours
+
+
+MAPPING: dict[RefModel, VtkSetup] = {
+    RefModel.PHONG: VtkSetup(
+        "phong",
+        True,
+        False,
+        "VTK Phong",
+        "normals interpolated, lit per pixel: the same as our Phong shading",
+    ),
+    RefModel.FLAT: VtkSetup(
+        "flat",
+        True,
+        False,
+        "VTK flat",
+        "face normal, but lit per pixel: equals ours only for directional lights without specular",
+    ),
+    RefModel.VTK_GOURAUD: VtkSetup(
+        "gouraud",
+        True,
+        False,
+        "VTK 'Gouraud'",
+        "what VTK calls Gouraud is per-pixel Phong (VTK issue 18159), not per-vertex lighting",
+    ),
+    RefModel.TRUE_GOURAUD: VtkSetup(
+        "gouraud",
+        False,
+        True,
+        "true Gouraud",
+        "our per-vertex colours, unlit, interpolated across each triangle by VTK",
+    ),
+}
+
+#: The reference shown for each shading model when ``model`` is None.
+DEFAULT_FOR_SHADING: dict[Shading, RefModel] = {
+    Shading.FLAT: RefModel.FLAT,
+    Shading.GOURAUD: RefModel.TRUE_GOURAUD,
+    Shading.PHONG: RefModel.PHONG,
+}
+
+
+def _config(scene_or_config) -> SceneConfig:
+    return scene_or_config if isinstance(scene_or_config, SceneConfig) else scene_or_config.config
+
+
+def resolve_model(scene_or_config, model: str | RefModel | None = None) -> RefModel:
+    """The :class:`RefModel` to draw: ``model``, or the default for the scene's shading.
+
+    Raises :class:`~viewer.scene.SceneError` listing the allowed names for a bad one.
+    """
+    if model is None:
+        return DEFAULT_FOR_SHADING[_config(scene_or_config).render.shading]
+    return RefModel.parse("model", model)
+
+
+def describe(model: str | RefModel, scene_or_config=None) -> str:
+    """One line for a panel label: what the reference model computes.
+
+    With a scene (or its config) the line also names the caveats that apply
+    to it: Blinn-Phong illumination (VTK has none, so a lit reference shows
+    Phong's R.V), a shininess above VTK's limit of 128, the view vector in
+    parallel projection (VTK keeps a local viewer at the camera position),
+    VTK flat with a point light or specular (lit per fragment), and the
+    lecture switches VTK does not have (no renormalisation, screen-space
+    interpolation).
+    """
+    m = RefModel.parse("model", model)
+    setup = MAPPING[m]
+    parts = [f"{setup.label}: {setup.note}"]
+    if scene_or_config is not None:
+        cfg = _config(scene_or_config)
+        specular = cfg.material.specular > 0.0
+        if setup.lit and cfg.render.illumination is Illumination.BLINN_PHONG and specular:
+            parts.append("VTK has no Blinn-Phong: this shows Phong (R.V) highlights")
+        if setup.lit and specular and cfg.material.shininess > VTK_MAX_SPECULAR_POWER:
+            parts.append(f"VTK clamps shininess {cfg.material.shininess:g} to 128")
+        if setup.lit and specular and cfg.camera.projection is Projection.PARALLEL:
+            parts.append("VTK's viewer sits at the camera position even in parallel projection")
+        point = any(light.kind is LightKind.POINT for light in cfg.lights)
+        if m is RefModel.FLAT and (specular or point):
+            parts.append("not comparable here: VTK's L and V vary across each face")
+        if setup.lit and not cfg.render.renormalize:
+            parts.append("VTK always renormalises the interpolated normal")
+        perspective = cfg.camera.projection is Projection.PERSPECTIVE
+        if perspective and not cfg.render.perspective_correct:
+            parts.append("VTK always interpolates perspective-correct")
+    return "; ".join(parts)
+
+
+def gouraud_vertex_colors(
+    positions: np.ndarray, normals: np.ndarray, config: SceneConfig
+) -> np.ndarray:
+    """Our Gouraud vertex colours, (k, 3) uint8, for the ``true-gouraud`` reference.
+
+    Each vertex is lit once, in float64, by the contract's equation
+    (:func:`viewer.render.illumination.shade`) in view space: positions go
+    through :func:`~viewer.render.transform.to_view`, normals are rotated
+    by the camera basis, lights by :func:`~viewer.render.illumination.view_lights`,
+    and V follows our contract for the projection. The result is clamped
+    and rounded to 8 bits: VTK stores point colours as bytes anyway.
+
+    Two-sided lighting is *not* applied here: every vertex is lit with its
+    normal as given, whichever way its triangles face, because a vertex
+    colour is shared by all the triangles around it. A back face seen from
+    behind (an open surface turned away) is therefore lit as its front.
+
+    Parameters
+    ----------
+    positions
+        (k, 3) float64 world-space vertex positions.
+    normals
+        (k, 3) float64 world-space unit vertex normals.
+    config
+        The scene configuration (camera, lights, material, illumination).
+    """
+    cam = config.camera
+    rot, _eye = camera_basis(cam)
+    P = to_view(positions, cam)  # (k, 3) view space
+    N = np.asarray(normals, dtype=np.float64) @ rot.T  # rotation only: no eye offset
+    lights = view_lights(config.lights, cam)
+    parallel = cam.projection is Projection.PARALLEL
+    return to_8bit(shade(P, N, lights, config.material, config.render.illumination, parallel))

@@ -1,0 +1,320 @@
+"""The pyvista (VTK) reference: one off-screen Plotter per Scene, updated in place.
+
+Everything that would make VTK's picture differ from ours for reasons that
+have nothing to do with shading is switched off or set explicitly (see
+``shared/design/VTK_REFERENCE.md``):
+
+- ``lighting='none'`` and exactly the scene's lights as *scene lights*
+  (a point light is positional with a cone of 180 degrees, which disables
+  the spot, and attenuation (1, 0, 0)); ``follow_camera`` lights are
+  converted from view to world coordinates on every frame;
+- anti-aliasing off (MSAA, FXAA, SSAA), the scene's background;
+- the same world-space triangles and vertex normals as the software
+  renderer (:func:`viewer.render.geometry.world_mesh`), the normals passed
+  as active point normals so VTK never recomputes them;
+- the material set on the vtkProperty with the *specular colour after the
+  colour* (``SetColor`` also overwrites the specular colour);
+- the camera set field by field with the clipping range *last* (setting
+  the position resets it).
+
+The mapping from our shading models to VTK's lives in :mod:`.mapping`.
+
+The app calls :func:`render_reference` on every camera move, so the
+renderer keeps its Plotter, actors and lights and only updates what
+changed; it rebuilds the mesh only when the geometry changed, and returns
+the previous image (no render at all) when nothing changed.
+``ReferenceRenderer.stats`` counts both, for the tests.
+"""
+
+from __future__ import annotations
+
+import time
+import weakref
+from typing import Any
+
+import numpy as np
+import pyvista as pv
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkRenderingCore import vtkPolyDataMapper, vtkWindowToImageFilter
+
+from ..render.transform import camera_basis
+from ..scene.schema import LightConfig, LightKind, Projection, SceneConfig
+from .mapping import MAPPING, RefModel, gouraud_vertex_colors, resolve_model
+
+COLORS = "gouraud_rgb"  # the point-data array of true-Gouraud vertex colours
+
+
+def _world_mesh(scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # imported late: the software geometry stage pulls in the mesh sources
+    from ..render.geometry import world_mesh
+
+    return world_mesh(scene)
+
+
+def _geometry_key(scene) -> tuple:
+    """Everything :func:`world_mesh` reads: a change of any of it rebuilds the mesh."""
+    c = scene.config
+    return (c.mesh, c.transform, c.render.normal_matrix, c.render.renormalize, str(scene.base_dir))
+
+
+def _light_world(light: LightConfig, config: SceneConfig) -> tuple[np.ndarray, np.ndarray]:
+    """A light's position and focal point in world coordinates.
+
+    ``follow_camera`` lights are given in view coordinates (eye at the
+    origin, looking down -z, y up): world = eye + R^T v, with R the camera
+    basis whose rows are the view axes.
+    """
+    pos = np.asarray(light.position, dtype=np.float64)
+    foc = np.asarray(light.focal_point, dtype=np.float64)
+    if light.follow_camera:
+        rot, eye = camera_basis(config.camera)
+        pos, foc = eye + rot.T @ pos, eye + rot.T @ foc
+    if light.kind is LightKind.POINT and np.array_equal(pos, foc):
+        # the spot direction is unused with a 180 degree cone; keep it finite anyway
+        foc = pos - np.array([0.0, 0.0, 1.0])
+    return pos, foc
+
+
+class ReferenceRenderer:
+    """An off-screen pyvista Plotter kept in step with one :class:`~viewer.scene.Scene`.
+
+    Parameters
+    ----------
+    scene
+        The scene to draw; read again on every :meth:`render`.
+    weak
+        Hold the scene by a weak reference (used by the per-Scene cache of
+        :func:`render_reference`, so that the cache does not keep scenes
+        alive).
+
+    Attributes
+    ----------
+    plotter
+        The ``pv.Plotter``; kept for the whole life of the renderer.
+    stats
+        ``renders``: frames VTK drew; ``rebuilds``: times the mesh was
+        (re)built from the scene; ``cache_hits``: calls answered with the
+        previous image; ``ms``: milliseconds of the last call.
+    """
+
+    def __init__(self, scene, *, weak: bool = False):
+        self._scene = weakref.ref(scene) if weak else (lambda: scene)
+        w, h = scene.config.render.size
+        self.plotter = pv.Plotter(off_screen=True, lighting="none", window_size=(w, h))
+        self.plotter.disable_anti_aliasing()  # MSAA must go before the first render
+        self.plotter.render_window.SetMultiSamples(0)
+        self._renderer = self.plotter.renderer
+        self._renderer.GradientBackgroundOff()
+        self._grab = vtkWindowToImageFilter()
+        self._grab.SetInput(self.plotter.render_window)
+        self._grab.SetInputBufferTypeToRGB()
+        self._grab.ReadFrontBufferOn()  # as pyvista's screenshot(): the displayed frame
+        self._grab.ShouldRerenderOff()  # we render explicitly; the grab only reads
+        self._mesh: pv.PolyData | None = None
+        self._lit: pv.Actor | None = None  # lit by VTK: phong, flat, vtk-gouraud
+        self._unlit: pv.Actor | None = None  # our vertex colours: true-gouraud
+        self._lights: list[pv.Light] = []
+        self._geometry_key: tuple | None = None
+        self._colors_key: tuple | None = None
+        self._image_key: tuple | None = None
+        self._image: np.ndarray | None = None
+        self.stats: dict[str, Any] = {"renders": 0, "rebuilds": 0, "cache_hits": 0, "ms": 0.0}
+        # close the GL context when this renderer goes away (the plotter, not self, is held)
+        self._finalizer = weakref.finalize(self, self.plotter.close)
+        self._finalizer.atexit = False  # pyvista closes its plotters at exit itself
+
+    # ------------------------------------------------------------------ API
+    @property
+    def scene(self):
+        s = self._scene()
+        if s is None:
+            raise RuntimeError("the scene of this ReferenceRenderer no longer exists")
+        return s
+
+    def render(self, model: str | RefModel | None = None) -> np.ndarray:
+        """The reference image, (H, W, 3) uint8, row 0 at the top (read-only).
+
+        ``model``: None follows ``scene.render.shading`` (gouraud ->
+        ``true-gouraud``), or one of ``phong``, ``flat``, ``vtk-gouraud``,
+        ``true-gouraud`` (see :mod:`viewer.reference.mapping`). The image of
+        the previous call is returned as is when neither the scene nor the
+        model changed.
+        """
+        t0 = time.perf_counter()
+        scene = self.scene
+        cfg = scene.config
+        m = resolve_model(cfg, model)
+        key = (cfg, str(scene.base_dir), m)
+        if self._image is not None and key == self._image_key:
+            self.stats["cache_hits"] += 1
+            self.stats["ms"] = 1e3 * (time.perf_counter() - t0)
+            return self._image
+        self._sync_geometry(scene)
+        self._sync_model(cfg, m)
+        self._sync_lights(cfg)
+        self._sync_camera(cfg)
+        self._sync_window(cfg)
+        image = self._draw()
+        self._image, self._image_key = image, key
+        self.stats["ms"] = 1e3 * (time.perf_counter() - t0)
+        return image
+
+    def close(self) -> None:
+        """Release the Plotter (and its GL context) now."""
+        self._finalizer()
+
+    # --------------------------------------------------------------- stages
+    def _sync_geometry(self, scene) -> None:
+        key = _geometry_key(scene)
+        if key == self._geometry_key:
+            return
+        positions, triangles, normals = _world_mesh(scene)
+        mesh = pv.PolyData.from_regular_faces(
+            np.asarray(positions, dtype=np.float64), np.asarray(triangles, dtype=np.int64)
+        )
+        mesh.point_data["Normals"] = np.asarray(normals, dtype=np.float64)
+        mesh.point_data.active_normals_name = "Normals"
+        mesh.point_data[COLORS] = np.zeros((mesh.n_points, 3), dtype=np.uint8)
+        self._mesh = mesh
+        if self._lit is None:
+            self._lit, self._unlit = self._make_actors(mesh)
+        else:
+            self._lit.mapper.SetInputData(mesh)
+            self._unlit.mapper.SetInputData(mesh)
+        self._geometry_key = key
+        self._colors_key = None  # new vertices: the colours must be recomputed
+        self.stats["rebuilds"] += 1
+
+    def _make_actors(self, mesh: pv.PolyData) -> tuple[pv.Actor, pv.Actor]:
+        lit_mapper = vtkPolyDataMapper()  # polydata straight in: no surface filter
+        lit_mapper.SetInputData(mesh)
+        lit_mapper.SetScalarVisibility(False)  # the material colour, never a data array
+        lit = pv.Actor(mapper=lit_mapper)
+
+        unlit_mapper = vtkPolyDataMapper()
+        unlit_mapper.SetInputData(mesh)
+        unlit_mapper.SetScalarVisibility(True)
+        unlit_mapper.SetScalarModeToUsePointFieldData()
+        unlit_mapper.SelectColorArray(COLORS)
+        unlit_mapper.SetColorModeToDirectScalars()  # bytes are colours, no lookup table
+        unlit = pv.Actor(mapper=unlit_mapper)
+        prop = unlit.prop
+        prop.SetLighting(False)
+        # unlit, VTK writes ambient*colour + diffuse*colour: make that the colour itself
+        prop.SetAmbient(0.0)
+        prop.SetDiffuse(1.0)
+        prop.SetSpecular(0.0)
+        prop.SetInterpolationToGouraud()
+        for actor in (lit, unlit):
+            self.plotter.add_actor(actor, reset_camera=False, render=False)
+        return lit, unlit
+
+    def _sync_model(self, cfg: SceneConfig, m: RefModel) -> None:
+        setup = MAPPING[m]
+        self._lit.SetVisibility(setup.lit)
+        self._unlit.SetVisibility(not setup.lit)
+        for actor in (self._lit, self._unlit):
+            # GL's rule, as ours: counter-clockwise on screen is the front
+            actor.prop.SetBackfaceCulling(cfg.render.cull_backfaces)
+        if setup.vertex_colors:
+            ckey = (
+                self._geometry_key,
+                cfg.camera,
+                cfg.lights,
+                cfg.material,
+                cfg.render.illumination,
+            )
+            if ckey != self._colors_key:
+                mesh = self._mesh
+                colors = gouraud_vertex_colors(mesh.points, mesh.point_data["Normals"], cfg)
+                mesh.point_data[COLORS][:] = colors
+                mesh.point_data.GetArray(COLORS).Modified()
+                mesh.Modified()
+                self._colors_key = ckey
+            return
+        mat = cfg.material
+        prop = self._lit.prop
+        {
+            "flat": prop.SetInterpolationToFlat,
+            "gouraud": prop.SetInterpolationToGouraud,
+            "phong": prop.SetInterpolationToPhong,
+        }[setup.interpolation]()
+        prop.SetAmbient(mat.ambient)
+        prop.SetDiffuse(mat.diffuse)
+        prop.SetSpecular(mat.specular)
+        prop.SetSpecularPower(mat.shininess)  # VTK clamps to [0, 128]
+        prop.SetColor(*map(float, mat.color))  # also sets ambient and specular colours
+        prop.SetSpecularColor(*map(float, mat.specular_color))  # so: after SetColor
+
+    def _sync_lights(self, cfg: SceneConfig) -> None:
+        lights = cfg.lights
+        if len(self._lights) != len(lights):
+            self.plotter.remove_all_lights()
+            self._lights = [pv.Light(light_type="scene light") for _ in lights]
+            for light in self._lights:
+                self.plotter.add_light(light)
+        for vl, lc in zip(self._lights, lights, strict=True):
+            pos, foc = _light_world(lc, cfg)
+            vl.SetLightTypeToSceneLight()
+            vl.SetPosition(*pos)
+            vl.SetFocalPoint(*foc)
+            vl.SetColor(*map(float, lc.color))  # VTK uses diffuse colour x intensity
+            vl.SetIntensity(lc.intensity)
+            vl.SetPositional(lc.kind is LightKind.POINT)
+            vl.SetConeAngle(180.0)  # >= 90: no spot
+            vl.SetAttenuationValues(1.0, 0.0, 0.0)
+
+    def _sync_camera(self, cfg: SceneConfig) -> None:
+        c = cfg.camera
+        cam = self.plotter.camera
+        cam.position = c.position  # (pyvista resets the clipping range here)
+        cam.focal_point = c.focal_point
+        cam.up = c.view_up
+        cam.view_angle = c.view_angle
+        cam.parallel_projection = c.projection is Projection.PARALLEL
+        cam.parallel_scale = c.parallel_scale
+        cam.clipping_range = c.clipping_range  # last: the setters above reset it
+
+    def _sync_window(self, cfg: SceneConfig) -> None:
+        w, h = cfg.render.size
+        rw = self.plotter.render_window
+        if tuple(rw.GetSize()) != (w, h):
+            rw.SetSize(w, h)
+        self._renderer.SetBackground(*map(float, cfg.render.background))
+
+    def _draw(self) -> np.ndarray:
+        rw = self.plotter.render_window
+        rw.Render()
+        self.stats["renders"] += 1
+        self._grab.Modified()
+        self._grab.Update()
+        out = self._grab.GetOutput()
+        w, h, _ = out.GetDimensions()
+        rgb = vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, 3)
+        image = np.ascontiguousarray(rgb[::-1])  # VTK's rows start at the bottom
+        image.flags.writeable = False
+        return image
+
+
+_RENDERERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def reference_renderer(scene) -> ReferenceRenderer:
+    """The one :class:`ReferenceRenderer` of ``scene`` (made on first use, dropped with it)."""
+    r = _RENDERERS.get(scene)
+    if r is None:
+        r = ReferenceRenderer(scene, weak=True)
+        _RENDERERS[scene] = r
+    return r
+
+
+def render_reference(scene, model: str | RefModel | None = None) -> np.ndarray:
+    """The pyvista reference image of ``scene``: (H, W, 3) uint8, row 0 at the top.
+
+    W, H = ``scene.render.size``. ``model`` picks the VTK rendering
+    (:class:`~viewer.reference.mapping.RefModel`); None follows the scene's
+    shading, with gouraud drawn as ``true-gouraud``. Repeated calls on one
+    Scene reuse one Plotter and return the previous image (read-only) when
+    nothing changed.
+    """
+    return reference_renderer(scene).render(model)
