@@ -10,9 +10,9 @@ from viewer.scene import Scene
 
 def write_obj(path, positions, triangles, normals=None):
     """A Wavefront OBJ with 1-based faces (and per-vertex normals when given)."""
-    lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in np.asarray(positions, float)]
+    lines = [f"v {x:.17g} {y:.17g} {z:.17g}" for x, y, z in np.asarray(positions, float)]
     if normals is not None:
-        lines += [f"vn {x!r} {y!r} {z!r}" for x, y, z in np.asarray(normals, float)]
+        lines += [f"vn {x:.17g} {y:.17g} {z:.17g}" for x, y, z in np.asarray(normals, float)]
         lines += [f"f {a + 1}//{a + 1} {b + 1}//{b + 1} {c + 1}//{c + 1}" for a, b, c in triangles]
     else:
         lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in triangles]

@@ -58,7 +58,9 @@ def test_gouraud_is_the_barycentric_mix_of_vertex_colours(perspective_correct, s
     rows, cols = np.nonzero(gb.tri >= 0)
     t = gb.tri[rows, cols]
     ids = ras.clipped.triangles[t]  # (p, 3)
-    b = np.stack([1.0 - gb.b1[rows, cols] - gb.b2[rows, cols], gb.b1[rows, cols], gb.b2[rows, cols]], 1)
+    b = np.stack(
+        [1.0 - gb.b1[rows, cols] - gb.b2[rows, cols], gb.b1[rows, cols], gb.b2[rows, cols]], 1
+    )
     if perspective_correct:
         b = b * ras.inv_w[ids]
         b /= b.sum(axis=1, keepdims=True)
