@@ -9,6 +9,8 @@ interior pixels, 200x200, sphere resolution 8 to 32):
     flat  28.9 14.2 12.1  7.9  6.1     slope 1.08
 """
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -43,7 +45,7 @@ def rmse_against_ideal(shading, resolution):
 @pytest.mark.parametrize(("shading", "lo", "hi"), [("phong", 1.5, 2.5), ("flat", 0.7, 1.4)])
 def test_error_falls_with_the_expected_power_of_the_edge_length(shading, lo, hi):
     errors = [rmse_against_ideal(shading, r) for r in RESOLUTIONS]
-    assert all(a > b for a, b in zip(errors, errors[1:], strict=False)), errors
+    assert all(a > b for a, b in itertools.pairwise(errors)), errors
     slope = np.polyfit(np.log(1.0 / RESOLUTIONS), np.log(errors), 1)[0]
     assert lo <= slope <= hi, (slope, errors)
 
