@@ -304,8 +304,9 @@ def test_vtk_fill_rule_left_and_bottom_edges(custom_mesh):
 
     In image coordinates (row 0 at the top) that is the top-left rule with
     the vertical sense flipped: the top edge of a square through pixel
-    centres is left out, its bottom edge drawn. (It is the top-left rule in
-    GL window coordinates, y up.)
+    centres is left out, its bottom edge drawn. (llvmpipe applies top-left
+    to framebuffer rows, and GL's framebuffer row 0 is the bottom one.)
+    Vertices snap to 1/256 pixel: an edge 1/1024 px off a centre still ties.
     """
     w, h = 16, 16
     # image-space square from (4.5, 4.5) to (12.5, 12.5): every edge on pixel centres

@@ -149,3 +149,33 @@ def test_flat_matches_vtk_flat_for_a_directional_light_without_specular(case, tm
     assert c.inside.pixels > 1000
     assert c.inside.max <= 1, where()
     assert c.coverage_fraction <= 0.0005, where()
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="fill rule on pixel-centre ties: VTK (llvmpipe) covers centres on left and *bottom* "
+    "edges in image rows (top-left in GL framebuffer rows, counted from the bottom); ours covers "
+    "left and top edges, so a horizontal edge through pixel centres lands one row apart",
+)
+def test_pixel_centre_ties_are_broken_as_vtk_does():
+    # a square whose four edges run through pixel centres, in a pixel-exact parallel camera
+    w = h = 16
+    s = viewer.load_scene(
+        {
+            "mesh": {"source": "plane", "resolution": 2},
+            "transform": {"scale": [4.0, 4.0, 1.0], "translate": [8.5, 7.5, 0.0]},
+            "camera": {
+                "position": [w / 2, h / 2, 10.0],
+                "focal_point": [w / 2, h / 2, 0.0],
+                "projection": "parallel",
+                "parallel_scale": h / 2,
+                "clipping_range": [1.0, 100.0],
+            },
+            "render": {"size": [w, h]},
+            "material": {"ambient": 1.0},
+        }
+    )
+    ours = render_software(s).any(axis=-1)
+    ref = viewer.render_reference(s).any(axis=-1)
+    assert ours.sum() == ref.sum() == 64
+    np.testing.assert_array_equal(ours, ref)
