@@ -329,7 +329,7 @@ def test_vtk_parallel_projection_keeps_a_local_viewer():
 
     Moving a parallel camera back (same parallel scale: the same picture
     geometrically) changes VTK's highlight, because V points at the camera
-    position. Our contract's V = (0, 0, 1) would not change it.
+    position. The software renderer follows it (ARCHITECTURE.md's local viewer).
     """
     par = {"projection": "parallel", "parallel_scale": 0.8}
     near = scene(camera={**par, "position": [0, 0, 2.5]}, material={"shininess": 10.0})

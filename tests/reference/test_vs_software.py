@@ -72,18 +72,12 @@ PHONG_CASES = {
         "camera": {"projection": "parallel", "parallel_scale": 1.2},
         "material": {"specular": 0.0},
     },
-    "parallel-projection-specular": pytest.param(
-        {
-            "mesh": {"source": "sphere", "resolution": 20},
-            "camera": {"projection": "parallel", "parallel_scale": 1.2},
-        },
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="VTK lights parallel projections with V = normalize(-P_view), a viewer at "
-            "the camera position; our contract uses V = (0, 0, 1) "
-            "(measured: interior max 51, mean 0.86)",
-        ),
-    ),
+    # VTK lights parallel projections with V = normalize(-P_view), a viewer at the
+    # camera position; the renderer does the same (it used (0, 0, 1) before: max 51)
+    "parallel-projection-specular": {
+        "mesh": {"source": "sphere", "resolution": 20},
+        "camera": {"projection": "parallel", "parallel_scale": 1.2},
+    },
 }
 
 GOURAUD_CASES = {
@@ -151,13 +145,9 @@ def test_flat_matches_vtk_flat_for_a_directional_light_without_specular(case, tm
     assert c.coverage_fraction <= 0.0005, where()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="fill rule on pixel-centre ties: VTK (llvmpipe) covers centres on left and *bottom* "
-    "edges in image rows (top-left in GL framebuffer rows, counted from the bottom); ours covers "
-    "left and top edges, so a horizontal edge through pixel centres lands one row apart",
-)
 def test_pixel_centre_ties_are_broken_as_vtk_does():
+    # VTK (llvmpipe) owns centres on left and *bottom* edges in image rows (top-left in
+    # GL framebuffer rows, counted from the bottom); so does the rasterizer
     # a square whose four edges run through pixel centres, in a pixel-exact parallel camera
     w = h = 16
     s = viewer.load_scene(

@@ -75,9 +75,10 @@ def test_top_left_rule_for_a_vertex_on_a_pixel_centre():
     tris = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 1]], np.int32)
     g = rasterize(P, np.ones(5), tris, 5, 5, count_writes=True)
     assert (g.writes[1:4, 1:4] == 1).all()
-    # The centre lies on the two edges each triangle has at the vertex. Only the
-    # triangle to the right, (c, r2, r3), has both of them as *left* edges (they
-    # run upwards on a y-down screen, clockwise), so the top-left rule gives it to 1.
+    # The centre lies on the two edges each triangle has at the vertex. The rule
+    # owns left edges (running upwards, clockwise on a y-down screen) and bottom
+    # edges; of the four, only the right triangle (c, r2, r3) has both of its
+    # edges at the vertex as left edges, so it gets the centre.
     assert g.tri[2, 2] == 1
     # nudged by a sub-pixel step into each triangle, the vertex hands the centre to
     # whichever triangle then contains it, and still exactly once
@@ -97,13 +98,14 @@ def test_single_triangle_centre_rule():
     assert (g.mask == inside).all()
 
 
-def test_horizontal_edge_on_centres_top_rule():
-    # a rectangle [0,4] x [0.5, 2.5]: the top edge y=0.5 passes through row 0 centres
+def test_horizontal_edges_on_centres_bottom_rule():
+    # a rectangle [0,4] x [0.5, 2.5]: its top edge y=0.5 passes through row 0 centres,
+    # its bottom edge y=2.5 through row 2 centres. As GL (rows counted from the bottom)
+    # and VTK do, the bottom edge is owned and the top edge is not.
     P = np.array([[0, 0.5], [4, 0.5], [4, 2.5], [0, 2.5]])
     tris = np.array([[0, 1, 2], [0, 2, 3]], np.int32)
     g = rasterize(P, np.ones(4), tris, 4, 4)
-    # top edge included, bottom edge (y = 2.5, through row 2 centres) excluded
-    assert g.mask[0].all() and g.mask[1].all() and not g.mask[2].any() and not g.mask[3].any()
+    assert not g.mask[0].any() and g.mask[1].all() and g.mask[2].all() and not g.mask[3].any()
 
 
 def test_vertical_edge_on_centres_left_rule():

@@ -120,11 +120,9 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
 
     With a scene (or its config) the line also names the caveats that apply
     to it: Blinn-Phong illumination (VTK has none, so a lit reference shows
-    Phong's R.V), a shininess above VTK's limit of 128, the view vector in
-    parallel projection (VTK keeps a local viewer at the camera position),
-    VTK flat with a point light or specular (lit per fragment), and the
-    lecture switches VTK does not have (no renormalisation, screen-space
-    interpolation).
+    Phong's R.V), a shininess above VTK's limit of 128, VTK flat with a
+    point light or specular (lit per fragment), and the lecture switches VTK
+    does not have (no renormalisation, screen-space interpolation).
     """
     m = RefModel.parse("model", model)
     setup = MAPPING[m]
@@ -136,8 +134,6 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
             parts.append("VTK has no Blinn-Phong: this shows Phong (R.V) highlights")
         if setup.lit and specular and cfg.material.shininess > VTK_MAX_SPECULAR_POWER:
             parts.append(f"VTK clamps shininess {cfg.material.shininess:g} to 128")
-        if setup.lit and specular and cfg.camera.projection is Projection.PARALLEL:
-            parts.append("VTK's viewer sits at the camera position even in parallel projection")
         point = any(light.kind is LightKind.POINT for light in cfg.lights)
         if m is RefModel.FLAT and (specular or point):
             parts.append("not comparable here: VTK's L and V vary across each face")
@@ -180,5 +176,4 @@ def gouraud_vertex_colors(
     P = to_view(positions, cam)  # (k, 3) view space
     N = np.asarray(normals, dtype=np.float64) @ rot.T  # rotation only: no eye offset
     lights = view_lights(config.lights, cam)
-    parallel = cam.projection is Projection.PARALLEL
-    return to_8bit(shade(P, N, lights, config.material, config.render.illumination, parallel))
+    return to_8bit(shade(P, N, lights, config.material, config.render.illumination))

@@ -455,14 +455,12 @@ def render_analytic(scene) -> tuple[np.ndarray, np.ndarray]:
     """
     hits = ray_cast(scene)
     lights = view_lights(scene.lights, scene.camera)
-    parallel = scene.camera.projection is Projection.PARALLEL
     intensity = shade(
         hits.p_view[hits.hit],
         hits.n_view[hits.hit],
         lights,
         scene.material,
         scene.render.illumination,
-        parallel=parallel,
     )
     width, height = scene.render.size
     image = np.empty((height, width, 3), dtype=np.uint8)

@@ -15,9 +15,9 @@ down -z). With :math:`I_l` = light colour x intensity, per colour channel
 
 and :math:`S = 0` wherever :math:`N\cdot L \le 0`. The result is clamped to
 [0, 1] and written as round(255 I). ``L`` points from the surface to the
-light; ``V`` from the surface to the eye: ``normalize(-P)`` in perspective,
-``(0, 0, 1)`` in parallel projection, where the eye is at infinity (as VTK's
-shader does). ``N`` is flipped on back faces by the caller (two-sided
+light; ``V`` from the surface to the eye, ``normalize(-P)``: a local viewer
+at the camera position, in parallel projection too (VTK's shader does the
+same; measured). ``N`` is flipped on back faces by the caller (two-sided
 lighting).
 
 This module is the readable float64 reference: the numba kernels in
@@ -72,10 +72,8 @@ def view_lights(lights: tuple[LightConfig, ...], cam: CameraConfig) -> ViewLight
     )
 
 
-def view_vectors(P: np.ndarray, parallel: bool) -> np.ndarray:
-    """(..., 3) V: surface to eye."""
-    if parallel:
-        return np.broadcast_to(np.array([0.0, 0.0, 1.0]), P.shape).copy()
+def view_vectors(P: np.ndarray) -> np.ndarray:
+    """(..., 3) V: surface to eye (the eye is the view-space origin)."""
     return normalize(-P)
 
 
@@ -103,12 +101,11 @@ def terms(
     lights: ViewLights,
     material: MaterialConfig,
     illumination: Illumination,
-    parallel: bool = False,
 ) -> Terms:
     """Evaluate the model at points ``P`` (..., 3) with normals ``N`` (..., 3), float64."""
     P = np.asarray(P, dtype=np.float64)
     N = np.asarray(N, dtype=np.float64)
-    V = view_vectors(P, parallel)
+    V = view_vectors(P)
     C = np.asarray(material.color)
     Cs = np.asarray(material.specular_color)
     n = material.shininess
@@ -143,9 +140,9 @@ def terms(
     )
 
 
-def shade(P, N, lights, material, illumination, parallel=False) -> np.ndarray:
+def shade(P, N, lights, material, illumination) -> np.ndarray:
     """Clamped I in [0, 1], (..., 3) float64."""
-    return np.clip(terms(P, N, lights, material, illumination, parallel).total, 0.0, 1.0)
+    return np.clip(terms(P, N, lights, material, illumination).total, 0.0, 1.0)
 
 
 def to_8bit(intensity: np.ndarray) -> np.ndarray:

@@ -205,7 +205,7 @@ class Renderer:
         lights = view_lights(c.lights, c.camera)
         mat, n_int = material_vector(c.material)
         blinn = r.illumination is Illumination.BLINN_PHONG
-        args = (lights.kind, lights.vec, lights.color, mat, n_int, blinn, v.parallel)
+        args = (lights.kind, lights.vec, lights.color, mat, n_int, blinn)
         tris = ras.clipped.triangles
         t = tris.shape[0]
         empty3 = np.zeros((0, 3), np.float32)

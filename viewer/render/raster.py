@@ -7,8 +7,10 @@ Coverage follows the GPU rules, so it can match VTK pixel for pixel:
   arithmetic, stepped incrementally along rows and columns;
 * a pixel is covered when its centre (c + 0.5, r + 0.5) is inside the
   triangle; a centre exactly on an edge belongs to the triangle only if
-  the edge is a *top* or a *left* edge (the top-left rule), so two
-  triangles sharing an edge never both cover, nor both miss, a pixel;
+  the edge is a *left* edge or a *bottom* edge of the image (GL's top-left
+  rule in framebuffer rows, which count from the bottom, as measured
+  against VTK), so two triangles sharing an edge never both cover, nor
+  both miss, a pixel;
 * within a row of a wide triangle the covered span is solved for exactly
   from the three edge inequalities, so the work is proportional to covered
   pixels, not to the bounding box (long slivers cost nothing); narrow
@@ -75,7 +77,7 @@ def _setup(X, Y, tris, width, height):
     box = np.empty((t, 4), np.int64)  # c0, c1, r0, r1 (inclusive pixel range)
     ea = np.empty((t, 3), np.int64)  # edge function step per column
     eb = np.empty((t, 3), np.int64)  # edge function step per row
-    bias = np.empty((t, 3), np.int64)  # 0 for top-left edges, -1 for the others
+    bias = np.empty((t, 3), np.int64)  # 0 for edges that own their centres, -1 otherwise
     for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
@@ -108,10 +110,12 @@ def _setup(X, Y, tris, width, height):
             dy = Y[b] - Y[a]
             ea[i, e] = -dy * SUBPIXEL
             eb[i, e] = dx * SUBPIXEL
-            # clockwise on a y-down screen: a top edge runs horizontally to the right,
-            # a left edge runs upwards (dy < 0)
-            top_left = (dy == 0 and dx > 0) or dy < 0
-            bias[i, e] = 0 if top_left else -1
+            # GL's top-left rule, applied (as by Mesa's llvmpipe, VTK's rasterizer here)
+            # to framebuffer rows counted from the *bottom*: on our y-down screen that
+            # owns centres on left and bottom edges. Clockwise on a y-down screen, a
+            # bottom edge runs horizontally to the left, a left edge runs upwards.
+            owns = (dy == 0 and dx < 0) or dy < 0
+            bias[i, e] = 0 if owns else -1
     return order, area, box, ea, eb, bias
 
 

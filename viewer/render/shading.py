@@ -48,7 +48,7 @@ def _spec_pow(x, n, n_int):
 
 
 @nb.njit(cache=True)
-def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel, out):
+def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
     """The contract's equation at one point; writes unclamped (r, g, b) into ``out``.
 
     mat = (Cr, Cg, Cb, Csr, Csg, Csb, ka, kd, ks, n). Returns how many times
@@ -60,12 +60,10 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel,
     g = ka * cg
     b = ka * cb
     n_spec = 0
-    if parallel:
-        vx, vy, vz = 0.0, 0.0, 1.0
-    else:
-        inv = math.sqrt(px * px + py * py + pz * pz)
-        inv = 1.0 / inv if inv > 0.0 else 0.0
-        vx, vy, vz = -px * inv, -py * inv, -pz * inv
+    # V = normalize(-P): a local viewer, in parallel projection too (as VTK)
+    inv = math.sqrt(px * px + py * py + pz * pz)
+    inv = 1.0 / inv if inv > 0.0 else 0.0
+    vx, vy, vz = -px * inv, -py * inv, -pz * inv
     for j in range(lk.shape[0]):
         if lk[j] == 0:  # directional: L is stored
             lx, ly, lz = lv[j, 0], lv[j, 1], lv[j, 2]
@@ -104,7 +102,7 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel,
 
 
 @nb.njit(cache=True, parallel=True)
-def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn, parallel):
+def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
     """Clamped colours (n, 3) float32 at points P (n, 3) with normals N (n, 3),
     and the number of specular power evaluations.
 
@@ -118,7 +116,7 @@ def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn, parallel):
         rgb = np.empty(3)
         spec[i] = _illuminate(
             P[i, 0], P[i, 1], P[i, 2], s * N[i, 0], s * N[i, 1], s * N[i, 2],
-            lk, lv, lc, mat, n_int, blinn, parallel, rgb,
+            lk, lv, lc, mat, n_int, blinn, rgb,
         )  # fmt: skip
         for c in range(3):
             out[i, c] = min(max(rgb[c], 0.0), 1.0)
@@ -138,7 +136,7 @@ def _to_byte(x):
 def shade_gbuffer(
     tri_buf, b1_buf, b2_buf, tris, inv_w, persp, mode,
     tri_color, vcol_front, vcol_back, tri_front,
-    P, N, renorm, lk, lv, lc, mat, n_int, blinn, parallel, background,
+    P, N, renorm, lk, lv, lc, mat, n_int, blinn, background,
 ):  # fmt: skip
     """Resolve the G-buffer into an (H, W, 3) uint8 image.
 
@@ -193,7 +191,7 @@ def shade_gbuffer(
             if not tri_front[t]:
                 nx, ny, nz = -nx, -ny, -nz
             spec_rows[r] += _illuminate(
-                px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, parallel, rgb
+                px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, rgb
             )
             for k in range(3):
                 img[r, c, k] = _to_byte(rgb[k])
