@@ -66,3 +66,16 @@ def test_unwritable_export_path_leaves_nothing(tmp_path, capsys):
     assert main(["--screenshot", str(out), "--size", "32x32"]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert not out.exists() and not list(tmp_path.rglob("*.png"))
+
+
+@pytest.mark.parametrize("panel", ["reference", "diff", "side-by-side"])
+def test_every_panel_exports(tmp_path, panel):
+    out = tmp_path / f"{panel}.png"
+    assert main(["--screenshot", str(out), "--size", "80x60", "--panel", panel]) == 0
+    img = np.asarray(Image.open(out))
+    if panel == "reference":
+        assert img.shape == (60, 80, 3) and (img.sum(axis=2) > 0).sum() > 300
+    elif panel == "side-by-side":
+        assert img.shape[0] == 60 and img.shape[1] > 160
+    else:
+        assert img.shape[1] == 80 and img.shape[0] > 60

@@ -61,30 +61,39 @@ def scene_from_argument(arg: str | None):
 
 
 def export(scene, out: str, panel: str, reference_model: str | None = None) -> None:
-    """Render ``panel`` of ``scene`` and write it to ``out`` (atomically)."""
+    """Render ``panel`` of ``scene`` and write it to ``out`` (atomically).
+
+    ``side-by-side`` labels each half with its renderer and model; ``diff``
+    is the signed difference heat map (software - VTK) with its legend and
+    figures.
+    """
     from .imageio import caption, side_by_side, write_png
     from .render.pipeline import Renderer
 
-    shading = scene.config.render.shading.value
     if panel == "software":
         img = Renderer(scene).render()
     else:
-        from .reference import describe, render_reference
+        from .reference import describe, render_reference, resolve_model
 
-        ref = render_reference(scene, reference_model)
+        model = resolve_model(scene, reference_model)
+        ref = render_reference(scene, model)
         if panel == "reference":
             img = ref
         else:
             sw = Renderer(scene).render()
             if panel == "diff":
-                from .analysis.metrics import compare, diff_panel
+                from .analysis.metrics import compare
+                from .analysis.panel import diff_panel
 
-                img = diff_panel(compare(sw, ref, background=scene.config.render.background))
+                bg = scene.config.render.background
+                img = diff_panel(compare(sw, ref, background=bg), title=f"software - VTK {model}")
             else:
+                r = scene.config.render
+                mode = "perspective-correct" if r.perspective_correct else "screen-space"
                 img = side_by_side(
                     [
-                        caption(sw, f"Software - {shading}"),
-                        caption(ref, f"VTK - {describe(scene, reference_model)}"),
+                        caption(sw, f"Software - {r.shading.value} - {mode}"),
+                        caption(ref, f"VTK - {describe(model).split(':')[0]}"),
                     ]
                 )
     write_png(out, img)

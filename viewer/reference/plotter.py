@@ -35,11 +35,17 @@ from typing import Any
 import numpy as np
 import pyvista as pv
 from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkLogger
 from vtkmodules.vtkRenderingCore import vtkPolyDataMapper, vtkWindowToImageFilter
 
 from ..render.transform import camera_basis
 from ..scene.schema import LightConfig, LightKind, Projection, SceneConfig
 from .mapping import MAPPING, RefModel, gouraud_vertex_colors, resolve_model
+
+# Off screen without a display VTK logs "bad X server connection" before it
+# falls back to EGL/OSMesa; keep stderr for errors, so a command-line failure
+# stays one line.
+vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_ERROR)
 
 COLORS = "gouraud_rgb"  # the point-data array of true-Gouraud vertex colours
 
