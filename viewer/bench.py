@@ -1,0 +1,429 @@
+"""``python -m viewer.bench``: run time against error, beside VTK, in one run.
+
+The lecture's law: the cost of computation grows with appearance. For each
+shading model (flat, Gouraud, Phong, and Phong shading with Blinn-Phong
+illumination), tessellation (sphere and torus, ~50 to ~200k triangles) and
+viewport, the benchmark measures
+
+* the **full frame**: the camera moved, so transform, raster and shade run;
+* the **relight**: a light moved, so only the shade stage runs;
+* the **error** against the ideal surface (``render_analytic``): RMSE and
+  max in 8-bit levels over interior pixels, and the coverage error;
+
+and the same scenes drawn by VTK (pyvista off screen, anti-aliasing off,
+render + read-back), whose Phong error is measured the same way. Times are
+medians over repeated runs with their spread (min and max); the machine is
+shared, so only ratios measured in the same run mean much.
+
+Output: a table on stdout, ``bench.json`` (with the machine described) and
+a log-log plot of time against error (``screenshots/cost_of_appearance.png``
+by default), plus the cheapest configuration of each model that reaches an
+RMSE of 1 level. ``--quick`` runs a small subset in well under a minute.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .analysis.metrics import compare
+from .render.analytic import render_analytic
+from .render.geometry import world_mesh
+from .render.pipeline import Renderer
+from .scene import Scene
+
+MODELS = {
+    "flat": {"shading": "flat", "illumination": "phong"},
+    "gouraud": {"shading": "gouraud", "illumination": "phong"},
+    "phong": {"shading": "phong", "illumination": "phong"},
+    "phong+blinn": {"shading": "phong", "illumination": "blinn-phong"},
+}
+# resolution -> about res^2 triangles for both the UV sphere and the torus
+FULL_RESOLUTIONS = (6, 10, 16, 24, 40, 64, 100, 142, 200, 320)
+QUICK_RESOLUTIONS = (10, 40, 142)
+FULL_VIEWPORTS = ((512, 512), (1280, 720))
+QUICK_VIEWPORTS = ((512, 512),)
+
+
+@dataclass
+class Point:
+    """One measured configuration."""
+
+    renderer: str  # "software" or "vtk"
+    model: str
+    source: str
+    resolution: int
+    triangles: int
+    width: int
+    height: int
+    full_ms: float  # median
+    full_ms_min: float
+    full_ms_max: float
+    relight_ms: float
+    relight_ms_min: float
+    relight_ms_max: float
+    rmse: float  # interior, 8-bit levels, against the ideal surface
+    max_error: float
+    coverage_error: float  # fraction of the union of both masks
+
+
+def bench_scene(source: str, resolution: int, size: tuple[int, int], model: str) -> Scene:
+    """The benchmark's scene: a smooth object, a point and a directional light, a highlight."""
+    return Scene(
+        {
+            "mesh": {"source": source, "resolution": resolution},
+            "camera": {"position": [0.0, 1.5, 4.5], "view_angle": 30.0},
+            "lights": [
+                {"kind": "directional", "position": [1.0, 1.0, 1.0]},
+                {"kind": "point", "position": [-2.0, 2.0, 3.0], "color": [0.4, 0.4, 0.5]},
+            ],
+            "material": {"specular": 0.5, "shininess": 32.0},
+            "render": {"size": list(size), **MODELS[model]},
+        }
+    )
+
+
+def _timed(fn, repeats: int) -> np.ndarray:
+    out = np.empty(repeats)
+    for i in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        out[i] = (time.perf_counter() - t0) * 1e3
+    return out
+
+
+def _camera_moves(scene: Scene):
+    """Alternate between two nearby cameras, so every call is a real camera change."""
+    positions = ([0.0, 1.5, 4.5], [0.05, 1.5, 4.5])
+    state = {"k": 0}
+
+    def move() -> None:
+        state["k"] ^= 1
+        scene.update({"camera": {"position": positions[state["k"]]}})
+
+    return move
+
+
+def _light_moves(scene: Scene):
+    positions = ([1.0, 1.0, 1.0], [1.0, 1.05, 1.0])
+    state = {"k": 0}
+
+    def move() -> None:
+        state["k"] ^= 1
+        scene.update({"lights": [{"position": positions[state["k"]]}]})
+
+    return move
+
+
+def _error(
+    image: np.ndarray, ideal: np.ndarray, mask: np.ndarray, bg
+) -> tuple[float, float, float]:
+    c = compare(image, ideal, mask_b=mask, background=bg)
+    return c.inside.rmse, c.inside.max, c.coverage_fraction_of_object
+
+
+def measure_software(source, resolution, size, model, repeats) -> Point:
+    scene = bench_scene(source, resolution, size, model)
+    r = Renderer(scene)
+    image = r.render().copy()
+    ideal, mask = render_analytic(scene)
+    rmse, emax, cov = _error(image, ideal, mask, scene.config.render.background)
+    cam, light = _camera_moves(scene), _light_moves(scene)
+    r.render()
+    full = _timed(lambda: (cam(), r.render()), repeats)
+    relight = _timed(lambda: (light(), r.render()), repeats)
+    assert r.stats["stages_run"] == ["shade"]  # a relight must not re-rasterize
+    return Point(
+        "software", model, source, resolution, r.stats["triangles"], *size,
+        float(np.median(full)), float(full.min()), float(full.max()),
+        float(np.median(relight)), float(relight.min()), float(relight.max()),
+        rmse, emax, cov,
+    )  # fmt: skip
+
+
+def measure_vtk(source, resolution, size, repeats) -> Point:
+    from .reference import reference_renderer
+
+    scene = bench_scene(source, resolution, size, "phong")
+    ref = reference_renderer(scene)
+    image = ref.render("phong").copy()
+    ideal, mask = render_analytic(scene)
+    rmse, emax, cov = _error(image, ideal, mask, scene.config.render.background)
+    cam, light = _camera_moves(scene), _light_moves(scene)
+    full = _timed(lambda: (cam(), ref.render("phong")), repeats)
+    relight = _timed(lambda: (light(), ref.render("phong")), repeats)
+    triangles = int(world_mesh(scene)[1].shape[0])
+    ref.close()
+    return Point(
+        "vtk", "phong", source, resolution, triangles, *size,
+        float(np.median(full)), float(full.min()), float(full.max()),
+        float(np.median(relight)), float(relight.min()), float(relight.max()),
+        rmse, emax, cov,
+    )  # fmt: skip
+
+
+# ------------------------------------------------------------------ extras
+def big_mesh_frame(size=(1280, 720), resolution=708, repeats=3) -> dict:
+    """A ~1M-triangle sphere at 1280x720: full-frame time and memory."""
+    scene = bench_scene("sphere", resolution, size, "phong")
+    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    r = Renderer(scene)
+    t0 = time.perf_counter()
+    r.render()
+    first = (time.perf_counter() - t0) * 1e3
+    cam = _camera_moves(scene)
+    full = _timed(lambda: (cam(), r.render()), repeats)
+    rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return {
+        "triangles": r.stats["triangles"],
+        "size": list(size),
+        "first_frame_ms": first,
+        "full_ms": float(np.median(full)),
+        "full_ms_min": float(full.min()),
+        "peak_rss_mb": rss1 / 1024.0,
+        "rss_growth_mb": (rss1 - rss0) / 1024.0,
+    }
+
+
+def second_launch_first_frame() -> dict:
+    """Seconds from interpreter start to the first software frame, numba cache warm."""
+    code = (
+        "import time; t0 = time.perf_counter(); import viewer; "
+        "s = viewer.Scene({'render': {'size': [800, 600]}}); viewer.render(s); "
+        "print(time.perf_counter() - t0)"
+    )
+    runs = []
+    for _ in range(3):  # the first run may fill the cache
+        t0 = time.perf_counter()
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        if out.returncode == 0:
+            runs.append((wall, float(out.stdout.strip().splitlines()[-1])))
+    return {
+        "wall_s": [w for w, _ in runs],
+        "in_process_s": [t for _, t in runs],
+        "warm_wall_s": min(w for w, _ in runs[1:]) if len(runs) > 1 else None,
+    }
+
+
+def machine() -> dict:
+    import numba
+    import pyvista
+    import vtk
+
+    cpu = platform.processor()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "numba_threads": numba.config.NUMBA_NUM_THREADS,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "numba": numba.__version__,
+        "pyvista": pyvista.__version__,
+        "vtk": vtk.vtkVersion.GetVTKVersion(),
+        "platform": platform.platform(),
+    }
+
+
+# ------------------------------------------------------------------ report
+def _progress(done: int, total: int, label: str) -> None:
+    if not sys.stderr.isatty() and done not in (0, total) and done % 5:
+        return
+    width = 30
+    filled = int(width * done / max(total, 1))
+    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {label:<40}")
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def table(points: list[Point]) -> str:
+    head = (
+        f"{'renderer':<9}{'model':<12}{'source':<7}{'tris':>8}{'size':>10}"
+        f"{'full ms':>9}{'(min-max)':>14}{'relight':>9}{'RMSE':>7}{'max':>5}{'cov%':>7}"
+    )
+    rows = [head, "-" * len(head)]
+    for p in points:
+        rows.append(
+            f"{p.renderer:<9}{p.model:<12}{p.source:<7}{p.triangles:>8}"
+            f"{f'{p.width}x{p.height}':>10}{p.full_ms:>9.2f}"
+            f"{f'({p.full_ms_min:.1f}-{p.full_ms_max:.1f})':>14}{p.relight_ms:>9.2f}"
+            f"{p.rmse:>7.2f}{p.max_error:>5.0f}{100 * p.coverage_error:>7.3f}"
+        )
+    return "\n".join(rows)
+
+
+def ratios(points: list[Point]) -> dict:
+    """Software / VTK time ratios for Phong at ~20k triangles, per viewport."""
+    out = {}
+    for sw in points:
+        if sw.renderer != "software" or sw.model != "phong" or sw.resolution != 142:
+            continue
+        for vt in points:
+            if (vt.renderer, vt.source, vt.resolution, vt.width, vt.height) == (
+                "vtk",
+                sw.source,
+                sw.resolution,
+                sw.width,
+                sw.height,
+            ):
+                key = f"{sw.source} {sw.triangles} tris {sw.width}x{sw.height}"
+                out[key] = {
+                    "full_ratio": sw.full_ms / vt.full_ms,
+                    "relight_ratio": sw.relight_ms / vt.full_ms,
+                    "software_full_ms": sw.full_ms,
+                    "software_relight_ms": sw.relight_ms,
+                    "vtk_full_ms": vt.full_ms,
+                }
+    return out
+
+
+def cheapest(points: list[Point], level: float = 1.0) -> dict:
+    """Per model (and VTK), the fastest configuration whose RMSE is <= ``level``."""
+    best: dict[str, dict] = {}
+    for p in points:
+        key = p.model if p.renderer == "software" else "vtk"
+        if p.rmse <= level and (key not in best or p.full_ms < best[key]["full_ms"]):
+            best[key] = asdict(p)
+    return best
+
+
+def plot(points: list[Point], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
+    for ax, source in zip(axes, ("sphere", "torus"), strict=True):
+        size = max((p.width, p.height) for p in points)
+        for key, style in (
+            ("flat", "o-"), ("gouraud", "s-"), ("phong", "^-"), ("phong+blinn", "v--"), ("vtk", "kx:"),
+        ):  # fmt: skip
+            sel = [
+                p for p in points
+                if p.source == source and (p.width, p.height) == size
+                and (p.model if p.renderer == "software" else "vtk") == key
+            ]  # fmt: skip
+            sel.sort(key=lambda p: p.triangles)
+            if sel:
+                ax.loglog(
+                    [p.full_ms for p in sel],
+                    [max(p.rmse, 1e-2) for p in sel],
+                    style,
+                    label=f"{key} (VTK phong)" if key == "vtk" else key,
+                )
+        ax.axhline(1.0, color="grey", lw=0.8)
+        ax.set_title(f"{source}, {size[0]}x{size[1]}: cost of appearance")
+        ax.set_xlabel("full frame (ms, median)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("RMSE against the ideal surface (8-bit levels)")
+    axes[0].legend()
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m viewer.bench", description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="a small subset, under a minute")
+    p.add_argument("--out", default=".", help="folder for bench.json (default: .)")
+    p.add_argument(
+        "--plot", default=None, help="plot path (default screenshots/cost_of_appearance.png)"
+    )
+    p.add_argument("--repeats", type=int, default=None)
+    p.add_argument("--no-vtk", action="store_true")
+    p.add_argument("--no-extras", action="store_true", help="skip the 1M-triangle and launch runs")
+    args = p.parse_args(argv)
+
+    resolutions = QUICK_RESOLUTIONS if args.quick else FULL_RESOLUTIONS
+    viewports = QUICK_VIEWPORTS if args.quick else FULL_VIEWPORTS
+    repeats = args.repeats or (5 if args.quick else 11)
+    sources = ("sphere",) if args.quick else ("sphere", "torus")
+    jobs = [
+        (src, res, size, model)
+        for size in viewports
+        for src in sources
+        for res in resolutions
+        for model in (*MODELS, *(() if args.no_vtk else ("vtk",)))
+    ]
+    # warm the numba kernels so the first point does not pay for compilation
+    Renderer(bench_scene("sphere", 8, (64, 64), "phong")).render()
+    points: list[Point] = []
+    for i, (src, res, size, model) in enumerate(jobs):
+        _progress(i, len(jobs), f"{model} {src} res {res} {size[0]}x{size[1]}")
+        if model == "vtk":
+            points.append(measure_vtk(src, res, size, repeats))
+        else:
+            points.append(measure_software(src, res, size, model, repeats))
+    _progress(len(jobs), len(jobs), "done")
+
+    report = {
+        "machine": machine(),
+        "quick": args.quick,
+        "repeats": repeats,
+        "points": [asdict(p) for p in points],
+        "ratios_phong_20k": ratios(points),
+        "cheapest_at_1_level": cheapest(points),
+    }
+    if not args.no_extras:
+        _progress(0, 2, "1M triangles at 1280x720")
+        report["big_mesh"] = big_mesh_frame(resolution=300 if args.quick else 708)
+        _progress(1, 2, "second launch")
+        report["second_launch"] = second_launch_first_frame()
+        _progress(2, 2, "done")
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "bench.json").write_text(json.dumps(report, indent=2))
+    plot_path = Path(args.plot) if args.plot else Path("screenshots") / "cost_of_appearance.png"
+    plot(points, plot_path)
+
+    print(table(points))
+    print()
+    m = report["machine"]
+    print(f"machine: {m['cpu']}, {m['cores']} cores, numba {m['numba']}, vtk {m['vtk']}")
+    for key, r in report["ratios_phong_20k"].items():
+        print(
+            f"phong {key}: full {r['software_full_ms']:.2f} ms = {r['full_ratio']:.2f}x VTK "
+            f"({r['vtk_full_ms']:.2f} ms); relight {r['software_relight_ms']:.2f} ms = "
+            f"{r['relight_ratio']:.2f}x"
+        )
+    for key, c in report["cheapest_at_1_level"].items():
+        print(
+            f"cheapest {key} at RMSE <= 1: {c['source']} res {c['resolution']} "
+            f"({c['triangles']} tris) {c['width']}x{c['height']}: {c['full_ms']:.2f} ms"
+        )
+    if "big_mesh" in report:
+        b = report["big_mesh"]
+        print(
+            f"big mesh: {b['triangles']} tris at {b['size'][0]}x{b['size'][1]}: full frame "
+            f"{b['full_ms']:.0f} ms (first {b['first_frame_ms']:.0f} ms), peak RSS "
+            f"{b['peak_rss_mb']:.0f} MB"
+        )
+        s = report["second_launch"]
+        print(f"second launch to first frame: {s['warm_wall_s']} s (wall, warm numba cache)")
+    print(f"wrote {out / 'bench.json'} and {plot_path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
