@@ -32,8 +32,9 @@ from ..scene.schema import Illumination, Projection, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend
 from .illumination import ViewLights, view_lights
+from .phong import shade_phong
 from .raster import GBuffer, rasterize
-from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_gbuffer, shade_points
+from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_colors, shade_points
 from .transform import normalize
 from .vertex import transform_vertices
 
@@ -69,6 +70,12 @@ class Raster:
     front: np.ndarray  # (t,) bool per clipped triangle
     gbuffer: GBuffer
     visible: np.ndarray  # (t,) bool: covers at least one pixel
+
+    def __post_init__(self) -> None:
+        # the per-pixel Phong kernel computes in float32, as a GPU does
+        self.P32 = np.ascontiguousarray(self.P, dtype=np.float32)
+        self.N32 = np.ascontiguousarray(self.N, dtype=np.float32)
+        self.inv_w32 = np.ascontiguousarray(self.inv_w, dtype=np.float32)
 
 
 @dataclass
@@ -245,12 +252,18 @@ class Renderer:
             mode = PHONG
         bg = np.floor(np.clip(np.asarray(r.background), 0, 1) * 255 + 0.5).astype(np.uint8)
         gb = ras.gbuffer
-        img, n = shade_gbuffer(
-            gb.tri, gb.b1, gb.b2, tris, ras.inv_w,
-            r.perspective_correct and not v.parallel, mode,
-            tri_color, vc_front, vc_back, ras.front,
-            ras.P, ras.N, r.renormalize, *args, bg,
-        )  # fmt: skip
+        persp = r.perspective_correct and not v.parallel
+        if mode == PHONG:
+            img, n = shade_phong(
+                gb.tri, gb.b1, gb.b2, tris, ras.inv_w32, persp, ras.front,
+                ras.P32, ras.N32, r.renormalize, *args, bg,
+            )  # fmt: skip
+        else:
+            img = shade_colors(
+                gb.tri, gb.b1, gb.b2, tris, ras.inv_w, persp, mode,
+                tri_color, vc_front, vc_back, ras.front, bg,
+            )  # fmt: skip
+            n = 0
         self.frame.lights = lights
         self.frame.image = img
         self._shade_counts = {

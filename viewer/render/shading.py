@@ -7,7 +7,8 @@ model of :mod:`viewer.render.illumination` is evaluated:
 * **Gouraud**: once per vertex with the vertex normal; the clamped
   colours are interpolated across the triangle;
 * **Phong**: the normal and the view-space position are interpolated,
-  the normal renormalised, and the model evaluated at every pixel.
+  the normal renormalised, and the model evaluated at every pixel
+  (the vectorised kernel in :mod:`viewer.render.phong`).
 
 Interpolation weights come from the G-buffer's screen-space barycentrics
 :math:`(b_0, b_1, b_2)`. Perspective-correct interpolation divides by each
@@ -31,7 +32,7 @@ import numpy as np
 FLAT, GOURAUD, PHONG = 0, 1, 2
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _spec_pow(x, n, n_int):
     """x ** n; by repeated squaring when n is a whole number (n_int >= 0)."""
     if n_int < 0:
@@ -47,7 +48,7 @@ def _spec_pow(x, n, n_int):
     return result
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
     """The contract's equation at one point; writes unclamped (r, g, b) into ``out``.
 
@@ -101,7 +102,7 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
     return n_spec
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, error_model="numpy")
 def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
     """Clamped colours (n, 3) float32 at points P (n, 3) with normals N (n, 3),
     and the number of specular power evaluations.
@@ -132,70 +133,43 @@ def _to_byte(x):
     return int(x * 255.0 + 0.5)  # round half up; x >= 0 here
 
 
-@nb.njit(cache=True, parallel=True)
-def shade_gbuffer(
+@nb.njit(cache=True, parallel=True, error_model="numpy")
+def shade_colors(
     tri_buf, b1_buf, b2_buf, tris, inv_w, persp, mode,
-    tri_color, vcol_front, vcol_back, tri_front,
-    P, N, renorm, lk, lv, lc, mat, n_int, blinn, background,
+    tri_color, vcol_front, vcol_back, tri_front, background,
 ):  # fmt: skip
-    """Resolve the G-buffer into an (H, W, 3) uint8 image.
+    """Resolve the G-buffer into an (H, W, 3) uint8 image from precomputed colours.
 
-    mode FLAT reads ``tri_color`` (t, 3); GOURAUD interpolates
-    ``vcol_front`` / ``vcol_back`` (k, 3) by the triangle's facing; PHONG
-    interpolates P and N (k, 3) and lights each pixel. Returns the image and
-    the number of specular power evaluations.
+    mode FLAT reads ``tri_color`` (t, 3), one colour per triangle; GOURAUD
+    interpolates ``vcol_front`` / ``vcol_back`` (k, 3) by the triangle's
+    facing. (Phong lights every pixel: see :mod:`viewer.render.phong`.)
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
-    spec_rows = np.zeros(h, np.int64)
     for r in nb.prange(h):
-        rgb = np.empty(3)
         for c in range(w):
             t = tri_buf[r, c]
             if t < 0:
-                img[r, c, 0], img[r, c, 1], img[r, c, 2] = (
-                    background[0],
-                    background[1],
-                    background[2],
-                )
-                continue
-            if mode == FLAT:
+                for k in range(3):
+                    img[r, c, k] = background[k]
+            elif mode == FLAT:
                 for k in range(3):
                     img[r, c, k] = _to_byte(tri_color[t, k])
-                continue
-            i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
-            l1 = float(b1_buf[r, c])
-            l2 = float(b2_buf[r, c])
-            l0 = 1.0 - l1 - l2
-            if persp:
-                l0 *= inv_w[i0]
-                l1 *= inv_w[i1]
-                l2 *= inv_w[i2]
-                s = l0 + l1 + l2
-                l0, l1, l2 = l0 / s, l1 / s, l2 / s
-            if mode == GOURAUD:
+            else:
+                i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+                l1 = float(b1_buf[r, c])
+                l2 = float(b2_buf[r, c])
+                l0 = 1.0 - l1 - l2
+                if persp:
+                    l0 *= inv_w[i0]
+                    l1 *= inv_w[i1]
+                    l2 *= inv_w[i2]
+                    s = l0 + l1 + l2
+                    l0, l1, l2 = l0 / s, l1 / s, l2 / s
                 vc = vcol_front if tri_front[t] else vcol_back
                 for k in range(3):
                     img[r, c, k] = _to_byte(l0 * vc[i0, k] + l1 * vc[i1, k] + l2 * vc[i2, k])
-                continue
-            px = l0 * P[i0, 0] + l1 * P[i1, 0] + l2 * P[i2, 0]
-            py = l0 * P[i0, 1] + l1 * P[i1, 1] + l2 * P[i2, 1]
-            pz = l0 * P[i0, 2] + l1 * P[i1, 2] + l2 * P[i2, 2]
-            nx = l0 * N[i0, 0] + l1 * N[i1, 0] + l2 * N[i2, 0]
-            ny = l0 * N[i0, 1] + l1 * N[i1, 1] + l2 * N[i2, 1]
-            nz = l0 * N[i0, 2] + l1 * N[i1, 2] + l2 * N[i2, 2]
-            if renorm:
-                d = math.sqrt(nx * nx + ny * ny + nz * nz)
-                d = 1.0 / d if d > 0.0 else 0.0
-                nx, ny, nz = nx * d, ny * d, nz * d
-            if not tri_front[t]:
-                nx, ny, nz = -nx, -ny, -nz
-            spec_rows[r] += _illuminate(
-                px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, rgb
-            )
-            for k in range(3):
-                img[r, c, k] = _to_byte(rgb[k])
-    return img, spec_rows.sum()
+    return img
 
 
 def material_vector(material, terms_on=(True, True, True)) -> tuple[np.ndarray, int]:

@@ -1,0 +1,192 @@
+"""Per-pixel Phong shading, written so the compiler can vectorise it.
+
+The straightforward loop (for each pixel: fetch the triangle, interpolate,
+light, write) is branchy scalar code. Here each band of rows runs three
+passes over flat float32 work arrays instead:
+
+1. **gather**: for every covered pixel of a row, interpolate the view
+   position P and the normal N with the G-buffer's weights, renormalise N
+   and flip it on back faces (two-sided lighting), and pack the results
+   densely (background pixels are written directly and skipped);
+2. **light**: for each light, a branch-free loop over the packed pixels
+   evaluates the contract's equation (``max`` and selects instead of
+   ``if``); the specular power is built by repeated squaring with the
+   *same* bit pattern for every pixel, one simple loop per bit, so every
+   inner loop is a straight SIMD loop;
+3. **write**: clamp, round and store the bytes.
+
+The arithmetic is float32 (as a GPU's), with the accumulation order of the
+float64 reference; the result agrees with it within one 8-bit level.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+BAND = 8  # rows per task: the work arrays are allocated once per band
+_FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN / inf"
+
+
+@nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
+def _gather_row(r, tri_buf, b1_buf, b2_buf, tris, inv_w, persp, front, P, N, renorm,
+                background, img, col, px, py, pz, nx, ny, nz):  # fmt: skip
+    w = tri_buf.shape[1]
+    cnt = 0
+    for c in range(w):
+        t = tri_buf[r, c]
+        if t < 0:
+            img[r, c, 0] = background[0]
+            img[r, c, 1] = background[1]
+            img[r, c, 2] = background[2]
+            continue
+        i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+        l1 = b1_buf[r, c]
+        l2 = b2_buf[r, c]
+        l0 = np.float32(1.0) - l1 - l2
+        if persp:
+            l0 *= inv_w[i0]
+            l1 *= inv_w[i1]
+            l2 *= inv_w[i2]
+            s = np.float32(1.0) / (l0 + l1 + l2)
+            l0 *= s
+            l1 *= s
+            l2 *= s
+        x = l0 * N[i0, 0] + l1 * N[i1, 0] + l2 * N[i2, 0]
+        y = l0 * N[i0, 1] + l1 * N[i1, 1] + l2 * N[i2, 1]
+        z = l0 * N[i0, 2] + l1 * N[i1, 2] + l2 * N[i2, 2]
+        if renorm:
+            d = math.sqrt(x * x + y * y + z * z)
+            d = np.float32(1.0) / d if d > 0 else np.float32(0.0)
+            x, y, z = x * d, y * d, z * d
+        if not front[t]:
+            x, y, z = -x, -y, -z
+        col[cnt] = c
+        px[cnt] = l0 * P[i0, 0] + l1 * P[i1, 0] + l2 * P[i2, 0]
+        py[cnt] = l0 * P[i0, 1] + l1 * P[i1, 1] + l2 * P[i2, 1]
+        pz[cnt] = l0 * P[i0, 2] + l1 * P[i1, 2] + l2 * P[i2, 2]
+        nx[cnt], ny[cnt], nz[cnt] = x, y, z
+        cnt += 1
+    return cnt
+
+
+@nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
+def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
+               vx, vy, vz, lx, ly, lz, ndl, s, pw, base, ar, ag, ab):  # fmt: skip
+    """Accumulate I for ``cnt`` packed pixels; returns the specular evaluations."""
+    f32 = np.float32
+    cr, cg, cb = f32(mat[0]), f32(mat[1]), f32(mat[2])
+    sr, sg, sb = f32(mat[3]), f32(mat[4]), f32(mat[5])
+    ka, kd, ks, n = f32(mat[6]), f32(mat[7]), f32(mat[8]), mat[9]
+    zero, one = f32(0.0), f32(1.0)
+    for k in range(cnt):
+        d = math.sqrt(px[k] * px[k] + py[k] * py[k] + pz[k] * pz[k])
+        inv = one / d if d > zero else zero
+        vx[k], vy[k], vz[k] = -px[k] * inv, -py[k] * inv, -pz[k] * inv
+        ar[k], ag[k], ab[k] = ka * cr, ka * cg, ka * cb
+    n_spec = 0
+    for j in range(lk.shape[0]):
+        ir, ig, ib = f32(lc[j, 0]), f32(lc[j, 1]), f32(lc[j, 2])
+        if lk[j] == 0:  # directional: one L for every pixel
+            for k in range(cnt):
+                lx[k], ly[k], lz[k] = f32(lv[j, 0]), f32(lv[j, 1]), f32(lv[j, 2])
+        else:  # point: L = normalize(position - P)
+            qx, qy, qz = f32(lv[j, 0]), f32(lv[j, 1]), f32(lv[j, 2])
+            for k in range(cnt):
+                ex, ey, ez = qx - px[k], qy - py[k], qz - pz[k]
+                d = math.sqrt(ex * ex + ey * ey + ez * ez)
+                inv = one / d if d > zero else zero
+                lx[k], ly[k], lz[k] = ex * inv, ey * inv, ez * inv
+        for k in range(cnt):
+            ndl[k] = nx[k] * lx[k] + ny[k] * ly[k] + nz[k] * lz[k]
+        if kd > zero:
+            fr, fg, fb = kd * cr * ir, kd * cg * ig, kd * cb * ib
+            for k in range(cnt):
+                dd = max(ndl[k], zero)
+                ar[k] += dd * fr
+                ag[k] += dd * fg
+                ab[k] += dd * fb
+        if ks > zero:
+            if blinn:
+                for k in range(cnt):
+                    hx, hy, hz = lx[k] + vx[k], ly[k] + vy[k], lz[k] + vz[k]
+                    d = math.sqrt(hx * hx + hy * hy + hz * hz)
+                    dot = (nx[k] * hx + ny[k] * hy + nz[k] * hz) / d if d > zero else zero
+                    # S = 0 wherever N.L <= 0 (the contract)
+                    s[k] = max(dot, zero) if ndl[k] > zero else zero
+            else:
+                for k in range(cnt):
+                    two = f32(2.0) * ndl[k]
+                    rx, ry, rz = two * nx[k] - lx[k], two * ny[k] - ly[k], two * nz[k] - lz[k]
+                    dot = rx * vx[k] + ry * vy[k] + rz * vz[k]
+                    s[k] = max(dot, zero) if ndl[k] > zero else zero
+            if n_int >= 0:
+                # s^n by repeated squaring, bit by bit of n, for all pixels at once
+                for k in range(cnt):
+                    pw[k] = one
+                    base[k] = s[k]
+                for b in range(bits):
+                    if (n_int >> b) & 1:
+                        for k in range(cnt):
+                            pw[k] *= base[k]
+                    for k in range(cnt):
+                        base[k] *= base[k]
+            else:
+                for k in range(cnt):
+                    pw[k] = f32(math.pow(s[k], n))
+            gr, gg, gb = ks * sr * ir, ks * sg * ig, ks * sb * ib
+            for k in range(cnt):
+                ar[k] += pw[k] * gr
+                ag[k] += pw[k] * gg
+                ab[k] += pw[k] * gb
+            for k in range(cnt):
+                if ndl[k] > zero:
+                    n_spec += 1
+    return n_spec
+
+
+@nb.njit(cache=True, inline="always")
+def _byte(x):
+    # clamp to [0, 1], then round(255 x), halves up
+    if x <= 0.0:
+        return np.uint8(0)
+    if x >= 1.0:
+        return np.uint8(255)
+    return np.uint8(int(x * np.float32(255.0) + np.float32(0.5)))
+
+
+@nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
+def shade_phong(tri_buf, b1_buf, b2_buf, tris, inv_w, persp, front, P, N, renorm,
+                lk, lv, lc, mat, n_int, blinn, background):  # fmt: skip
+    """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
+
+    P, N: (k, 3) float32 view-space positions and normals; inv_w: (k,) float32.
+    """
+    h, w = tri_buf.shape
+    img = np.empty((h, w, 3), np.uint8)
+    n_bands = (h + BAND - 1) // BAND
+    spec = np.zeros(n_bands, np.int64)
+    bits = 0
+    while n_int >= 0 and (n_int >> bits) > 0:
+        bits += 1
+    for band in nb.prange(n_bands):
+        col = np.empty(w, np.int32)
+        work = np.empty((19, w), np.float32)
+        px, py, pz, nx, ny, nz = work[0], work[1], work[2], work[3], work[4], work[5]
+        vx, vy, vz, lx, ly, lz = work[6], work[7], work[8], work[9], work[10], work[11]
+        ndl, s, pw, base = work[12], work[13], work[14], work[15]
+        ar, ag, ab = work[16], work[17], work[18]
+        for r in range(band * BAND, min(band * BAND + BAND, h)):
+            cnt = _gather_row(r, tri_buf, b1_buf, b2_buf, tris, inv_w, persp, front, P, N,
+                              renorm, background, img, col, px, py, pz, nx, ny, nz)  # fmt: skip
+            spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,
+                                     bits, blinn, vx, vy, vz, lx, ly, lz, ndl, s, pw, base,
+                                     ar, ag, ab)  # fmt: skip
+            for k in range(cnt):
+                c = col[k]
+                img[r, c, 0] = _byte(ar[k])
+                img[r, c, 1] = _byte(ag[k])
+                img[r, c, 2] = _byte(ab[k])
+    return img, spec.sum()
