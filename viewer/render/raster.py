@@ -78,6 +78,7 @@ def _setup(X, Y, tris, width, height):
     ea = np.empty((t, 3), np.int64)  # edge function step per column
     eb = np.empty((t, 3), np.int64)  # edge function step per row
     bias = np.empty((t, 3), np.int64)  # 0 for edges that own their centres, -1 otherwise
+    e0 = np.empty((t, 3), np.int64)  # biased edge functions at the centre of pixel (c0, r0)
     for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
@@ -116,7 +117,10 @@ def _setup(X, Y, tris, width, height):
             # bottom edge runs horizontally to the left, a left edge runs upwards.
             owns = (dy == 0 and dx < 0) or dy < 0
             bias[i, e] = 0 if owns else -1
-    return order, area, box, ea, eb, bias
+            px = c0 * SUBPIXEL + HALF
+            py = r0 * SUBPIXEL + HALF
+            e0[i, e] = dx * (py - Y[a]) - dy * (px - X[a]) + bias[i, e]
+    return order, area, box, ea, eb, bias, e0
 
 
 @nb.njit(cache=True)
@@ -144,7 +148,7 @@ def _bin(area, box, n_bands):
 
 @nb.njit(cache=True, parallel=True)
 def _raster(X, Y, key, tris, width, height, count_writes):
-    order, area, box, ea, eb, bias = _setup(X, Y, tris, width, height)
+    order, area, box, ea, eb, bias, e0 = _setup(X, Y, tris, width, height)
     # cleared band by band in the parallel loop; b1, b2 are read only where tri >= 0
     tri_buf = np.empty((height, width), np.int32)
     b1_buf = np.empty((height, width), np.float32)
@@ -170,13 +174,9 @@ def _raster(X, Y, key, tris, width, height, count_writes):
             swapped = o[1] == 2
             inv_area = 1.0 / float(area[i])
             k0, k1, k2 = key[vid0], key[vid1], key[vid2]
-            # edge functions at the centre of pixel (c0, r0), exact in int64
-            px = c0 * SUBPIXEL + HALF
-            py = r0 * SUBPIXEL + HALF
+            # edge functions at the centre of pixel (c0, r0), stepped down to the band
             for k in range(3):
-                a = (vid0, vid1, vid2)[(k + 1) % 3]
-                b = (vid0, vid1, vid2)[(k + 2) % 3]
-                e[k] = (X[b] - X[a]) * (py - Y[a]) - (Y[b] - Y[a]) * (px - X[a]) + bias[i, k]
+                e[k] = e0[i, k] + eb[i, k] * (r0 - box[i, 2])
             for r in range(r0, r1 + 1):
                 # the exact covered span of this row: e_k + ea_k * (c - c0) >= 0 for all k
                 if c1 - c0 < NARROW:
@@ -205,30 +205,31 @@ def _raster(X, Y, key, tris, width, height, count_writes):
                         elif e[k] < 0:
                             hi = lo - 1
                 if lo <= hi:
-                    # undo the bias: barycentrics come from the true edge values
+                    # Exact weights at the span start, from the true (unbiased) edge
+                    # values; along the span they are affine, so they and the depth
+                    # step by constant increments.
                     w0 = e[0] - bias[i, 0] + ea[i, 0] * (lo - c0)
                     w1 = e[1] - bias[i, 1] + ea[i, 1] * (lo - c0)
                     w2 = e[2] - bias[i, 2] + ea[i, 2] * (lo - c0)
+                    l0, l1, l2 = w0 * inv_area, w1 * inv_area, w2 * inv_area
+                    z = l0 * k0 + l1 * k1 + l2 * k2
+                    if swapped:  # the weights of the triangle's own corners 1 and 2
+                        l1, l2 = l2, l1
+                    dz = (ea[i, 0] * k0 + ea[i, 1] * k1 + ea[i, 2] * k2) * inv_area
+                    d1 = ea[i, 2 if swapped else 1] * inv_area
+                    d2 = ea[i, 1 if swapped else 2] * inv_area
+                    drow, trow, b1row, b2row = depth[r], tri_buf[r], b1_buf[r], b2_buf[r]
                     for c in range(lo, hi + 1):
-                        l0 = w0 * inv_area
-                        l1 = w1 * inv_area
-                        l2 = w2 * inv_area
-                        z = l0 * k0 + l1 * k1 + l2 * k2
                         if count_writes:
                             writes[r, c] += 1
-                        if z >= depth[r, c]:
-                            depth[r, c] = z
-                            tri_buf[r, c] = i
-                            # store the weights of the triangle's own corners 1 and 2
-                            if swapped:
-                                b1_buf[r, c] = l2
-                                b2_buf[r, c] = l1
-                            else:
-                                b1_buf[r, c] = l1
-                                b2_buf[r, c] = l2
-                        w0 += ea[i, 0]
-                        w1 += ea[i, 1]
-                        w2 += ea[i, 2]
+                        if z >= drow[c]:
+                            drow[c] = z
+                            trow[c] = i
+                            b1row[c] = l1
+                            b2row[c] = l2
+                        z += dz
+                        l1 += d1
+                        l2 += d2
                 for k in range(3):
                     e[k] += eb[i, k]
     return tri_buf, b1_buf, b2_buf, depth, writes
