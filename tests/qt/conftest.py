@@ -1,0 +1,67 @@
+"""Qt test fixtures: an off-screen platform, a window on a temporary settings file.
+
+``QMessageBox.warning`` is replaced for every test by a recorder, so an
+error dialog never blocks and the tests can assert on what it said.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+import pytest
+
+SIZE = (1180, 720)
+
+
+@pytest.fixture
+def errors(monkeypatch):
+    """Every QMessageBox.warning(parent, title, text) call, as (title, text)."""
+    from PySide6.QtWidgets import QMessageBox
+
+    seen: list[tuple[str, str]] = []
+
+    def warning(_parent, title, text, *args, **kwargs):
+        seen.append((title, text))
+        return QMessageBox.Ok
+
+    monkeypatch.setattr(QMessageBox, "warning", staticmethod(warning))
+    return seen
+
+
+@pytest.fixture
+def settings_path(tmp_path):
+    return tmp_path / "settings.ini"
+
+
+@pytest.fixture
+def make_window(qtbot, errors, settings_path):
+    """make_window(scene_dict=None, mode=...) -> a shown MainWindow with its first frames drawn."""
+    from tests.qt.helpers import settle
+    from viewer.qt.app import create_application
+    from viewer.qt.controller import SceneController
+    from viewer.qt.main_window import MainWindow
+    from viewer.qt.settings import Settings
+    from viewer.scene import Scene
+
+    create_application()
+    made = []
+
+    def make(scene: dict | None = None, mode: str | None = None, settings=None):
+        sc = Scene(scene or {"mesh": {"resolution": 24}})
+        w = MainWindow(SceneController(sc), settings or Settings(settings_path))
+        qtbot.addWidget(w)
+        w.resize(*SIZE)
+        if mode:
+            w.set_view_mode(mode)
+        w.show()
+        qtbot.waitExposed(w)
+        settle(w)
+        made.append(w)
+        return w
+
+    yield make
+    for w in made:
+        w.scheduler._timer.stop()
+        w.scheduler._deferred.stop()

@@ -1,0 +1,50 @@
+"""Helpers for the Qt tests: settling the scheduler, mouse drags in image coordinates."""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication
+
+
+def settle(window) -> None:
+    """Process events until no frame or deferred render is pending."""
+    for _ in range(200):
+        QApplication.processEvents()
+        if not window.scheduler.pending:
+            QApplication.processEvents()
+            if not window.scheduler.pending:
+                return
+        window.scheduler.flush()
+    raise AssertionError("the scheduler never settled")
+
+
+def software(window) -> np.ndarray:
+    return np.array(window.page.viewports()[0].image_array())
+
+
+def point(vp, x: float, y: float) -> QPoint:
+    """A widget point for image pixel coordinates (x, y)."""
+    p = vp.from_image(x, y)
+    return QPoint(round(p.x()), round(p.y()))
+
+
+def drag(vp, start, end, steps=6, button=Qt.LeftButton, modifiers=Qt.NoModifier, each=None):
+    """Press at ``start``, move in ``steps`` to ``end`` (widget points), release.
+
+    ``each()`` is called after every move (e.g. to render the frame and check stats).
+    """
+    QTest.mousePress(vp, button, modifiers, start)
+    for k in range(1, steps + 1):
+        t = k / steps
+        p = QPoint(round(start.x() + t * (end.x() - start.x())),
+                   round(start.y() + t * (end.y() - start.y())))  # fmt: skip
+        QTest.mouseMove(vp, p)
+        if each is not None:
+            each()
+    QTest.mouseRelease(vp, button, modifiers, end)
+
+
+def background_fraction(img: np.ndarray, background=(0, 0, 0)) -> float:
+    return float(np.mean(np.all(img == np.asarray(background, np.uint8), axis=-1)))

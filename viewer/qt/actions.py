@@ -1,0 +1,137 @@
+"""Menus, actions and keyboard shortcuts, from one table (also shown in Help).
+
+Each :class:`ActionSpec` names a method of the main window. The table is
+the single source for the menus, the shortcuts and the Help > Keyboard
+shortcuts dialog, so they cannot disagree.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+
+from ..scene.schema import Shading
+from .views import VIEW_MODES
+
+
+@dataclass(frozen=True)
+class ActionSpec:
+    key: str
+    text: str
+    shortcut: str
+    slot: str  # MainWindow method; called with the checked state when checkable
+    menu: str
+    checkable: bool = False
+    tip: str = ""
+
+
+ACTIONS: tuple[ActionSpec, ...] = (
+    ActionSpec("open", "&Open scene or mesh...", "Ctrl+O", "open_dialog", "File"),
+    ActionSpec("open_mesh", "Open &mesh...", "Ctrl+Shift+O", "open_mesh_dialog", "File"),
+    ActionSpec(
+        "save",
+        "&Save scene as...",
+        "Ctrl+S",
+        "save_dialog",
+        "File",
+        tip="Everything on screen, as TOML that reloads identically",
+    ),
+    ActionSpec("export", "&Export screenshot...", "Ctrl+E", "export_dialog", "File"),
+    ActionSpec("quit", "&Quit", "Ctrl+Q", "close", "File"),
+    ActionSpec("reset", "&Reset camera", "R", "reset_camera", "View"),
+    ActionSpec(
+        "presentation",
+        "&Presentation mode",
+        "F11",
+        "set_presentation",
+        "View",
+        True,
+        "Full screen with larger type",
+    ),
+    ActionSpec("wireframe", "&Wireframe overlay", "W", "toggle_wireframe", "View", True),
+    ActionSpec("silhouette", "Sil&houette edges", "E", "toggle_silhouette", "View", True),
+    ActionSpec("vertex_normals", "Vertex &normals", "N", "toggle_vertex_normals", "View", True),
+    ActionSpec("light_handles", "&Light handles", "H", "toggle_light_handles", "View", True),
+    ActionSpec("flat", "&Flat", "1", "set_flat", "Shading", True),
+    ActionSpec("gouraud", "&Gouraud", "2", "set_gouraud", "Shading", True),
+    ActionSpec("phong", "&Phong", "3", "set_phong", "Shading", True),
+    ActionSpec("blinn", "&Blinn-Phong illumination", "B", "toggle_blinn", "Shading", True),
+    ActionSpec("shortcuts", "&Keyboard shortcuts", "F1", "show_shortcuts", "Help"),
+    ActionSpec("about", "&About", "", "show_about", "Help"),
+)
+
+MOUSE = (
+    ("Left drag", "Orbit the camera (both panels)"),
+    ("Right drag, middle drag or Shift+left drag", "Pan"),
+    ("Wheel", "Dolly in and out"),
+    ("Double-click", "Reset the camera"),
+    ("Drag a light handle", "Move that light (software view)"),
+    ("Ctrl+left drag", "Move the selected light"),
+    ("Ctrl+wheel", "Move the selected point light in depth"),
+    ("Drop a file on the window", "Open a scene or a mesh"),
+)
+
+
+def build_menus(window) -> dict[str, QAction]:
+    """Create every action and menu of ``window``; return the actions by key."""
+    bar = window.menuBar()
+    menus = {name: bar.addMenu(f"&{name}") for name in ("File", "View", "Shading", "Help")}
+    actions: dict[str, QAction] = {}
+    shading_group = QActionGroup(window)
+    for spec in ACTIONS:
+        a = QAction(spec.text, window)
+        if spec.shortcut:
+            a.setShortcut(QKeySequence(spec.shortcut))
+        a.setToolTip(spec.tip or spec.text.replace("&", ""))
+        a.setCheckable(spec.checkable)
+        slot = getattr(window, spec.slot)
+        a.triggered.connect(slot if spec.checkable else (lambda _c=False, s=slot: s()))
+        if spec.key in {s.value for s in Shading}:
+            shading_group.addAction(a)
+        window.addAction(a)  # shortcuts work in full screen with the menu bar hidden
+        actions[spec.key] = a
+    menu = menus["File"]
+    for key in ("open", "open_mesh"):
+        menu.addAction(actions[key])
+    window.recent_menu = menu.addMenu("Open &recent")
+    menu.addSeparator()
+    menu.addAction(actions["save"])
+    menu.addAction(actions["export"])
+    menu.addSeparator()
+    menu.addAction(actions["quit"])
+
+    menu = menus["View"]
+    modes = menu.addMenu("&Mode")
+    window.mode_group = QActionGroup(window)
+    for mode in VIEW_MODES.values():
+        a = QAction(mode.label, window, checkable=True)
+        a.setShortcut(QKeySequence(mode.shortcut))
+        a.setToolTip(mode.tip)
+        a.triggered.connect(lambda _c=False, n=mode.name: window.set_view_mode(n))
+        window.mode_group.addAction(a)
+        modes.addAction(a)
+        window.addAction(a)
+        actions[f"mode:{mode.name}"] = a
+    for key in ("reset", "presentation"):
+        menu.addAction(actions[key])
+    menu.addSeparator()
+    for key in ("wireframe", "silhouette", "vertex_normals", "light_handles"):
+        menu.addAction(actions[key])
+    menu.addSeparator()
+    window.panels_menu = menu.addMenu("&Panels")
+
+    for key in ("flat", "gouraud", "phong"):
+        menus["Shading"].addAction(actions[key])
+    menus["Shading"].addSeparator()
+    menus["Shading"].addAction(actions["blinn"])
+    for key in ("shortcuts", "about"):
+        menus["Help"].addAction(actions[key])
+    return actions
+
+
+def shortcut_rows() -> list[tuple[str, str]]:
+    """(keys, what) for the Help dialog: the keyboard table, then the mouse."""
+    rows = [(s.shortcut, s.text.replace("&", "")) for s in ACTIONS if s.shortcut]
+    rows += [(m.shortcut, f"View: {m.label}") for m in VIEW_MODES.values()]
+    return rows + list(MOUSE)

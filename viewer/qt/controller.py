@@ -1,0 +1,253 @@
+"""SceneController: the one place the GUI changes the scene.
+
+Every widget and mouse gesture goes through :meth:`SceneController.apply`
+(a partial dict in the scene schema). A rejected value raises
+:class:`~viewer.scene.SceneError` inside the Scene *before* anything
+changes, so the controller only has to turn the exception into the
+``error`` signal: the previous scene stays exactly as it was.
+
+Opening a file follows the same rule: the new scene is loaded and
+validated completely into a separate object first; only then is its
+configuration swapped into the existing :class:`~viewer.scene.Scene`
+(which keeps the software Renderer and the reference Plotter alive).
+
+Display options (overlays, the reference model) are not part of the scene
+schema; they live in :class:`Display` and emit ``display_changed``.
+
+Render size
+    The viewports own ``render.size``: the primary viewport renders at its
+    own size in device pixels and reports it through :meth:`request_size`,
+    which the frame scheduler applies just before the next frame (so a
+    window resize costs one transform per displayed frame, not per event).
+    Opening a scene keeps the current viewport size; saving a scene writes
+    the size on screen, so a headless ``--screenshot`` of the saved file
+    reproduces the picture in the window.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Signal
+
+from ..render.pipeline import Renderer
+from ..scene import Scene, SceneError, load_scene
+from ..scene.camera import frame_camera
+from ..scene.schema import CameraConfig, NormalsMode, parse_scene
+
+SCENE_SUFFIXES = (".toml",)
+
+
+@dataclass(frozen=True)
+class Display:
+    """What is drawn over the images, and which VTK model the reference shows."""
+
+    wireframe: bool = False
+    silhouette: bool = False
+    vertex_normals: bool = False
+    face_normals: bool = False
+    normal_length: float = 0.12  # fraction of the mesh's bounding radius
+    light_handles: bool = True
+    reference_model: str = "auto"  # "auto" follows render.shading, else a RefModel value
+
+    def to_dict(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+class SceneController(QObject):
+    """The scene, its software renderer, the display options and file I/O.
+
+    Signals
+    -------
+    changed(set)
+        Dotted keys that changed (forwarded from :meth:`Scene.connect`).
+    replaced()
+        Another scene or mesh was opened (title, home camera, path changed).
+    display_changed(str)
+        The name of the display option that changed.
+    light_selected(int)
+        The light that drags and the Lights panel act on.
+    error(str, str)
+        A title and the one-line message of a rejected change or a failed load.
+    """
+
+    changed = Signal(object)
+    replaced = Signal()
+    display_changed = Signal(str)
+    light_selected = Signal(int)
+    error = Signal(str, str)
+
+    def __init__(self, scene: Scene | None = None, path: str | Path | None = None):
+        super().__init__()
+        self.scene = scene if scene is not None else Scene()
+        self.renderer = Renderer(self.scene)
+        self.path: Path | None = Path(path).resolve() if path else None
+        self.home: CameraConfig = self.scene.config.camera
+        self.display = Display()
+        self.selected_light = 0
+        self._pending_size: tuple[int, int] | None = None
+        self.reference_stats: dict | None = None
+        self.scene.connect(self.changed.emit)
+
+    # ------------------------------------------------------------- changes
+    def apply(self, partial: dict, title: str = "Invalid value") -> bool:
+        """``scene.update(partial)``; on a SceneError emit ``error`` and change nothing."""
+        if not partial:
+            return True
+        try:
+            self.scene.update(partial)
+        except SceneError as e:
+            self.error.emit(title, str(e))
+            return False
+        return True
+
+    def set_lights(self, lights: list[dict]) -> bool:
+        """Replace the whole light list (add / remove)."""
+        try:
+            self.scene.set_lights(lights)
+        except SceneError as e:
+            self.error.emit("Invalid lights", str(e))
+            return False
+        self.select_light(min(self.selected_light, len(self.scene.config.lights) - 1))
+        return True
+
+    def select_light(self, index: int) -> None:
+        index = max(0, min(int(index), len(self.scene.config.lights) - 1))
+        if index != self.selected_light:
+            self.selected_light = index
+            self.light_selected.emit(index)
+
+    def set_display(self, **values) -> None:
+        new = replace(self.display, **values)
+        old, self.display = self.display, new
+        for f in fields(Display):
+            if getattr(old, f.name) != getattr(new, f.name):
+                self.display_changed.emit(f.name)
+
+    def reference_model(self) -> str | None:
+        m = self.display.reference_model
+        return None if m == "auto" else m
+
+    def reset_camera(self) -> bool:
+        from ..scene.navigation import reset
+
+        return self.apply(reset(self.home))
+
+    # ---------------------------------------------------------------- size
+    def request_size(self, width: int, height: int) -> None:
+        """The primary viewport's size; applied by :meth:`apply_pending_size`."""
+        self._pending_size = (max(1, int(width)), max(1, int(height)))
+
+    def apply_pending_size(self) -> None:
+        size, self._pending_size = self._pending_size, None
+        if size is not None and tuple(self.scene.config.render.size) != size:
+            self.apply({"render": {"size": list(size)}})
+
+    # ----------------------------------------------------------------- files
+    def open(self, path: str | Path) -> bool:
+        """Open a scene (.toml) or any mesh file; on failure emit ``error`` and keep the scene."""
+        path = Path(path)
+        try:
+            if path.suffix.lower() in SCENE_SUFFIXES:
+                self._open_scene(path)
+            else:
+                self._open_mesh(path)
+        except SceneError as e:
+            self.error.emit(f"Cannot open {path.name}", str(e))
+            return False
+        except (OSError, ValueError, RuntimeError) as e:  # a reader failing in an unforeseen way
+            self.error.emit(f"Cannot open {path.name}", f"{path}: {e}")
+            return False
+        self.replaced.emit()
+        return True
+
+    def _swap(self, config, base_dir) -> None:
+        size = list(self.scene.config.render.size)
+        config = parse_scene({"render": {"size": size}}, base=config)  # the viewport's size
+        self.scene.set_config(config, base_dir)
+        self.home = config.camera
+
+    def _open_scene(self, path: Path) -> None:
+        loaded = load_scene(path)  # validates everything, mesh included, before we touch ours
+        self._swap(loaded.config, loaded.base_dir)
+        self.path = path.resolve()
+
+    def _open_mesh(self, path: Path) -> None:
+        from ..scene.sources import load_mesh
+
+        if not path.exists():
+            raise SceneError(f"{str(path)!r}: no such scene or mesh file")
+        source = str(path.resolve())
+        cfg = self.scene.config
+        normals = cfg.mesh.normals
+        mesh_cfg = replace(cfg.mesh, source=source, normals=NormalsMode.COMPUTED)
+        mesh = load_mesh(mesh_cfg, self.scene.base_dir)
+        if normals is NormalsMode.FILE and mesh.file_normals is not None:
+            mesh_cfg = replace(mesh_cfg, normals=normals)
+        partial = {
+            "mesh": {"source": source, "normals": mesh_cfg.normals.value},
+            "transform": {"scale": [1.0] * 3, "rotate": [0.0] * 3, "translate": [0.0] * 3},
+            "camera": frame_camera(mesh.positions, cfg.camera),
+        }
+        new = parse_scene(partial, base=cfg)
+        self._swap(new, self.scene.base_dir)
+        self.path = None
+
+    def restore(self, data: dict, base_dir, path=None) -> bool:
+        """Reopen a scene saved by the last session (a dict); False, silently, if it fails."""
+        try:
+            probe = Scene(parse_scene(data), base_dir)  # validates, mesh included
+        except SceneError:
+            return False
+        self._swap(probe.config, probe.base_dir)
+        self.path = Path(path) if path and Path(path).exists() else None
+        self.replaced.emit()
+        return True
+
+    def open_source(self, name: str) -> bool:
+        """Switch to a built-in source, keeping every other setting (normals mode if possible)."""
+        from ..scene.sources import ANALYTIC
+
+        mesh = {"source": name}
+        if self.scene.config.mesh.normals is NormalsMode.ANALYTIC and name not in ANALYTIC:
+            mesh["normals"] = "computed"
+        if self.scene.config.mesh.normals is NormalsMode.FILE:
+            mesh["normals"] = "computed"
+        return self.apply({"mesh": mesh}, title=f"Cannot use {name}")
+
+    def scene_toml(self, folder: Path | None = None) -> str:
+        """The scene as TOML; a mesh file inside ``folder`` is written relative to it."""
+        data = self.scene.to_dict()
+        src = data["mesh"]["source"]
+        from ..scene.sources import BUILTINS
+
+        if src not in BUILTINS:
+            mesh_path = Path(src)
+            if not mesh_path.is_absolute():
+                mesh_path = (self.scene.base_dir / mesh_path).resolve()
+            if folder is not None and mesh_path.is_relative_to(folder.resolve()):
+                data["mesh"]["source"] = mesh_path.relative_to(folder.resolve()).as_posix()
+            else:
+                data["mesh"]["source"] = str(mesh_path)
+        from ..scene.scene import dumps_toml
+
+        return dumps_toml(data)
+
+    def save(self, path: str | Path) -> bool:
+        """Write the scene (atomically) so that opening it reproduces this image exactly."""
+        path = Path(path)
+        try:
+            text = self.scene_toml(path.parent)
+            fd, tmp = tempfile.mkstemp(prefix=".scene-", suffix=".toml", dir=path.parent)
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                f.write(text)
+            os.replace(tmp, path)
+        except OSError as e:
+            self.error.emit("Cannot save the scene", f"{path}: {e.strerror or e}")
+            return False
+        self.path = path.resolve()
+        self.replaced.emit()
+        return True

@@ -1,0 +1,137 @@
+"""The difference view: software minus VTK as a signed heat map, with legend and figures.
+
+Left: the live software view (drags stay fluid). Right: the heat map of
+``software - reference`` per pixel (:func:`viewer.analysis.metrics.compare`,
+the channel that differs most, diverging map: red where ours is
+brighter, blue where VTK is), pixels that are background in both drawn
+dark grey, the colour bar, and the figures over the interior (pixels
+away from either silhouette) and the coverage disagreement. The heat map
+is computed with the reference, so it lags a drag and catches up when
+the hand rests; it always compares two images of the same frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QRectF, Qt
+from PySide6.QtGui import QColor, QFont, QPainter
+from PySide6.QtWidgets import QLabel, QSizePolicy, QSplitter, QVBoxLayout, QWidget
+
+from . import theme
+from .viewport import ImageViewport, qimage
+from .views import ViewPage
+
+
+def difference_image(sw: np.ndarray, ref: np.ndarray, sw_mask, background):
+    """(heat map (H, W, 3) uint8, Comparison, Legend) of ``sw - ref``."""
+    from ..analysis.metrics import compare, heatmap, legend
+
+    cmp = compare(sw, ref, mask_a=sw_mask, background=background)
+    vmax = max(1.0, float(np.max(np.abs(cmp.signed))) if cmp.signed.size else 1.0)
+    heat = heatmap(cmp.signed, vmax=vmax, signed=True, mask=cmp.mask_a | cmp.mask_b)
+    return heat, cmp, legend(vmax, True)
+
+
+def figures_text(cmp) -> str:
+    i = cmp.inside
+    psnr = "∞" if np.isinf(i.psnr) else f"{i.psnr:.1f} dB"
+    return (
+        f"<b>Interior</b> ({i.pixels:,} px): max {i.max:g} · mean {i.mean:.3f} · "
+        f"RMSE {i.rmse:.3f} levels · PSNR {psnr}<br>"
+        f"<b>Coverage</b>: {cmp.coverage_mismatch:,} px differ "
+        f"({100 * cmp.coverage_fraction_of_object:.2f}% of the object)"
+    )
+
+
+class LegendBar(QWidget):
+    """The colour bar with its ticks and title."""
+
+    def __init__(self):
+        super().__init__()
+        self.legend = None
+        self._strip = None
+        self.setMinimumHeight(64)
+        self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Fixed)
+
+    def set_legend(self, legend) -> None:
+        self.legend = legend
+        self._strip = (np.ascontiguousarray(legend.strip), None)
+        self._strip = (self._strip[0], qimage(self._strip[0]))
+        self.update()
+
+    def paintEvent(self, _event) -> None:
+        p = QPainter(self)
+        p.fillRect(self.rect(), theme.WINDOW)
+        if self.legend is None:
+            return
+        m = 16
+        bar = QRectF(m, 22, self.width() - 2 * m, 14)
+        p.drawImage(bar, self._strip[1])
+        p.setPen(theme.TEXT)
+        f = QFont(self.font())
+        p.setFont(f)
+        p.drawText(
+            QRectF(m, 0, bar.width(), 20),
+            Qt.AlignLeft | Qt.AlignVCenter,
+            "software − VTK, 8-bit levels (red: ours brighter)",
+        )
+        for t, text in self.legend.ticks:
+            x = bar.left() + t * bar.width()
+            p.drawLine(int(x), int(bar.bottom()), int(x), int(bar.bottom() + 4))
+            p.drawText(QRectF(x - 40, bar.bottom() + 4, 80, 20), Qt.AlignCenter, text)
+
+
+class DifferencePage(ViewPage):
+    def __init__(self, ctx):
+        super().__init__(ctx)
+        lay = QVBoxLayout(self)
+        lay.setContentsMargins(0, 0, 0, 0)
+        split = QSplitter(Qt.Horizontal)
+        split.setChildrenCollapsible(False)
+        split.addWidget(self.software_viewport())
+        right = QWidget()
+        col = QVBoxLayout(right)
+        col.setContentsMargins(0, 0, 0, 0)
+        col.setSpacing(0)
+        self.heat = ImageViewport("Difference · software − VTK")
+        self.heat.placeholder = "Waiting for the VTK reference..."
+        self.heat.add_mouse_handler(ctx.navigation)
+        self._viewports.append(self.heat)
+        col.addWidget(self.heat, 1)
+        self.legend = LegendBar()
+        col.addWidget(self.legend)
+        self.figures = QLabel("")
+        self.figures.setTextFormat(Qt.RichText)
+        self.figures.setWordWrap(True)
+        self.figures.setMargin(10)
+        self.figures.setStyleSheet(f"background: {QColor(theme.WINDOW).name()};")
+        col.addWidget(self.figures)
+        split.addWidget(right)
+        split.setSizes([1, 1])
+        lay.addWidget(split)
+        self.comparison = None
+        self._ref = None
+
+    def render_frame(self):
+        return [self._render_software(self._viewports[0])], True
+
+    def render_deferred(self):
+        from ..reference import reference_renderer
+
+        c = self.controller
+        rr = reference_renderer(c.scene)
+        ref = rr.render(c.reference_model())
+        c.reference_stats = dict(rr.stats)
+        sw = c.renderer.frame.image
+        if sw is None or sw.shape != ref.shape:
+            return
+        mask = c.renderer.frame.raster.gbuffer.mask
+        heat, cmp, leg = difference_image(sw, ref, mask, c.scene.config.render.background)
+        self.comparison = cmp
+        self._ref = ref
+        self.heat.set_image(heat)
+        self.legend.set_legend(leg)
+        self.figures.setText(figures_text(cmp))
+
+    def images(self):
+        return {"software": self._viewports[0].image_array(), "difference": self.heat.image_array()}

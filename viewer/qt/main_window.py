@@ -1,0 +1,352 @@
+"""MainWindow: the view modes in the centre, dock panels, menus, status bar, settings.
+
+The window owns the :class:`~viewer.qt.scheduler.FrameScheduler`; every
+model change, resize and view-mode switch requests a frame from it, and it
+calls back :meth:`MainWindow._render_frame` (the current page's fast
+part) and :meth:`MainWindow._render_deferred` (the reference). Errors from
+the controller arrive as a signal and are shown in a dialog; the scene is
+untouched by then.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+from PySide6.QtWidgets import QApplication, QFileDialog, QMainWindow, QMessageBox, QStackedWidget
+
+from ..assets import ASSETS
+from ..imageio import ExportError, write_png
+from ..scene.schema import Illumination, SceneError, Shading
+from . import theme
+from .actions import build_menus
+from .controller import Display
+from .dialogs import ShortcutsDialog, show_about
+from .export import ExportDialog, render_panel
+from .interaction import LightHandles, NavigationHandler
+from .overlays import FrameOverlays
+from .panels import PANELS, PanelContext
+from .scheduler import FrameScheduler
+from .settings import Settings
+from .statusbar import StatusPanel
+from .views import VIEW_MODES, ViewContext
+
+DEFAULT_MODE = "side-by-side"
+OPEN_FILTER = (
+    "Scenes and meshes (*.toml *.obj *.ply *.stl *.vtk *.vtp *.vtu *.gltf *.glb *.off *.3ds);;"
+    "Scenes (*.toml);;All files (*)"
+)
+
+
+class MainWindow(QMainWindow):
+    def __init__(self, controller, settings: Settings | None = None):
+        super().__init__()
+        self.controller = controller
+        self.settings = settings if settings is not None else Settings()
+        self.setAcceptDrops(True)
+        self.setDockOptions(QMainWindow.AnimatedDocks | QMainWindow.AllowTabbedDocks)
+        self.scheduler = FrameScheduler(self._render_frame, self._render_deferred, self)
+        self.overlays = FrameOverlays(controller)
+        handles = LightHandles(controller, self.scheduler, self.overlays)
+        nav = NavigationHandler(controller, self.scheduler)
+        self.view_context = ViewContext(controller, self.scheduler, nav, self.overlays, handles)
+        self.stack = QStackedWidget()
+        self.setCentralWidget(self.stack)
+        self.pages: dict = {}
+        self.page = None
+        self.mode: str | None = None
+        self.last_stats: list[dict] = []
+        self.status = StatusPanel(self.statusBar(), self.scheduler)
+        self.actions_ = build_menus(self)
+        self._build_panels()
+        controller.changed.connect(self._on_changed)
+        controller.display_changed.connect(self._on_display)
+        controller.replaced.connect(self._on_replaced)
+        controller.error.connect(self.show_error)
+        controller.light_selected.connect(lambda _i: self._repaint())
+        self.resize(1500, 940)
+        self._restore_settings()
+        self._rebuild_recent()
+        self._sync_actions()
+        self._update_title()
+
+    # ------------------------------------------------------------ building
+    def _build_panels(self) -> None:
+        ctx = PanelContext(self.controller, self.scheduler, self)
+        self.panels = []
+        first_in_area: dict = {}
+        for cls in PANELS:
+            panel = cls(ctx)
+            panel.setMinimumWidth(400)
+            self.addDockWidget(cls.area, panel)
+            if cls.area in first_in_area:
+                self.tabifyDockWidget(first_in_area[cls.area], panel)
+            else:
+                first_in_area[cls.area] = panel
+            self.panels_menu.addAction(panel.toggleViewAction())
+            self.panels.append(panel)
+        for panel in first_in_area.values():
+            panel.raise_()
+
+    def panel(self, cls_name: str):
+        return next(p for p in self.panels if type(p).__name__ == cls_name)
+
+    # ----------------------------------------------------------- view modes
+    def set_view_mode(self, name: str) -> None:
+        if name not in VIEW_MODES:
+            name = DEFAULT_MODE
+        page = self.pages.get(name)
+        if page is None:
+            page = VIEW_MODES[name].build(self.view_context)
+            self.pages[name] = page
+            self.stack.addWidget(page)
+        if self.page is not None:
+            self.page.primary().resized.disconnect(self._on_resized)
+        self.page, self.mode = page, name
+        self.stack.setCurrentWidget(page)
+        page.primary().resized.connect(self._on_resized)
+        self.controller.request_size(*page.primary().render_size())
+        self.actions_[f"mode:{name}"].setChecked(True)
+        self.scheduler.request()
+
+    def _on_resized(self, w: int, h: int) -> None:
+        self.controller.request_size(w, h)
+        self.scheduler.request()
+
+    # ------------------------------------------------------------ rendering
+    def _render_frame(self) -> bool:
+        self.controller.apply_pending_size()
+        try:
+            stats, due = self.page.render_frame()
+        except (SceneError, MemoryError, ValueError) as e:
+            self.show_error("Rendering failed", f"{type(e).__name__}: {e}")
+            return False
+        self.last_stats = stats
+        self.status.show_frame(stats)
+        for p in self.panels:
+            p.on_frame(stats[0] if stats else {})
+        return due
+
+    def _render_deferred(self) -> None:
+        try:
+            self.page.render_deferred()
+        except (SceneError, MemoryError, ValueError, RuntimeError) as e:
+            self.show_error("The VTK reference failed", f"{type(e).__name__}: {e}")
+            return
+        self.status.show_reference(getattr(self.controller, "reference_stats", None))
+
+    def _repaint(self) -> None:
+        for vp in self.page.viewports() if self.page else ():
+            vp.update()
+
+    # --------------------------------------------------------- model events
+    def _on_changed(self, changed: set[str]) -> None:
+        self.scheduler.request()
+        if any(k.startswith("render.") or k == "title" for k in changed):
+            self._sync_actions()
+            self._update_title()
+
+    def _on_display(self, name: str) -> None:
+        self._sync_actions()
+        if name == "reference_model":
+            self.scheduler.request()
+        else:
+            self._repaint()
+
+    def _on_replaced(self) -> None:
+        self._update_title()
+        self._sync_actions()
+        self.scheduler.request()
+
+    def _sync_actions(self) -> None:
+        cfg, d = self.controller.scene.config, self.controller.display
+        states = {
+            "flat": cfg.render.shading is Shading.FLAT,
+            "gouraud": cfg.render.shading is Shading.GOURAUD,
+            "phong": cfg.render.shading is Shading.PHONG,
+            "blinn": cfg.render.illumination is Illumination.BLINN_PHONG,
+            "wireframe": d.wireframe,
+            "silhouette": d.silhouette,
+            "vertex_normals": d.vertex_normals,
+            "light_handles": d.light_handles,
+            "presentation": self.isFullScreen(),
+        }
+        for key, on in states.items():
+            a = self.actions_[key]
+            a.blockSignals(True)
+            a.setChecked(on)
+            a.blockSignals(False)
+
+    def _update_title(self) -> None:
+        cfg = self.controller.scene.config
+        name = cfg.title or Path(cfg.mesh.source).name
+        path = self.controller.path
+        self.setWindowTitle(f"Shading Viewer — {name}" + (f"  [{path.name}]" if path else ""))
+
+    # ---------------------------------------------------------- action slots
+    def set_flat(self, on=True):
+        on and self.controller.apply({"render": {"shading": "flat"}})
+
+    def set_gouraud(self, on=True):
+        on and self.controller.apply({"render": {"shading": "gouraud"}})
+
+    def set_phong(self, on=True):
+        on and self.controller.apply({"render": {"shading": "phong"}})
+
+    def toggle_blinn(self, on: bool) -> None:
+        self.controller.apply({"render": {"illumination": "blinn-phong" if on else "phong"}})
+
+    def toggle_wireframe(self, on: bool) -> None:
+        self.controller.set_display(wireframe=on)
+
+    def toggle_silhouette(self, on: bool) -> None:
+        self.controller.set_display(silhouette=on)
+
+    def toggle_vertex_normals(self, on: bool) -> None:
+        self.controller.set_display(vertex_normals=on)
+
+    def toggle_light_handles(self, on: bool) -> None:
+        self.controller.set_display(light_handles=on)
+
+    def reset_camera(self) -> None:
+        self.controller.reset_camera()
+
+    def set_presentation(self, on: bool) -> None:
+        app = QApplication.instance()
+        theme.apply_theme(app, theme.PRESENTATION_SCALE if on else 1.0)
+        self.showFullScreen() if on else self.showNormal()
+        self._sync_actions()
+
+    def show_shortcuts(self) -> None:
+        ShortcutsDialog(self).exec()
+
+    def show_about(self) -> None:
+        show_about(self)
+
+    def show_error(self, title: str, message: str) -> None:
+        QMessageBox.warning(self, title, message)
+
+    # ----------------------------------------------------------------- files
+    def open_path(self, path) -> bool:
+        if not self.controller.open(path):
+            return False
+        self._rebuild_recent(self.settings.add_recent(path))
+        return True
+
+    def open_dialog(self) -> None:
+        start = str(self.controller.path.parent if self.controller.path else ASSETS / "scenes")
+        path, _ = QFileDialog.getOpenFileName(self, "Open a scene or a mesh", start, OPEN_FILTER)
+        if path:
+            self.open_path(path)
+
+    def open_mesh_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(
+            self,
+            "Open a mesh",
+            str(ASSETS / "meshes"),
+            OPEN_FILTER.split(";;", 1)[0] + ";;All files (*)",
+        )
+        if path:
+            self.open_path(path)
+
+    def save_dialog(self) -> None:
+        start = str(self.controller.path or Path.cwd() / "scene.toml")
+        path, _ = QFileDialog.getSaveFileName(self, "Save scene", start, "Scenes (*.toml)")
+        if path:
+            self.save_scene(path if path.lower().endswith(".toml") else path + ".toml")
+
+    def save_scene(self, path) -> bool:
+        if not self.controller.save(path):
+            return False
+        self._rebuild_recent(self.settings.add_recent(path))
+        self.statusBar().showMessage(f"Saved {path}", 4000)
+        return True
+
+    def _rebuild_recent(self, files: list[str] | None = None) -> None:
+        self.recent_menu.clear()
+        for f in files if files is not None else self.settings.recent_files():
+            a = self.recent_menu.addAction(Path(f).name)
+            a.setToolTip(f)
+            a.triggered.connect(lambda _c=False, p=f: self.open_path(p))
+        self.recent_menu.setEnabled(bool(self.recent_menu.actions()))
+
+    def export_folder(self) -> Path:
+        default = ASSETS.parent / "screenshots"
+        return self.settings.export_dir(default if default.is_dir() else Path.cwd())
+
+    def export_dialog(self) -> None:
+        panel = {"difference": "difference", "reference": "reference"}.get(self.mode, "software")
+        if self.mode == "side-by-side":
+            panel = "side-by-side"
+        dlg = ExportDialog(self, self.export_folder(), panel)
+        if dlg.exec():
+            what, scale, path = dlg.choice()
+            self.export(path, scale, what)
+
+    def export(self, path, scale: int = 1, panel: str = "software") -> Path | None:
+        """Write ``panel`` at ``scale`` to ``path`` (PNG); errors go to a dialog."""
+        path = Path(path)
+        self.scheduler.flush()  # export what the scene says, not a frame behind
+        try:
+            img = render_panel(self.controller, panel, int(scale), self)
+            write_png(path, img)
+        except (ExportError, SceneError, MemoryError, ValueError) as e:
+            self.show_error("Export failed", str(e))
+            return None
+        self.settings.set_export_dir(path.parent)
+        self.statusBar().showMessage(f"Exported {path} ({img.shape[1]}x{img.shape[0]})", 5000)
+        return path
+
+    # ------------------------------------------------------------ drag & drop
+    def dragEnterEvent(self, event) -> None:
+        if any(u.isLocalFile() for u in event.mimeData().urls()):
+            event.acceptProposedAction()
+
+    def dropEvent(self, event) -> None:
+        files = [u.toLocalFile() for u in event.mimeData().urls() if u.isLocalFile()]
+        if files:
+            event.acceptProposedAction()
+            self.open_path(files[0])
+
+    # --------------------------------------------------------------- settings
+    def _restore_settings(self) -> None:
+        s = self.settings
+        geometry, state = s.window_state()
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        if state is not None:
+            self.restoreState(state)
+        values = {}
+        for name, default in Display().to_dict().items():
+            v = s.get(f"display/{name}", default, type(default))
+            values[name] = v
+        self.controller.set_display(**values)
+        self.set_view_mode(s.get("view/mode", DEFAULT_MODE, str))
+
+    def restore_last_scene(self) -> bool:
+        """Reopen the scene of the last session (exactly as it was left); False if none."""
+        last = self.settings.last_scene()
+        if last is None:
+            return False
+        text, base_dir, path = last
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError:
+            return False
+        return self.controller.restore(data, base_dir, path or None)
+
+    def save_settings(self) -> None:
+        s = self.settings
+        s.save_window_state(self.saveGeometry(), self.saveState())
+        s.set("view/mode", self.mode)
+        for name, value in self.controller.display.to_dict().items():
+            s.set(f"display/{name}", value)
+        c = self.controller
+        s.save_last_scene(c.scene.to_toml(), str(c.scene.base_dir), str(c.path or ""))
+        s.sync()
+
+    def closeEvent(self, event) -> None:
+        if self.isFullScreen():
+            self.set_presentation(False)
+        self.save_settings()
+        super().closeEvent(event)

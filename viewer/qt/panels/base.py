@@ -1,0 +1,91 @@
+"""The dock-panel registry and the base class every panel derives from.
+
+A panel is a :class:`QDockWidget` built from a :class:`PanelContext`.
+:func:`register_panel` adds a class to :data:`PANELS`; the main window
+makes one instance of each, docks it, and lists it under View > Panels,
+so later tools (the profile plot, the pixel inspector) add a panel with a
+decorator and no edit to the window.
+
+Each panel writes to the scene only through ``controller.apply`` and
+reads it back in :meth:`Panel.sync` with the widgets' signals blocked
+(see :mod:`viewer.qt.widgets`), so an undo of a rejected value, a scene
+opened from disk, or a light dragged in the viewport all show up in the
+controls.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QDockWidget, QScrollArea, QVBoxLayout, QWidget
+
+
+@dataclass
+class PanelContext:
+    controller: object
+    scheduler: object
+    window: object  # the MainWindow: open dialogs, errors
+
+
+PANELS: list[type[Panel]] = []
+
+
+def register_panel(cls: type[Panel]) -> type[Panel]:
+    """Class decorator: add a dock panel to every main window made afterwards."""
+    if cls not in PANELS:
+        PANELS.append(cls)
+        PANELS.sort(key=lambda c: c.order)
+    return cls
+
+
+class Panel(QDockWidget):
+    """A dock with a scrolling body; subclasses fill ``self.body`` and implement ``sync``."""
+
+    title = "Panel"
+    area = Qt.RightDockWidgetArea
+    order = 100  # position among the docks (tabs) of its area
+    #: keys whose change re-syncs this panel (prefixes of the dotted keys); None = any
+    watches: tuple[str, ...] | None = None
+
+    def __init__(self, ctx: PanelContext):
+        super().__init__(self.title)
+        self.ctx = ctx
+        self.controller = ctx.controller
+        self.setObjectName(f"panel-{type(self).__name__}")
+        self.setFeatures(
+            QDockWidget.DockWidgetMovable
+            | QDockWidget.DockWidgetClosable
+            | QDockWidget.DockWidgetFloatable
+        )
+        scroll = QScrollArea()
+        scroll.setWidgetResizable(True)
+        scroll.setFrameShape(QScrollArea.NoFrame)
+        inner = QWidget()
+        self.body = QVBoxLayout(inner)
+        self.body.setContentsMargins(8, 8, 8, 8)
+        self.body.setSpacing(8)
+        scroll.setWidget(inner)
+        self.setWidget(scroll)
+        self.controller.changed.connect(self._on_changed)
+        self.controller.replaced.connect(lambda: self.sync(None))
+
+    def finish(self) -> None:
+        """Call at the end of a subclass's ``__init__``: stretch, then a first sync."""
+        self.body.addStretch(1)
+        self.sync(None)
+
+    def _on_changed(self, changed: set[str]) -> None:
+        if self.watches is None or any(k.startswith(self.watches) for k in changed):
+            self.sync(changed)
+
+    def sync(self, changed: set[str] | None) -> None:
+        """Show the model's values (``changed`` = dotted keys, None = everything)."""
+
+    def on_frame(self, stats: dict) -> None:
+        """Called after each software frame with its ``Renderer.stats`` (optional)."""
+
+    def drag_hooks(self, widget) -> None:
+        """Tell the scheduler while a slider is held (the reference waits)."""
+        widget.pressed.connect(self.ctx.scheduler.begin_interaction)
+        widget.released.connect(self.ctx.scheduler.end_interaction)

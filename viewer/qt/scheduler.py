@@ -1,0 +1,164 @@
+"""Render on demand: at most one software frame per displayed frame, the reference deferred.
+
+Nothing renders while idle. A change calls :meth:`FrameScheduler.request`,
+which arms one single-shot timer; more changes before it fires (a burst of
+slider or mouse events) only set the flag again, so they render once.
+The timer waits out the rest of the frame interval (16 ms) after the last
+frame, so the first event after idle renders at once and a burst renders
+at 60 Hz.
+
+The slow part of a frame (the VTK reference, the difference heat map) is
+*deferred*: it runs from its own timer after the fast frame has been
+painted. While the user interacts (a mouse drag, a slider held down, a
+burst of wheel events) it waits until :data:`SETTLE_MS` after the last
+change, so it never blocks a drag and catches up as soon as the hand
+rests; otherwise it runs right after the software frame.
+
+Both render functions run on the GUI thread: VTK's OpenGL context belongs
+to the thread that made it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from collections.abc import Callable
+
+from PySide6.QtCore import QObject, Qt, QTimer, Signal
+
+FRAME_MS = 16
+SETTLE_MS = 100
+
+
+class FrameScheduler(QObject):
+    """Coalesces render requests.
+
+    Parameters
+    ----------
+    render_frame
+        Renders and shows the fast part; returns True when slow (deferred)
+        work is now due.
+    render_deferred
+        Renders the slow part.
+    """
+
+    frame_done = Signal()
+    deferred_done = Signal()
+
+    def __init__(
+        self,
+        render_frame: Callable[[], bool],
+        render_deferred: Callable[[], None],
+        parent: QObject | None = None,
+    ):
+        super().__init__(parent)
+        self._render_frame = render_frame
+        self._render_deferred = render_deferred
+        self._timer = QTimer(self, singleShot=True, timerType=Qt.PreciseTimer)
+        self._timer.timeout.connect(self._tick)
+        self._deferred = QTimer(self, singleShot=True)
+        self._deferred.timeout.connect(self._tick_deferred)
+        self._in_tick = False
+        self._last_frame = 0.0
+        self._last_change = 0.0
+        self._drags = 0
+        self._deferred_due = False
+        self._touched = False
+        self.frames = 0  # software frames rendered
+        self.deferred_runs = 0  # deferred renders
+        self.frame_times: deque[float] = deque(maxlen=120)
+
+    # ---------------------------------------------------------------- API
+    def request(self) -> None:
+        """Something changed: render the next frame (once, however many calls)."""
+        self._last_change = time.perf_counter()
+        if self._in_tick:
+            return  # the frame being rendered already sees this change
+        if not self._timer.isActive():
+            wait = FRAME_MS - 1e3 * (time.perf_counter() - self._last_frame)
+            self._timer.start(max(0, int(wait)))
+
+    def begin_interaction(self) -> None:
+        """A drag started: hold the deferred work back until it settles."""
+        self._drags += 1
+
+    def end_interaction(self) -> None:
+        self._drags = max(0, self._drags - 1)
+        self._last_change = time.perf_counter()
+        if self._deferred_due and not self._timer.isActive():
+            self._deferred.start(int(self._settle_left_ms()))
+
+    def touch(self) -> None:
+        """A discrete interaction event (a wheel notch): defer the slow work like a drag."""
+        self._last_change = time.perf_counter()
+        self._touched = True
+
+    @property
+    def interacting(self) -> bool:
+        """A drag is held, or a wheel burst is recent."""
+        return self._drags > 0 or self._touched
+
+    def _settle_left_ms(self) -> float:
+        """How long the slow work must still wait (0: it may run now)."""
+        if not self.interacting:
+            return 0.0
+        return max(0.0, SETTLE_MS - 1e3 * (time.perf_counter() - self._last_change))
+
+    @property
+    def pending(self) -> bool:
+        return self._timer.isActive() or self._deferred.isActive()
+
+    def flush_frame(self) -> bool:
+        """Render the pending software frame now (not the deferred work); False if none."""
+        if not self._timer.isActive():
+            return False
+        self._timer.stop()
+        self._tick()
+        return True
+
+    def flush(self) -> None:
+        """Run whatever is pending now, the deferred work included (tests, exports)."""
+        self.flush_frame()
+        if self._deferred.isActive() or self._deferred_due:
+            self._deferred.stop()
+            self._run_deferred()
+
+    def fps(self, window_s: float = 1.0) -> float | None:
+        """Frames per second over the last ``window_s``; None when idle."""
+        now = time.perf_counter()
+        recent = [t for t in self.frame_times if now - t <= window_s]
+        if len(recent) < 2 or now - recent[-1] > 0.5:
+            return None
+        return (len(recent) - 1) / max(recent[-1] - recent[0], 1e-9)
+
+    # ------------------------------------------------------------ internals
+    def _tick(self) -> None:
+        self._in_tick = True
+        try:
+            due = self._render_frame()
+        finally:
+            self._in_tick = False
+        now = time.perf_counter()
+        self._last_frame = now
+        self.frames += 1
+        self.frame_times.append(now)
+        self.frame_done.emit()
+        if due or self._deferred_due:
+            self._deferred_due = True
+            self._deferred.start(int(self._settle_left_ms()))
+
+    def _tick_deferred(self) -> None:
+        if self._timer.isActive():  # a newer frame is coming; it re-arms the slow work
+            return
+        wait = self._settle_left_ms()
+        if wait > 0.0:
+            self._deferred.start(max(1, int(wait + 0.5)))
+            return
+        self._run_deferred()
+
+    def _run_deferred(self) -> None:
+        self._deferred_due = False
+        self._touched = False
+        self._render_deferred()
+        self.deferred_runs += 1
+        self.deferred_done.emit()

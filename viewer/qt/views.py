@@ -1,0 +1,266 @@
+"""View modes: what the central area shows, as a registry of pages.
+
+A :class:`ViewMode` names a page factory; :data:`VIEW_MODES` holds them in
+menu order and :func:`register_view_mode` adds more (the Mach-band
+demonstration and the scan-conversion stepper of later issues plug in
+here). A :class:`ViewPage` owns its viewports and renders in two parts
+that the frame scheduler calls:
+
+``render_frame()``
+    the fast part, once per displayed frame while something changes;
+    returns the software ``Renderer.stats`` of this frame and whether slow
+    work is now due;
+``render_deferred()``
+    the slow part (the VTK reference, the difference heat map), held back
+    while a drag is in progress.
+
+The page's :meth:`~ViewPage.primary` viewport drives ``render.size``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QHBoxLayout, QSplitter, QVBoxLayout, QWidget
+
+from ..scene.schema import Illumination, Projection, Shading
+from .viewport import ImageViewport
+
+
+@dataclass
+class ViewContext:
+    """What a page needs: the controller, the scheduler and the shared gesture handlers."""
+
+    controller: object
+    scheduler: object
+    navigation: object  # NavigationHandler, shared by every scene viewport
+    overlays: object  # FrameOverlays of the controller's renderer
+    handles: object  # LightHandles
+
+
+@dataclass(frozen=True)
+class ViewMode:
+    name: str
+    label: str  # menu text
+    shortcut: str
+    build: Callable[[ViewContext], ViewPage]
+    tip: str = ""
+
+
+VIEW_MODES: dict[str, ViewMode] = {}
+
+
+def register_view_mode(mode: ViewMode) -> ViewMode:
+    """Add (or replace) a view mode; it appears in View > Mode and in the settings."""
+    VIEW_MODES[mode.name] = mode
+    return mode
+
+
+# ------------------------------------------------------------------ labels
+def software_label(cfg, shading: Shading | None = None) -> str:
+    """ "Software · Gouraud · perspective-correct" and friends."""
+    shading = shading or cfg.render.shading
+    parts = ["Software", shading.value.capitalize()]
+    if shading is not Shading.FLAT:
+        if cfg.camera.projection is Projection.PARALLEL:
+            parts.append("parallel")
+        else:
+            parts.append(
+                "perspective-correct" if cfg.render.perspective_correct else "screen-space"
+            )
+    if cfg.render.illumination is Illumination.BLINN_PHONG:
+        parts.append("Blinn-Phong")
+    if cfg.render.cull_backfaces:
+        parts.append("culled")
+    return " · ".join(parts)
+
+
+def reference_label(cfg, model: str | None) -> tuple[str, str]:
+    """The reference panel's label and its caption (what VTK computes, caveats)."""
+    from ..reference.mapping import MAPPING, describe, resolve_model
+
+    m = resolve_model(cfg, model)
+    return f"Reference · {MAPPING[m].label}", describe(m, cfg)
+
+
+# ------------------------------------------------------------------- pages
+class ViewPage(QWidget):
+    """Base page: subclasses build viewports and implement the two render parts."""
+
+    def __init__(self, ctx: ViewContext):
+        super().__init__()
+        self.ctx = ctx
+        self.controller = ctx.controller
+        self._viewports: list[ImageViewport] = []
+
+    def viewports(self) -> list[ImageViewport]:
+        return self._viewports
+
+    def primary(self) -> ImageViewport:
+        return self._viewports[0]
+
+    def render_frame(self) -> tuple[list[dict], bool]:
+        return [], False
+
+    def render_deferred(self) -> None:
+        pass
+
+    def images(self) -> dict[str, object]:
+        """The arrays on show by role ("software", "reference", ...), for export."""
+        return {}
+
+    # ---------------------------------------------------------- builders
+    def software_viewport(self, shading: Shading | None = None) -> ImageViewport:
+        vp = ImageViewport(software_label(self.controller.scene.config, shading))
+        vp.shading = shading
+        vp.add_mouse_handler(self.ctx.navigation)
+        vp.add_mouse_handler(self.ctx.handles)  # asked first: a press on a handle grabs it
+        vp.add_overlay("edges", self.ctx.overlays.draw_edges, z=10)
+        vp.add_overlay("normals", self.ctx.overlays.draw_normals, z=20)
+        vp.add_overlay("lights", self.ctx.handles.draw, z=30)
+        self._viewports.append(vp)
+        return vp
+
+    def reference_viewport(self) -> ImageViewport:
+        vp = ImageViewport("VTK")
+        vp.placeholder = "VTK reference: waiting for the first frame..."
+        vp.add_mouse_handler(self.ctx.navigation)
+        vp.add_overlay("normals", self.ctx.overlays.draw_normals, z=20)
+        self._viewports.append(vp)
+        return vp
+
+    def _render_software(self, vp: ImageViewport) -> dict:
+        r = self.controller.renderer
+        vp.set_image(r.render(vp.shading))
+        vp.set_label(software_label(self.controller.scene.config, vp.shading))
+        return dict(r.stats)
+
+    def _render_reference(self, vp: ImageViewport):
+        from ..reference import reference_renderer
+
+        c = self.controller
+        rr = reference_renderer(c.scene)
+        img = rr.render(c.reference_model())
+        label, caption = reference_label(c.scene.config, c.reference_model())
+        vp.set_image(img)
+        vp.set_label(label, caption)
+        c.reference_stats = dict(rr.stats)
+        return img
+
+
+class SoftwarePage(ViewPage):
+    def __init__(self, ctx):
+        super().__init__(ctx)
+        lay = QVBoxLayout(self)
+        lay.setContentsMargins(0, 0, 0, 0)
+        lay.addWidget(self.software_viewport())
+
+    def render_frame(self):
+        return [self._render_software(self.primary())], False
+
+    def images(self):
+        return {"software": self.primary().image_array()}
+
+
+class ReferencePage(ViewPage):
+    def __init__(self, ctx):
+        super().__init__(ctx)
+        lay = QVBoxLayout(self)
+        lay.setContentsMargins(0, 0, 0, 0)
+        lay.addWidget(self.reference_viewport())
+
+    def render_frame(self):
+        d = self.controller.display
+        stats = []
+        if d.vertex_normals or d.face_normals:  # the overlay needs the view geometry
+            self.controller.renderer.render()
+            stats.append(dict(self.controller.renderer.stats))
+        self.primary().update()
+        return stats, True
+
+    def render_deferred(self):
+        self._render_reference(self.primary())
+
+    def images(self):
+        return {"reference": self.primary().image_array()}
+
+
+class SideBySidePage(ViewPage):
+    def __init__(self, ctx):
+        super().__init__(ctx)
+        lay = QHBoxLayout(self)
+        lay.setContentsMargins(0, 0, 0, 0)
+        self.splitter = QSplitter(Qt.Horizontal)
+        self.splitter.setChildrenCollapsible(False)
+        self.splitter.addWidget(self.software_viewport())
+        self.splitter.addWidget(self.reference_viewport())
+        self.splitter.setSizes([1, 1])
+        lay.addWidget(self.splitter)
+
+    def render_frame(self):
+        stats = self._render_software(self._viewports[0])
+        self._viewports[1].update()  # its normals overlay follows the new frame
+        return [stats], True
+
+    def render_deferred(self):
+        self._render_reference(self._viewports[1])
+
+    def images(self):
+        return {
+            "software": self._viewports[0].image_array(),
+            "reference": self._viewports[1].image_array(),
+        }
+
+
+class TriptychPage(ViewPage):
+    """Flat, Gouraud and Phong at once, shaded from the same G-buffer."""
+
+    def __init__(self, ctx):
+        super().__init__(ctx)
+        lay = QHBoxLayout(self)
+        lay.setContentsMargins(0, 0, 0, 0)
+        lay.setSpacing(3)
+        for s in (Shading.FLAT, Shading.GOURAUD, Shading.PHONG):
+            lay.addWidget(self.software_viewport(s), 1)
+
+    def render_frame(self):
+        return [self._render_software(vp) for vp in self._viewports], False
+
+    def images(self):
+        return {f"software-{vp.shading.value}": vp.image_array() for vp in self._viewports}
+
+
+def _register_builtin_modes() -> None:
+    from .difference import DifferencePage
+
+    for mode in (
+        ViewMode(
+            "side-by-side",
+            "Side by side",
+            "Ctrl+1",
+            SideBySidePage,
+            "Software renderer and VTK reference, one shared camera",
+        ),
+        ViewMode("software", "Software only", "Ctrl+2", SoftwarePage, "The software renderer"),
+        ViewMode("reference", "Reference only", "Ctrl+3", ReferencePage, "The VTK reference"),
+        ViewMode(
+            "difference",
+            "Difference heat map",
+            "Ctrl+4",
+            DifferencePage,
+            "Software minus VTK, per pixel, with error figures",
+        ),
+        ViewMode(
+            "triptych",
+            "Flat · Gouraud · Phong",
+            "Ctrl+5",
+            TriptychPage,
+            "The three shading models from one G-buffer",
+        ),
+    ):
+        register_view_mode(mode)
+
+
+_register_builtin_modes()
