@@ -23,12 +23,8 @@ def _strict_floats():
 
 
 @pytest.fixture
-def make_scene(monkeypatch):
-    """Scene(dict); skips mesh loading when viewer.scene.sources is not written yet."""
-    try:
-        import viewer.scene.sources  # noqa: F401
-    except ImportError:
-        monkeypatch.setattr(Scene, "_check_mesh", lambda self, config: None)
+def make_scene():
+    """Scene(dict) at the test's small size."""
 
     def make(**sections) -> Scene:
         sections.setdefault("render", {"size": [W, H]})

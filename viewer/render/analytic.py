@@ -49,14 +49,9 @@ import numpy as np
 from numba import njit, prange
 
 from ..scene.schema import Projection, SceneError
+from ..scene.sources import TORUS_R, TORUS_r  # one definition: mesh and ideal cannot drift
 from .illumination import shade, to_8bit, view_lights
 from .transform import camera_basis, model_matrix, normalize, to_view
-
-# The built-in torus. viewer.scene.sources did not exist when this was
-# written; if it comes to define TORUS_R / TORUS_r, import them from there so
-# mesh and ground truth cannot drift apart.
-TORUS_R = 1.0  # ring radius: distance from the y axis to the tube's centre circle
-TORUS_r = 0.4  # tube radius
 
 SPHERE, TORUS, PLANE, CYLINDER = 0, 1, 2, 3
 SOURCES = {"sphere": SPHERE, "torus": TORUS, "plane": PLANE, "cylinder": CYLINDER}
