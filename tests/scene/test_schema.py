@@ -57,6 +57,13 @@ def test_defaults_match_the_contract():
         ({"camera": {"position": [0, 0]}}, "camera.position"),
         ({"camera": {"position": "far"}}, "camera.position"),
         ({"renderer": {}}, "renderer"),
+        ({"view": {"mode": "quad"}}, "view.mode"),
+        ({"view": {"overlays": ["sparkles"]}}, "view.overlays"),
+        ({"view": {"overlays": "wireframe"}}, "view.overlays"),
+        ({"view": {"profile": [0.1, 0.2, 1.5, 0.2]}}, "view.profile"),
+        ({"view": {"profile": [0.1, 0.2]}}, "view.profile"),
+        ({"view": {"normals_length": -1}}, "view.normals_length"),
+        ({"view": {"reference_model": "raytraced"}}, "view.reference_model"),
     ],
 )
 def test_every_rejection_names_its_key(data, key):
@@ -111,6 +118,7 @@ def test_toml_round_trip(tmp_path):
             "mesh": {"source": "torus", "resolution": 24, "crease_angle": 60.0},
             "lights": [{}, {"kind": "point", "position": [0, 3, 1], "follow_camera": True}],
             "render": {"shading": "gouraud", "size": [320, 200], "illumination": "blinn-phong"},
+            "view": {"mode": "triptych", "overlays": ["wireframe"], "profile": [0, 0.5, 1, 0.5]},
         }
     )
     path = tmp_path / "s.toml"

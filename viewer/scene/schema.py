@@ -80,6 +80,37 @@ class NormalMatrix(Choice):
     MODEL = "model"
 
 
+class ViewMode(Choice):
+    """What the app's central area shows (the app's choice; the renderers ignore it)."""
+
+    SIDE_BY_SIDE = "side-by-side"
+    SOFTWARE = "software"
+    REFERENCE = "reference"
+    DIFF = "diff"
+    TRIPTYCH = "triptych"
+
+
+class ReferenceChoice(Choice):
+    """Which VTK rendering the reference panel shows; "auto" follows render.shading."""
+
+    AUTO = "auto"
+    PHONG = "phong"
+    FLAT = "flat"
+    VTK_GOURAUD = "vtk-gouraud"
+    TRUE_GOURAUD = "true-gouraud"
+
+
+OVERLAYS = (
+    "wireframe",
+    "silhouette",
+    "vertex-normals",
+    "face-normals",
+    "lights",
+    "slope-breaks",
+    "clip-vertices",
+    "halfway",
+)
+
 Vec3 = tuple[float, float, float]
 
 MAX_SIZE = 16384
@@ -146,6 +177,21 @@ class RenderConfig:
 
 
 @dataclass(frozen=True)
+class ViewConfig:
+    """How the app presents the scene: view mode, overlays, a placed profile line.
+
+    ``profile`` is empty, or [x0, y0, x1, y1] in viewport fractions (0..1,
+    y down), so a lesson can open with the profile tool already placed.
+    """
+
+    mode: ViewMode = ViewMode.SIDE_BY_SIDE
+    reference_model: ReferenceChoice = ReferenceChoice.AUTO
+    overlays: tuple[str, ...] = ()
+    profile: tuple[float, ...] = ()
+    normals_length: float = 0.1
+
+
+@dataclass(frozen=True)
 class SceneConfig:
     title: str = ""
     description: str = ""
@@ -155,6 +201,7 @@ class SceneConfig:
     lights: tuple[LightConfig, ...] = (LightConfig(),)
     material: MaterialConfig = MaterialConfig()
     render: RenderConfig = RenderConfig()
+    view: ViewConfig = ViewConfig()
 
 
 SECTIONS = {
@@ -163,6 +210,7 @@ SECTIONS = {
     "camera": CameraConfig,
     "material": MaterialConfig,
     "render": RenderConfig,
+    "view": ViewConfig,
 }
 
 
@@ -233,6 +281,20 @@ def _parse_field(section: str, name: str, default: Any, value: Any) -> Any:
     if isinstance(default, str):
         return _string(key, value)
     if isinstance(default, tuple):
+        if name == "overlays":
+            if isinstance(value, str) or not isinstance(value, list | tuple):
+                raise SceneError(f"{key} = {value!r}: must be a list of overlay names")
+            for v in value:
+                if v not in OVERLAYS:
+                    allowed = ", ".join(repr(o) for o in OVERLAYS)
+                    raise SceneError(f"{key} = {value!r}: {v!r} is not one of {allowed}")
+            return tuple(dict.fromkeys(value))
+        if name == "profile":
+            if isinstance(value, list | tuple) and len(value) == 0:
+                return ()
+            v = _vector(key, value, 4)
+            _require(all(0.0 <= x <= 1.0 for x in v), key, value, "fractions must be in [0, 1]")
+            return v
         if name == "size":
             v = _vector(key, value, 2)
             w, h = (_integer(f"{key}[{i}]", x) for i, x in enumerate(v))
@@ -340,6 +402,8 @@ def _check_section(section: str, obj: Any) -> None:
                 "must differ from the light's position (a directional light needs a direction)",
             )
         _nonneg(f"{section}.intensity", obj.intensity)
+    elif isinstance(obj, ViewConfig):
+        _nonneg(f"{section}.normals_length", obj.normals_length)
     elif isinstance(obj, MaterialConfig):
         for name in ("ambient", "diffuse", "specular", "shininess"):
             _nonneg(f"{section}.{name}", getattr(obj, name))
