@@ -33,7 +33,7 @@ from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend
 from .illumination import ViewLights, view_lights
 from .phong import shade_phong
-from .raster import GBuffer, rasterize
+from .raster import GBuffer, marks, rasterize
 from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_colors, shade_points
 from .transform import normalize
 from .vertex import transform_vertices
@@ -75,7 +75,14 @@ class Raster:
         # the per-pixel Phong kernel computes in float32, as a GPU does
         self.P32 = np.ascontiguousarray(self.P, dtype=np.float32)
         self.N32 = np.ascontiguousarray(self.N, dtype=np.float32)
-        self.inv_w32 = np.ascontiguousarray(self.inv_w, dtype=np.float32)
+        # 1/w only weighs one triangle's corners against each other (the weights are
+        # renormalised), so any common factor will do: in units of the largest 1/w
+        # that is drawn it lies in (0, 1] and fits float32 at any scene scale, and a
+        # vertex that is never drawn, (almost) in the eye plane, cannot overflow it
+        drawn = self.inv_w[self.clipped.triangles]
+        top = float(drawn.max()) if drawn.size else 0.0
+        rel = np.minimum(self.inv_w / top, 1.0) if top > 0.0 else np.zeros_like(self.inv_w)
+        self.inv_w32 = np.ascontiguousarray(rel, dtype=np.float32)
 
 
 @dataclass
@@ -200,8 +207,8 @@ class Renderer:
         sy = (1.0 - clip[:, 1] * inv_w) * (0.5 * h)
         key = P[:, 2] if v.parallel else inv_w
         gb = rasterize(np.stack([sx, sy], axis=1), key, cl.triangles, w, h, self.count_writes)
-        counts = np.bincount(gb.tri[gb.tri >= 0], minlength=cl.triangles.shape[0])
-        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, counts > 0)
+        visible = marks(gb.tri.ravel(), cl.triangles.shape[0])
+        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, visible)
         self.frame.raster = ras
 
     def _run_shade(self, shading) -> None:
@@ -222,7 +229,7 @@ class Renderer:
         if shading is Shading.FLAT:
             # one evaluation per visible original triangle: centroid and face normal
             src = ras.clipped.source
-            orig = np.unique(src[ras.visible])
+            orig = np.flatnonzero(marks(src[ras.visible], v.front.shape[0]))
             colors = np.zeros((v.front.shape[0], 3), np.float32)
             if orig.size:
                 colors[orig], n = shade_points(
@@ -240,7 +247,7 @@ class Renderer:
             vc_back = np.zeros((k, 3), np.float32)
             for facing, out in ((True, vc_front), (False, vc_back)):
                 sel = ras.visible & (ras.front == facing)
-                ids = np.unique(tris[sel])
+                ids = np.flatnonzero(marks(tris[sel].ravel(), k))
                 if ids.size:
                     flip = np.full(ids.size, not facing)
                     out[ids], n = shade_points(ras.P[ids], ras.N[ids], flip, *args)

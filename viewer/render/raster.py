@@ -257,6 +257,20 @@ def _snap(xy):
     return X, Y
 
 
+@nb.njit(cache=True)
+def marks(ids, n):
+    """(n,) bool: which of 0..n-1 occur in ``ids`` (negative ids are skipped).
+
+    The G-buffer's triangle ids say which triangles are visible, and their
+    corners which vertices Gouraud must light; a linear pass, not a sort.
+    """
+    out = np.zeros(n, np.bool_)
+    for i in ids:
+        if i >= 0:
+            out[i] = True
+    return out
+
+
 def rasterize(
     screen_xy: np.ndarray,
     key: np.ndarray,
