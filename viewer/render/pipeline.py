@@ -32,6 +32,7 @@ from ..scene.schema import Illumination, Projection, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend
 from .illumination import ViewLights, view_lights
+from .memory import keep_freed_buffers
 from .phong import shade_phong
 from .raster import GBuffer, marks, rasterize
 from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_colors, shade_points
@@ -39,6 +40,8 @@ from .transform import normalize
 from .vertex import transform_vertices
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
+
+keep_freed_buffers()  # frame buffers are reused pages, not fresh ones (see memory.py)
 
 
 def _readonly(*arrays: np.ndarray) -> None:

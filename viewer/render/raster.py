@@ -68,6 +68,18 @@ def _ceil_div(a, b):
     return -((-a) // b)
 
 
+@nb.njit(cache=True, inline="always")
+def _clip_span(e, a, c0, lo, hi):
+    """Narrow [lo, hi] to the columns c where e + a (c - c0) >= 0 (exact integers)."""
+    if a > 0:
+        return max(lo, c0 + _ceil_div(-e, a)), hi
+    if a < 0:
+        return lo, min(hi, c0 + e // (-a))
+    if e < 0:
+        return lo, lo - 1
+    return lo, hi
+
+
 @nb.njit(cache=True, parallel=True)
 def _setup(X, Y, tris, width, height):
     """Per-triangle constants: oriented corners, area, bounding box, edge steps, fill bias."""
@@ -164,7 +176,6 @@ def _raster(X, Y, key, tris, width, height, count_writes):
         depth[br0 : br1 + 1] = -np.inf
         b1_buf[br0 : br1 + 1] = 0.0
         b2_buf[br0 : br1 + 1] = 0.0
-        e = np.empty(3, np.int64)
         for j in range(start[band], start[band + 1]):
             i = ids[j]
             c0, c1 = box[i, 0], box[i, 1]
@@ -174,15 +185,23 @@ def _raster(X, Y, key, tris, width, height, count_writes):
             swapped = o[1] == 2
             inv_area = 1.0 / float(area[i])
             k0, k1, k2 = key[vid0], key[vid1], key[vid2]
+            # the triangle's constants in scalars (registers), not small arrays
+            a0, a1, a2 = ea[i, 0], ea[i, 1], ea[i, 2]
+            s0, s1, s2 = eb[i, 0], eb[i, 1], eb[i, 2]
             # edge functions at the centre of pixel (c0, r0), stepped down to the band
-            for k in range(3):
-                e[k] = e0[i, k] + eb[i, k] * (r0 - box[i, 2])
+            dr = r0 - box[i, 2]
+            e0_, e1_, e2_ = e0[i, 0] + s0 * dr, e0[i, 1] + s1 * dr, e0[i, 2] + s2 * dr
+            # per column: depth and the weights of the triangle's own corners 1 and 2
+            dz = (a0 * k0 + a1 * k1 + a2 * k2) * inv_area
+            d1 = (a2 if swapped else a1) * inv_area
+            d2 = (a1 if swapped else a2) * inv_area
+            narrow = c1 - c0 < NARROW
             for r in range(r0, r1 + 1):
-                # the exact covered span of this row: e_k + ea_k * (c - c0) >= 0 for all k
-                if c1 - c0 < NARROW:
+                # the exact covered span of this row: e_k + a_k * (c - c0) >= 0 for all k
+                if narrow:
                     # narrow box: step the edge functions across it (no division)
                     lo, hi = c1 + 1, c1
-                    t0, t1, t2 = e[0], e[1], e[2]
+                    t0, t1, t2 = e0_, e1_, e2_
                     for c in range(c0, c1 + 1):
                         if (t0 | t1 | t2) >= 0:  # all three signs non-negative
                             if lo > c1:
@@ -190,34 +209,24 @@ def _raster(X, Y, key, tris, width, height, count_writes):
                             hi = c
                         elif lo <= c1:
                             break  # a row of a triangle is one span: it has ended
-                        t0 += ea[i, 0]
-                        t1 += ea[i, 1]
-                        t2 += ea[i, 2]
+                        t0 += a0
+                        t1 += a1
+                        t2 += a2
                 else:
                     # wide box: solve each edge inequality for its end of the span
                     lo, hi = c0, c1
-                    for k in range(3):
-                        a = ea[i, k]
-                        if a > 0:
-                            lo = max(lo, c0 + _ceil_div(-e[k], a))
-                        elif a < 0:
-                            hi = min(hi, c0 + e[k] // (-a))
-                        elif e[k] < 0:
-                            hi = lo - 1
+                    lo, hi = _clip_span(e0_, a0, c0, lo, hi)
+                    lo, hi = _clip_span(e1_, a1, c0, lo, hi)
+                    lo, hi = _clip_span(e2_, a2, c0, lo, hi)
                 if lo <= hi:
-                    # Exact weights at the span start, from the true (unbiased) edge
-                    # values; along the span they are affine, so they and the depth
-                    # step by constant increments.
-                    w0 = e[0] - bias[i, 0] + ea[i, 0] * (lo - c0)
-                    w1 = e[1] - bias[i, 1] + ea[i, 1] * (lo - c0)
-                    w2 = e[2] - bias[i, 2] + ea[i, 2] * (lo - c0)
-                    l0, l1, l2 = w0 * inv_area, w1 * inv_area, w2 * inv_area
+                    # exact weights at the span start, from the true (unbiased) edge
+                    # values; along the span they are affine and step by constants
+                    l0 = (e0_ - bias[i, 0] + a0 * (lo - c0)) * inv_area
+                    l1 = (e1_ - bias[i, 1] + a1 * (lo - c0)) * inv_area
+                    l2 = (e2_ - bias[i, 2] + a2 * (lo - c0)) * inv_area
                     z = l0 * k0 + l1 * k1 + l2 * k2
-                    if swapped:  # the weights of the triangle's own corners 1 and 2
+                    if swapped:
                         l1, l2 = l2, l1
-                    dz = (ea[i, 0] * k0 + ea[i, 1] * k1 + ea[i, 2] * k2) * inv_area
-                    d1 = ea[i, 2 if swapped else 1] * inv_area
-                    d2 = ea[i, 1 if swapped else 2] * inv_area
                     drow, trow, b1row, b2row = depth[r], tri_buf[r], b1_buf[r], b2_buf[r]
                     for c in range(lo, hi + 1):
                         if count_writes:
@@ -230,8 +239,9 @@ def _raster(X, Y, key, tris, width, height, count_writes):
                         z += dz
                         l1 += d1
                         l2 += d2
-                for k in range(3):
-                    e[k] += eb[i, k]
+                e0_ += s0
+                e1_ += s1
+                e2_ += s2
     return tri_buf, b1_buf, b2_buf, depth, writes
 
 
