@@ -208,7 +208,13 @@ class Renderer:
         inv_w = np.divide(1.0, w_, out=np.zeros_like(w_), where=w_ > 0.0)
         sx = (clip[:, 0] * inv_w + 1.0) * (0.5 * w)
         sy = (1.0 - clip[:, 1] * inv_w) * (0.5 * h)
+        # the G-buffer keeps depth in float32: in units of the largest drawn key it lies
+        # in [-1, 1] at any scene scale (1/w of a scene 1e-40 across, or the view z of
+        # one 1e40 wide, leaves float32's range and ties every pixel)
         key = P[:, 2] if v.parallel else inv_w
+        top = float(np.abs(key[cl.triangles]).max()) if cl.triangles.size else 0.0
+        if top > 0.0:
+            key = key / top
         gb = rasterize(np.stack([sx, sy], axis=1), key, cl.triangles, w, h, self.count_writes)
         visible = marks(gb.tri.ravel(), cl.triangles.shape[0])
         ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, visible)
