@@ -65,3 +65,6 @@ def make_window(qtbot, errors, settings_path):
     for w in made:
         w.scheduler._timer.stop()
         w.scheduler._deferred.stop()
+        w.close()
+        w.deleteLater()
+    made.clear()

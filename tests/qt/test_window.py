@@ -60,7 +60,7 @@ def test_every_view_mode_renders(make_window, mode):
         assert len(np.unique(flat.reshape(-1, 3), axis=0)) < len(
             np.unique(phong.reshape(-1, 3), axis=0)
         )
-    if mode == "difference":
+    if mode == "diff":
         cmp = w.page.comparison
         assert cmp is not None and cmp.inside.max <= 2
         assert "RMSE" in w.page.figures.text()

@@ -11,13 +11,19 @@ from . import theme
 
 
 def create_application(argv: list[str] | None = None) -> QApplication:
-    """The QApplication (made once), themed."""
+    """The QApplication (made once), themed once.
+
+    Theming again would re-polish every live widget (a stylesheet change
+    walks them all), so it happens only the first time.
+    """
     app = QApplication.instance()
     if app is None:
         app = QApplication(argv if argv is not None else sys.argv[:1])
-    app.setApplicationName("Shading Viewer")
-    app.setOrganizationName("shading-viewer")
-    theme.apply_theme(app)
+    if not app.property("shading_viewer_themed"):
+        app.setApplicationName("Shading Viewer")
+        app.setOrganizationName("shading-viewer")
+        theme.apply_theme(app)
+        app.setProperty("shading_viewer_themed", True)
     return app
 
 

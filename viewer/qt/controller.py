@@ -11,8 +11,12 @@ validated completely into a separate object first; only then is its
 configuration swapped into the existing :class:`~viewer.scene.Scene`
 (which keeps the software Renderer and the reference Plotter alive).
 
-Display options (overlays, the reference model) are not part of the scene
-schema; they live in :class:`Display` and emit ``display_changed``.
+Display options live in the scene's ``[view]`` section (view mode,
+overlays, the reference model, the normals' length), so a lesson can open
+with them set and Save stores them; :class:`Display` is the app's typed
+view of that section (plus ``light_handles``, an app preference that is
+not part of a scene). A change of only ``view.*`` keys re-renders
+nothing: it repaints the overlays, or switches the page.
 
 Render size
     The viewports own ``render.size``: the primary viewport renders at its
@@ -39,6 +43,13 @@ from ..scene.camera import frame_camera
 from ..scene.schema import CameraConfig, NormalsMode, parse_scene
 
 SCENE_SUFFIXES = (".toml",)
+#: Display attributes stored as names in ``view.overlays``.
+OVERLAY_NAMES = {
+    "wireframe": "wireframe",
+    "silhouette": "silhouette",
+    "vertex_normals": "vertex-normals",
+    "face_normals": "face-normals",
+}
 
 
 @dataclass(frozen=True)
@@ -49,9 +60,16 @@ class Display:
     silhouette: bool = False
     vertex_normals: bool = False
     face_normals: bool = False
-    normal_length: float = 0.12  # fraction of the mesh's bounding radius
-    light_handles: bool = True
+    normal_length: float = 0.1  # fraction of the mesh's bounding radius
+    light_handles: bool = True  # an app preference, not stored in the scene
     reference_model: str = "auto"  # "auto" follows render.shading, else a RefModel value
+
+    @classmethod
+    def of(cls, view, light_handles: bool = True) -> Display:
+        """The display options of a scene's ``view`` section."""
+        flags = {attr: name in view.overlays for attr, name in OVERLAY_NAMES.items()}
+        return cls(**flags, normal_length=view.normals_length, light_handles=light_handles,
+                   reference_model=view.reference_model.value)  # fmt: skip
 
     def to_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -86,11 +104,30 @@ class SceneController(QObject):
         self.renderer = Renderer(self.scene)
         self.path: Path | None = Path(path).resolve() if path else None
         self.home: CameraConfig = self.scene.config.camera
-        self.display = Display()
         self.selected_light = 0
+        self._light_handles = True
+        self._display = Display.of(self.scene.config.view)
         self._pending_size: tuple[int, int] | None = None
         self.reference_stats: dict | None = None
-        self.scene.connect(self.changed.emit)
+        #: bumped by every change the VTK reference can see (not by view.* keys)
+        self.reference_version = 0
+        self.scene.connect(self._on_scene)
+
+    def _on_scene(self, changed: set[str]) -> None:
+        if any(not k.startswith("view.") or k == "view.reference_model" for k in changed):
+            self.reference_version += 1
+        self.changed.emit(changed)
+        self._emit_display()
+
+    def _emit_display(self) -> None:
+        old, self._display = self._display, Display.of(self.scene.config.view, self._light_handles)
+        for f in fields(Display):
+            if getattr(old, f.name) != getattr(self._display, f.name):
+                self.display_changed.emit(f.name)
+
+    @property
+    def display(self) -> Display:
+        return self._display
 
     # ------------------------------------------------------------- changes
     def apply(self, partial: dict, title: str = "Invalid value") -> bool:
@@ -121,11 +158,28 @@ class SceneController(QObject):
             self.light_selected.emit(index)
 
     def set_display(self, **values) -> None:
-        new = replace(self.display, **values)
-        old, self.display = self.display, new
-        for f in fields(Display):
-            if getattr(old, f.name) != getattr(new, f.name):
-                self.display_changed.emit(f.name)
+        """Change display options: written to the scene's ``view`` section (undoable, saved)."""
+        new = replace(self._display, **values)
+        if new.light_handles != self._light_handles:
+            self._light_handles = new.light_handles
+            self._emit_display()
+        view = self.scene.config.view
+        overlays = list(view.overlays)  # keeps overlays other tools own, in order
+        for attr, name in OVERLAY_NAMES.items():
+            on = getattr(new, attr)
+            if on and name not in overlays:
+                overlays.append(name)
+            elif not on and name in overlays:
+                overlays.remove(name)
+        partial = {}
+        if tuple(overlays) != view.overlays:
+            partial["overlays"] = overlays
+        if new.normal_length != view.normals_length:
+            partial["normals_length"] = float(new.normal_length)
+        if new.reference_model != view.reference_model.value:
+            partial["reference_model"] = new.reference_model
+        if partial:
+            self.apply({"view": partial})
 
     def reference_model(self) -> str | None:
         m = self.display.reference_model

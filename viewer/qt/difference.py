@@ -119,6 +119,9 @@ class DifferencePage(ViewPage):
         from ..reference import reference_renderer
 
         c = self.controller
+        if not self.reference_stale() and self.heat.image_array() is not None:
+            return
+        self._ref_version = c.reference_version
         rr = reference_renderer(c.scene)
         ref = rr.render(c.reference_model())
         c.reference_stats = dict(rr.stats)

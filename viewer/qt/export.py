@@ -35,7 +35,7 @@ EXPORT_PANELS = (
     ("software", "Software view"),
     ("reference", "VTK reference"),
     ("side-by-side", "Software and reference side by side"),
-    ("difference", "Difference heat map with legend"),
+    ("diff", "Difference heat map with legend"),
     ("window", "The whole window"),
 )
 SCALES = (1, 2, 4)
@@ -90,7 +90,7 @@ def render_panel(controller, panel: str, scale: int = 1, window=None) -> np.ndar
                 caption(ref, reference_label(cfg, model)[0], scale),
             ]
         )
-    if panel == "difference":
+    if panel == "diff":
         from .difference import difference_image
 
         heat, cmp, leg = difference_image(sw, ref, None, cfg.render.background)

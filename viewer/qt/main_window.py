@@ -18,9 +18,9 @@ from PySide6.QtWidgets import QApplication, QFileDialog, QMainWindow, QMessageBo
 from ..assets import ASSETS
 from ..imageio import ExportError, write_png
 from ..scene.schema import Illumination, SceneError, Shading
+from ..scene.schema import ViewMode as SchemaViewMode
 from . import theme
 from .actions import build_menus
-from .controller import Display
 from .dialogs import ShortcutsDialog, show_about
 from .export import ExportDialog, render_panel
 from .interaction import LightHandles, NavigationHandler
@@ -32,6 +32,7 @@ from .statusbar import StatusPanel
 from .views import VIEW_MODES, ViewContext
 
 DEFAULT_MODE = "side-by-side"
+SCHEMA_MODES = {m.value for m in SchemaViewMode}
 OPEN_FILTER = (
     "Scenes and meshes (*.toml *.obj *.ply *.stl *.vtk *.vtp *.vtu *.gltf *.glb *.off *.3ds);;"
     "Scenes (*.toml);;All files (*)"
@@ -93,8 +94,18 @@ class MainWindow(QMainWindow):
 
     # ----------------------------------------------------------- view modes
     def set_view_mode(self, name: str) -> None:
+        """Show view mode ``name``; a mode the schema knows is stored in ``view.mode``."""
         if name not in VIEW_MODES:
             name = DEFAULT_MODE
+        if name in SCHEMA_MODES and self.controller.scene.config.view.mode.value != name:
+            self.controller.apply({"view": {"mode": name}})  # -> _on_changed -> _show_mode
+        self._show_mode(name)
+
+    def _show_mode(self, name: str) -> None:
+        if name not in VIEW_MODES:
+            name = DEFAULT_MODE
+        if name == self.mode:
+            return
         page = self.pages.get(name)
         if page is None:
             page = VIEW_MODES[name].build(self.view_context)
@@ -141,7 +152,10 @@ class MainWindow(QMainWindow):
 
     # --------------------------------------------------------- model events
     def _on_changed(self, changed: set[str]) -> None:
-        self.scheduler.request()
+        if "view.mode" in changed:
+            self._show_mode(self.controller.scene.config.view.mode.value)
+        if any(not k.startswith("view.") for k in changed):
+            self.scheduler.request()  # view.* alone changes no rendered pixel
         if any(k.startswith("render.") or k == "title" for k in changed):
             self._sync_actions()
             self._update_title()
@@ -154,6 +168,7 @@ class MainWindow(QMainWindow):
             self._repaint()
 
     def _on_replaced(self) -> None:
+        self._show_mode(self.controller.scene.config.view.mode.value)
         self._update_title()
         self._sync_actions()
         self.scheduler.request()
@@ -275,7 +290,7 @@ class MainWindow(QMainWindow):
         return self.settings.export_dir(default if default.is_dir() else Path.cwd())
 
     def export_dialog(self) -> None:
-        panel = {"difference": "difference", "reference": "reference"}.get(self.mode, "software")
+        panel = {"diff": "diff", "reference": "reference"}.get(self.mode, "software")
         if self.mode == "side-by-side":
             panel = "side-by-side"
         dlg = ExportDialog(self, self.export_folder(), panel)
@@ -316,12 +331,8 @@ class MainWindow(QMainWindow):
             self.restoreGeometry(geometry)
         if state is not None:
             self.restoreState(state)
-        values = {}
-        for name, default in Display().to_dict().items():
-            v = s.get(f"display/{name}", default, type(default))
-            values[name] = v
-        self.controller.set_display(**values)
-        self.set_view_mode(s.get("view/mode", DEFAULT_MODE, str))
+        self.controller.set_display(light_handles=s.get("display/light_handles", True, bool))
+        self._show_mode(self.controller.scene.config.view.mode.value)
 
     def restore_last_scene(self) -> bool:
         """Reopen the scene of the last session (exactly as it was left); False if none."""
@@ -338,9 +349,7 @@ class MainWindow(QMainWindow):
     def save_settings(self) -> None:
         s = self.settings
         s.save_window_state(self.saveGeometry(), self.saveState())
-        s.set("view/mode", self.mode)
-        for name, value in self.controller.display.to_dict().items():
-            s.set(f"display/{name}", value)
+        s.set("display/light_handles", self.controller.display.light_handles)
         c = self.controller
         s.save_last_scene(c.scene.to_toml(), str(c.scene.base_dir), str(c.path or ""))
         s.sync()

@@ -94,6 +94,11 @@ class ViewPage(QWidget):
         self.ctx = ctx
         self.controller = ctx.controller
         self._viewports: list[ImageViewport] = []
+        self._ref_version = -1  # the controller's reference_version last drawn here
+
+    def reference_stale(self) -> bool:
+        """Whether anything the VTK reference sees changed since this page drew it."""
+        return self._ref_version != self.controller.reference_version
 
     def viewports(self) -> list[ImageViewport]:
         return self._viewports
@@ -141,6 +146,9 @@ class ViewPage(QWidget):
         from ..reference import reference_renderer
 
         c = self.controller
+        if not self.reference_stale() and vp.image_array() is not None:
+            return vp.image_array()  # a view.* change or a repaint: nothing to draw
+        self._ref_version = c.reference_version
         rr = reference_renderer(c.scene)
         img = rr.render(c.reference_model())
         label, caption = reference_label(c.scene.config, c.reference_model())
@@ -246,7 +254,7 @@ def _register_builtin_modes() -> None:
         ViewMode("software", "Software only", "Ctrl+2", SoftwarePage, "The software renderer"),
         ViewMode("reference", "Reference only", "Ctrl+3", ReferencePage, "The VTK reference"),
         ViewMode(
-            "difference",
+            "diff",
             "Difference heat map",
             "Ctrl+4",
             DifferencePage,

@@ -69,6 +69,8 @@ class Panel(QDockWidget):
         self.setWidget(scroll)
         self.controller.changed.connect(self._on_changed)
         self.controller.replaced.connect(lambda: self.sync(None))
+        # a rejected value: show the model's (unchanged) values again
+        self.controller.error.connect(lambda *_: self.sync(None))
 
     def finish(self) -> None:
         """Call at the end of a subclass's ``__init__``: stretch, then a first sync."""
