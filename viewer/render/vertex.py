@@ -59,7 +59,13 @@ def _faces(P, tris, parallel):
         ux, uy, uz = P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], P[b, 2] - P[a, 2]
         vx, vy, vz = P[c, 0] - P[a, 0], P[c, 1] - P[a, 1], P[c, 2] - P[a, 2]
         nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        # |n| is the square of the triangle's size and d squares it again: bring n near 1
+        # first, or a scene 1e-80 (1e80) across gets zero (infinite) face normals
+        big = max(abs(nx), abs(ny), abs(nz))
+        d = 0.0
+        if big > 0.0:
+            nx, ny, nz = nx / big, ny / big, nz / big
+            d = math.sqrt(nx * nx + ny * ny + nz * nz)
         if d > 0.0:
             nx, ny, nz = nx / d, ny / d, nz / d
         else:
