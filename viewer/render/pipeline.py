@@ -31,7 +31,7 @@ from ..scene.mesh import Mesh, NormalMesh
 from ..scene.schema import Illumination, Projection, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend
-from .illumination import ViewLights, view_lights
+from .illumination import POINT, ViewLights, view_lights
 from .memory import keep_freed_buffers
 from .phong import shade_phong
 from .raster import GBuffer, marks, rasterize
@@ -75,8 +75,13 @@ class Raster:
     visible: np.ndarray  # (t,) bool: covers at least one pixel
 
     def __post_init__(self) -> None:
-        # the per-pixel Phong kernel computes in float32, as a GPU does
-        self.P32 = np.ascontiguousarray(self.P, dtype=np.float32)
+        # the per-pixel Phong kernel computes in float32, as a GPU does. It squares
+        # view positions (and light offsets), which leaves float32's range for a scene
+        # 1e20 (or 1e-20) across; in units of the farthest vertex from the eye they are
+        # all within [-1, 1]. V and L are directions, so nothing else changes.
+        self.extent = float(np.abs(self.P).max()) if self.P.size else 0.0  # L-inf, view
+        self.unit = self.extent if 0.0 < self.extent < np.inf else 1.0
+        self.P32 = np.ascontiguousarray(self.P / self.unit, dtype=np.float32)
         self.N32 = np.ascontiguousarray(self.N, dtype=np.float32)
         # 1/w only weighs one triangle's corners against each other (the weights are
         # renormalised), so any common factor will do: in units of the largest 1/w
@@ -270,9 +275,12 @@ class Renderer:
         gb = ras.gbuffer
         persp = r.perspective_correct and not v.parallel
         if mode == PHONG:
+            # point lights in the units of P32 (directional ones are unit vectors)
+            point = (lights.kind == POINT)[:, None]
+            lv = np.where(point, lights.vec / ras.unit, lights.vec)
             img, n = shade_phong(
                 gb.tri, gb.b1, gb.b2, tris, ras.inv_w32, persp, ras.front,
-                ras.P32, ras.N32, r.renormalize, *args, bg,
+                ras.P32, ras.N32, r.renormalize, lights.kind, lv, *args[2:], bg,
             )  # fmt: skip
         else:
             img = shade_colors(
