@@ -35,6 +35,14 @@ from .transform import camera_basis, normalize
 
 DIRECTIONAL, POINT = 0, 1
 
+# A point light more than FAR_LIGHT times farther from the eye than any point to be
+# lit reaches all of them from one direction to float32 precision (2**-24): its
+# offset from any such point is its own position, rounded. It is handed to the
+# kernels as a directional light, which spares them squaring that distance: the
+# square overflows float32 beyond 1.8e19 (float64 beyond 1.3e154) and the
+# surface would go dark instead.
+FAR_LIGHT = 2.0**26
+
 
 @dataclass(frozen=True)
 class ViewLights:
@@ -45,12 +53,28 @@ class ViewLights:
     color: np.ndarray  # (k, 3) float64: colour * intensity (I_l)
 
 
-def view_lights(lights: tuple[LightConfig, ...], cam: CameraConfig) -> ViewLights:
+def _unit(v: np.ndarray) -> np.ndarray:
+    """v / |v| without squaring v itself (no overflow for |v| > 1e154, no underflow)."""
+    big = np.abs(v).max()
+    if not 0.0 < big < np.inf:
+        return np.zeros(3)
+    u = v / big
+    return u / np.sqrt(u @ u)
+
+
+def view_lights(
+    lights: tuple[LightConfig, ...], cam: CameraConfig, extent: float | None = None
+) -> ViewLights:
     """Put every light into view space.
 
     A directional light travels from ``position`` towards ``focal_point``,
     so L (surface to light) is ``normalize(position - focal_point)``.
     ``follow_camera`` lights are given in view coordinates already.
+
+    ``extent``, when given, bounds the view coordinates (largest absolute
+    value) of every point that will be lit: a point light more than
+    FAR_LIGHT times farther from the eye is returned as directional, with
+    L its direction from the eye.
     """
     rot, eye = camera_basis(cam)
     kind, vec, color = [], [], []
@@ -62,10 +86,15 @@ def view_lights(lights: tuple[LightConfig, ...], cam: CameraConfig) -> ViewLight
             if not light.follow_camera:
                 d = rot @ d
             kind.append(DIRECTIONAL)
-            vec.append(d / np.linalg.norm(d))
+            vec.append(_unit(d))
         else:
-            kind.append(POINT)
-            vec.append(pos if light.follow_camera else rot @ (pos - eye))
+            p = pos if light.follow_camera else rot @ (pos - eye)
+            if extent is not None and np.abs(p).max() > FAR_LIGHT * extent:
+                kind.append(DIRECTIONAL)
+                vec.append(_unit(p))
+            else:
+                kind.append(POINT)
+                vec.append(p)
         color.append(np.asarray(light.color, dtype=np.float64) * light.intensity)
     return ViewLights(
         np.array(kind, dtype=np.int32), np.array(vec, dtype=np.float64), np.array(color)

@@ -230,7 +230,7 @@ class Renderer:
         r = c.render
         shading = shading or r.shading
         v, ras = self.frame.view, self.frame.raster
-        lights = view_lights(c.lights, c.camera)
+        lights = view_lights(c.lights, c.camera, extent=ras.extent)
         mat, n_int = material_vector(c.material)
         blinn = r.illumination is Illumination.BLINN_PHONG
         args = (lights.kind, lights.vec, lights.color, mat, n_int, blinn)
