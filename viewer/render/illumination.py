@@ -149,8 +149,10 @@ def terms(
         else:
             RH = normalize(L + V)
             sd = np.sum(N * RH, axis=-1)
+        # R.V and N.H are at most 1 for unit vectors, but rounding gives 1 + 2**-52, and
+        # (1 + 2**-52)**n overflows for n > 3e18: times a zero channel that is NaN
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            S = np.where(lit, np.power(np.maximum(sd, 0.0), n), 0.0)
+            S = np.where(lit, np.power(np.clip(sd, 0.0, 1.0), n), 0.0)
         Ls.append(L)
         NLs.append(NL)
         RHs.append(RH)
