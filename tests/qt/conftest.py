@@ -52,7 +52,8 @@ def make_window(qtbot, errors, settings_path):
         sc = Scene(scene or {"mesh": {"resolution": 24}})
         w = MainWindow(SceneController(sc), settings or Settings(settings_path))
         qtbot.addWidget(w)
-        w.resize(*SIZE)
+        if settings is None:  # a restart keeps the size its settings restored
+            w.resize(*SIZE)
         if mode:
             w.set_view_mode(mode)
         w.show()
