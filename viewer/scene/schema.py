@@ -437,6 +437,8 @@ def _parse_lights(data: Any, base: tuple[LightConfig, ...]) -> tuple[LightConfig
     if isinstance(data, dict) or isinstance(data, str) or not hasattr(data, "__iter__"):
         raise SceneError(f"lights = {data!r}: must be a list of light tables")
     data = list(data)
+    if not data:  # merging nothing would quietly keep the old lights: say what is wrong
+        raise SceneError("lights = []: the scene needs at least one light")
     lights = list(base)
     for i, item in enumerate(data):
         prior = lights[i] if i < len(lights) else LightConfig()
