@@ -771,13 +771,38 @@ def _vtk_error(caught) -> str | None:
     return None
 
 
+def _check_stl(path: Path) -> str | None:
+    """Why a binary STL file is truncated, or None (ASCII files are left to VTK).
+
+    VTK's STL reader keeps the triangles it managed to read from a truncated
+    binary file and reports nothing: a damaged file would show as a partial mesh.
+    A binary STL is an 80-byte header, a uint32 triangle count n, then n
+    records of 50 bytes.
+    """
+    size = path.stat().st_size
+    with path.open("rb") as f:
+        head = f.read(1024)
+    if head[:5].lower() == b"solid" and all(32 <= b < 127 or b in b"\t\r\n" for b in head):
+        return None  # ASCII (a binary header may start with "solid" too: then it is not text)
+    if size == 0:
+        return "the file is empty"
+    if size < 84:
+        return f"truncated: a binary STL has an 84-byte header, the file has {size} bytes"
+    n = int.from_bytes(head[80:84], "little")
+    need = 84 + 50 * n
+    if size < need:
+        return f"truncated: the header announces {n} triangles ({need} bytes), the file has {size}"
+    return None
+
+
 def _read_dataset(path: Path, label: str):
     """pyvista.read with VTK's console output silenced and its errors turned into SceneError."""
     import pyvista as pv
 
-    if path.suffix.lower() == ".ply":
+    check = {".ply": _check_ply, ".stl": _check_stl}.get(path.suffix.lower())
+    if check is not None:
         try:
-            problem = _check_ply(path)
+            problem = check(path)
         except OSError as e:
             raise _fail(label, f"cannot read {path} ({e.strerror or e})") from None
         if problem:
