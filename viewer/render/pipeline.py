@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from ..scene.mesh import Mesh, NormalMesh
-from ..scene.schema import Illumination, Projection, Shading
+from ..scene.schema import Illumination, Projection, SceneError, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend
 from .illumination import POINT, ViewLights, view_lights
@@ -40,6 +40,55 @@ from .transform import normalize
 from .vertex import transform_vertices
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
+
+# Bytes a frame of W x H pixels needs at its peak, per pixel: the G-buffer (triangle id,
+# two barycentrics, depth: 4 + 4 + 4 + 4), the image (3) and the copy an export makes on
+# its way to a PNG (3), rounded up (measured: 19.4 at 16384 x 16384, 5.2 GB)
+FRAME_BYTES_PER_PIXEL = 24
+
+
+def available_memory() -> int | None:
+    """Bytes this process can still allocate without swapping, or None if unknown.
+
+    Linux's MemAvailable, lowered to what the cgroup (container) limit leaves.
+    """
+    avail = None
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    avail = int(line.split()[1]) * 1024
+                    break
+    except (OSError, ValueError, IndexError):
+        return None
+    try:
+        with open("/sys/fs/cgroup/memory.max", encoding="ascii") as f:
+            limit = f.read().strip()
+        with open("/sys/fs/cgroup/memory.current", encoding="ascii") as f:
+            used = int(f.read().strip())
+        if limit != "max" and avail is not None:
+            avail = min(avail, max(int(limit) - used, 0))
+    except (OSError, ValueError):
+        pass
+    return avail
+
+
+def check_frame_memory(width: int, height: int) -> None:
+    """Raise SceneError naming render.size when a frame that large cannot fit in memory.
+
+    Without this a 16384 x 16384 frame (about 6 GB) on a smaller machine is not a
+    MemoryError but the kernel's out-of-memory killer: no message, no exit status 2.
+    """
+    need = int(width) * int(height) * FRAME_BYTES_PER_PIXEL
+    avail = available_memory()
+    if avail is None or need <= avail:
+        return
+    side = int((avail / FRAME_BYTES_PER_PIXEL) ** 0.5)
+    raise SceneError(
+        f"render.size = [{width}, {height}]: a frame this size needs about "
+        f"{need / 2**30:.1f} GB of memory and {avail / 2**30:.1f} GB is available; "
+        f"allowed here: at most about {side * side / 1e6:.0f} megapixels (e.g. {side}x{side})"
+    )
 
 keep_freed_buffers()  # frame buffers are reused pages, not fresh ones (see memory.py)
 
@@ -200,6 +249,7 @@ class Renderer:
         v = self.frame.view
         tri = self.frame.normal_mesh.triangles
         w, h = c.render.size
+        check_frame_memory(w, h)
         keep = v.front | (not c.render.cull_backfaces)
         cl = clip_triangles(v.clip, tri, keep, w, h)
         clip = np.concatenate([v.clip, cl.new_clip]) if cl.new_clip.size else v.clip
