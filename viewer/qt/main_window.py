@@ -65,7 +65,8 @@ class MainWindow(QMainWindow):
         controller.replaced.connect(self._on_replaced)
         controller.error.connect(self.show_error)
         controller.light_selected.connect(lambda _i: self._repaint())
-        self.resize(1500, 940)
+        screen = self.screen().availableGeometry()
+        self.resize(min(1500, int(0.96 * screen.width())), min(940, int(0.94 * screen.height())))
         self._restore_settings()
         self._rebuild_recent()
         self._sync_actions()
@@ -78,7 +79,7 @@ class MainWindow(QMainWindow):
         first_in_area: dict = {}
         for cls in PANELS:
             panel = cls(ctx)
-            panel.setMinimumWidth(400)
+            panel.setMinimumWidth(350)
             self.addDockWidget(cls.area, panel)
             if cls.area in first_in_area:
                 self.tabifyDockWidget(first_in_area[cls.area], panel)

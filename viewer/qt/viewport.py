@@ -2,9 +2,16 @@
 
 No OpenGL: the renderers produce numpy images and the viewport wraps the
 array in a QImage (no copy) and paints it. When the image is the
-viewport's size (the normal case: the primary viewport drives
+viewport's render size (the normal case: the primary viewport drives
 ``render.size``) it is drawn 1:1; otherwise it is scaled to fit, keeping
 its aspect ratio (a stale frame during a resize, or a secondary panel).
+
+The render size is the widget's size in device pixels, except that it is
+never taller than it is wide (:data:`MAX_HEIGHT_PER_WIDTH`): the camera's
+view angle is vertical (VTK's ``ViewAngle``), so a tall, narrow panel (a
+third of the triptych, half of a side-by-side beside the docks) would
+crop the object at the sides. Such a panel shows a square image,
+centred, with bands above and below.
 
 Extension points, for the tools built on the app:
 
@@ -36,6 +43,9 @@ from PySide6.QtWidgets import QSizePolicy, QWidget
 from . import theme
 
 Overlay = Callable[[QPainter, "ImageViewport"], None]
+
+#: The tallest render size, as a multiple of the width (see the module docstring).
+MAX_HEIGHT_PER_WIDTH = 1.0
 
 
 def qimage(array: np.ndarray) -> QImage:
@@ -103,9 +113,11 @@ class ImageViewport(QWidget):
             self.update()
 
     def render_size(self) -> tuple[int, int]:
-        """The widget's size in device pixels: what the renderer should produce."""
+        """What the renderer should produce: the widget's size in device pixels, at most square."""
         dpr = self.devicePixelRatioF()
-        return max(1, round(self.width() * dpr)), max(1, round(self.height() * dpr))
+        w = max(1, round(self.width() * dpr))
+        h = max(1, round(self.height() * dpr))
+        return w, min(h, max(1, round(w * MAX_HEIGHT_PER_WIDTH)))
 
     def sizeHint(self) -> QSize:
         return QSize(640, 480)
@@ -118,7 +130,7 @@ class ImageViewport(QWidget):
             return QRectF(self.rect())
         dpr = self.devicePixelRatioF()
         w, h = size[0] / dpr, size[1] / dpr
-        if abs(w - self.width()) > 0.5 or abs(h - self.height()) > 0.5:
+        if size != self.render_size():  # not made for this widget: scale to fit
             s = min(self.width() / w, self.height() / h)
             w, h = w * s, h * s
         return QRectF((self.width() - w) / 2.0, (self.height() - h) / 2.0, w, h)
@@ -218,8 +230,7 @@ class ImageViewport(QWidget):
         p.fillRect(self.rect(), theme.VIEWPORT_BACKGROUND)
         if self._image is not None:
             r = self.image_rect()
-            scaled = abs(r.width() - self.width()) > 0.5 or abs(r.height() - self.height()) > 0.5
-            p.setRenderHint(QPainter.SmoothPixmapTransform, scaled)
+            p.setRenderHint(QPainter.SmoothPixmapTransform, self.image_size() != self.render_size())
             p.drawImage(r, self._image)
             p.save()
             p.setTransform(self.image_transform())
@@ -247,11 +258,12 @@ class ImageViewport(QWidget):
         if self.label:
             p.setFont(font)
             fm = p.fontMetrics()
-            w = fm.horizontalAdvance(self.label) + 2 * pad
+            text = fm.elidedText(self.label, Qt.ElideRight, max(40, self.width() - 16 - 2 * pad))
+            w = fm.horizontalAdvance(text) + 2 * pad
             box = QRectF(8, 8, w, fm.height() + pad)
             p.fillRect(box, QColor(0, 0, 0, 170))
             p.setPen(QColor(245, 245, 245))
-            p.drawText(box, Qt.AlignCenter, self.label)
+            p.drawText(box, Qt.AlignCenter, text)
         if self.caption:
             small = QFont(self.font())
             small.setPointSizeF(small.pointSizeF() * 0.9)

@@ -59,10 +59,10 @@ def register_view_mode(mode: ViewMode) -> ViewMode:
 
 
 # ------------------------------------------------------------------ labels
-def software_label(cfg, shading: Shading | None = None) -> str:
-    """ "Software · Gouraud · perspective-correct" and friends."""
+def software_label(cfg, shading: Shading | None = None, prefix: str = "Software") -> str:
+    """The software panel's label: "Software · Gouraud · perspective-correct" and friends."""
     shading = shading or cfg.render.shading
-    parts = ["Software", shading.value.capitalize()]
+    parts = [prefix, shading.value.capitalize()] if prefix else [shading.value.capitalize()]
     if shading is not Shading.FLAT:
         if cfg.camera.projection is Projection.PARALLEL:
             parts.append("parallel")
@@ -120,6 +120,7 @@ class ViewPage(QWidget):
     def software_viewport(self, shading: Shading | None = None) -> ImageViewport:
         vp = ImageViewport(software_label(self.controller.scene.config, shading))
         vp.shading = shading
+        vp.label_prefix = "" if shading is not None else "Software"  # the triptych says less
         vp.add_mouse_handler(self.ctx.navigation)
         vp.add_mouse_handler(self.ctx.handles)  # asked first: a press on a handle grabs it
         vp.add_overlay("edges", self.ctx.overlays.draw_edges, z=10)
@@ -139,7 +140,7 @@ class ViewPage(QWidget):
     def _render_software(self, vp: ImageViewport) -> dict:
         r = self.controller.renderer
         vp.set_image(r.render(vp.shading))
-        vp.set_label(software_label(self.controller.scene.config, vp.shading))
+        vp.set_label(software_label(self.controller.scene.config, vp.shading, vp.label_prefix))
         return dict(r.stats)
 
     def _render_reference(self, vp: ImageViewport):

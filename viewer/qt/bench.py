@@ -1,0 +1,150 @@
+"""A scripted drag in the real window: frames per second of a light drag and an orbit.
+
+``python -m viewer.qt.bench [SCENE] [--kind light|orbit|both] [--seconds S] [--size WxH]``
+
+The script presses the mouse in the primary viewport and feeds it move
+events along a circle faster than any mouse does (``--event-hz``, default
+240), through the normal event loop, so everything a user's drag costs is
+measured: the navigation maths, ``Scene.update``, the coalescing scheduler,
+the software render and the paint. The scheduler caps frames at one per
+displayed frame (60 Hz), so the fps reported is what the user sees; the
+per-stage milliseconds show the headroom. The VTK reference is held back
+during the drag, as in use, and catches up when it ends.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import time
+
+from PySide6.QtCore import QElapsedTimer, QEventLoop, QPointF, Qt, QTimer
+from PySide6.QtGui import QMouseEvent
+from PySide6.QtWidgets import QApplication
+
+
+def _mouse(vp, kind, pos: QPointF, button, buttons, mods) -> None:
+    ev = QMouseEvent(kind, pos, vp.mapToGlobal(pos), button, buttons, mods)
+    QApplication.sendEvent(vp, ev)
+
+
+def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: int = 240) -> dict:
+    """Drag in ``window``'s primary viewport for ``seconds``; the measured figures.
+
+    Returns ``fps`` (software frames per second shown), ``frames``,
+    ``events``, ``paints``, ``stages`` (which stages ran, over all frames),
+    and ``ms`` (median milliseconds per stage per frame).
+    """
+    vp = window.page.primary()
+    c = QPointF(vp.width() / 2.0, vp.height() / 2.0)
+    radius = 0.25 * min(vp.width(), vp.height())
+    mods = Qt.ControlModifier if kind == "light" else Qt.NoModifier
+    stats: list[dict] = []
+    clock = QElapsedTimer()
+
+    def on_frame() -> None:
+        stats.append(dict(window.controller.renderer.stats))
+
+    window.scheduler.frame_done.connect(on_frame)
+    frames0, paints0 = window.scheduler.frames, vp.paints
+    start = c + QPointF(radius, 0.0)
+    _mouse(vp, QMouseEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton, mods)
+    events = 0
+    loop = QEventLoop()
+    timer = QTimer(interval=max(1, round(1000 / event_hz)))
+
+    def step() -> None:
+        nonlocal events
+        t = clock.elapsed() / 1000.0
+        if t >= seconds:
+            timer.stop()
+            loop.quit()
+            return
+        a = 2.0 * math.pi * t / 1.5  # one turn every 1.5 s
+        p = c + QPointF(radius * math.cos(a), radius * math.sin(a))
+        _mouse(vp, QMouseEvent.MouseMove, p, Qt.NoButton, Qt.LeftButton, mods)
+        events += 1
+
+    timer.timeout.connect(step)
+    clock.start()
+    timer.start()
+    loop.exec()
+    elapsed = clock.elapsed() / 1000.0
+    _mouse(vp, QMouseEvent.MouseButtonRelease, start, Qt.LeftButton, Qt.NoButton, mods)
+    window.scheduler.frame_done.disconnect(on_frame)
+    frames = window.scheduler.frames - frames0
+    ran = sorted({s for st in stats for s in st.get("stages_run", ())})
+    per_stage = {}
+    for st in stats:
+        for k, v in st.get("ms", {}).items():
+            per_stage.setdefault(k, []).append(v)
+    return {
+        "kind": kind,
+        "fps": frames / elapsed,
+        "frames": frames,
+        "events": events,
+        "paints": vp.paints - paints0,
+        "stages": ran,
+        "ms": {k: statistics.median(v) for k, v in per_stage.items()},
+        "triangles": stats[-1].get("triangles", 0) if stats else 0,
+        "size": tuple(window.controller.scene.config.render.size),
+    }
+
+
+def report(result: dict) -> str:
+    ms = " ".join(f"{k} {v:.1f}" for k, v in result["ms"].items())
+    return (
+        f"{result['kind']:>5} drag: {result['fps']:.1f} fps shown, {result['frames']} frames from "
+        f"{result['events']} mouse events, {result['triangles']:,} triangles at "
+        f"{result['size'][0]}x{result['size'][1]}; stages run {','.join(result['stages'])}; "
+        f"median ms {ms}"
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="python -m viewer.qt.bench", description=__doc__.splitlines()[0]
+    )
+    p.add_argument("scene", nargs="?")
+    p.add_argument("--kind", choices=("light", "orbit", "both"), default="both")
+    p.add_argument("--seconds", type=float, default=3.0)
+    p.add_argument("--event-hz", type=int, default=240)
+    p.add_argument("--size", default="800x600", help="the software viewport's size")
+    p.add_argument("--mode", default="software", help="the view mode to drag in")
+    args = p.parse_args(argv)
+    from ..__main__ import scene_from_argument
+    from .app import create_application, make_window
+    from .settings import Settings
+
+    app = create_application()
+    scene = scene_from_argument(args.scene)
+    if args.scene is None:
+        scene.update({"mesh": {"resolution": 142}})  # ~20k triangles
+    import tempfile
+
+    tmp = tempfile.NamedTemporaryFile(suffix=".ini", delete=False)
+    window = make_window(scene, args.scene, Settings(tmp.name))  # do not touch the user's
+    window.set_view_mode(args.mode)
+    w, h = (int(v) for v in args.size.split("x"))
+    window.show()
+    vp = window.page.primary()
+    # grow the window until the viewport has the requested size
+    for _ in range(5):
+        app.processEvents()
+        window.resize(window.width() + w - vp.width(), window.height() + h - vp.height())
+    t = time.perf_counter()
+    while time.perf_counter() - t < 1.0 or window.scheduler.pending:
+        app.processEvents()
+    for kind in ("light", "orbit") if args.kind == "both" else (args.kind,):
+        print(report(drag_benchmark(window, kind, args.seconds, args.event_hz)), flush=True)
+        t = time.perf_counter()
+        while time.perf_counter() - t < 0.5 or window.scheduler.pending:
+            app.processEvents()
+    window.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
