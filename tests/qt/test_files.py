@@ -10,8 +10,29 @@ from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication
 
 from tests.qt.helpers import drag, settle, software
-from viewer.assets import SCENES
 from viewer.qt.settings import Settings
+
+LESSON = """title = "A lesson"
+description = "Look at the **cylinder**."
+
+[mesh]
+source = "cylinder"
+resolution = 12
+
+[render]
+shading = "gouraud"
+"""
+
+
+@pytest.fixture
+def lesson(tmp_path):
+    """A preset scene file (the tests do not depend on the shipped presets)."""
+    folder = tmp_path / "scenes"
+    folder.mkdir()
+    path = folder / "01_lesson.toml"
+    path.write_text(LESSON)
+    (folder / "02_other.toml").write_text('title = "Another"\n[mesh]\nsource = "torus"\n')
+    return path
 
 
 @pytest.mark.parametrize(
@@ -89,7 +110,7 @@ def test_opening_a_bad_file_shows_an_error_and_keeps_the_scene(
     assert np.array_equal(software(w), before)
 
 
-def test_save_then_open_reproduces_the_image_exactly(make_window, tmp_path):
+def test_save_then_open_reproduces_the_image_exactly(make_window, tmp_path, lesson):
     w = make_window({"mesh": {"source": "torus", "resolution": 20}}, mode="side-by-side")
     c = w.controller
     c.apply(
@@ -107,7 +128,7 @@ def test_save_then_open_reproduces_the_image_exactly(make_window, tmp_path):
     image, ref, cfg = software(w), np.array(w.page.viewports()[1].image_array()), c.scene.config
     path = tmp_path / "saved.toml"
     assert w.save_scene(path)
-    assert w.open_path(SCENES / "phong_vs_blinn.toml")
+    assert w.open_path(lesson)
     settle(w)
     assert not np.array_equal(software(w), image)
     assert w.open_path(path)
@@ -133,11 +154,11 @@ def test_a_mesh_file_saved_with_the_scene_is_found_relative_to_it(make_window, t
     assert np.array_equal(software(w), image)
 
 
-def test_settings_survive_a_restart(make_window, settings_path, tmp_path):
+def test_settings_survive_a_restart(make_window, settings_path, tmp_path, lesson):
     w = make_window()
     w.resize(780, 620)  # within the off-screen platform's 800x800 screen: restoreGeometry clamps
     w.panel("LightsPanel").raise_()
-    assert w.open_path(SCENES / "gouraud_highlight.toml")
+    assert w.open_path(lesson)
     # the view belongs to the scene (a preset brings its own): set it after opening
     w.set_view_mode("triptych")
     w.controller.set_display(wireframe=True, light_handles=False)
@@ -154,18 +175,18 @@ def test_settings_survive_a_restart(make_window, settings_path, tmp_path):
     assert again.controller.scene.config.view == cfg.view
     assert again.mode == "triptych"
     assert again.controller.display.wireframe and not again.controller.display.light_handles
-    assert again.controller.path == (SCENES / "gouraud_highlight.toml").resolve()
+    assert again.controller.path == lesson.resolve()
     assert again.controller.scene.config.mesh == cfg.mesh
     assert again.export_folder() == tmp_path
     recent = Settings(settings_path).recent_files()
-    assert str((SCENES / "gouraud_highlight.toml").resolve()) in recent
-    assert again.recent_menu.actions()[0].text() == "gouraud_highlight.toml"
+    assert str(lesson.resolve()) in recent
+    assert again.recent_menu.actions()[0].text() == lesson.name
 
 
-def test_dropping_a_file_opens_it(make_window):
+def test_dropping_a_file_opens_it(make_window, lesson):
     w = make_window()
     data = QMimeData()
-    data.setUrls([QUrl.fromLocalFile(str(SCENES / "mach_bands_cylinder.toml"))])
+    data.setUrls([QUrl.fromLocalFile(str(lesson))])
     with warnings.catch_warnings():  # Qt 6 marks the QPoint constructor deprecated
         warnings.simplefilter("ignore", DeprecationWarning)
         enter = QDragEnterEvent(QPoint(100, 100), Qt.CopyAction, data, Qt.LeftButton,
@@ -176,17 +197,20 @@ def test_dropping_a_file_opens_it(make_window):
     QApplication.sendEvent(w, ev)
     settle(w)
     assert w.controller.scene.config.mesh.source == "cylinder"
-    assert "Mach bands" in w.panel("LessonPanel").text.toPlainText()
+    assert "A lesson" in w.panel("LessonPanel").text.toPlainText()
 
 
-def test_lesson_panel_lists_presets_and_opens_them(make_window):
+def test_lesson_panel_lists_presets_and_opens_them(make_window, lesson):
     w = make_window()
     panel = w.panel("LessonPanel")
+    panel.folder = lesson.parent
+    panel.refresh_presets()
     titles = [panel.list.item(i).text() for i in range(panel.list.count())]
-    assert "Gouraud misses a highlight inside a polygon" in titles
-    panel.list.setCurrentRow(titles.index("Gouraud misses a highlight inside a polygon"))
+    assert titles == ["A lesson", "Another"]  # file-name order, shown by title
+    panel.list.setCurrentRow(0)
     panel.open_button.click()
     settle(w)
-    assert w.controller.scene.config.mesh.resolution == 8
-    assert "Gouraud" in panel.text.toPlainText()
+    assert w.controller.scene.config.mesh.source == "cylinder"
+    assert "Look at the cylinder" in panel.text.toPlainText()  # the Markdown, rendered
+    assert panel.list.item(0).font().bold()  # the current preset is marked
     assert w.controller.scene.config.render.size == w.page.primary().render_size()
