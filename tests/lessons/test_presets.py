@@ -1,0 +1,650 @@
+"""The lecture presets: each loads, renders, and shows what its description claims.
+
+Every claim a preset's description makes is checked by a measurable
+property of the rendering or of the pipeline's intermediate data
+(``Renderer.frame``), at 160 x 120 to keep the suite fast. Colours are 8-bit
+levels (0..255). Tolerances are stated where they are used, with the reason;
+"interior" means the pixels away from silhouettes
+(:func:`viewer.analysis.metrics.compare`), where shading, not coverage, is
+compared. The ideal surface is :func:`viewer.render_analytic`.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+
+import numpy as np
+import pytest
+
+import viewer
+from viewer.analysis.metrics import compare
+from viewer.assets import SCENES
+from viewer.render.analytic import ray_cast
+from viewer.render.illumination import shade, view_lights
+from viewer.render.transform import camera_basis, model_matrix, normalize
+from viewer.scene.schema import OVERLAYS
+from viewer.scene.sources import TORUS_R, TORUS_r
+
+SIZE = (160, 120)
+LECTURE = sorted(SCENES.glob("[0-9][0-9]_*.toml"))
+ALL_PRESETS = sorted(SCENES.glob("*.toml"))  # ours and any the app adds
+
+
+def load(name: str, size=SIZE):
+    scene = viewer.load_scene(SCENES / name)
+    scene.update({"render": {"size": list(size)}})
+    return scene
+
+
+def one(pattern: str) -> str:
+    (path,) = SCENES.glob(pattern)
+    return path.name
+
+
+def interior_rmse(img, renderer, analytic):
+    """RMSE against the ideal surface over the interior of both coverages."""
+    ideal, ideal_mask = analytic
+    c = compare(img, ideal, mask_a=renderer.frame.raster.gbuffer.mask, mask_b=ideal_mask)
+    return c.inside.rmse
+
+
+def sentences(markdown: str) -> list[str]:
+    text = " ".join(markdown.split())
+    return [s for s in re.split(r"(?<=[.!?])\s+(?=[A-Z(*])", text) if s]
+
+
+# ------------------------------------------------------------------ all
+def test_seventeen_presets_in_lecture_order():
+    numbers = [int(p.name[:2]) for p in LECTURE]
+    assert numbers == list(range(1, 18))
+
+
+@pytest.mark.parametrize("path", LECTURE, ids=lambda p: p.stem)
+def test_preset_has_title_and_short_description(path):
+    cfg = viewer.load_scene(path).config
+    assert cfg.title and len(cfg.title) <= 70
+    assert 2 <= len(sentences(cfg.description)) <= 5, sentences(cfg.description)
+    assert set(cfg.view.overlays) <= set(OVERLAYS)
+
+
+@pytest.mark.parametrize("path", ALL_PRESETS, ids=lambda p: p.stem)
+def test_every_preset_loads_and_renders(path):
+    scene = viewer.load_scene(path)
+    scene.update({"render": {"size": [96, 72]}})
+    r = viewer.Renderer(scene)
+    img = r.render()
+    assert img.shape == (72, 96, 3)
+    assert r.stats["covered_pixels"] > 200
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) > 2  # shaded, not a flat silhouette
+
+
+@pytest.mark.parametrize(
+    "name", ["01_three_models.toml", "09_perspective_interpolation.toml", "12_phong_vs_blinn.toml"]
+)
+def test_reference_renders(name):
+    scene = load(name)
+    choice = scene.config.view.reference_model.value
+    ref = viewer.render_reference(scene, None if choice == "auto" else choice)
+    assert ref.shape == (SIZE[1], SIZE[0], 3)
+    assert np.count_nonzero(ref.any(axis=-1)) > 2000
+
+
+# --------------------------------------------------------- the lessons
+def test_01_three_models_error_against_the_ideal():
+    """Flat is constant per triangle; error against the ideal: flat > Gouraud > Phong.
+
+    Measured interior RMSE: flat 34, Gouraud 14, Phong 3.6 levels. The VTK
+    reference (Phong) matches ours within 1 level (its float32 shader).
+    """
+    scene = load("01_three_models.toml")
+    r = viewer.Renderer(scene)
+    ideal = viewer.render_analytic(scene.config)
+    err = {}
+    for model in ("flat", "gouraud", "phong"):
+        img = r.render(model)
+        err[model] = interior_rmse(img, r, ideal)
+        if model == "flat":
+            tri = r.frame.raster.gbuffer.tri
+            for t in np.unique(tri[tri >= 0]):
+                assert len(np.unique(img[tri == t], axis=0)) == 1
+    assert err["flat"] > 1.5 * err["gouraud"] > 3.0 * err["phong"]
+    # Gouraud loses most of the (white) highlight: blue peaks at 41 against Phong's 164
+    assert r.render("gouraud")[..., 2].max() < 0.5 * r.render("phong")[..., 2].max()
+    # the reference beside it is VTK's Phong: ours within 1 level (float32 GPU vs ours)
+    ref = viewer.render_reference(scene)
+    assert compare(r.render("phong"), ref).inside.max <= 1
+
+
+def test_02_gouraud_misses_the_highlight_and_recovers_with_resolution():
+    """Gouraud's peak is well below Phong's; its error against the ideal falls with resolution.
+
+    The material's red is 0.25, so red above ka*C + kd*C = 0.175 (45 levels) is
+    the white highlight. Measured: Gouraud's red peaks at 43, Phong's at 244;
+    interior RMSE 20.1, 14.6, 7.9, 3.8 levels at 8, 16, 32, 64 segments.
+    """
+    scene = load("02_gouraud_misses_highlight.toml")
+    r = viewer.Renderer(scene)
+    gouraud, phong = r.render("gouraud"), r.render("phong")
+    assert gouraud[..., 0].max() < 0.3 * phong[..., 0].max()
+    errors = []
+    for res in (8, 16, 32, 64):
+        scene.update({"mesh": {"resolution": res}})
+        errors.append(interior_rmse(r.render("gouraud"), r, viewer.render_analytic(scene.config)))
+    assert all(b < a for a, b in itertools.pairwise(errors)), errors
+    assert errors[-1] < errors[0] / 4
+    # from about 24 segments a vertex sits near the mirror direction: the highlight returns
+    scene.update({"mesh": {"resolution": 24}})
+    assert r.render("gouraud")[..., 0].max() > 0.7 * phong[..., 0].max()
+
+
+def test_03_gouraud_smears_a_highlight_on_a_vertex():
+    """With the highlight on a vertex, Gouraud's peak is right but it covers the vertex's fan.
+
+    Measured: highlight area (red > 128) 1198 px under Gouraud, 54 under
+    Phong and 52 on the ideal sphere; peaks 245, 244 and 244.
+    """
+    scene = load("03_gouraud_smears_highlight.toml")
+    r = viewer.Renderer(scene)
+    gouraud, phong = r.render("gouraud"), r.render("phong")
+    ideal, _ = viewer.render_analytic(scene.config)
+    # the vertex sees the true peak: within 2 levels (float32 vs float64, rounding)
+    assert abs(int(gouraud[..., 0].max()) - int(ideal[..., 0].max())) <= 2
+    area = {k: int((img[..., 0] > 128).sum()) for k, img in [("g", gouraud), ("p", phong)]}
+    ideal_area = int((ideal[..., 0] > 128).sum())
+    assert abs(area["p"] - ideal_area) <= 0.25 * ideal_area
+    assert area["g"] > 10 * area["p"]
+
+
+def profile_runs(r, img, scene):
+    """Along the preset's horizontal profile: runs of pixels on one triangle, and the values."""
+    w, h = scene.config.render.size
+    x0, y0, x1, y1 = scene.config.view.profile
+    assert y0 == y1, "the Mach-band profile is horizontal"
+    row = int(y0 * h)
+    tri = r.frame.raster.gbuffer.tri[row]
+    cols = np.arange(int(x0 * w), int(x1 * w))
+    cols = cols[tri[cols] >= 0]
+    values = img[row, :, 1].astype(float)
+    breaks = np.flatnonzero(np.diff(tri[cols]) != 0) + 1
+    runs = [c for c in np.split(cols, breaks) if len(c) >= 4]
+    return runs, values
+
+
+def test_04_mach_bands_slope_breaks_at_the_edges():
+    """Gouraud's profile is continuous and piecewise linear, bending only at the edges.
+
+    Per triangle run the residual from a straight line is rounding (<= 1
+    level); the slope changes from run to run by >= 0.25 level/px (measured
+    0.28 .. 1.12). Flat steps instead (>= 10 levels, measured up to 44); Phong
+    curves *within* the triangles (residual > 2 levels, measured 4.2), so
+    its bending is spread out rather than concentrated at the edges.
+    """
+    scene = load("04_mach_bands.toml", (320, 240))
+    assert scene.config.view.profile, "the profile tool opens already placed"
+    r = viewer.Renderer(scene)
+    gouraud = r.render("gouraud")
+    runs, values = profile_runs(r, gouraud, scene)
+    assert len(runs) >= 6
+    slopes = []
+    for run in runs:
+        a, b = np.polyfit(run, values[run], 1)
+        assert np.abs(values[run] - (a * run + b)).max() <= 1.0
+        slopes.append(a)
+    lit = [abs(b - a) for a, b in itertools.pairwise(slopes)][1:]  # past the terminator
+    assert min(lit) >= 0.25
+    jumps = np.abs(np.diff(values[np.concatenate(runs)]))
+    assert jumps.max() <= max(abs(s) for s in slopes) + 8  # no steps: continuous up to a run gap
+
+    flat = r.render("flat")
+    runs_f, values_f = profile_runs(r, flat, scene)
+    steps = [abs(values_f[b[0]] - values_f[a[-1]]) for a, b in itertools.pairwise(runs_f)]
+    assert max(steps) >= 10
+    phong = r.render("phong")
+    runs_p, values_p = profile_runs(r, phong, scene)
+    residual = max(
+        np.abs(values_p[c] - np.polyval(np.polyfit(c, values_p[c], 1), c)).max() for c in runs_p
+    )
+    assert residual > 2.0
+
+
+def test_05_flat_is_exact_for_a_faceted_object_under_a_directional_light():
+    """Directional light, ks = 0, faceted: flat == Phong; a close point light breaks it.
+
+    Tolerance 1 level: flat lights once in float64, Phong per pixel in float32.
+    Measured: identical (0); with the point light Phong varies by 72 levels
+    inside one face and differs from flat by up to 39.
+    """
+    scene = load("05_when_flat_is_right.toml")
+    cfg = scene.config
+    assert cfg.camera.projection.value == "parallel"
+    assert cfg.lights[0].kind.value == "directional" and cfg.material.specular == 0
+    r = viewer.Renderer(scene)
+    flat, phong = r.render("flat").astype(int), r.render("phong").astype(int)
+    assert np.abs(flat - phong).max() <= 1
+    scene.update({"lights": [{"kind": "point", "position": [0.3, 0.5, 1.3]}]})
+    flat, phong = r.render("flat").astype(int), r.render("phong").astype(int)
+    tri = r.frame.raster.gbuffer.tri
+    spread = max(np.ptp(phong[..., 1][tri == t]) for t in np.unique(tri[tri >= 0]))
+    assert spread > 30
+    assert np.abs(flat - phong).max() > 20
+
+
+def rim_tilt(normal_mesh, n_segments):
+    """Degrees between each rim vertex normal and the horizontal (rims: vertices 0 .. 2n-1)."""
+    rim = normal_mesh.source_vertex < 2 * n_segments
+    return np.degrees(np.arcsin(np.abs(normal_mesh.normals[rim, 1])))
+
+
+def test_06_weighting_decides_the_averaged_normal_on_an_irregular_fan():
+    """Rim vertices (2 thin cap wedges, 3 broad side triangles): the weightings disagree.
+
+    Measured tilt of the rim normal towards the cap: uniform 34.2, area 18.5,
+    angle 42.0 degrees; the images differ by 13 .. 29 levels RMSE. On the
+    icosahedron, whose fans are regular, the three agree to rounding.
+    """
+    scene = load("06_normal_weighting.toml")
+    n = scene.config.mesh.resolution
+    r = viewer.Renderer(scene)
+    tilt, images = {}, {}
+    for w in ("uniform", "area", "angle"):
+        scene.update({"mesh": {"normal_weighting": w}})
+        images[w] = r.render()
+        t = rim_tilt(r.frame.normal_mesh, n)
+        assert np.ptp(t) < 1e-9  # every rim vertex alike: the fans are congruent
+        tilt[w] = t[0]
+    assert tilt["area"] + 10 < tilt["uniform"] < tilt["angle"] - 5
+    for a, b in [("uniform", "area"), ("uniform", "angle"), ("area", "angle")]:
+        assert compare(images[a], images[b]).inside.rmse > 5
+    ico = viewer.load_scene({"mesh": {"source": "icosphere", "resolution": 4}})
+    r = viewer.Renderer(ico)
+    normals = []
+    for w in ("uniform", "area", "angle"):
+        ico.update({"mesh": {"normal_weighting": w}})
+        r.render()
+        normals.append(r.frame.normal_mesh.normals)
+    assert np.abs(normals[0] - normals[1]).max() < 1e-9
+    assert np.abs(normals[0] - normals[2]).max() < 1e-9
+
+
+def test_07_crease_splits_the_rim_at_60_and_shares_it_at_180():
+    """Inspect the normals stage: two rim copies (cap +-y, side horizontal) at 60, one at 180.
+
+    At 60 the side's own edges (22.5 degrees apart) stay joined: the side
+    normal is horizontal to rounding (the antiprism's tilt is 0.2 degrees).
+    """
+    scene = load("07_crease_edges.toml")
+    n = scene.config.mesh.resolution
+    assert scene.config.mesh.crease_angle == 60.0
+    r = viewer.Renderer(scene)
+    r.render()
+    nm = r.frame.normal_mesh
+    mesh = r.frame.mesh
+    copies = np.bincount(nm.source_vertex, minlength=mesh.n_vertices)
+    assert (copies[: 2 * n] == 2).all() and (copies[2 * n :] == 1).all()
+    for v in range(2 * n):
+        a, b = nm.normals[nm.source_vertex == v]
+        cap, side = (a, b) if abs(a[1]) > abs(b[1]) else (b, a)
+        assert abs(abs(cap[1]) - 1.0) < 1e-12  # the cap's normal, +-y
+        assert abs(side[1]) < np.sin(np.radians(0.5))  # the side's, horizontal
+    # at 180 every rim vertex is one vertex, its normal the average of cap and side
+    scene.update({"mesh": {"crease_angle": 180.0}})
+    r.render()
+    nm = r.frame.normal_mesh
+    assert len(nm.positions) == mesh.n_vertices
+    tilt = rim_tilt(nm, n)
+    assert (tilt > 20).all() and (tilt < 70).all()
+    # and the split survives just below 90 degrees, the angle between cap and side
+    scene.update({"mesh": {"crease_angle": 89.0}})
+    r.render()
+    assert len(r.frame.normal_mesh.positions) == mesh.n_vertices + 2 * n
+
+
+def test_08_corrugated_normals_are_all_parallel():
+    """Averaged normals all +y (boundary columns aside): Gouraud and Phong show a flat plate.
+
+    Measured: interior normals 0 degrees from +y; over the interior facets
+    Gouraud and Phong are one colour, flat two colours 119 levels apart.
+    """
+    scene = load("08_corrugated.toml")
+    r = viewer.Renderer(scene)
+    images = {m: r.render(m).astype(int) for m in ("flat", "gouraud", "phong")}
+    nm = r.frame.normal_mesh
+    inner = np.abs(nm.positions[:, 0]) < 1.0 - 1e-9
+    assert np.degrees(np.arccos(np.clip(nm.normals[inner, 1], -1, 1))).max() < 1e-6
+    # pixels of facets that touch no boundary column
+    corners = nm.positions[nm.triangles]  # (m, 3, 3)
+    inner_tri = np.all(np.abs(corners[..., 0]) < 1.0 - 1e-9, axis=1)
+    tri = r.frame.raster.gbuffer.tri
+    sel = tri >= 0
+    sel[sel] = inner_tri[r.frame.raster.clipped.source[tri[sel]]]
+    assert sel.sum() > 2000
+    # smooth models: one colour (1 level: float32 rounding); ks = 0 so V plays no part
+    assert np.ptp(images["gouraud"][sel], axis=0).max() <= 1
+    assert np.ptp(images["phong"][sel], axis=0).max() <= 1
+    levels = np.unique(images["flat"][sel][:, 1])
+    assert len(levels) == 2 and levels[1] - levels[0] > 60
+
+
+def test_09_screen_space_interpolation_ignores_perspective():
+    """Receding plane: screen-space and perspective-correct differ; parallel to the screen: not.
+
+    Measured: up to 46 levels (mean 23) apart on the floor; identical (0) on a
+    plane facing the camera, whose vertices share one w. The VTK reference
+    (true Gouraud, perspective-correct) matches our perspective-correct image
+    within 2 levels (it interpolates 8-bit vertex colours: 1 level, plus its
+    own rounding) and differs from the screen-space one by >= 30.
+    """
+    scene = load("09_perspective_interpolation.toml")
+    assert not scene.config.render.perspective_correct
+    assert {"halfway"} <= set(scene.config.view.overlays)
+    r = viewer.Renderer(scene)
+    screen = r.render().astype(int)
+    mask = r.frame.raster.gbuffer.mask
+    scene.update({"render": {"perspective_correct": True}})
+    correct = r.render().astype(int)
+    diff = np.abs(screen - correct)
+    assert diff.max() > 30 and diff[mask].mean() > 10
+    ref = viewer.render_reference(scene, "true-gouraud")
+    assert compare(correct, ref).inside.max <= 2
+    assert compare(screen, ref).inside.max >= 30
+    # the same floor turned to face the camera: every vertex at one depth
+    scene.update(
+        {
+            "transform": {
+                "scale": [1.5, 1.5, 1.0],
+                "rotate": [0.0, 0.0, 0.0],
+                "translate": [0, 0, 0],
+            },
+            "camera": {"position": [0.0, 0.0, 5.0], "focal_point": [0.0, 0.0, 0.0]},
+            "lights": [{"position": [0.5, 0.8, 0.6]}],
+        }
+    )
+    correct = r.render().astype(int)
+    mask = r.frame.raster.gbuffer.mask
+    assert np.ptp(correct[mask], axis=0).max() > 20  # the vertex colours do differ
+    scene.update({"render": {"perspective_correct": False}})
+    assert np.abs(r.render().astype(int) - correct).max() <= 1
+
+
+def test_10_model_matrix_gives_wrong_normals_under_non_uniform_scale():
+    """N.L with normals transformed by M against the ellipsoid's true normal, M^-T p.
+
+    Per vertex (analytic sphere normals p, so only the normal matrix is
+    tested): with M the angle error reaches 57 degrees (mean 37) and N.L is
+    off by up to 0.74; with the inverse transpose both are rounding (1e-9).
+    Rendered against the ray-cast ellipsoid: interior RMSE 36 levels with M,
+    0.8 with the inverse transpose (the mesh's facets).
+    """
+    scene = load("10_normal_matrix.toml")
+    assert scene.config.render.normal_matrix.value == "model"
+    scale = np.array(scene.config.transform.scale)
+    assert np.ptp(scale) > 0.5  # non-uniform
+    r = viewer.Renderer(scene)
+    ideal = viewer.render_analytic(scene.config)
+    wrong_img = interior_rmse(r.render(), r, ideal)
+    L = view_lights(scene.config.lights, scene.config.camera).vec[0]
+
+    def normal_errors():
+        nm = r.frame.normal_mesh
+        m3 = model_matrix(scene.config.transform)[:3, :3]
+        rot, _ = camera_basis(scene.config.camera)
+        true = normalize(nm.positions @ np.linalg.inv(m3) @ rot.T)  # rows: R M^-T p
+        N = r.frame.view.N
+        angle = np.degrees(np.arccos(np.clip(np.sum(true * N, axis=1), -1, 1)))
+        return angle, np.abs(true @ L - N @ L), np.linalg.norm(true - N, axis=1)
+
+    scene.update({"mesh": {"normals": "analytic"}})
+    r.render()
+    angle, dnl, _ = normal_errors()
+    assert angle.max() > 30 and dnl.max() > 0.3
+    scene.update({"render": {"normal_matrix": "inverse-transpose"}})
+    r.render()
+    _, dnl, gap = normal_errors()
+    assert gap.max() < 1e-9 and dnl.max() < 1e-9  # |difference|, not arccos: exact near 0
+    scene.update({"mesh": {"normals": "computed"}})
+    right_img = interior_rmse(r.render(), r, ideal)
+    assert wrong_img > 20 and right_img < 2 and wrong_img > 10 * right_img
+
+
+def test_11_the_silhouette_stays_a_polygon():
+    """Coverage against the ideal disc: the inscribed polygon misses a rim that shrinks ~ 1/n^2.
+
+    Measured: 7.7%, 2.3%, 0.55% of the ideal disc missing at 10, 20, 40
+    segments (never an extra pixel: the polygon is inscribed), while the
+    interior shading error is 4.0, 1.2, 0.4 levels.
+    """
+    scene = load("11_silhouette.toml")
+    assert "silhouette" in scene.config.view.overlays
+    r = viewer.Renderer(scene)
+    missing = []
+    for res in (10, 20, 40):
+        scene.update({"mesh": {"resolution": res}})
+        img = r.render()
+        ideal, ideal_mask = viewer.render_analytic(scene.config)
+        mask = r.frame.raster.gbuffer.mask
+        assert not (mask & ~ideal_mask).any()
+        missing.append((ideal_mask & ~mask).sum() / ideal_mask.sum())
+        if res == 10:
+            assert interior_rmse(img, r, (ideal, ideal_mask)) < 6
+    assert missing[0] > 0.05
+    # 1 - cos(pi / n) ~ 1/n^2: halving the facets divides the gap by about 4 (3 for pixels)
+    assert missing[0] / missing[1] > 2.5 and missing[1] / missing[2] > 2.5
+
+
+def best_blinn_exponent(scene, r, phong, base, exponents):
+    """The exponent whose Blinn-Phong image is closest to ``phong`` over either highlight.
+
+    A pixel is in the highlight when the specular term adds more than 2
+    levels to ``base`` (the same scene rendered with ks = 0), in the Phong
+    image or in the candidate's: the union, so a too-wide highlight is
+    charged for all of its extent.
+    """
+    phong_region = (phong - base).max(axis=-1) > 2.0
+    errors = {}
+    for n in exponents:
+        scene.update({"material": {"shininess": float(n)}})
+        b = r.render().astype(float)
+        region = phong_region | ((b - base).max(axis=-1) > 2.0)
+        errors[n] = float(np.sqrt(np.mean((b - phong)[region] ** 2)))
+    best = min(errors, key=errors.get)
+    return best, errors
+
+
+def test_12_blinn_exponent_about_four_times_phong_matches_the_highlight():
+    """Search the Blinn-Phong exponent whose highlight best matches Phong's n = 32.
+
+    RMSE over the union of the two highlights (:func:`best_blinn_exponent`),
+    coarse search in steps of 16, then every integer around the best.
+    Measured: best n = 121 (3.8 x 32) with RMSE 1.9 levels, against 36 at
+    n = 32 and 2.8 at exactly 128. Tolerance: RMSE <= 3 levels; the shapes
+    cannot match exactly, since off the plane of L and V the angle between N
+    and H is not half the angle between R and V.
+    """
+    scene = load("12_phong_vs_blinn.toml")
+    cfg = scene.config
+    assert cfg.render.illumination.value == "blinn-phong" and cfg.material.shininess == 32.0
+    assert cfg.view.reference_model.value == "phong"
+    r = viewer.Renderer(scene)
+    scene.update({"render": {"illumination": "phong"}})
+    phong = r.render().astype(float)
+    scene.update({"material": {"specular": 0.0}})
+    base = r.render().astype(float)
+    scene.update({"material": {"specular": cfg.material.specular}})
+    assert ((phong - base).max(axis=-1) > 2.0).sum() > 200  # a highlight of some size
+    scene.update({"render": {"illumination": "blinn-phong"}})
+    coarse, errors = best_blinn_exponent(scene, r, phong, base, range(32, 257, 16))
+    best, fine = best_blinn_exponent(scene, r, phong, base, range(coarse - 15, coarse + 16))
+    errors.update(fine)
+    assert 3.0 <= best / 32 <= 4.5, best
+    assert errors[best] <= 3.0
+    assert errors[32] > 10 * errors[best]
+
+
+def test_13_white_highlight_adds_blue_a_coloured_one_does_not():
+    """The blue the highlight adds: ks * Cs_blue * 255 = 178.5 for white, 17.9 for orange.
+
+    Measured 178 and 18 (peak of render - render with ks = 0); tolerance
+    2 levels (rounding of the two images).
+    """
+    scene = load("13_white_highlights.toml")
+    m = scene.config.material
+    assert m.specular_color == (1.0, 1.0, 1.0)
+    r = viewer.Renderer(scene)
+    white = r.render().astype(int)
+    scene.update({"material": {"specular_color": list(m.color)}})
+    coloured = r.render().astype(int)
+    scene.update({"material": {"specular": 0.0}})
+    base = r.render().astype(int)
+    assert abs((white - base)[..., 2].max() - m.specular * 255) <= 2
+    assert abs((coloured - base)[..., 2].max() - m.specular * m.color[2] * 255) <= 2
+    peak = np.unravel_index(np.argmax(white.sum(-1)), white.shape[:2])
+    assert white[peak].min() > 180  # the white highlight is (nearly) white
+
+
+def test_14_near_clipping_recomputes_the_new_vertices():
+    """Triangles crossing the near plane are clipped; new vertices lit from their own normals.
+
+    New vertices lie on the near plane (view z = -near, 1e-12), have unit
+    normals, and their Gouraud colours equal the illumination at their own
+    position and normal (1e-6: float32 storage); interpolating the old
+    vertices' colours instead would be off by up to 8.8 levels. The coverage
+    matches the ray-cast sphere cut at the same near plane (1.7% of pixels
+    differ, along the polygonal outlines).
+    """
+    scene = load("14_near_clipping.toml")
+    assert {"clip-vertices"} <= set(scene.config.view.overlays)
+    r = viewer.Renderer(scene)
+    r.render()
+    assert r.stats["triangles_clipped"] > 10
+    ras, view = r.frame.raster, r.frame.view
+    k0 = view.P.shape[0]
+    near = scene.config.camera.clipping_range[0]
+    new = np.arange(k0, ras.P.shape[0])
+    assert new.size > 10
+    assert np.abs(ras.P[new, 2] + near).max() < 1e-12
+    assert np.abs(np.linalg.norm(ras.N[new], axis=1) - 1).max() < 1e-12
+    lights = view_lights(scene.config.lights, scene.config.camera)
+    cfg = scene.config
+    front, back = r.frame.vertex_colors
+    tri0 = r.frame.normal_mesh.triangles
+    checked = 0
+    for facing, colors, sign in ((True, front, 1.0), (False, back, -1.0)):
+        used = np.unique(ras.clipped.triangles[ras.visible & (ras.front == facing)])
+        used = used[used >= k0]
+        if not used.size:
+            continue
+        lit = shade(ras.P[used], sign * ras.N[used], lights, cfg.material, cfg.render.illumination)
+        assert np.abs(colors[used] - lit).max() < 1e-6
+        old = shade(view.P, sign * view.N, lights, cfg.material, cfg.render.illumination)
+        j = used - k0
+        interpolated = np.einsum(
+            "vk,vkc->vc", ras.clipped.new_weights[j], old[tri0[ras.clipped.new_source[j]]]
+        )
+        assert 255 * np.abs(interpolated - lit).max() > 2  # recomputing matters here
+        checked += used.size
+    assert checked > 10
+    mask = ras.gbuffer.mask
+    _, ideal_mask = viewer.render_analytic(scene.config)
+    assert (mask ^ ideal_mask).sum() < 0.03 * ideal_mask.sum()
+
+
+def test_15_ambient_is_one_constant_colour():
+    """Unlit surface is exactly ka*C, wherever the light is; ambient alone is a flat silhouette.
+
+    Measured: 58% of the torus's pixels are the one colour round(255 ka C)
+    (pixels whose true N.L < -0.05, so the mesh's normals agree they are
+    unlit); ambient alone gives exactly two colours under all three models.
+    """
+    scene = load("15_ambient_constant.toml")
+    cfg = scene.config
+    ambient = np.floor(cfg.material.ambient * np.array(cfg.material.color) * 255 + 0.5)
+    r = viewer.Renderer(scene)
+    img = r.render()
+    hits = ray_cast(cfg)
+    L = view_lights(cfg.lights, cfg.camera).vec[0]
+    unlit = hits.hit & r.frame.raster.gbuffer.mask & (hits.n_view @ L < -0.05)
+    assert unlit.sum() > 0.4 * r.frame.raster.gbuffer.mask.sum()
+    assert (img[unlit] == ambient).all()
+    scene.update({"lights": [{"position": [-1.0, -0.6, -0.4]}]})
+    img = r.render()
+    is_ambient = (img == ambient).all(axis=-1)
+    assert is_ambient.sum() > 1000
+    scene.update({"material": {"diffuse": 0.0, "specular": 0.0}})
+    for model in ("flat", "gouraud", "phong"):
+        colours = np.unique(r.render(model).reshape(-1, 3), axis=0)
+        assert colours.tolist() == [[0, 0, 0], ambient.astype(int).tolist()]
+
+
+def in_torus(q):
+    return (np.hypot(q[:, 0], q[:, 2]) - TORUS_R) ** 2 + q[:, 1] ** 2 < TORUS_r**2
+
+
+def test_16_local_illumination_lights_shadowed_concave_surfaces():
+    """Through the hole: surface facing the light but shadowed by the ring, lit anyway.
+
+    A shadow ray from each ray-cast hit towards the light (marched in steps
+    of 0.004, a hundredth of the tube radius) finds the pixels in shadow.
+    Measured: 21% of the torus's pixels face the light yet lie in shadow;
+    among them the brightest reaches 255 and the specular term adds up to
+    150 levels: an erroneous highlight.
+    """
+    scene = load("16_concave_highlights.toml")
+    cfg = scene.config
+    assert cfg.transform.scale == (1.0, 1.0, 1.0) and cfg.transform.rotate == (0.0, 0.0, 0.0)
+    r = viewer.Renderer(scene)
+    img = r.render().astype(int)
+    hits = ray_cast(cfg)
+    light = cfg.lights[0]
+    to_light = np.subtract(light.position, light.focal_point)
+    to_light = to_light / np.linalg.norm(to_light)  # object space = world space here
+    p = hits.p_object[hits.hit]
+    blocked = np.zeros(len(p), dtype=bool)
+    for t in np.arange(0.01, 3.0, 0.004):
+        blocked |= in_torus(p + t * to_light)
+    L = view_lights(cfg.lights, cfg.camera).vec[0]
+    facing = hits.n_view[hits.hit] @ L > 0
+    shadowed = np.zeros(hits.hit.shape, dtype=bool)
+    shadowed[hits.hit] = blocked & facing
+    shadowed &= r.frame.raster.gbuffer.mask
+    assert shadowed.sum() > 0.1 * r.frame.raster.gbuffer.mask.sum()
+    assert img[shadowed].max() >= 250
+    scene.update({"material": {"specular": 0.0}})
+    no_specular = r.render().astype(int)
+    assert (img - no_specular)[shadowed].max() > 100
+
+
+def test_17_unrenormalised_normals_dim_the_shading():
+    """Scale 2: transformed normals have length 1/2 and halve the diffuse term.
+
+    Exact lengths (1e-12); with ks = 0 the diffuse part (minus ambient) is
+    0.46 .. 0.51 of the renormalised one (0.5 times the interpolated normal's
+    own shortening, plus rounding). At scale 1 interpolation alone darkens
+    (never brightens) the triangles' middles, by up to 7.5%.
+    """
+    scene = load("17_unit_normals.toml")
+    cfg = scene.config
+    assert not cfg.render.renormalize and cfg.transform.scale == (2.0, 2.0, 2.0)
+    r = viewer.Renderer(scene)
+    r.render()
+    assert np.abs(np.linalg.norm(r.frame.view.N, axis=1) - 0.5).max() < 1e-12
+    scene.update({"render": {"normal_matrix": "model"}})
+    r.render()
+    assert np.abs(np.linalg.norm(r.frame.view.N, axis=1) - 2.0).max() < 1e-12
+    scene.update({"render": {"normal_matrix": "inverse-transpose"}, "material": {"specular": 0.0}})
+    ambient = cfg.material.ambient * cfg.material.color[0] * 255
+
+    def diffuse_ratio():
+        off = r.render().astype(float)[..., 0]
+        scene.update({"render": {"renormalize": True}})
+        on = r.render().astype(float)[..., 0]
+        scene.update({"render": {"renormalize": False}})
+        lit = r.frame.raster.gbuffer.mask & (on - ambient > 40)
+        return (off - ambient)[lit] / (on - ambient)[lit], off, on
+
+    ratio, _, _ = diffuse_ratio()
+    assert 0.44 <= ratio.min() and ratio.max() <= 0.52
+    scene.update({"transform": {"scale": [1.0, 1.0, 1.0]}, "camera": {"position": [0.0, 0.0, 5.0]}})
+    ratio, off, on = diffuse_ratio()
+    assert (off <= on + 1).all()
+    assert ratio.min() < 0.97
