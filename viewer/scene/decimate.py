@@ -1,0 +1,201 @@
+"""Decimating large meshes: what the app offers above a size, with progress, no Qt.
+
+A mesh above :data:`LARGE_MESH_TRIANGLES` triangles still renders (2M
+triangles fit in about 1.2 GB), but every camera move re-rasterizes all
+of it (a quarter of a second at 2M), so the app warns and offers to
+decimate. :func:`decimate` runs VTK's quadric decimation, the filter
+behind ``pyvista.PolyData.decimate`` with pyvista's default settings (no
+volume preservation, no attribute error metric), driven directly so that
+its progress events reach a callback. The callback gets the fraction done
+in [0, 1] and may return False to cancel, which raises
+:class:`DecimationCancelled` and leaves the input untouched.
+
+:func:`decimate_file` loads, decimates and writes the result as a binary
+PLY (atomically: a temporary file renamed into place), so the app can
+point ``mesh.source`` at it like any other file.
+
+The decimated mesh has no ``file_normals`` and no ``corner_normals``: both
+belong to vertices that decimation removed or moved, so only
+``mesh.normals = "computed"`` applies to it.
+
+pyvista (VTK) is imported only when a function here is called, as in
+:mod:`viewer.scene.sources`.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from .mesh import Mesh, is_closed
+from .schema import SceneError
+
+# The app warns and offers decimation above this many triangles. Change it here,
+# or pass ``threshold=`` to needs_decimation (the app may keep its own setting).
+LARGE_MESH_TRIANGLES = 1_000_000
+# What the app offers to decimate to: interactive (about 60 ms a camera move)
+DEFAULT_TARGET_TRIANGLES = 250_000
+
+Progress = Callable[[float], bool | None]
+
+
+class DecimationCancelled(Exception):
+    """The progress callback returned False; nothing was produced."""
+
+
+def needs_decimation(mesh: Mesh | int, threshold: int | None = None) -> bool:
+    """True when ``mesh`` (or a triangle count) is above ``threshold`` triangles.
+
+    ``threshold`` defaults to :data:`LARGE_MESH_TRIANGLES`, read at call time.
+    """
+    n = mesh if isinstance(mesh, int) else mesh.n_triangles
+    limit = LARGE_MESH_TRIANGLES if threshold is None else threshold
+    return n > limit
+
+
+def target_reduction(n_triangles: int, target_triangles: int) -> float:
+    """The fraction of triangles to remove to keep about ``target_triangles``, in [0, 1)."""
+    if target_triangles < 1:
+        raise SceneError(f"decimation target = {target_triangles!r}: must be at least 1 triangle")
+    if n_triangles <= target_triangles:
+        return 0.0
+    return 1.0 - target_triangles / n_triangles
+
+
+def _report(progress: Progress | None, fraction: float) -> None:
+    if progress is not None and progress(min(max(float(fraction), 0.0), 1.0)) is False:
+        raise DecimationCancelled
+
+
+def decimate(
+    mesh: Mesh,
+    target_triangles: int = DEFAULT_TARGET_TRIANGLES,
+    progress: Progress | None = None,
+) -> Mesh:
+    """A copy of ``mesh`` with about ``target_triangles`` triangles (quadric decimation).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Not modified.
+    target_triangles : int
+        About how many triangles to keep; a mesh already at or below it is
+        returned as is (``progress`` still hears 0 and 1).
+    progress : callable, optional
+        Called with the fraction done, 0.0 first and 1.0 last, increasing;
+        returning False cancels.
+
+    Raises
+    ------
+    DecimationCancelled
+        The callback returned False.
+    SceneError
+        A target below one triangle, or a decimation that left no triangles.
+    """
+    reduction = target_reduction(mesh.n_triangles, target_triangles)
+    _report(progress, 0.0)
+    if reduction == 0.0:
+        _report(progress, 1.0)
+        return mesh
+
+    import pyvista as pv
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkCommand
+    from vtkmodules.vtkFiltersCore import vtkQuadricDecimation
+
+    cells = np.hstack([np.full((mesh.n_triangles, 1), 3, np.int64), mesh.triangles]).ravel()
+    poly = pv.PolyData(mesh.positions, cells)
+
+    alg = vtkQuadricDecimation()
+    alg.SetTargetReduction(reduction)
+    alg.SetVolumePreservation(False)
+    alg.SetAttributeErrorMetric(False)
+    alg.SetInputData(poly)
+    state = {"cancelled": False, "last": 0.0}
+
+    def on_progress(caller, _event) -> None:
+        if state["cancelled"]:
+            return  # VTK still reports once more as it stops
+        # VTK reports from 0 to 1; keep the callback's sequence increasing, 1.0 comes last
+        fraction = max(state["last"], 0.99 * caller.GetProgress())
+        state["last"] = fraction
+        try:
+            _report(progress, fraction)
+        except DecimationCancelled:
+            state["cancelled"] = True
+            caller.SetAbortExecute(True)
+
+    if progress is not None:
+        alg.AddObserver(vtkCommand.ProgressEvent, on_progress)
+    alg.Update()
+    if state["cancelled"]:
+        raise DecimationCancelled
+
+    out = alg.GetOutput()
+    points = vtk_to_numpy(out.GetPoints().GetData()).astype(np.float64) if out.GetPoints() else None
+    polys = out.GetPolys()
+    offsets = vtk_to_numpy(polys.GetOffsetsArray()).astype(np.int64)
+    conn = vtk_to_numpy(polys.GetConnectivityArray()).astype(np.int64)
+    if points is None or not np.all(np.diff(offsets) == 3) or conn.size == 0:
+        raise SceneError(
+            f"decimating {mesh.name or 'the mesh'} to {target_triangles} triangles left "
+            "no triangles; allowed: a larger target"
+        )
+    triangles = conn.reshape(-1, 3)
+    name = f"{mesh.name} (decimated)" if mesh.name else "decimated"
+    result = Mesh(points, triangles, name=name, closed=is_closed(triangles))
+    _report(progress, 1.0)
+    return result
+
+
+def save_mesh(mesh: Mesh, path: str | Path) -> Path:
+    """Write ``mesh`` as a binary PLY, atomically (nothing partial is ever left at ``path``)."""
+    import pyvista as pv
+
+    path = Path(path)
+    cells = np.hstack([np.full((mesh.n_triangles, 1), 3, np.int64), mesh.triangles]).ravel()
+    poly = pv.PolyData(mesh.positions, cells)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".decimated-", suffix=".ply", dir=path.parent)
+        os.close(fd)
+    except OSError as e:
+        raise SceneError(
+            f"decimated mesh {str(path)!r}: cannot write there ({e.strerror})"
+        ) from None
+    try:
+        poly.save(tmp, binary=True)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def decimate_file(
+    source: str | Path,
+    out: str | Path,
+    target_triangles: int = DEFAULT_TARGET_TRIANGLES,
+    progress: Progress | None = None,
+) -> Path:
+    """Load a mesh file, decimate it and write it to ``out`` (binary PLY); return ``out``.
+
+    Progress: loading is the first 10%, decimation up to 95%, writing the
+    rest. Loading errors are the usual SceneError of ``mesh.source``.
+    """
+    from .sources import load_file
+
+    _report(progress, 0.0)
+    mesh = load_file(source)
+    _report(progress, 0.1)
+
+    def scaled(fraction: float) -> bool | None:
+        return None if progress is None else progress(0.1 + 0.85 * fraction)
+
+    small = decimate(mesh, target_triangles, scaled)
+    path = save_mesh(small, out)
+    _report(progress, 1.0)
+    return path
