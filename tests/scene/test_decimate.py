@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import subprocess
 import sys
 
@@ -59,7 +60,7 @@ def test_progress_goes_from_0_to_1_and_never_back(big_sphere):
     decimate(big_sphere, 4000, seen.append)
     assert seen[0] == 0.0 and seen[-1] == 1.0 and len(seen) > 3
     assert all(0.0 <= f <= 1.0 for f in seen)
-    assert all(b >= a for a, b in zip(seen, seen[1:], strict=False))
+    assert all(b >= a for a, b in itertools.pairwise(seen))
 
 
 def test_cancelling_raises_and_reports_no_more(big_sphere):
@@ -87,7 +88,7 @@ def test_decimate_file_writes_a_mesh_the_scene_can_load(tmp_path, big_sphere):
     assert out == tmp_path / "small.ply"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["big.ply", "small.ply"]
     assert seen[0] == 0.0 and seen[-1] == 1.0
-    assert all(b >= a for a, b in zip(seen, seen[1:], strict=False))
+    assert all(b >= a for a, b in itertools.pairwise(seen))
     small = load_file(out)
     assert abs(small.n_triangles - 3000) <= 150 and small.closed
     scene = Scene({"mesh": {"source": str(out)}, "render": {"size": [48, 48]}})
@@ -98,7 +99,7 @@ def test_decimate_file_writes_a_mesh_the_scene_can_load(tmp_path, big_sphere):
 def test_decimate_file_of_a_bad_file_writes_nothing(tmp_path):
     bad = tmp_path / "bad.obj"
     bad.write_text("not a mesh\n")
-    with pytest.raises(SceneError, match="mesh.source"):
+    with pytest.raises(SceneError, match=r"mesh\.source"):
         decimate_file(bad, tmp_path / "out.ply")
     assert [p.name for p in tmp_path.iterdir()] == ["bad.obj"]
 
