@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -27,6 +28,24 @@ def create_application(argv: list[str] | None = None) -> QApplication:
     return app
 
 
+def leave_a_core_for_the_display() -> int:
+    """Run the numba kernels on all cores but one; the number of threads they now use.
+
+    The renderer's parallel kernels wait for their slowest thread. In the
+    app, the display server and the GUI thread need a core at the same
+    moments, so a kernel spread over every core keeps losing one thread to
+    them: on this project's 2-core machine a light drag's shade stage went
+    from 1.8 ms to 20+ ms in bursts, and the drag from 60 to 35-50 fps. On
+    all cores but one it is steady (3.6 ms, 60 fps). ``NUMBA_NUM_THREADS``
+    set by the user wins.
+    """
+    import numba
+
+    if "NUMBA_NUM_THREADS" not in os.environ:
+        numba.set_num_threads(max(1, numba.config.NUMBA_NUM_THREADS - 1))
+    return numba.get_num_threads()
+
+
 def make_window(scene=None, arg: str | None = None, settings=None):
     """A MainWindow on ``scene``; ``arg`` is the scene file or mesh it came from, if any."""
     from .controller import SCENE_SUFFIXES, SceneController
@@ -48,6 +67,7 @@ def run_app(scene, arg: str | None = None) -> int:
     is reopened, as it was left.
     """
     app = create_application()
+    leave_a_core_for_the_display()
     window = make_window(scene, arg)
     if arg is None:
         window.restore_last_scene()

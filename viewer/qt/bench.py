@@ -35,7 +35,9 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
 
     Returns ``fps`` (software frames per second shown), ``frames``,
     ``events``, ``paints``, ``stages`` (which stages ran, over all frames),
-    and ``ms`` (median milliseconds per stage per frame).
+    ``ms`` (median milliseconds per stage per frame), ``frame_ms`` (the
+    median whole frame: render, status bar, panels) and ``paint_ms`` (the
+    median paint of the viewport, overlays included).
     """
     vp = window.page.primary()
     c = QPointF(vp.width() / 2.0, vp.height() / 2.0)
@@ -49,6 +51,29 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
 
     window.scheduler.frame_done.connect(on_frame)
     frames0, paints0 = window.scheduler.frames, vp.paints
+    # time the whole frame (render, status bar, panels) and each paint of the viewport
+    tick_ms: list[float] = []
+    paint_ms: list[float] = []
+    render_frame = window.scheduler._render_frame
+    paint = type(vp).paintEvent
+
+    def timed_frame():
+        t0 = time.perf_counter()
+        try:
+            return render_frame()
+        finally:
+            tick_ms.append(1e3 * (time.perf_counter() - t0))
+
+    def timed_paint(self, event):
+        t0 = time.perf_counter()
+        try:
+            return paint(self, event)
+        finally:
+            if self is vp:
+                paint_ms.append(1e3 * (time.perf_counter() - t0))
+
+    window.scheduler._render_frame = timed_frame
+    type(vp).paintEvent = timed_paint
     start = c + QPointF(radius, 0.0)
     _mouse(vp, QMouseEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton, mods)
     events = 0
@@ -74,6 +99,8 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
     elapsed = clock.elapsed() / 1000.0
     _mouse(vp, QMouseEvent.MouseButtonRelease, start, Qt.LeftButton, Qt.NoButton, mods)
     window.scheduler.frame_done.disconnect(on_frame)
+    window.scheduler._render_frame = render_frame
+    type(vp).paintEvent = paint
     frames = window.scheduler.frames - frames0
     ran = sorted({s for st in stats for s in st.get("stages_run", ())})
     per_stage = {}
@@ -88,6 +115,8 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
         "paints": vp.paints - paints0,
         "stages": ran,
         "ms": {k: statistics.median(v) for k, v in per_stage.items()},
+        "frame_ms": statistics.median(tick_ms) if tick_ms else 0.0,
+        "paint_ms": statistics.median(paint_ms) if paint_ms else 0.0,
         "triangles": stats[-1].get("triangles", 0) if stats else 0,
         "size": tuple(window.controller.scene.config.render.size),
     }
@@ -99,7 +128,7 @@ def report(result: dict) -> str:
         f"{result['kind']:>5} drag: {result['fps']:.1f} fps shown, {result['frames']} frames from "
         f"{result['events']} mouse events, {result['triangles']:,} triangles at "
         f"{result['size'][0]}x{result['size'][1]}; stages run {','.join(result['stages'])}; "
-        f"median ms {ms}"
+        f"median ms {ms}; whole frame {result['frame_ms']:.1f}, paint {result['paint_ms']:.1f}"
     )
 
 
@@ -115,10 +144,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--mode", default="software", help="the view mode to drag in")
     args = p.parse_args(argv)
     from ..__main__ import scene_from_argument
-    from .app import create_application, make_window
+    from .app import create_application, leave_a_core_for_the_display, make_window
     from .settings import Settings
 
     app = create_application()
+    threads = leave_a_core_for_the_display()  # as run_app does
+    print(f"numba threads: {threads}", flush=True)
     scene = scene_from_argument(args.scene)
     if args.scene is None:
         scene.update({"mesh": {"resolution": 142}})  # ~20k triangles

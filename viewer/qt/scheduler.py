@@ -26,7 +26,7 @@ from collections.abc import Callable
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 
-FRAME_MS = 16
+FRAME_MS = 1000.0 / 60.0
 SETTLE_MS = 100
 
 
@@ -76,7 +76,7 @@ class FrameScheduler(QObject):
             return  # the frame being rendered already sees this change
         if not self._timer.isActive():
             wait = FRAME_MS - 1e3 * (time.perf_counter() - self._last_frame)
-            self._timer.start(max(0, int(wait)))
+            self._timer.start(max(0, int(wait)))  # whole ms, rounded down: never a frame late
 
     def begin_interaction(self) -> None:
         """A drag started: hold the deferred work back until it settles."""
@@ -133,13 +133,15 @@ class FrameScheduler(QObject):
 
     # ------------------------------------------------------------ internals
     def _tick(self) -> None:
+        # the interval is counted from the *start* of a frame, so a frame that
+        # takes 8 ms still allows 60 frames per second, not 1000 / (16 + 8)
+        self._last_frame = time.perf_counter()
         self._in_tick = True
         try:
             due = self._render_frame()
         finally:
             self._in_tick = False
         now = time.perf_counter()
-        self._last_frame = now
         self.frames += 1
         self.frame_times.append(now)
         self.frame_done.emit()
