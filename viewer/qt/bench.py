@@ -37,7 +37,7 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
     ``events``, ``paints``, ``stages`` (which stages ran, over all frames),
     ``ms`` (median milliseconds per stage per frame), ``frame_ms`` (the
     median whole frame: render, status bar, panels) and ``paint_ms`` (the
-    median paint of the viewport, overlays included).
+    mean paint of the viewport, overlays included).
     """
     vp = window.page.primary()
     c = QPointF(vp.width() / 2.0, vp.height() / 2.0)
@@ -51,11 +51,10 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
 
     window.scheduler.frame_done.connect(on_frame)
     frames0, paints0 = window.scheduler.frames, vp.paints
-    # time the whole frame (render, status bar, panels) and each paint of the viewport
+    # time the whole frame (render, status bar, panels); the viewport times its paints
     tick_ms: list[float] = []
-    paint_ms: list[float] = []
     render_frame = window.scheduler._render_frame
-    paint = type(vp).paintEvent
+    paint_ms0 = vp.paint_ms
 
     def timed_frame():
         t0 = time.perf_counter()
@@ -64,16 +63,7 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
         finally:
             tick_ms.append(1e3 * (time.perf_counter() - t0))
 
-    def timed_paint(self, event):
-        t0 = time.perf_counter()
-        try:
-            return paint(self, event)
-        finally:
-            if self is vp:
-                paint_ms.append(1e3 * (time.perf_counter() - t0))
-
     window.scheduler._render_frame = timed_frame
-    type(vp).paintEvent = timed_paint
     start = c + QPointF(radius, 0.0)
     _mouse(vp, QMouseEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton, mods)
     events = 0
@@ -100,7 +90,6 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
     _mouse(vp, QMouseEvent.MouseButtonRelease, start, Qt.LeftButton, Qt.NoButton, mods)
     window.scheduler.frame_done.disconnect(on_frame)
     window.scheduler._render_frame = render_frame
-    type(vp).paintEvent = paint
     frames = window.scheduler.frames - frames0
     ran = sorted({s for st in stats for s in st.get("stages_run", ())})
     per_stage = {}
@@ -116,7 +105,7 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
         "stages": ran,
         "ms": {k: statistics.median(v) for k, v in per_stage.items()},
         "frame_ms": statistics.median(tick_ms) if tick_ms else 0.0,
-        "paint_ms": statistics.median(paint_ms) if paint_ms else 0.0,
+        "paint_ms": (vp.paint_ms - paint_ms0) / max(1, vp.paints - paints0),
         "triangles": stats[-1].get("triangles", 0) if stats else 0,
         "size": tuple(window.controller.scene.config.render.size),
     }

@@ -33,6 +33,7 @@ mouse handlers
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 
 import numpy as np
@@ -90,7 +91,8 @@ class ImageViewport(QWidget):
         self._overlays: list[tuple[float, str, Overlay]] = []
         self._handlers: list[object] = []
         self._grab: object | None = None
-        self.paints = 0
+        self.paints = 0  # paint events, and their total milliseconds (for the benchmark)
+        self.paint_ms = 0.0
 
     # ---------------------------------------------------------------- image
     def set_image(self, array: np.ndarray | None) -> None:
@@ -225,6 +227,7 @@ class ImageViewport(QWidget):
         self.resized.emit(*self.render_size())
 
     def paintEvent(self, _event) -> None:
+        t0 = time.perf_counter()
         self.paints += 1
         p = QPainter(self)
         p.fillRect(self.rect(), theme.VIEWPORT_BACKGROUND)
@@ -249,6 +252,7 @@ class ImageViewport(QWidget):
             p.drawText(self.rect(), Qt.AlignCenter, self.placeholder)
         self._paint_label(p)
         p.end()
+        self.paint_ms += 1e3 * (time.perf_counter() - t0)
 
     def _paint_label(self, p: QPainter) -> None:
         font = QFont(self.font())
