@@ -112,8 +112,8 @@ def test_grabbing_a_handle_puts_the_light_under_the_cursor(make_window):
     w = make_window({"lights": [{"position": [0.6, 0.6, 1.0]}, {"position": [-1.0, 0.0, 1.0]}]})
     vp = w.page.viewports()[0]
     handles = {h[0]: h for h in w.view_context.handles.handles()}
-    _, x, y, front, _fx, _fy = handles[1]
-    assert front
+    _, x, y, front, _fx, _fy, clamped = handles[1]
+    assert front and not clamped
     target = (x + 40.0, y - 30.0)
     run, each = light_drag_checks(w)
     drag(vp, point(vp, x, y), point(vp, *target), each=each)
@@ -154,3 +154,14 @@ def test_point_light_moves_in_the_view_plane_and_ctrl_wheel_moves_it_in_depth(ma
     _, z2 = nav.project(cfg2.camera, cfg2.render.size, [cfg2.lights[0].position])
     assert z2[0] == pytest.approx(z1[0] + 0.1 * nav.distance(cfg2.camera))
     assert w.controller.renderer.stats["stages_run"] == ["shade"]
+
+
+def test_an_offscreen_light_is_shown_at_the_edge_and_can_be_grabbed(make_window):
+    w = make_window({"lights": [{"kind": "point", "position": [-9.0, 0.0, 0.0]}]})
+    vp = w.page.viewports()[0]
+    (h,) = w.view_context.handles.handles()
+    assert h.clamped and h.x < 30  # pulled to the left edge
+    drag(vp, point(vp, h.x, h.y), point(vp, 200, 150))
+    settle(w)
+    (h2,) = w.view_context.handles.handles()
+    assert not h2.clamped and (h2.x, h2.y) == pytest.approx((200, 150), abs=1.5)

@@ -21,13 +21,17 @@ from . import theme
 from .viewport import ImageViewport, qimage
 from .views import ViewPage
 
+#: The colour scale never ends below this many levels, so that the one-level
+#: rounding differences of two correct renderers look faint, not alarming.
+MIN_VMAX = 4.0
+
 
 def difference_image(sw: np.ndarray, ref: np.ndarray, sw_mask, background):
     """(heat map (H, W, 3) uint8, Comparison, Legend) of ``sw - ref``."""
     from ..analysis.metrics import compare, heatmap, legend
 
     cmp = compare(sw, ref, mask_a=sw_mask, background=background)
-    vmax = max(1.0, float(np.max(np.abs(cmp.signed))) if cmp.signed.size else 1.0)
+    vmax = max(MIN_VMAX, float(np.max(np.abs(cmp.signed))) if cmp.signed.size else 1.0)
     heat = heatmap(cmp.signed, vmax=vmax, signed=True, mask=cmp.mask_a | cmp.mask_b)
     return heat, cmp, legend(vmax, True)
 

@@ -25,6 +25,7 @@ until the hand rests.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
@@ -114,6 +115,16 @@ class NavigationHandler:
         return True
 
 
+class Handle(NamedTuple):
+    index: int
+    x: float
+    y: float
+    front: bool  # on the near side of the light's focal point
+    fx: float  # the light's focal point, projected
+    fy: float
+    clamped: bool  # outside the image: drawn at its edge
+
+
 class LightHandles:
     """The lights drawn as handles over a software view, and grabbed with the mouse.
 
@@ -140,11 +151,17 @@ class LightHandles:
         half = 0.5 * min(w, h) * nav.world_per_pixel(cfg.camera, h)  # at the focal point's depth
         return min(HANDLE_SPHERE * self.overlays.bounding_radius(), 0.85 * half)
 
-    def handles(self) -> list[tuple[int, float, float, bool, float, float]]:
-        """Per light: (index, x, y, in front, focal x, focal y) in image pixels."""
+    def handles(self) -> list[Handle]:
+        """Where each light's handle is drawn, in image pixels.
+
+        A handle outside the image is pulled to its edge (``clamped``) and
+        drawn as a hollow marker, so an off-screen point light can still be
+        seen and grabbed; one behind the eye is not drawn.
+        """
         cfg = self.controller.scene.config
         cam, size = cfg.camera, tuple(cfg.render.size)
         radius = self.sphere_radius()
+        margin = HANDLE_RADIUS_PX * 1.7
         out = []
         for i, light in enumerate(cfg.lights):
             h = nav.handle_position(light, cam, radius)
@@ -154,12 +171,15 @@ class LightHandles:
                 continue
             front = depth[0] <= depth[1] if light.kind is LightKind.DIRECTIONAL else True
             fx, fy = (sf if np.all(np.isfinite(sf)) else sh).tolist()
-            out.append((i, float(sh[0]), float(sh[1]), bool(front), fx, fy))
+            x = min(max(float(sh[0]), margin), size[0] - margin)
+            y = min(max(float(sh[1]), margin), size[1] - margin)
+            clamped = (x, y) != (float(sh[0]), float(sh[1]))
+            out.append(Handle(i, x, y, bool(front), fx, fy, clamped))
         return out
 
     def hit(self, x: float, y: float, scale: float = 1.0) -> tuple[int, bool] | None:
         best = None
-        for i, hx, hy, front, _fx, _fy in self.handles():
+        for i, hx, hy, front, _fx, _fy, _clamped in self.handles():
             d = math.hypot(hx - x, hy - y)
             if d <= HANDLE_RADIUS_PX * 1.4 * scale and (best is None or d < best[0]):
                 best = (d, i, front)
@@ -229,8 +249,11 @@ class LightHandles:
         font.setPointSizeF(font.pointSizeF() * 0.95)
         font.setWeight(QFont.Bold)
         p.setFont(font)
-        for i, x, y, front, fx, fy in self.handles():
+        for i, x, y, front, fx, fy, clamped in self.handles():
             light = cfg.lights[i]
+            if clamped:
+                self._draw_offscreen(p, x, y, r, i, light, vp)
+                continue
             c = QColor.fromRgbF(*[min(1.0, max(0.0, v)) for v in light.color])
             selected = i == self.controller.selected_light
             ring = QPen(theme.ACCENT if selected else QColor(20, 20, 20), 2.5 if selected else 1.5)
@@ -265,6 +288,25 @@ class LightHandles:
                 p.drawEllipse(QPointF(x, y), 0.8 * r, 0.8 * r)
             p.setPen(QColor(15, 15, 15) if front else QColor(235, 235, 235))
             p.drawText(QRectF(x - r, y - r, 2 * r, 2 * r), Qt.AlignCenter, str(i + 1))
+
+    @staticmethod
+    def _draw_offscreen(p, x, y, r, i, light, vp) -> None:
+        """A light outside the image: a dashed ring at the edge, pointing outwards."""
+        c = QColor.fromRgbF(*[min(1.0, max(0.0, v)) for v in light.color])
+        pen = QPen(c, 2.0, Qt.DashLine)
+        pen.setCosmetic(True)
+        p.setPen(pen)
+        p.setBrush(QColor(0, 0, 0, 150))
+        p.drawEllipse(QPointF(x, y), r, r)
+        size = vp.image_size() or (1, 1)
+        # outwards: away from the image centre
+        a = math.atan2(y - size[1] / 2.0, x - size[0] / 2.0)
+        tip = QPointF(x + 1.9 * r * math.cos(a), y + 1.9 * r * math.sin(a))
+        for da in (2.5, -2.5):
+            p.drawLine(tip, QPointF(tip.x() + 0.8 * r * math.cos(a + da),
+                                    tip.y() + 0.8 * r * math.sin(a + da)))  # fmt: skip
+        p.setPen(QColor(235, 235, 235))
+        p.drawText(QRectF(x - r, y - r, 2 * r, 2 * r), Qt.AlignCenter, str(i + 1))
 
     @staticmethod
     def _arrow_head(p, x0, y0, x1, y1, size, front) -> None:

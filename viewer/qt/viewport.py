@@ -86,6 +86,9 @@ class ImageViewport(QWidget):
         self.label = label
         self.caption = ""  # a smaller note along the bottom edge
         self.placeholder = "Rendering..."
+        #: what fills the widget around the image: the scene's background, so a
+        #: letterboxed image reads as one picture (None: the viewport grey)
+        self.backdrop: QColor | None = None
         self._array: np.ndarray | None = None
         self._image: QImage | None = None
         self._overlays: list[tuple[float, str, Overlay]] = []
@@ -230,7 +233,8 @@ class ImageViewport(QWidget):
         t0 = time.perf_counter()
         self.paints += 1
         p = QPainter(self)
-        p.fillRect(self.rect(), theme.VIEWPORT_BACKGROUND)
+        backdrop = self.backdrop if self._image is not None and self.backdrop else None
+        p.fillRect(self.rect(), backdrop or theme.VIEWPORT_BACKGROUND)
         if self._image is not None:
             r = self.image_rect()
             p.setRenderHint(QPainter.SmoothPixmapTransform, self.image_size() != self.render_size())

@@ -23,6 +23,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QHBoxLayout, QSplitter, QVBoxLayout, QWidget
 
 from ..scene.schema import Illumination, Projection, Shading
@@ -139,6 +140,7 @@ class ViewPage(QWidget):
 
     def _render_software(self, vp: ImageViewport) -> dict:
         r = self.controller.renderer
+        vp.backdrop = QColor.fromRgbF(*self.controller.scene.config.render.background)
         vp.set_image(r.render(vp.shading))
         vp.set_label(software_label(self.controller.scene.config, vp.shading, vp.label_prefix))
         return dict(r.stats)
@@ -153,6 +155,7 @@ class ViewPage(QWidget):
         rr = reference_renderer(c.scene)
         img = rr.render(c.reference_model())
         label, caption = reference_label(c.scene.config, c.reference_model())
+        vp.backdrop = QColor.fromRgbF(*c.scene.config.render.background)
         vp.set_image(img)
         vp.set_label(label, caption)
         c.reference_stats = dict(rr.stats)
