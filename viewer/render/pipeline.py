@@ -258,11 +258,15 @@ class Renderer:
         if c.render.renormalize and cl.new_source.size:
             N = np.concatenate([N[: v.N.shape[0]], normalize(N[v.N.shape[0] :])])
         # vertices with w <= 0 (at or behind the eye) belong only to clipped or culled
-        # triangles, which never read them; keep them finite anyway
+        # triangles, which never read them; keep them finite anyway. So do vertices in
+        # front of the eye but (all but) in its plane: their 1/w and screen position
+        # overflow, so 1/w is capped and the rasterizer's snap clamps the position
         w_ = clip[:, 3]
-        inv_w = np.divide(1.0, w_, out=np.zeros_like(w_), where=w_ > 0.0)
-        sx = (clip[:, 0] * inv_w + 1.0) * (0.5 * w)
-        sy = (1.0 - clip[:, 1] * inv_w) * (0.5 * h)
+        with np.errstate(over="ignore", divide="ignore"):
+            inv_w = np.divide(1.0, w_, out=np.zeros_like(w_), where=w_ > 0.0)
+            inv_w = np.minimum(inv_w, np.finfo(np.float64).max)
+            sx = (clip[:, 0] * inv_w + 1.0) * (0.5 * w)
+            sy = (1.0 - clip[:, 1] * inv_w) * (0.5 * h)
         # the G-buffer keeps depth in float32: in units of the largest drawn key it lies
         # in [-1, 1] at any scene scale (1/w of a scene 1e-40 across, or the view z of
         # one 1e40 wide, leaves float32's range and ties every pixel)
