@@ -13,6 +13,7 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QFileDialog, QMainWindow, QMessageBox, QStackedWidget
 
 from ..assets import ASSETS
@@ -79,7 +80,7 @@ class MainWindow(QMainWindow):
         first_in_area: dict = {}
         for cls in PANELS:
             panel = cls(ctx)
-            panel.setMinimumWidth(350)
+            panel.fit_width()
             self.addDockWidget(cls.area, panel)
             if cls.area in first_in_area:
                 self.tabifyDockWidget(first_in_area[cls.area], panel)
@@ -123,7 +124,8 @@ class MainWindow(QMainWindow):
 
     def _on_resized(self, w: int, h: int) -> None:
         self.controller.request_size(w, h)
-        self.scheduler.request()
+        if (w, h) != tuple(self.controller.scene.config.render.size):
+            self.scheduler.request()  # else the same picture: the viewport just repaints
 
     # ------------------------------------------------------------ rendering
     def _render_frame(self) -> bool:
@@ -228,9 +230,14 @@ class MainWindow(QMainWindow):
         self.controller.reset_camera()
 
     def set_presentation(self, on: bool) -> None:
+        """Full screen, every font ``theme.PRESENTATION_SCALE`` times larger, docks refitted."""
         app = QApplication.instance()
-        theme.apply_theme(app, theme.PRESENTATION_SCALE if on else 1.0)
+        scale = theme.PRESENTATION_SCALE if on else 1.0
+        theme.apply_theme(app, scale)
         self.showFullScreen() if on else self.showNormal()
+        app.processEvents()  # let the new type size reach every widget before measuring
+        docks = [p for p in self.panels if not p.isFloating()]
+        self.resizeDocks(docks, [p.fit_width() for p in docks], Qt.Horizontal)
         self._sync_actions()
 
     def show_shortcuts(self) -> None:

@@ -1,7 +1,8 @@
 """The status bar: what the last frame cost, stage by stage, and what it skipped.
 
 ``geometry · normals · transform · raster · shade`` with the milliseconds
-of each stage that ran (amber) and "skip" for each that did not (grey),
+of each stage that ran (amber) and each stage that was skipped struck
+through in grey (its inputs had not changed; the tooltip says so too),
 then triangles drawn and culled, covered pixels, the reference's time,
 and frames per second while something moves ("idle" when nothing does:
 nothing renders then).
@@ -40,7 +41,7 @@ def stages_html(stats: dict) -> str:
             ms = stats["ms"].get(s, 0.0)
             parts.append(f"<span style='color:{theme.ACCENT.name()}'>{s} <b>{ms:.1f}</b></span>")
         else:
-            parts.append(f"<span style='color:{theme.MUTED.name()}'>{s} skip</span>")
+            parts.append(f"<span style='color:{theme.MUTED.name()}'><s>{s}</s></span>")
     total = stats.get("ms", {}).get("total", 0.0)
     n = stats.get("renders", 1)
     times = f" ×{n}" if n > 1 else ""
@@ -52,7 +53,7 @@ def counts_text(stats: dict) -> str:
         return ""
     culled = stats.get("triangles_culled_backface", 0) + stats.get("triangles_culled_frustum", 0)
     return (
-        f"{stats.get('triangles', 0):,} triangles · {stats.get('triangles_visible', 0):,} visible"
+        f"{stats.get('triangles', 0):,} tris · {stats.get('triangles_visible', 0):,} visible"
         f" · {culled:,} culled · {stats.get('covered_pixels', 0):,} px"
     )
 
@@ -64,6 +65,10 @@ class StatusPanel:
         self.scheduler = scheduler
         self.stages = QLabel("")
         self.stages.setTextFormat(Qt.RichText)
+        self.stages.setToolTip(
+            "The last frame, stage by stage: amber = ran (milliseconds), "
+            "grey and struck through = skipped because its inputs had not changed"
+        )
         self.counts = QLabel("")
         self.reference = QLabel("")
         self.fps = QLabel("idle")

@@ -167,6 +167,7 @@ class Vec3Edit(QWidget):
             s.setDecimals(decimals)
             s.setSingleStep(step)
             s.setKeyboardTracking(False)
+            s.setMinimumWidth(60)  # not the width of the longest value in range: docks stay narrow
             s.valueChanged.connect(self._emit)
             lay.addWidget(s)
             self.spins.append(s)

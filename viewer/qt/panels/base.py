@@ -61,6 +61,8 @@ class Panel(QDockWidget):
         scroll = QScrollArea()
         scroll.setWidgetResizable(True)
         scroll.setFrameShape(QScrollArea.NoFrame)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)  # the dock fits its content
+        self._scroll = scroll
         inner = QWidget()
         self.body = QVBoxLayout(inner)
         self.body.setContentsMargins(8, 8, 8, 8)
@@ -76,6 +78,13 @@ class Panel(QDockWidget):
         """Call at the end of a subclass's ``__init__``: stretch, then a first sync."""
         self.body.addStretch(1)
         self.sync(None)
+
+    def fit_width(self) -> int:
+        """Make the dock as wide as its content needs at the current type size; that width."""
+        inner = self._scroll.widget()
+        need = inner.minimumSizeHint().width() + self._scroll.verticalScrollBar().sizeHint().width()
+        self.setMinimumWidth(need + 4)
+        return need + 4
 
     def _on_changed(self, changed: set[str]) -> None:
         if self.watches is None or any(k.startswith(self.watches) for k in changed):

@@ -22,14 +22,14 @@ from .base import Panel, register_panel
 MAX_UI_RESOLUTION = 256  # the slider's end; larger values can be typed into a scene file
 
 WEIGHTING_TEXT = {
-    NormalWeighting.UNIFORM: "Uniform (mean of unit face normals, as VTK)",
+    NormalWeighting.UNIFORM: "Uniform (as VTK)",
     NormalWeighting.AREA: "Area-weighted",
     NormalWeighting.ANGLE: "Angle-weighted",
 }
 NORMALS_TEXT = {
-    NormalsMode.COMPUTED: "Computed from the faces",
-    NormalsMode.FILE: "Stored in the file",
-    NormalsMode.ANALYTIC: "Analytic (the ideal surface)",
+    NormalsMode.COMPUTED: "Computed from faces",
+    NormalsMode.FILE: "From the file",
+    NormalsMode.ANALYTIC: "Analytic (ideal surface)",
 }
 
 
@@ -78,6 +78,11 @@ class GeometryPanel(Panel):
         self.drag_hooks(self.crease)
         nform.addRow("Crease angle", self.crease)
         self.weighting = QComboBox()
+        self.weighting.setToolTip(
+            "How face normals are averaged into vertex normals: uniform = the normalised sum "
+            "of unit face normals (VTK's vtkPolyDataNormals), area = the sum of unnormalised "
+            "face normals, angle = weighted by the corner angle"
+        )
         for w, text in WEIGHTING_TEXT.items():
             self.weighting.addItem(text, w.value)
         self.weighting.activated.connect(
@@ -91,7 +96,7 @@ class GeometryPanel(Panel):
             lambda i: c.apply({"mesh": {"normals": self.mode.itemData(i)}}, "Normals unavailable")
         )
         nform.addRow("Normals", self.mode)
-        show = QHBoxLayout()
+        show = QVBoxLayout()
         self.vertex_normals = QCheckBox("Vertex normals  [N]")
         self.vertex_normals.toggled.connect(lambda on: c.set_display(vertex_normals=on))
         self.face_normals = QCheckBox("Face normals")
@@ -104,7 +109,8 @@ class GeometryPanel(Panel):
         nform.addRow("Length", self.length)
         self.body.addWidget(nrm)
 
-        xf = QGroupBox("Transform (scale, then rotate x, y, z, then translate)")
+        xf = QGroupBox("Transform")
+        xf.setToolTip("Applied to the mesh: scale, then rotate about x, y, z, then translate")
         col = QVBoxLayout(xf)
         tform = QFormLayout()
         self.scale = Vec3Edit(-100.0, 100.0, 0.1)
@@ -114,7 +120,7 @@ class GeometryPanel(Panel):
         self.translate = Vec3Edit(-1e4, 1e4, 0.1)
         self.translate.valueChanged.connect(lambda v: self._transform("translate", v))
         tform.addRow("Scale", self.scale)
-        tform.addRow("Rotate °", self.rotate)
+        tform.addRow("Rotate x y z °", self.rotate)
         tform.addRow("Translate", self.translate)
         col.addLayout(tform)
         reset = QPushButton("Reset transform")

@@ -25,11 +25,11 @@ from .base import Panel, register_panel
 
 TERMS = (("ambient", "Ambient", "ka"), ("diffuse", "Diffuse", "kd"), ("specular", "Specular", "ks"))
 REFERENCE_MODELS = (
-    ("auto", "Follow the shading model"),
-    ("phong", "VTK Phong (per pixel)"),
+    ("auto", "as the shading model"),
+    ("phong", "VTK Phong"),
     ("flat", "VTK flat"),
-    ("vtk-gouraud", "VTK 'Gouraud' (is per-pixel Phong)"),
-    ("true-gouraud", "True Gouraud (our vertex colours)"),
+    ("vtk-gouraud", "VTK 'Gouraud' (per pixel!)"),
+    ("true-gouraud", "true Gouraud"),
 )
 
 
@@ -123,7 +123,7 @@ class ShadingPanel(Panel):
 
         opts = QGroupBox("Rasterization and overlays")
         col = QVBoxLayout(opts)
-        self.perspective = QCheckBox("Perspective-correct interpolation")
+        self.perspective = QCheckBox("Perspective-correct")
         self.perspective.setToolTip("Off: interpolate in screen space, as the scanline algorithm")
         self.perspective.toggled.connect(
             lambda on: c.apply({"render": {"perspective_correct": on}})
@@ -143,7 +143,10 @@ class ShadingPanel(Panel):
 
     def _reference_row(self) -> QComboBox:
         self.reference = QComboBox()
-        self.reference.setToolTip("Which VTK rendering the reference panel shows")
+        self.reference.setToolTip(
+            "Which VTK rendering the reference panel shows. VTK's own 'Gouraud' is lit per "
+            "pixel like Phong; 'true Gouraud' draws our per-vertex colours through VTK."
+        )
         for value, text in REFERENCE_MODELS:
             self.reference.addItem(f"Reference: {text}", value)
         self.reference.activated.connect(
