@@ -99,6 +99,7 @@ class DifferencePage(ViewPage):
         col.setSpacing(0)
         self.heat = ImageViewport("Difference · software − VTK")
         self.heat.placeholder = "Waiting for the VTK reference..."
+        self.heat.backdrop = QColor(40, 40, 40)  # the heat map's own "background in both" grey
         self.heat.add_mouse_handler(ctx.navigation)
         self._viewports.append(self.heat)
         col.addWidget(self.heat, 1)
