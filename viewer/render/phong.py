@@ -114,14 +114,15 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
                     hx, hy, hz = lx[k] + vx[k], ly[k] + vy[k], lz[k] + vz[k]
                     d = math.sqrt(hx * hx + hy * hy + hz * hz)
                     dot = (nx[k] * hx + ny[k] * hy + nz[k] * hz) / d if d > zero else zero
-                    # S = 0 wherever N.L <= 0 (the contract)
-                    s[k] = max(dot, zero) if ndl[k] > zero else zero
+                    # S = 0 wherever N.L <= 0 (the contract); <= 1 exactly for unit
+                    # vectors, and clamped so rounding past 1 cannot overflow s^n
+                    s[k] = min(max(dot, zero), one) if ndl[k] > zero else zero
             else:
                 for k in range(cnt):
                     two = f32(2.0) * ndl[k]
                     rx, ry, rz = two * nx[k] - lx[k], two * ny[k] - ly[k], two * nz[k] - lz[k]
                     dot = rx * vx[k] + ry * vy[k] + rz * vz[k]
-                    s[k] = max(dot, zero) if ndl[k] > zero else zero
+                    s[k] = min(max(dot, zero), one) if ndl[k] > zero else zero
             if n_int >= 0:
                 # s^n by repeated squaring, bit by bit of n, for all pixels at once
                 for k in range(cnt):

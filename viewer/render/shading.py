@@ -91,8 +91,9 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
                 ry = 2.0 * ndl * ny - ly
                 rz = 2.0 * ndl * nz - lz
                 s = rx * vx + ry * vy + rz * vz
-            if s < 0.0:
-                s = 0.0
+            # clamp to [0, 1]: exact for unit vectors, and rounding to 1 + 2^-52 at the
+            # mirror direction would overflow s^n for a huge exponent (then inf * 0 = NaN)
+            s = min(max(s, 0.0), 1.0)
             sp = ks * _spec_pow(s, n, n_int)
             n_spec += 1
             r += sp * mat[3] * lc[j, 0]
