@@ -346,3 +346,17 @@ def test_shininess_is_clamped_by_vtk():
     a = scene(material={"shininess": 128.0})
     b = scene(material={"shininess": 500.0})
     assert np.array_equal(render_reference(a), render_reference(b))
+
+
+def test_view_title_and_description_changes_do_not_redraw():
+    s = scene()
+    ref = viewer.reference.reference_renderer(s)
+    ref.render()
+    renders = ref.stats["renders"]
+    s.update({"title": "Another title", "description": "words", "view": {"mode": "triptych"}})
+    s.update({"view": {"overlays": ["wireframe"], "normals_length": 0.3}})
+    ref.render()
+    assert ref.stats["renders"] == renders
+    s.update({"material": {"shininess": 5.0}})
+    ref.render()
+    assert ref.stats["renders"] == renders + 1

@@ -150,7 +150,12 @@ class ReferenceRenderer:
         scene = self.scene
         cfg = scene.config
         m = resolve_model(cfg, model)
-        key = (cfg, str(scene.base_dir), m)
+        # what the picture depends on: not the title, the description or the app's
+        # [view] settings, so toggling an overlay never makes VTK draw again
+        key = (
+            cfg.mesh, cfg.transform, cfg.camera, cfg.lights, cfg.material, cfg.render,
+            str(scene.base_dir), m,
+        )  # fmt: skip
         if self._image is not None and key == self._image_key:
             self.stats["cache_hits"] += 1
             self.stats["ms"] = 1e3 * (time.perf_counter() - t0)
