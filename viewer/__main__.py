@@ -37,6 +37,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--shading", choices=("flat", "gouraud", "phong"))
     p.add_argument("--size", type=_size, metavar="WxH")
     p.add_argument("--reference-model", choices=("phong", "flat", "vtk-gouraud", "true-gouraud"))
+    p.add_argument(
+        "--bench-drag",
+        action="store_true",
+        help="open the window, run a scripted light drag and orbit, print frames per second",
+    )
     return p
 
 
@@ -101,6 +106,11 @@ def export(scene, out: str, panel: str, reference_model: str | None = None) -> N
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.bench_drag:
+        from .qt.bench import main as bench_drag
+
+        size = ["--size", "x".join(map(str, args.size))] if args.size else []
+        return bench_drag([*([args.scene] if args.scene else []), *size])
     from .imageio import ExportError
     from .scene.schema import SceneError
 
