@@ -643,23 +643,12 @@ def test_extreme_materials_and_intensities(material, intensity, colour, source, 
     assert np.abs(got - want).max(initial=0.0) <= 1e-5
 
 
-MIRROR_DIAGNOSIS = (
-    "viewer/render/shading.py _illuminate (float64; flat and Gouraud) raises s = R.V (or N.H) "
-    "to the shininess without clamping s to <= 1. At the mirror direction rounding gives "
-    "s = 1 + 2**-52 about half the time, s**n overflows to inf for n > ~3e18, and "
-    "ks * inf * Cs * Il is NaN in every channel where specular_color (or the light's colour) "
-    "is 0: Gouraud vertex colours (flat triangle colours likewise) become NaN, and _to_byte "
-    "casts NaN to an undefined byte. Fix: s = min(s, 1.0) before the power (exact for unit "
-    "vectors), as illumination.terms now does."
-)
-PHONG_MIRROR_DIAGNOSIS = (
-    "viewer/render/phong.py _light_row (float32) has the same unclamped power: s rounds to "
-    "1 + 2**-23 at the mirror direction and s**n overflows float32 for n > ~7.4e8 on both "
-    "paths (repeated squaring for whole n < 2**31; math.pow then f32() otherwise); "
-    "pw * (ks * Cs * Il) is inf * 0 = NaN in a channel with Cs = 0, and _byte(NaN) gives 0: "
-    "a black dot where that channel should show its diffuse part (~230 here). Fix: "
-    "s[k] = min(max(dot, 0), 1) in both the Phong and the Blinn-Phong branch."
-)
+# The mirror highlight with a huge exponent: R.V (N.H) rounds to 1 + 2**-52 (float32:
+# 1 + 2**-23) exactly at the mirror direction, and s**n overflowed for n > ~3e18 (float32:
+# n > ~7.4e8); times a zero channel of Cs that was NaN: NaN Gouraud vertex colours, and in
+# the Phong kernel a black dot (_byte(NaN) = 0) where the diffuse part should show. Found
+# by these tests (strict xfails at first), fixed in shading.py and phong.py by clamping s
+# to [0, 1] before the power (178ba27).
 
 
 def _mirror_case(mesh_files, normal, shading, size, shininess, **material) -> dict:
@@ -691,7 +680,6 @@ def _mirror_case(mesh_files, normal, shading, size, shininess, **material) -> di
 MIRROR_NORMALS = np.random.default_rng(20261214).normal(size=(200, 3))
 
 
-@pytest.mark.xfail(strict=True, reason=MIRROR_DIAGNOSIS)
 def test_gouraud_at_a_mirror_highlight_with_a_huge_exponent(mesh_files):
     """The mirror vertex lit with shininess 1e20 and a zero red specular channel: its
     vertex colour must stay finite. Forty fixed orientations."""
@@ -704,7 +692,6 @@ def test_gouraud_at_a_mirror_highlight_with_a_huge_exponent(mesh_files):
     assert nan == 0, f"{nan} of 40 mirror vertices have NaN colours"
 
 
-@pytest.mark.xfail(strict=True, reason=PHONG_MIRROR_DIAGNOSIS)
 def test_phong_at_a_mirror_highlight_with_a_huge_exponent(mesh_files):
     """1x1 frames centred exactly on the mirror point, shininess 1e9, Cs red = 0: red must
     stay the diffuse red (~230), never drop to 0. Two hundred fixed orientations."""
