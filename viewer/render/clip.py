@@ -63,12 +63,12 @@ def _plane_distance(p: int, x: float, y: float, z: float, w: float, g: float) ->
     return g * w + y
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, parallel=True)
 def _classify(clip, triangles, keep, g):
     """0: drop (outside a frustum plane or not kept), 1: inside, 2: must be clipped."""
     m = triangles.shape[0]
     out = np.zeros(m, np.int8)
-    for t in range(m):
+    for t in nb.prange(m):
         if not keep[t]:
             continue
         outside_all = False
@@ -205,7 +205,7 @@ def clip_triangles(
     n_culled = int(np.count_nonzero(keep)) - inside.size - todo.size
     if todo.size == 0:
         return Clipped(
-            triangles[inside],
+            triangles if inside.size == triangles.shape[0] else triangles[inside],
             inside.astype(np.int32),
             np.empty(0, np.int32),
             np.empty((0, 3)),

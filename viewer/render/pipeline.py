@@ -34,7 +34,7 @@ from .clip import Clipped, clip_triangles, extend
 from .illumination import POINT, ViewLights, view_lights
 from .memory import keep_freed_buffers
 from .phong import shade_phong
-from .raster import GBuffer, marks, rasterize
+from .raster import GBuffer, marks, max_abs_over, rasterize
 from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_colors, shade_points
 from .transform import normalize
 from .vertex import transform_vertices
@@ -136,8 +136,7 @@ class Raster:
         # renormalised), so any common factor will do: in units of the largest 1/w
         # that is drawn it lies in (0, 1] and fits float32 at any scene scale, and a
         # vertex that is never drawn, (almost) in the eye plane, cannot overflow it
-        drawn = self.inv_w[self.clipped.triangles]
-        top = float(drawn.max()) if drawn.size else 0.0
+        top = float(max_abs_over(self.inv_w, self.clipped.triangles))
         rel = np.minimum(self.inv_w / top, 1.0) if top > 0.0 else np.zeros_like(self.inv_w)
         self.inv_w32 = np.ascontiguousarray(rel, dtype=np.float32)
 
@@ -178,6 +177,7 @@ class Renderer:
         self.count_writes = count_writes
         self._keys: dict[str, Any] = {}
         self._last_shading = ""
+        self._memory_checked: tuple[int, int] | None = None
         self._shade_counts: dict[str, int] = {}
 
     # ------------------------------------------------------------ keys
@@ -249,7 +249,9 @@ class Renderer:
         v = self.frame.view
         tri = self.frame.normal_mesh.triangles
         w, h = c.render.size
-        check_frame_memory(w, h)
+        if self._memory_checked != (w, h):  # once per size, not on every camera move
+            check_frame_memory(w, h)
+            self._memory_checked = (w, h)
         keep = v.front | (not c.render.cull_backfaces)
         cl = clip_triangles(v.clip, tri, keep, w, h)
         clip = np.concatenate([v.clip, cl.new_clip]) if cl.new_clip.size else v.clip
@@ -271,7 +273,7 @@ class Renderer:
         # in [-1, 1] at any scene scale (1/w of a scene 1e-40 across, or the view z of
         # one 1e40 wide, leaves float32's range and ties every pixel)
         key = P[:, 2] if v.parallel else inv_w
-        top = float(np.abs(key[cl.triangles]).max()) if cl.triangles.size else 0.0
+        top = float(max_abs_over(key, cl.triangles))
         if top > 0.0:
             key = key / top
         gb = rasterize(np.stack([sx, sy], axis=1), key, cl.triangles, w, h, self.count_writes)

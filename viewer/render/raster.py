@@ -268,6 +268,22 @@ def _snap(xy):
 
 
 @nb.njit(cache=True)
+def max_abs_over(values, tris):
+    """max |values[v]| over the corners v of ``tris`` (0 when there are none).
+
+    The largest depth key or 1/w among the vertices actually drawn, without
+    gathering an (m, 3) copy first.
+    """
+    top = 0.0
+    for t in range(tris.shape[0]):
+        for c in range(3):
+            a = abs(values[tris[t, c]])
+            if a > top:
+                top = a
+    return top
+
+
+@nb.njit(cache=True)
 def marks(ids, n):
     """(n,) bool: which of 0..n-1 occur in ``ids`` (negative ids are skipped).
 
