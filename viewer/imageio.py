@@ -1,13 +1,16 @@
-"""Image files: PNG writing with nothing partial left behind, and captions for exports.
+"""Files written for the user (PNG, CSV, TOML), with nothing partial left behind,
+and captions for exported images.
 
-Exports are written to a temporary file in the target folder and renamed
-into place, so a failed or interrupted export never leaves a truncated PNG.
+Every export is written to a temporary file in the target folder and renamed
+into place (:func:`atomic_write`), so a failed or interrupted export never
+leaves a truncated file.
 """
 
 from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -17,29 +20,44 @@ class ExportError(OSError):
     """An image could not be written; the message says where and why."""
 
 
-def write_png(path: str | Path, image: np.ndarray) -> Path:
-    """Write an (H, W, 3) or (H, W, 4) uint8 image atomically; return the path."""
-    from PIL import Image
+def atomic_write(path: str | Path, write: Callable[[Path], object]) -> Path:
+    """Write a file through ``write(tmp)``, then rename ``tmp`` onto ``path``.
 
+    ``tmp`` is a fresh file in the target folder (so the rename is atomic);
+    if ``write`` fails, it is removed and ``path`` is untouched. Failures to
+    write raise :class:`ExportError` with one line that names the path.
+    """
     path = Path(path)
-    img = np.ascontiguousarray(image, dtype=np.uint8)
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise ExportError(f"export path {str(path)!r}: folder {str(folder)!r} does not exist")
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=".png", dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=path.suffix or ".tmp", dir=folder)
+        os.close(fd)
     except OSError as e:
         raise ExportError(f"export path {str(path)!r}: cannot write there ({e.strerror})") from None
     try:
-        with os.fdopen(fd, "wb") as f:
-            Image.fromarray(img).save(f, format="PNG")
+        write(Path(tmp))
         os.replace(tmp, path)
     except BaseException as e:
         Path(tmp).unlink(missing_ok=True)
-        if isinstance(e, OSError):
+        if isinstance(e, OSError) and not isinstance(e, ExportError):
             raise ExportError(f"export path {str(path)!r}: {e.strerror or e}") from None
         raise
     return path
+
+
+def write_png(path: str | Path, image: np.ndarray) -> Path:
+    """Write an (H, W, 3) or (H, W, 4) uint8 image atomically; return the path."""
+    from PIL import Image
+
+    img = np.ascontiguousarray(image, dtype=np.uint8)
+    return atomic_write(path, lambda tmp: Image.fromarray(img).save(tmp, format="PNG"))
+
+
+def write_text(path: str | Path, text: str) -> Path:
+    """Write ``text`` (UTF-8, newlines as given) atomically; return the path."""
+    return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8", newline=""))
 
 
 def caption(image: np.ndarray, text: str, scale: int = 1) -> np.ndarray:

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .assets import SCENES
+from .imageio import write_text
 
 PROG = "python -m viewer.lessons"
 SECTION = "## Lessons"
@@ -219,13 +220,6 @@ def merge_section(existing: str | None, section: str) -> str:
     return "".join(lines[:start]) + section + ("\n" + after if after else "")
 
 
-def _write_text(path: Path, text: str) -> None:
-    """Write ``text`` atomically (a temporary file renamed into place)."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-
-
 # ----------------------------------------------------------------- main
 def _size(text: str) -> tuple[int, int]:
     try:
@@ -315,7 +309,7 @@ def run(args) -> int:
             file=sys.stderr,
         )
     existing = page.read_text(encoding="utf-8") if page.exists() else None
-    _write_text(page, merge_section(existing, gallery_section(entries, page, _command(args))))
+    write_text(page, merge_section(existing, gallery_section(entries, page, _command(args))))
     total = time.perf_counter() - t_all
     print(f"{PROG}: {len(presets)} presets in {total:.1f} s; gallery {page}", file=sys.stderr)
     return 0

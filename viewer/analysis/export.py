@@ -17,14 +17,12 @@ from __future__ import annotations
 
 import csv
 import io
-import os
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
 
-from ..imageio import ExportError
+from ..imageio import write_text
 from .inspector import Inspection
 from .machband import Stimulus
 from .perception import DEFAULT, LateralInhibition
@@ -40,28 +38,6 @@ def _fmt(v) -> str:
         return str(int(v))
     x = float(v)
     return "" if np.isnan(x) else f"{x:.6g}"
-
-
-def write_text(path: str | Path, text: str) -> Path:
-    """Write ``text`` (UTF-8) to ``path`` atomically; return the path."""
-    path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise ExportError(f"export path {str(path)!r}: folder {str(folder)!r} does not exist")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=path.suffix or ".tmp", dir=folder)
-    except OSError as e:
-        raise ExportError(f"export path {str(path)!r}: cannot write there ({e.strerror})") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException as e:
-        Path(tmp).unlink(missing_ok=True)
-        if isinstance(e, OSError):
-            raise ExportError(f"export path {str(path)!r}: {e.strerror or e}") from None
-        raise
-    return path
 
 
 def write_table(
