@@ -121,6 +121,38 @@ def report(result: dict) -> str:
     )
 
 
+def first_frame_seconds(arg: str | None = None) -> float:
+    """Seconds from interpreter start to the first software frame painted in a window.
+
+    Run it in a fresh process (``--first-frame``): it counts from the process's
+    own start time, so imports, the numba cache load and window creation count.
+    """
+    import os
+    from pathlib import Path
+
+    from ..__main__ import scene_from_argument
+    from .app import create_application, leave_a_core_for_the_display, make_window
+    from .settings import Settings
+
+    ticks = os.sysconf("SC_CLK_TCK")
+    start_ticks = int(Path("/proc/self/stat").read_text().rsplit(")", 1)[1].split()[19])
+    boot = time.time() - float(Path("/proc/uptime").read_text().split()[0])
+    started = boot + start_ticks / ticks
+    app = create_application()
+    leave_a_core_for_the_display()
+    import tempfile
+
+    tmp = tempfile.NamedTemporaryFile(suffix=".ini", delete=False)
+    window = make_window(scene_from_argument(arg), arg, Settings(tmp.name))
+    done: list[float] = []
+    window.scheduler.frame_done.connect(lambda: done or done.append(time.time()))
+    window.show()
+    while not done:
+        app.processEvents(QEventLoop.AllEvents, 10)
+    window.close()
+    return done[0] - started
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="python -m viewer.qt.bench", description=__doc__.splitlines()[0]
@@ -131,7 +163,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--event-hz", type=int, default=240)
     p.add_argument("--size", default="800x600", help="the software viewport's size")
     p.add_argument("--mode", default="software", help="the view mode to drag in")
+    p.add_argument(
+        "--first-frame", action="store_true", help="only time launch to the first frame"
+    )
     args = p.parse_args(argv)
+    if args.first_frame:
+        print(f"first frame {first_frame_seconds(args.scene):.2f} s after start", flush=True)
+        return 0
     from ..__main__ import scene_from_argument
     from .app import create_application, leave_a_core_for_the_display, make_window
     from .settings import Settings
