@@ -209,10 +209,23 @@ def second_launch_first_frame() -> dict:
         wall = time.perf_counter() - t0
         if out.returncode == 0:
             runs.append((wall, float(out.stdout.strip().splitlines()[-1])))
+    # the app: process start to its first painted frame (off screen without a display)
+    env = dict(os.environ)
+    if not env.get("DISPLAY"):
+        env["QT_QPA_PLATFORM"] = "offscreen"
+    app_runs = []
+    for _ in range(2):
+        out = subprocess.run(
+            [sys.executable, "-m", "viewer.qt.bench", "--first-frame"],
+            capture_output=True, text=True, env=env,
+        )  # fmt: skip
+        if out.returncode == 0 and out.stdout.strip():
+            app_runs.append(float(out.stdout.split()[2]))
     return {
         "wall_s": [w for w, _ in runs],
         "in_process_s": [t for _, t in runs],
         "warm_wall_s": min(w for w, _ in runs[1:]) if len(runs) > 1 else None,
+        "app_first_frame_s": app_runs,
     }
 
 
@@ -305,6 +318,9 @@ def cheapest(points: list[Point], level: float = 1.0) -> dict:
     return best
 
 
+STYLES = {"flat": "o-", "gouraud": "s-", "phong": "^-", "phong+blinn": "v--", "vtk": "kx:"}
+
+
 def plot(points: list[Point], path: Path) -> None:
     import matplotlib
 
@@ -314,9 +330,7 @@ def plot(points: list[Point], path: Path) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
     for ax, source in zip(axes, ("sphere", "torus"), strict=True):
         size = max((p.width, p.height) for p in points)
-        for key, style in (
-            ("flat", "o-"), ("gouraud", "s-"), ("phong", "^-"), ("phong+blinn", "v--"), ("vtk", "kx:"),
-        ):  # fmt: skip
+        for key, style in STYLES.items():
             sel = [
                 p for p in points
                 if p.source == source and (p.width, p.height) == size
@@ -420,7 +434,10 @@ def main(argv: list[str] | None = None) -> int:
             f"{b['peak_rss_mb']:.0f} MB"
         )
         s = report["second_launch"]
-        print(f"second launch to first frame: {s['warm_wall_s']} s (wall, warm numba cache)")
+        print(
+            f"second launch to first frame: headless {s['warm_wall_s']:.2f} s (wall, warm "
+            f"numba cache); the app {min(s['app_first_frame_s'], default=float('nan')):.2f} s"
+        )
     print(f"wrote {out / 'bench.json'} and {plot_path}")
     return 0
 
