@@ -78,7 +78,8 @@ class StatusPanel:
         bar.addPermanentWidget(self.counts)
         bar.addPermanentWidget(self.reference)
         bar.addPermanentWidget(self.fps)
-        self._idle = QTimer(singleShot=True, interval=700)
+        # parented to the bar: a timer of its own would outlive the labels of a closed window
+        self._idle = QTimer(bar, singleShot=True, interval=700)
         self._idle.timeout.connect(self._show_fps)
         self.last: dict = {}
 
