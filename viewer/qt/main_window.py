@@ -25,6 +25,7 @@ from .actions import build_menus
 from .dialogs import ShortcutsDialog, show_about
 from .export import ExportDialog, render_panel
 from .interaction import LightHandles, NavigationHandler
+from .large_mesh import MeshOpener
 from .overlays import FrameOverlays
 from .panels import PANELS, PanelContext
 from .scheduler import FrameScheduler
@@ -48,6 +49,7 @@ class MainWindow(QMainWindow):
         self.setAcceptDrops(True)
         self.setDockOptions(QMainWindow.AnimatedDocks | QMainWindow.AllowTabbedDocks)
         self.scheduler = FrameScheduler(self._render_frame, self._render_deferred, self)
+        self.opener = MeshOpener(self)  # large meshes: warned about, decimated on request
         self.overlays = FrameOverlays(controller)
         handles = LightHandles(controller, self.scheduler, self.overlays)
         nav = NavigationHandler(controller, self.scheduler)
@@ -251,7 +253,7 @@ class MainWindow(QMainWindow):
 
     # ----------------------------------------------------------------- files
     def open_path(self, path) -> bool:
-        if not self.controller.open(path):
+        if not self.opener.open(path):
             return False
         self._rebuild_recent(self.settings.add_recent(path))
         return True
