@@ -115,18 +115,20 @@ def main(argv: list[str] | None = None) -> int:
     from .scene.schema import SceneError
 
     try:
-        scene = scene_from_argument(args.scene)
         override: dict = {}
         if args.shading:
             override["shading"] = args.shading
         if args.size:
             override["size"] = list(args.size)
-        if override:
-            scene.update({"render": override})
         if args.screenshot is None:
             from .qt.app import run_app
 
-            return run_app(scene, args.scene)
+            # the app opens the file itself, as File > Open: a dialog (and status 2)
+            # for bad input over the last session's scene, decimation offered if large
+            return run_app(None, args.scene, override)
+        scene = scene_from_argument(args.scene)
+        if override:
+            scene.update({"render": override})
         export(scene, args.screenshot, args.panel, args.reference_model)
     except (SceneError, ExportError) as e:
         print(f"python -m viewer: error: {e}", file=sys.stderr)

@@ -1,4 +1,4 @@
-"""The desktop app's entry point: ``run_app(scene, arg)`` from ``python -m viewer``."""
+"""The desktop app's entry point: ``run_app(scene, arg, render)`` from ``python -m viewer``."""
 
 from __future__ import annotations
 
@@ -60,16 +60,52 @@ def make_window(scene=None, arg: str | None = None, settings=None):
     return window
 
 
-def run_app(scene, arg: str | None = None) -> int:
-    """Open the app on ``scene`` and run until the window closes; the exit status.
+def open_argument(window, arg: str, render: dict | None = None) -> str | None:
+    """Open the command line's file in ``window`` as File > Open does; the error, or None.
 
-    Without ``arg`` (no file on the command line) the last session's scene
-    is reopened, as it was left.
+    A large mesh is offered decimation, a bad file is reported in a dialog
+    and the window's scene stays. Returns the one-line message of a file
+    that could not be opened (None when it opened or the user cancelled).
+    ``render`` (``--shading``, ``--size``) is applied afterwards.
+    """
+    said: list[str] = []
+
+    def on_error(_title: str, text: str) -> None:
+        said.append(text)
+
+    window.controller.error.connect(on_error)
+    try:
+        opened = window.open_path(arg)
+    finally:
+        window.controller.error.disconnect(on_error)
+    if render:
+        window.controller.apply({"render": render})
+    return None if opened or not said else said[0]
+
+
+def run_app(scene=None, arg: str | None = None, render: dict | None = None) -> int:
+    """Open the app and run until the window closes; the exit status.
+
+    With a ``scene``, the window shows it (``arg`` names the file it came
+    from). Without one, the last session's scene is reopened, as it was
+    left, and then ``arg``, if given, is opened over it like File > Open
+    (:func:`open_argument`): a bad file shows a dialog, is reported on
+    stderr in one line and makes the exit status 2, and the last scene
+    stays on screen.
     """
     app = create_application()
     leave_a_core_for_the_display()
-    window = make_window(scene, arg)
-    if arg is None:
+    window = make_window(scene, arg if scene is not None else None)
+    if scene is None or arg is None:
         window.restore_last_scene()
     window.show()
-    return int(app.exec())
+    status = 0
+    if scene is None and arg:
+        app.processEvents()  # the window on screen before a dialog over it
+        message = open_argument(window, arg, render)
+        if message:
+            print(f"python -m viewer: error: {message}", file=sys.stderr)
+            status = 2
+    elif render:
+        window.controller.apply({"render": render})
+    return max(status, int(app.exec()))
