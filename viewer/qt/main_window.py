@@ -26,6 +26,8 @@ from .dialogs import ShortcutsDialog, show_about
 from .export import ExportDialog, render_panel
 from .interaction import LightHandles, NavigationHandler
 from .large_mesh import MeshOpener
+from .lesson_overlays import LessonOverlays
+from .live_error import LiveError
 from .overlays import FrameOverlays
 from .panels import PANELS, PanelContext
 from .scheduler import FrameScheduler
@@ -53,7 +55,10 @@ class MainWindow(QMainWindow):
         self.overlays = FrameOverlays(controller)
         handles = LightHandles(controller, self.scheduler, self.overlays)
         nav = NavigationHandler(controller, self.scheduler)
-        self.view_context = ViewContext(controller, self.scheduler, nav, self.overlays, handles)
+        self.lesson_overlays = LessonOverlays(controller, lambda: self._repaint())
+        self.view_context = ViewContext(
+            controller, self.scheduler, nav, self.overlays, handles, self.lesson_overlays
+        )
         self.stack = QStackedWidget()
         self.setCentralWidget(self.stack)
         self.pages: dict = {}
@@ -63,6 +68,8 @@ class MainWindow(QMainWindow):
         self.status = StatusPanel(self.statusBar(), self.scheduler)
         self.actions_ = build_menus(self)
         self._build_panels()
+        self.live_error = LiveError(self)
+        self.live_error.updated.connect(self.panel("LessonPanel").show_live_error)
         controller.changed.connect(self._on_changed)
         controller.display_changed.connect(self._on_display)
         controller.replaced.connect(self._on_replaced)

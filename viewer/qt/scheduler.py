@@ -94,6 +94,11 @@ class FrameScheduler(QObject):
         self._touched = True
 
     @property
+    def dragging(self) -> bool:
+        """A drag is held: a mouse button or a slider is down."""
+        return self._drags > 0
+
+    @property
     def interacting(self) -> bool:
         """A drag is held, or a wheel burst is recent."""
         return self._drags > 0 or self._touched

@@ -39,6 +39,7 @@ class ViewContext:
     navigation: object  # NavigationHandler, shared by every scene viewport
     overlays: object  # FrameOverlays of the controller's renderer
     handles: object  # LightHandles
+    lessons: object = None  # LessonOverlays: the halfway lines, the clip vertices
 
 
 @dataclass(frozen=True)
@@ -127,6 +128,8 @@ class ViewPage(QWidget):
         vp.add_overlay("edges", self.ctx.overlays.draw_edges, z=10)
         vp.add_overlay("normals", self.ctx.overlays.draw_normals, z=20)
         vp.add_overlay("lights", self.ctx.handles.draw, z=30)
+        if self.ctx.lessons is not None:
+            vp.add_overlay("lesson", self.ctx.lessons.draw, z=15)
         self._viewports.append(vp)
         return vp
 
@@ -135,6 +138,8 @@ class ViewPage(QWidget):
         vp.placeholder = "VTK reference: waiting for the first frame..."
         vp.add_mouse_handler(self.ctx.navigation)
         vp.add_overlay("normals", self.ctx.overlays.draw_normals, z=20)
+        if self.ctx.lessons is not None:
+            vp.add_overlay("lesson", self.ctx.lessons.draw_reference, z=15)
         self._viewports.append(vp)
         return vp
 
@@ -273,6 +278,7 @@ def _register_builtin_modes() -> None:
         ),
     ):
         register_view_mode(mode)
+    from . import stepper_view  # noqa: F401  registers "stepper", the scan-conversion stepper
 
 
 _register_builtin_modes()

@@ -3,7 +3,9 @@
 Presets are listed in file-name order (name them ``01-...toml`` to fix the
 lecture order) by their ``title``. Double-click, or select and press
 Open, to load one; the scene's ``title`` and ``description`` (Markdown)
-show below the list.
+show below the list, then the live error against the ideal surface (for
+the sources that have one, :mod:`viewer.qt.live_error`) and the switches
+of the lesson overlays (:mod:`viewer.qt.lesson_overlays`).
 """
 
 from __future__ import annotations
@@ -12,7 +14,14 @@ import tomllib
 from pathlib import Path
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QLabel, QListWidget, QListWidgetItem, QPushButton, QTextBrowser
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QLabel,
+    QListWidget,
+    QListWidgetItem,
+    QPushButton,
+    QTextBrowser,
+)
 
 from ...assets import SCENES
 from .base import Panel, register_panel
@@ -35,7 +44,7 @@ class LessonPanel(Panel):
     title = "Lesson"
     order = 40
     area = Qt.RightDockWidgetArea
-    watches = ("title", "description")
+    watches = ("title", "description", "view.overlays")
 
     def __init__(self, ctx, folder: Path = SCENES):
         super().__init__(ctx)
@@ -53,6 +62,25 @@ class LessonPanel(Panel):
         self.text.setOpenExternalLinks(True)
         self.text.setMinimumHeight(200)
         self.body.addWidget(self.text, 2)
+        self.error = QLabel("")
+        self.error.setWordWrap(True)
+        self.error.setTextFormat(Qt.RichText)
+        self.error.hide()
+        self.body.addWidget(self.error)
+        self.overlay_boxes: dict[str, QCheckBox] = {}
+        for name, text, tip in (
+            ("halfway", "Halfway scanline and halfway z",
+             "On the most receding edge: where screen-space interpolation puts the mean of "
+             "its two vertex values, and where the point halfway in depth projects"),
+            ("clip-vertices", "Vertices made by near-plane clipping",
+             "The new vertices on the near plane, filled with their recomputed colour, "
+             "and the outline of the cut"),
+        ):  # fmt: skip
+            box = QCheckBox(text)
+            box.setToolTip(tip)
+            box.toggled.connect(lambda on, n=name: self._toggle_overlay(n, on))
+            self.body.addWidget(box)
+            self.overlay_boxes[name] = box
         self.refresh_presets()
         self.sync(None)
 
@@ -64,6 +92,22 @@ class LessonPanel(Panel):
             item.setToolTip(str(path))
             self.list.addItem(item)
 
+    def _toggle_overlay(self, name: str, on: bool) -> None:
+        overlays = [o for o in self.controller.scene.config.view.overlays if o != name]
+        self.controller.apply({"view": {"overlays": overlays + [name] * on}})
+
+    def show_live_error(self, figures: dict[str, float]) -> None:
+        """The error against the ideal surface, one figure per model on show (empty: hide)."""
+        if not figures:
+            self.error.hide()
+            return
+        parts = ", ".join(f"{m.capitalize()} <b>{v:.1f}</b>" for m, v in figures.items())
+        self.error.setText(
+            f"Error against the ideal surface: {parts} levels "
+            "<span style='color:#a0a6ae'>(RMSE over the interior, 8-bit)</span>"
+        )
+        self.error.show()
+
     def _open_item(self, item) -> None:
         if item is not None:
             self.ctx.window.open_path(item.data(Qt.UserRole))
@@ -74,6 +118,10 @@ class LessonPanel(Panel):
         path = self.controller.path
         where = f"\n\n*{path.name}*" if path else ""
         self.text.setMarkdown(f"## {title}\n\n{cfg.description or ''}{where}")
+        for name, box in self.overlay_boxes.items():
+            box.blockSignals(True)
+            box.setChecked(name in cfg.view.overlays)
+            box.blockSignals(False)
         for k in range(self.list.count()):
             item = self.list.item(k)
             current = path is not None and Path(item.data(Qt.UserRole)) == path

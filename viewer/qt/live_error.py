@@ -1,0 +1,181 @@
+"""The live error against the ideal surface, for the sources that have one.
+
+For a sphere, torus, plane or cylinder scene, the images on show are
+compared with the exact surface, ray-cast at the same size
+(:func:`viewer.render.analytic.render_analytic`): the RMSE in 8-bit levels
+over the *interior* (object in both, away from either silhouette,
+:func:`viewer.analysis.metrics.interior_mask`), the figure the lesson tests
+quote. The triptych shows one figure per model; the other views the one
+model they draw.
+
+It is slow work (the ray cast is about 150 ms at 700 x 700), so it is
+deferred like the VTK reference: it runs :data:`DELAY_MS` after the last
+frame, never while a drag is held (a resolution slider, an orbit), and the
+figures on show turn grey while they are out of date. The ideal image is
+cached on everything it reads, so moving the resolution slider or
+switching the model only re-compares.
+
+The figures go to the status bar and to the Lesson panel (its
+``show_live_error``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QObject, Qt, QTimer, Signal
+from PySide6.QtWidgets import QLabel
+
+from ..analysis.metrics import interior_mask
+from ..render.analytic import SOURCES, render_analytic
+from ..scene.schema import SceneError
+from . import theme
+
+DELAY_MS = 150
+
+
+def interior_rmse(image: np.ndarray, ideal: np.ndarray, interior: np.ndarray) -> float:
+    """RMSE in 8-bit levels of ``image - ideal`` over ``interior`` (every channel a sample).
+
+    The same figure as ``compare(image, ideal, mask_a, mask_b).inside.rmse``,
+    without the rest of the comparison.
+    """
+    d = image[interior].astype(np.float64) - ideal[interior]
+    return float(np.sqrt(np.mean(d * d))) if d.size else 0.0
+
+
+class LiveError(QObject):
+    """Computes and shows the error of the images on show against the ideal surface.
+
+    Attributes
+    ----------
+    figures : dict[str, float]
+        Shading model -> interior RMSE (levels) of the last computation.
+    """
+
+    updated = Signal(object)  # the figures dict (empty: nothing to show)
+
+    def __init__(self, window):
+        super().__init__(window)
+        self.window = window
+        self.controller = window.controller
+        self.scheduler = window.scheduler
+        self.figures: dict[str, float] = {}
+        self.runs = 0  # comparisons made (for the tests)
+        self.stale = False
+        self._key = None  # what the figures on show were computed from
+        self._ideal_key = None
+        self._ideal: tuple[np.ndarray, np.ndarray] | None = None
+        self.label = QLabel("")
+        self.label.setTextFormat(Qt.RichText)
+        self.label.setToolTip(
+            "RMSE of the images on show against the ideal surface (ray-cast exactly), "
+            "in 8-bit levels, over the interior (away from silhouettes)"
+        )
+        self.label.hide()
+        window.statusBar().addWidget(self.label)  # after the stage times, before the counts
+        self._timer = QTimer(self, singleShot=True, interval=DELAY_MS)
+        self._timer.timeout.connect(self._run)
+        self.scheduler.frame_done.connect(self._on_frame)
+
+    # ---------------------------------------------------------- scheduling
+    def supported(self) -> bool:
+        return self.controller.scene.config.mesh.source in SOURCES
+
+    def _images(self) -> dict[str, np.ndarray]:
+        """Shading model -> the software image on show, for the current page."""
+        page = self.window.page
+        if page is None:
+            return {}
+        shading = self.controller.scene.config.render.shading.value
+        out = {}
+        for role, img in page.images().items():
+            if img is None or not role.startswith("software"):
+                continue
+            out[role.split("-", 1)[1] if "-" in role else shading] = img
+        return out
+
+    def _current_key(self):
+        return (self.controller.reference_version, self.window.mode)
+
+    def _on_frame(self) -> None:
+        if not self.supported():
+            self._show({})
+            return
+        if self._current_key() != self._key:
+            self._set_stale(True)
+            self._timer.start()
+
+    def _run(self) -> None:
+        if self.scheduler.dragging or self.scheduler.pending:
+            self._timer.start()  # not while the hand is on a control, nor a frame behind
+            return
+        self.compute()
+
+    def flush(self) -> dict[str, float]:
+        """Compute now if due (tests, exports); the figures."""
+        if self._timer.isActive():
+            self._timer.stop()
+            self.compute()
+        return self.figures
+
+    # -------------------------------------------------------------- work
+    def ideal(self) -> tuple[np.ndarray, np.ndarray]:
+        """(image, mask) of the ideal surface for the scene as it is, cached."""
+        c = self.controller.scene.config
+        key = (
+            c.mesh.source,
+            c.transform,
+            c.camera,
+            c.lights,
+            c.material,
+            c.render.illumination,
+            c.render.size,
+            c.render.background,
+        )
+        if key != self._ideal_key:
+            self._ideal = render_analytic(c)
+            self._ideal_key = key
+        return self._ideal
+
+    def compute(self) -> dict[str, float]:
+        self._key = self._current_key()
+        images = self._images()
+        ras = self.controller.renderer.frame.raster
+        if not self.supported() or not images or ras is None:
+            self._show({})
+            return self.figures
+        try:
+            ideal, ideal_mask = self.ideal()
+        except SceneError:
+            self._show({})
+            return self.figures
+        mask = ras.gbuffer.mask
+        figures = {}
+        if mask.shape == ideal_mask.shape:
+            interior = interior_mask(mask, ideal_mask)
+            for model, img in images.items():
+                if img.shape[:2] == mask.shape:
+                    figures[model] = interior_rmse(img, ideal, interior)
+        self.runs += 1
+        self._show(figures)
+        return figures
+
+    # -------------------------------------------------------------- show
+    def text(self, html: bool = True) -> str:
+        if not self.figures:
+            return ""
+        parts = [f"{m.capitalize()} <b>{v:.1f}</b>" for m, v in self.figures.items()]
+        text = "vs ideal: " + " · ".join(parts)
+        return text if html else text.replace("<b>", "").replace("</b>", "")
+
+    def _set_stale(self, stale: bool) -> None:
+        self.stale = stale
+        color = theme.MUTED if stale else theme.TEXT
+        self.label.setStyleSheet(f"color: {color.name()};")
+
+    def _show(self, figures: dict[str, float]) -> None:
+        self.figures = figures
+        self._set_stale(False)
+        self.label.setText(self.text())
+        self.label.setVisible(bool(figures))
+        self.updated.emit(dict(figures))
