@@ -114,6 +114,9 @@ class SceneController(QObject):
         self.scene.connect(self._on_scene)
 
     def _on_scene(self, changed: set[str]) -> None:
+        n_lights = len(self.scene.config.lights)
+        if self.selected_light >= n_lights:  # a scene with fewer lights: drags must not index past
+            self.select_light(n_lights - 1)
         if any(not k.startswith("view.") or k == "view.reference_model" for k in changed):
             self.reference_version += 1
         self.changed.emit(changed)

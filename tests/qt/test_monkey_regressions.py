@@ -1,0 +1,35 @@
+"""Bugs the GUI monkey test (tests/qt/test_monkey.py) found, one regression test each."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QWheelEvent
+from PySide6.QtWidgets import QApplication
+
+from tests.qt.helpers import drag, settle
+
+TWO_LIGHTS = {
+    "mesh": {"source": "sphere", "resolution": 12},
+    "lights": [{"position": [1.0, 1.0, 1.0]}, {"kind": "point", "position": [-2.0, 1.0, 2.0]}],
+}
+
+
+def test_a_scene_with_fewer_lights_clamps_the_selected_light(make_window, tmp_path, errors):
+    """Light 2 selected, then a preset with one light: Ctrl+drag indexed past the light list."""
+    w = make_window(TWO_LIGHTS)
+    w.controller.select_light(1)
+    one = tmp_path / "one_light.toml"
+    one.write_text('[mesh]\nsource = "cylinder"\n[[lights]]\nposition = [0.0, 1.0, 1.0]\n')
+    assert w.open_path(one)
+    settle(w)
+    assert w.controller.selected_light == 0
+    assert w.panel("LightsPanel").list.currentRow() == 0
+    vp = w.page.viewports()[0]
+    c = vp.rect().center()
+    drag(vp, c, c + QPoint(30, -20), modifiers=Qt.ControlModifier)  # raised IndexError
+    pos = QPointF(c)
+    wheel = QWheelEvent(pos, vp.mapToGlobal(pos), QPoint(), QPoint(0, 120), Qt.NoButton,
+                        Qt.ControlModifier, Qt.NoScrollPhase, False)  # fmt: skip
+    QApplication.sendEvent(vp, wheel)
+    settle(w)
+    assert not errors
