@@ -8,6 +8,7 @@ shortcuts dialog, so they cannot disagree.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from operator import attrgetter
 
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
@@ -20,7 +21,7 @@ class ActionSpec:
     key: str
     text: str
     shortcut: str
-    slot: str  # MainWindow method; called with the checked state when checkable
+    slot: str  # MainWindow method ("tools.x": of an attribute); gets the checked state if checkable
     menu: str
     checkable: bool = False
     tip: str = ""
@@ -38,6 +39,27 @@ ACTIONS: tuple[ActionSpec, ...] = (
         tip="Everything on screen, as TOML that reloads identically",
     ),
     ActionSpec("export", "&Export screenshot...", "Ctrl+E", "export_dialog", "File"),
+    ActionSpec(
+        "export_profile_png",
+        "Export profile &plot (PNG)...",
+        "",
+        "tools.export_profile_png_dialog",
+        "File",
+    ),
+    ActionSpec(
+        "export_profile_csv",
+        "Export profile &data (CSV)...",
+        "",
+        "tools.export_profile_csv_dialog",
+        "File",
+    ),
+    ActionSpec(
+        "export_inspection_csv",
+        "Export &inspector values (CSV)...",
+        "",
+        "tools.export_inspection_csv_dialog",
+        "File",
+    ),
     ActionSpec("quit", "&Quit", "Ctrl+Q", "close", "File"),
     ActionSpec("reset", "&Reset camera", "R", "reset_camera", "View"),
     ActionSpec(
@@ -53,6 +75,42 @@ ACTIONS: tuple[ActionSpec, ...] = (
     ActionSpec("silhouette", "Sil&houette edges", "E", "toggle_silhouette", "View", True),
     ActionSpec("vertex_normals", "Vertex &normals", "N", "toggle_vertex_normals", "View", True),
     ActionSpec("light_handles", "&Light handles", "H", "toggle_light_handles", "View", True),
+    ActionSpec(
+        "slope_breaks",
+        "Slope-brea&k map",
+        "K",
+        "tools.toggle_slope_breaks",
+        "View",
+        True,
+        "Where the intensity's slope jumps across a triangle edge: where Mach bands appear",
+    ),
+    ActionSpec(
+        "tool:navigate",
+        "&Navigate",
+        "Esc",
+        "tools.set_navigate",
+        "Tools",
+        True,
+        "Left drag orbits the camera",
+    ),
+    ActionSpec(
+        "tool:profile",
+        "&Profile line",
+        "P",
+        "tools.set_profile",
+        "Tools",
+        True,
+        "Left drag draws the intensity-profile line; a click picks a scanline",
+    ),
+    ActionSpec(
+        "tool:inspect",
+        "&Inspect pixel",
+        "I",
+        "tools.set_inspect",
+        "Tools",
+        True,
+        "Left click inspects a pixel: every term of the shading equation there",
+    ),
     ActionSpec("flat", "&Flat", "1", "set_flat", "Shading", True),
     ActionSpec("gouraud", "&Gouraud", "2", "set_gouraud", "Shading", True),
     ActionSpec("phong", "&Phong", "3", "set_phong", "Shading", True),
@@ -70,13 +128,17 @@ MOUSE = (
     ("Ctrl+left drag", "Move the selected light"),
     ("Ctrl+wheel", "Move the selected point light in depth"),
     ("Drop a file on the window", "Open a scene or a mesh"),
+    ("Profile tool (P): left drag", "Draw the profile line (Shift: in 45° steps)"),
+    ("Profile tool: click", "The scanline under the cursor"),
+    ("Profile tool: drag an end or the line", "Move that end, or the whole line"),
+    ("Inspect tool (I): left click or drag", "Inspect the pixel under the cursor (either view)"),
 )
 
 
 def build_menus(window) -> dict[str, QAction]:
     """Create every action and menu of ``window``; return the actions by key."""
     bar = window.menuBar()
-    menus = {name: bar.addMenu(f"&{name}") for name in ("File", "View", "Shading", "Help")}
+    menus = {name: bar.addMenu(f"&{name}") for name in ("File", "View", "Shading", "Tools", "Help")}
     actions: dict[str, QAction] = {}
     shading_group = QActionGroup(window)
     for spec in ACTIONS:
@@ -85,7 +147,7 @@ def build_menus(window) -> dict[str, QAction]:
             a.setShortcut(QKeySequence(spec.shortcut))
         a.setToolTip(spec.tip or spec.text.replace("&", ""))
         a.setCheckable(spec.checkable)
-        slot = getattr(window, spec.slot)
+        slot = attrgetter(spec.slot)(window)
         a.triggered.connect(slot if spec.checkable else (lambda _c=False, s=slot: s()))
         if spec.key in {s.value for s in Shading}:
             shading_group.addAction(a)
@@ -98,6 +160,8 @@ def build_menus(window) -> dict[str, QAction]:
     menu.addSeparator()
     menu.addAction(actions["save"])
     menu.addAction(actions["export"])
+    for key in ("export_profile_png", "export_profile_csv", "export_inspection_csv"):
+        menu.addAction(actions[key])
     menu.addSeparator()
     menu.addAction(actions["quit"])
 
@@ -116,7 +180,7 @@ def build_menus(window) -> dict[str, QAction]:
     for key in ("reset", "presentation"):
         menu.addAction(actions[key])
     menu.addSeparator()
-    for key in ("wireframe", "silhouette", "vertex_normals", "light_handles"):
+    for key in ("wireframe", "silhouette", "vertex_normals", "light_handles", "slope_breaks"):
         menu.addAction(actions[key])
     menu.addSeparator()
     window.panels_menu = menu.addMenu("&Panels")
@@ -125,6 +189,8 @@ def build_menus(window) -> dict[str, QAction]:
         menus["Shading"].addAction(actions[key])
     menus["Shading"].addSeparator()
     menus["Shading"].addAction(actions["blinn"])
+    for key in ("tool:navigate", "tool:profile", "tool:inspect"):
+        menus["Tools"].addAction(actions[key])
     for key in ("shortcuts", "about"):
         menus["Help"].addAction(actions[key])
     return actions

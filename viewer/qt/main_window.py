@@ -33,6 +33,7 @@ from .panels import PANELS, PanelContext
 from .scheduler import FrameScheduler
 from .settings import Settings
 from .statusbar import StatusPanel
+from .tools import AnalysisTools
 from .views import VIEW_MODES, ViewContext
 
 DEFAULT_MODE = "side-by-side"
@@ -66,7 +67,9 @@ class MainWindow(QMainWindow):
         self.mode: str | None = None
         self.last_stats: list[dict] = []
         self.status = StatusPanel(self.statusBar(), self.scheduler)
+        self.tools = AnalysisTools(self)  # Navigate / Profile / Inspect: before the menus
         self.actions_ = build_menus(self)
+        self.tools.build_toolbar(self.actions_)
         self._build_panels()
         self.live_error = LiveError(self)
         self.live_error.updated.connect(self.panel("LessonPanel").show_live_error)
@@ -122,6 +125,7 @@ class MainWindow(QMainWindow):
             page = VIEW_MODES[name].build(self.view_context)
             self.pages[name] = page
             self.stack.addWidget(page)
+            self.tools.attach(page)  # the Profile and Inspect tools on its scene views
         if self.page is not None:
             self.page.primary().resized.disconnect(self._on_resized)
         self.page, self.mode = page, name

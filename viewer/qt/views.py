@@ -122,6 +122,7 @@ class ViewPage(QWidget):
     def software_viewport(self, shading: Shading | None = None) -> ImageViewport:
         vp = ImageViewport(software_label(self.controller.scene.config, shading))
         vp.shading = shading
+        vp.role = "software"  # the analysis tools attach to scene viewports by role
         vp.label_prefix = "" if shading is not None else "Software"  # the triptych says less
         vp.add_mouse_handler(self.ctx.navigation)
         vp.add_mouse_handler(self.ctx.handles)  # asked first: a press on a handle grabs it
@@ -136,6 +137,7 @@ class ViewPage(QWidget):
     def reference_viewport(self) -> ImageViewport:
         vp = ImageViewport("VTK")
         vp.placeholder = "VTK reference: waiting for the first frame..."
+        vp.role = "reference"
         vp.add_mouse_handler(self.ctx.navigation)
         vp.add_overlay("normals", self.ctx.overlays.draw_normals, z=20)
         if self.ctx.lessons is not None:
@@ -278,6 +280,7 @@ def _register_builtin_modes() -> None:
         ),
     ):
         register_view_mode(mode)
+    from . import machband_view  # noqa: F401  registers "machband", the Mach-band illusion
     from . import stepper_view  # noqa: F401  registers "stepper", the scan-conversion stepper
 
 

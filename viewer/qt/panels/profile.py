@@ -1,0 +1,573 @@
+"""The intensity-profile dock: the profile line's luminance (or R, G, B) plotted with pyqtgraph.
+
+The line is placed with the Profile tool (P) or by the scene
+(``view.profile``); :func:`viewer.analysis.profile.sample_line` reads it
+from the software renderer's current frame. Plotted, against the distance
+along the line in pixels:
+
+* the current model, thick, and optionally the other two models sampled
+  from the same G-buffer (one shade stage each, so this stays cheap);
+* the triangle edges the line crosses, as vertical lines (dashed: an edge
+  between two triangles; faint: the silhouette);
+* the perceived brightness of the current model's luminance, from the
+  difference-of-Gaussians lateral-inhibition model of
+  :mod:`viewer.analysis.perception` (its surround width, centre width and
+  strength are set here and shared with the Mach-band view);
+* underneath, the first derivative dY/ds of each model (exact, not from
+  the 8-bit staircase): Gouraud's is a staircase whose steps sit exactly on
+  the edges, which is where the eye sees Mach bands.
+
+The title line sums up each model's edges: the largest slope break
+[dY/ds] and value jump [Y] over the crossed edges. The profile is sampled
+after each displayed frame (so it follows a light drag, an orbit or the
+line being dragged at the frame rate, never more often) and only while
+the dock is visible; moving the mouse over the plot marks the same point
+on the line in the views.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QSize, Qt, QTimer
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QGridLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QLabel,
+    QPushButton,
+    QSizePolicy,
+    QVBoxLayout,
+    QWidget,
+)
+
+from ...scene.schema import Shading
+from .. import plots
+from ..widgets import LabeledSlider
+from .base import Panel, register_panel
+
+CHANNELS = (
+    ("luminance", "Luminance Y"),
+    ("r", "Red"),
+    ("g", "Green"),
+    ("b", "Blue"),
+    ("rgb", "R, G and B"),
+)
+Y_LABELS = {"luminance": "luminance Y", "r": "red", "g": "green", "b": "blue", "rgb": "R, G, B"}
+
+
+class _LinePool:
+    """Vertical lines at the edge crossings, reused from frame to frame."""
+
+    def __init__(self, plot: pg.PlotItem):
+        self.plot = plot
+        self.lines: list[pg.InfiniteLine] = []
+        self.edge_pen = plots.pen(plots.EDGE, 1.4, Qt.DashLine)
+        self.sil_pen = plots.pen(plots.SILHOUETTE, 1.4, Qt.SolidLine)
+
+    def show(self, distances, kinds) -> None:
+        while len(self.lines) < len(distances):
+            line = pg.InfiniteLine(angle=90, movable=False)
+            line.setZValue(-10)
+            self.plot.addItem(line, ignoreBounds=True)
+            self.lines.append(line)
+        for line, d, k in zip(self.lines, distances, kinds, strict=False):
+            line.setPen(self.edge_pen if k == "edge" else self.sil_pen)
+            line.setPos(float(d))
+            line.show()
+        for line in self.lines[len(distances) :]:
+            line.hide()
+
+
+@register_panel
+class ProfilePanel(Panel):
+    title = "Intensity profile"
+    area = Qt.BottomDockWidgetArea
+    order = 60
+    watches = ("view.profile", "render.shading")
+
+    def __init__(self, ctx):
+        super().__init__(ctx)
+        self.tools = ctx.window.tools
+        self.profile = None
+        self.sample_ms: deque[float] = deque(maxlen=240)  # sampling + plotting, per update
+        self.updates = 0
+        self._key = None
+        self._timer = QTimer(self, singleShot=True, interval=0)
+        self._timer.timeout.connect(lambda: self.refresh(force=True))
+
+        row = QHBoxLayout()
+        row.setSpacing(10)
+        row.addWidget(self._controls())
+        row.addLayout(self._plots(), 1)
+        self.body.addLayout(row, 1)
+        self.tools.perception.changed.connect(self._on_perception)
+        self.tools.tool_changed.connect(lambda _t: self._sync_tool())
+        self.visibilityChanged.connect(lambda on: on and self._timer.start())
+        self.sync(None)
+
+    # -------------------------------------------------------------- widgets
+    def _controls(self) -> QWidget:
+        box = QWidget()
+        box.setSizePolicy(QSizePolicy.Fixed, QSizePolicy.Preferred)
+        col = QVBoxLayout(box)
+        col.setContentsMargins(0, 0, 0, 0)
+        col.setSpacing(6)
+
+        line = QHBoxLayout()
+        self.draw_button = QPushButton("Draw line  [P]")
+        self.draw_button.setCheckable(True)
+        self.draw_button.setToolTip(
+            "The Profile tool: drag across the software view to draw the line, drag its ends "
+            "to move them; a click places a scanline"
+        )
+        self.draw_button.toggled.connect(self.tools.set_profile)
+        self.scanline_button = QPushButton("Middle row")
+        self.scanline_button.setToolTip("The scanline through the middle of the image")
+        self.scanline_button.clicked.connect(
+            lambda: self.tools.set_scanline(self.tools.size()[1] // 2)
+        )
+        self.clear_button = QPushButton("Clear")
+        self.clear_button.clicked.connect(self.tools.clear_profile)
+        for b in (self.draw_button, self.scanline_button, self.clear_button):
+            line.addWidget(b)
+        col.addLayout(line)
+
+        show = QGroupBox("Plot")
+        grid = QGridLayout(show)
+        grid.setVerticalSpacing(4)
+        self.channel = QComboBox()
+        for value, text in CHANNELS:
+            self.channel.addItem(text, value)
+        self.channel.setToolTip(
+            "Luminance: Rec. 709 of the 8-bit values, Y = .2126R + .7152G + .0722B"
+        )
+        self.channel.currentIndexChanged.connect(lambda _i: self._replot())
+        grid.addWidget(self.channel, 0, 0, 1, 3)
+        self.models: dict[Shading, QCheckBox] = {}
+        for i, m in enumerate(Shading):
+            b = QCheckBox(m.value.capitalize())
+            b.setChecked(True)
+            b.setStyleSheet(
+                f"QCheckBox {{ color: {plots.MODEL_COLORS[m].name()}; font-weight: 600; }}"
+            )
+            b.toggled.connect(lambda _on: self._timer.start())
+            grid.addWidget(b, 1, i)
+            self.models[m] = b
+        self.edges = QCheckBox("Edges")
+        self.edges.setToolTip("Vertical lines where the line crosses a triangle edge")
+        self.derivative = QCheckBox("dY/ds")
+        self.derivative.setToolTip("The first derivative along the line, levels per pixel")
+        self.perceived = QCheckBox("Perceived")
+        self.perceived.setToolTip(
+            "Perceived brightness: the luminance through a difference-of-Gaussians "
+            "lateral-inhibition model (centre minus k x surround, normalised)"
+        )
+        self.perceived.setStyleSheet(
+            f"QCheckBox {{ color: {plots.PERCEIVED.name()}; font-weight: 600; }}"
+        )
+        for i, b in enumerate((self.edges, self.derivative, self.perceived)):
+            b.setChecked(True)
+            b.toggled.connect(lambda _on: self._replot())
+            grid.addWidget(b, 2, i)
+        col.addWidget(show)
+
+        inh = QGroupBox("Lateral inhibition")
+        form = QVBoxLayout(inh)
+        form.setSpacing(2)
+        m = self.tools.perception.model
+        self.surround = LabeledSlider(
+            "σs", 1.5, 40.0, 1, log=True, label_width=26,
+            tip="Inhibition (surround) width, pixels: how far the inhibition reaches",
+        )  # fmt: skip
+        self.centre = LabeledSlider(
+            "σc", 0.0, 5.0, 1, label_width=26, tip="Centre (excitation) width, pixels"
+        )
+        self.strength = LabeledSlider(
+            "k", 0.0, 0.95, 2, label_width=26, tip="Inhibition strength k in [0, 1)"
+        )
+        for s, name in (
+            (self.surround, "surround"),
+            (self.centre, "centre"),
+            (self.strength, "strength"),
+        ):
+            s.valueChanged.connect(lambda v, n=name: self.tools.perception.set(**{n: float(v)}))
+            form.addWidget(s)
+        self._show_perception(m)
+        col.addWidget(inh)
+
+        sb = QGroupBox("Slope-break map")
+        sbl = QGridLayout(sb)
+        self.slope_map = QCheckBox("On the view  [K]")
+        self.slope_map.setToolTip(
+            "Colour the software view where the intensity's slope jumps across a triangle "
+            "edge (where Mach bands appear); flat shows its steps instead"
+        )
+        self.slope_map.toggled.connect(self.tools.toggle_slope_breaks)
+        self.slope_kind = QComboBox()
+        for value, text in (("auto", "auto"), ("slope", "slope breaks"), ("value", "value jumps")):
+            self.slope_kind.addItem(text, value)
+        self.slope_kind.setToolTip(
+            "auto: value jumps for flat (it has no slopes), else slope breaks"
+        )
+        self.slope_kind.currentIndexChanged.connect(self._slope_style)
+        self.slope_scale = QDoubleSpinBox()
+        self.slope_scale.setRange(0.05, 100.0)
+        self.slope_scale.setDecimals(2)
+        self.slope_scale.setSingleStep(0.25)
+        self.slope_scale.setValue(self.tools.slope_breaks.scale["slope"])
+        self.slope_scale.setToolTip("Full colour at this slope break (levels per pixel)")
+        self.slope_scale.valueChanged.connect(self._slope_style)
+        sbl.addWidget(self.slope_map, 0, 0, 1, 2)
+        sbl.addWidget(self.slope_kind, 1, 0)
+        sbl.addWidget(self.slope_scale, 1, 1)
+        col.addWidget(sb)
+
+        ex = QHBoxLayout()
+        self.png_button = QPushButton("Export PNG...")
+        self.png_button.setToolTip("The plot as an image (twice the on-screen size)")
+        self.png_button.clicked.connect(self.export_png_dialog)
+        self.csv_button = QPushButton("Export CSV...")
+        self.csv_button.setToolTip(
+            "Every sample: pixel, triangle, each model's values, derivative, perceived"
+        )
+        self.csv_button.clicked.connect(self.export_csv_dialog)
+        ex.addWidget(self.png_button)
+        ex.addWidget(self.csv_button)
+        col.addLayout(ex)
+        col.addStretch(1)
+        return box
+
+    def _plots(self) -> QVBoxLayout:
+        lay = QVBoxLayout()
+        lay.setSpacing(2)
+        self.glw = pg.GraphicsLayoutWidget()
+        self.glw.setMinimumHeight(220)
+        self.glw.setMinimumWidth(360)
+        self.glw.ci.setContentsMargins(4, 2, 10, 4)
+        self.heading = self.glw.addLabel("", row=0, col=0, justify="left")
+        self.plot = self.glw.addPlot(row=1, col=0)
+        self.dplot = self.glw.addPlot(row=2, col=0)
+        self.glw.ci.layout.setRowStretchFactor(1, 3)
+        self.glw.ci.layout.setRowStretchFactor(2, 2)
+        self.dplot.setXLink(self.plot)
+        self._style()
+        self.legend = plots.legend(self.plot)
+        self.curves: dict[Shading, pg.PlotDataItem] = {}
+        self.dcurves: dict[Shading, pg.PlotDataItem] = {}
+        for m in Shading:
+            self.curves[m] = self.plot.plot(name=m.value.capitalize())
+            self.dcurves[m] = self.dplot.plot()
+        self.rgb = {ch: self.plot.plot(name=ch.upper()) for ch in "rgb"}
+        self.perceived_curve = self.plot.plot(name="perceived")
+        self.zero = pg.InfiniteLine(pos=0.0, angle=0, pen=plots.pen(plots.EDGE, 1.0))
+        self.dplot.addItem(self.zero, ignoreBounds=True)
+        self.edge_lines = _LinePool(self.plot)
+        self.dedge_lines = _LinePool(self.dplot)
+        self.cursor_lines = []
+        for p in (self.plot, self.dplot):
+            c = pg.InfiniteLine(angle=90, movable=False, pen=plots.pen(plots.theme.ACCENT, 1.5))
+            c.hide()
+            p.addItem(c, ignoreBounds=True)
+            self.cursor_lines.append(c)
+        self.glw.scene().sigMouseMoved.connect(self._hover)
+        lay.addWidget(self.glw, 1)
+        self.readout = QLabel("")
+        self.readout.setTextFormat(Qt.RichText)
+        self.hint = QLabel("")
+        self.hint.setWordWrap(True)
+        self.hint.setStyleSheet(f"color: {plots.theme.MUTED.name()};")
+        lay.addWidget(self.readout)
+        lay.addWidget(self.hint)
+        return lay
+
+    def _style(self) -> None:
+        plots.style_plot(self.plot, "", "luminance Y (8-bit levels)")
+        plots.style_plot(self.dplot, "distance along the line (pixels)", "dY/ds (levels/px)")
+        for p in (self.plot, self.dplot):
+            p.getAxis("left").setWidth(int(5.5 * self.fontMetrics().averageCharWidth()) + 40)
+
+    def fit_width(self) -> int:
+        """A bottom dock: no minimum width forced on the window."""
+        return 480
+
+    def sizeHint(self) -> QSize:
+        return QSize(900, 330)  # the first layout's height of the dock (later: as left)
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() == QEvent.FontChange and hasattr(self, "plot"):
+            self._style()  # presentation mode: the axes grow with the type
+
+    # ---------------------------------------------------------------- model
+    def sync(self, changed) -> None:
+        cur = self.controller.scene.config.render.shading
+        for m, b in self.models.items():
+            b.setEnabled(m is not cur)
+            b.setToolTip(
+                "The current model: always drawn, thick" if m is cur else f"Also plot {m.value}"
+            )
+        self.slope_map.blockSignals(True)
+        self.slope_map.setChecked(self.tools.slope_breaks_on())
+        self.slope_map.blockSignals(False)
+        self._sync_tool()
+        has = bool(self.controller.scene.config.view.profile)
+        self.clear_button.setEnabled(has)
+        if changed is None or "view.profile" in changed or "render.shading" in changed:
+            self._timer.start()
+
+    def _sync_tool(self) -> None:
+        self.draw_button.blockSignals(True)
+        self.draw_button.setChecked(self.tools.tool == "profile")
+        self.draw_button.blockSignals(False)
+
+    def _show_perception(self, m) -> None:
+        self.surround.set_value(m.surround)
+        self.centre.set_value(m.centre)
+        self.strength.set_value(m.strength)
+
+    def _on_perception(self) -> None:
+        self._show_perception(self.tools.perception.model)
+        self._timer.start()
+
+    def _slope_style(self, *_args) -> None:
+        layer = self.tools.slope_breaks
+        layer.kind = self.slope_kind.currentData()
+        kind = "slope" if layer.kind == "auto" else layer.kind
+        self.slope_scale.setToolTip(
+            "Full colour at this slope break (levels per pixel)"
+            if kind == "slope"
+            else "Full colour at this value jump (levels)"
+        )
+        layer.scale[kind] = float(self.slope_scale.value())
+        layer.restyle()
+
+    def on_frame(self, _stats: dict) -> None:
+        self.refresh()
+
+    def overlay_models(self) -> list[Shading]:
+        cur = self.controller.scene.config.render.shading
+        return [m for m, b in self.models.items() if m is not cur and b.isChecked()]
+
+    def refresh(self, force: bool = False) -> bool:
+        """Sample the line again if anything it shows changed; True if it did."""
+        from ...analysis.profile import sample_line
+        from ..tools import keep_stats, scene_key
+
+        if not self.isVisible():
+            self._key = None  # sampled again when shown
+            return False
+        page = self.tools.page()
+        if page is None or not self.tools.scene_viewports():
+            return False  # the Mach-band view: no scene on show
+        line = self.tools.profile_line()
+        cfg = self.controller.scene.config
+        model = self.tools.perception.model
+        key = (scene_key(cfg), line, tuple(self.overlay_models()), model)
+        if key == self._key and not force:
+            return False
+        self._key = key
+        if line is None:
+            self.profile = self.tools.profile = None
+            self._replot()
+            return True
+        t0 = time.perf_counter()
+        r = self.controller.renderer
+        with keep_stats(r):
+            self.profile = sample_line(
+                r, line[:2], line[2:], overlays=self.overlay_models(), model=model
+            )
+        self.tools.profile = self.profile
+        self._replot()
+        self.sample_ms.append(1e3 * (time.perf_counter() - t0))
+        self.updates += 1
+        self.tools.repaint()  # the edge ticks on the line
+        return True
+
+    # ------------------------------------------------------------- plotting
+    def _replot(self) -> None:
+        prof = self.profile
+        for c in [*self.curves.values(), *self.dcurves.values(), *self.rgb.values()]:
+            c.setData([], [])
+        self.perceived_curve.setData([], [])
+        self.legend.clear()
+        if prof is None or prof.n == 0:
+            self.edge_lines.show([], [])
+            self.dedge_lines.show([], [])
+            self.heading.setText("")
+            self.hint.setText(
+                "No profile line. Press <b>P</b> (or <i>Draw line</i>) and drag across the "
+                "software view; a click picks a scanline."
+                if prof is None
+                else "The line lies outside the image."
+            )
+            return
+        self.hint.setText("")
+        ch = self.channel.currentData()
+        d = prof.distance
+        cur = prof.shading
+        shown = [cur, *[m for m in prof.curves if m is not cur]]
+        if ch == "rgb":
+            for i, c in enumerate("rgb"):
+                self.rgb[c].setData(
+                    d, prof.current.rgb[:, i], pen=plots.pen(plots.CHANNEL_COLORS[c], 2.5)
+                )
+                self.legend.addItem(self.rgb[c], f"{c.upper()} ({cur.value})")
+        else:
+            for m in reversed(shown):  # the current model drawn last, on top
+                width = 3.5 if m is cur else 2.0
+                self.curves[m].setData(
+                    d, prof.curves[m].values(ch), pen=plots.pen(plots.MODEL_COLORS[m], width)
+                )
+            for m in shown:
+                self.legend.addItem(
+                    self.curves[m], m.value.capitalize() + ("  (current)" if m is cur else "")
+                )
+        if self.perceived.isChecked():
+            self.perceived_curve.setData(
+                d, prof.perceived, pen=plots.pen(plots.PERCEIVED, 2.2, Qt.DashLine)
+            )
+            self.legend.addItem(self.perceived_curve, f"perceived, σs {prof.model.surround:g} px")
+        dplot_on = self.derivative.isChecked()
+        self.dplot.setVisible(dplot_on)
+        self.plot.getAxis("bottom").setLabel("" if dplot_on else "distance along the line (pixels)")
+        if dplot_on:
+            for m in reversed(shown):
+                width = 2.8 if m is cur else 1.6
+                self.dcurves[m].setData(
+                    d, prof.curves[m].derivative, pen=plots.pen(plots.MODEL_COLORS[m], width)
+                )
+        e = prof.edges
+        on = self.edges.isChecked()
+        kinds = e.kind.tolist() if on else []
+        dist = e.distance.tolist() if on else []
+        self.edge_lines.show(dist, kinds)
+        self.dedge_lines.show(dist if dplot_on else [], kinds)
+        self.plot.setLabel("left", f"{Y_LABELS[ch]} (8-bit levels)")
+        self.plot.setXRange(float(d[0]), float(d[-1]), padding=0.01)
+        self.heading.setText(self._heading(prof, shown))
+
+    def _heading(self, prof, shown) -> str:
+        w, h = prof.size
+        inner = (prof.edges.before >= 0) & (prof.edges.after >= 0)
+        n_inner = int(np.count_nonzero(inner & (prof.edges.kind == "edge")))
+        parts = [
+            f"<b>{prof.n}</b> samples along {prof.distance[-1] - prof.distance[0]:.0f} px of the "
+            f"{w}x{h} image · <b>{n_inner}</b> triangle edges crossed"
+        ]
+        for m in shown:
+            c = prof.curves[m]
+            color = plots.MODEL_COLORS[m].name()
+            if n_inner:
+                brk = float(np.nanmax(np.abs(c.edge_slope_break[inner])))
+                jump = float(np.nanmax(np.abs(c.edge_value_jump[inner])))
+                text = f"slope breaks ≤ {brk:.2f} levels/px, jumps ≤ {jump:.2f}"
+            else:
+                text = "no edge crossed"
+            parts.append(
+                f"<span style='color:{color}'><b>{m.value.capitalize()}</b>: {text}</span>"
+            )
+        return (
+            "&nbsp;&nbsp;·&nbsp;&nbsp;".join(parts[:1])
+            + "<br>"
+            + "&nbsp;&nbsp;&nbsp;".join(parts[1:])
+        )
+
+    def _hover(self, pos) -> None:
+        prof = self.profile
+        hit = None
+        if prof is not None and prof.n:
+            for p in (self.plot, self.dplot):
+                if p.isVisible() and p.vb.sceneBoundingRect().contains(pos):
+                    hit = p.vb.mapSceneToView(pos).x()
+        if hit is None:
+            for c in self.cursor_lines:
+                c.hide()
+            self.readout.setText("")
+            if self.tools.cursor is not None:
+                self.tools.cursor = None
+                self.tools.repaint()
+            return
+        k = int(np.clip(np.searchsorted(prof.distance, hit), 0, prof.n - 1))
+        if k > 0 and abs(prof.distance[k - 1] - hit) < abs(prof.distance[k] - hit):
+            k -= 1
+        for c in self.cursor_lines:
+            c.setPos(float(prof.distance[k]))
+            c.show()
+        ch = self.channel.currentData()
+        vals = []
+        for m, c in prof.curves.items():
+            color = plots.MODEL_COLORS[m].name()
+            v = c.rgb[k] if ch == "rgb" else [c.values(ch)[k]]
+            vals.append(
+                f"<span style='color:{color}'>{m.value} {', '.join(f'{x:.0f}' for x in v)}</span>"
+            )
+        per = (
+            f"<span style='color:{plots.PERCEIVED.name()}'>perceived {prof.perceived[k]:.1f}</span>"
+        )
+        self.readout.setText(
+            f"s = {prof.distance[k]:.1f} px · pixel ({prof.col[k]}, {prof.row[k]}) · "
+            + " · ".join(vals)
+            + f" · {per} · dY/ds {prof.current.derivative[k]:+.2f}"
+        )
+        self.tools.cursor = (float(prof.x[k]), float(prof.y[k]))
+        self.tools.repaint()
+
+    # --------------------------------------------------------------- export
+    def _default_path(self, suffix: str) -> Path:
+        c = self.controller
+        stem = c.path.stem if c.path else Path(c.scene.config.mesh.source).stem
+        shading = c.scene.config.render.shading.value
+        return self.ctx.window.export_folder() / f"{stem}-profile-{shading}.{suffix}"
+
+    def export_png(self, path) -> Path | None:
+        """The plot (heading, curves, derivative) as PNG at twice its size, atomically."""
+        from ...imageio import ExportError
+
+        self.refresh(force=True)
+        try:
+            out = plots.export_plot_png(self.glw.scene(), path)
+        except (ExportError, OSError) as e:
+            self.ctx.window.show_error("Export failed", str(e))
+            return None
+        self.ctx.window.statusBar().showMessage(f"Exported the profile plot to {out}", 5000)
+        return out
+
+    def export_csv(self, path) -> Path | None:
+        """Every sample of the profile (see :func:`viewer.analysis.export.profile_columns`)."""
+        from ...analysis.export import write_profile_csv
+        from ...imageio import ExportError
+
+        self.refresh(force=True)
+        if self.profile is None:
+            self.ctx.window.show_error("Nothing to export", "Draw a profile line first (P).")
+            return None
+        try:
+            out = write_profile_csv(path, self.profile)
+        except (ExportError, OSError, ValueError) as e:
+            self.ctx.window.show_error("Export failed", str(e))
+            return None
+        self.ctx.window.statusBar().showMessage(f"Exported {self.profile.n} samples to {out}", 5000)
+        return out
+
+    def export_png_dialog(self) -> None:
+        path, _ = QFileDialog.getSaveFileName(
+            self, "Export the profile plot", str(self._default_path("png")), "PNG (*.png)"
+        )
+        if path:
+            self.export_png(path if path.lower().endswith(".png") else path + ".png")
+
+    def export_csv_dialog(self) -> None:
+        path, _ = QFileDialog.getSaveFileName(
+            self, "Export the profile data", str(self._default_path("csv")), "CSV (*.csv)"
+        )
+        if path:
+            self.export_csv(path if path.lower().endswith(".csv") else path + ".csv")
