@@ -36,7 +36,6 @@ from __future__ import annotations
 import contextlib
 import time
 import weakref
-from dataclasses import replace
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QActionGroup
