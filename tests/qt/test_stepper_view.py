@@ -22,8 +22,8 @@ from viewer.analysis.stepper import view_positions
 from viewer.qt.stepper_canvas import StepperCanvas
 from viewer.qt.stepper_view import GRID
 
-# lights in camera coordinates, so the stepper (lit from the scene's camera) and the
-# one-triangle scene (its own camera) see the same view-space lights
+# lights in camera coordinates; the point light reaches the stepper as a directional
+# light (from the focal point towards it), which the one-triangle scene is given
 LIGHTING = {
     "lights": [
         {"kind": "directional", "position": [0.3, 0.5, 1.0], "follow_camera": True},
@@ -44,6 +44,17 @@ def stepper_window(make_window, shading="gouraud"):
     return w, w.page
 
 
+def lights_of(conv) -> list[dict]:
+    """The stepper's view-space lights as scene lights (directional, in camera coordinates)."""
+    lights = conv.lighting.lights
+    assert (lights.kind == 0).all()  # the point light came in as a directional one
+    return [
+        {"kind": "directional", "position": vec.tolist(), "focal_point": [0.0, 0.0, 0.0],
+         "color": color.tolist(), "follow_camera": True}
+        for vec, color in zip(lights.vec, lights.color, strict=True)
+    ]  # fmt: skip
+
+
 def rendered(tmp_path, conv, shading):
     """The software renderer's image of the stepper's triangle, and its coverage."""
     world = view_positions(conv.screen, GRID, DEPTH) + np.array([0.0, 0.0, DEPTH])
@@ -57,7 +68,8 @@ def rendered(tmp_path, conv, shading):
             "mesh": {"source": str(path), "normals": "file"},
             "camera": {"position": [0.0, 0.0, DEPTH], "projection": "parallel",
                        "parallel_scale": h / 2.0, "clipping_range": [0.1, 20.0]},
-            **LIGHTING,
+            "lights": lights_of(conv),
+            "material": LIGHTING["material"],
             "render": {"shading": shading, "perspective_correct": False, "size": [w, h]},
         }
     )  # fmt: skip
@@ -198,3 +210,13 @@ def test_the_stepper_follows_the_scene_and_leaves_it_alone(make_window):
     assert green[..., 1].max() > dull[..., 1].max()
     assert w.controller.scene.config.render.size == size  # the stepper asks for no size
     assert w.actions_["mode:stepper"].isChecked()
+
+
+def test_a_point_light_shines_from_where_it_stands(make_window):
+    """Relative to the focal point, in view space: the board is far larger than the scene."""
+    w, page = stepper_window(make_window)
+    lights = page.lighting.lights
+    focal = np.array([0.0, 0.0, -5.0])  # the default camera, 5 units from its focal point
+    expected = np.array([4.0, 3.0, 2.0]) - focal
+    assert np.allclose(lights.vec[1], expected / np.linalg.norm(expected))
+    assert np.allclose(lights.vec[0], np.array([0.3, 0.5, 1.0]) / np.linalg.norm([0.3, 0.5, 1.0]))

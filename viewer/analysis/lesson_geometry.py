@@ -61,6 +61,8 @@ class Halfway:
     span_scanline, span_depth : (2,) float64
         x from and to of the object's coverage on each line's pixel row
         (the whole image width where the row is empty).
+    ids : (2,) int
+        The near and the far vertex (original vertex indices).
     """
 
     near: np.ndarray
@@ -71,6 +73,7 @@ class Halfway:
     depth_far: float
     span_scanline: np.ndarray
     span_depth: np.ndarray
+    ids: tuple[int, int] = (-1, -1)
 
     @property
     def recedes(self) -> bool:
@@ -160,6 +163,7 @@ def halfway(frame, size: tuple[int, int]) -> Halfway | None:
         depth_far=float(-view.P[b, 2]),
         span_scanline=_row_span(mask, screen_mid[1]),
         span_depth=_row_span(mask, depth_mid[1]),
+        ids=(int(a), int(b)),
     )
 
 

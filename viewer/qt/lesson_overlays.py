@@ -141,20 +141,21 @@ class LessonOverlays:
         color: QColor,
         s: float,
         right: bool = False,
-    ) -> None:
+    ) -> QRectF:
         """A label with a dark backing box; its left (or right) edge at x, centred on y."""
         fm = QFontMetricsF(p.font())
         pad = 4 * s
         w, h = fm.horizontalAdvance(text) + 2 * pad, fm.height() + pad
         box = QRectF(x - w if right else x, y - h / 2, w, h)
         iw, ih = self._size()  # kept inside the image, whatever the point
-        box.moveLeft(min(max(box.left(), 2 * s), iw - 2 * s - w))
-        box.moveTop(min(max(box.top(), 2 * s), ih - 2 * s - h))
+        box.moveLeft(max(min(box.left(), iw - 2 * s - w), 2 * s))  # the start shows, if any
+        box.moveTop(max(min(box.top(), ih - 2 * s - h), 2 * s))
         p.setPen(Qt.NoPen)
         p.setBrush(QColor(0, 0, 0, 185))
         p.drawRoundedRect(box, 3 * s, 3 * s)
         p.setPen(color)
         p.drawText(box, Qt.AlignCenter, text)
+        return box
 
     def _draw_halfway(self, p: QPainter, vp, hw, s: float) -> None:
         w, _h = self._size()
@@ -183,12 +184,34 @@ class LessonOverlays:
         # lines may lie close, so the lower label moves down out of the way
         tags = sorted(lines, key=lambda t: float(t[0][1]))
         last_bottom = -1e9
+        mean = self._mean_color(hw)
         for mid, span, color, text in tags:
             y = max(float(mid[1]), last_bottom + 22 * s)
             x = min(float(span[1]) + 8 * s, w - 4 * s)
             right = x > w - 200 * s
-            self._tag(p, float(span[1]) - 8 * s if right else x, y, text, color, s, right)
+            box = self._tag(p, float(span[1]) - 8 * s if right else x, y, text, color, s, right)
+            if mean is not None:  # the colour that belongs halfway: which line does it sit on?
+                side = 1.2 * box.height()
+                swatch = QRectF(box.right() + 4 * s, box.top(), side, box.height())
+                if swatch.right() > w:
+                    swatch.moveRight(box.left() - 4 * s)
+                p.setPen(_pen(QColor(15, 15, 15), 1.0))
+                p.setBrush(mean)
+                p.drawRect(swatch)
             last_bottom = y
+        if mean is not None:
+            self._tag(p, w - 8 * s, 16 * s, "■ mean of the near and far vertex colours",
+                      QColor(235, 235, 235), s, right=True)  # fmt: skip
+
+    def _mean_color(self, hw) -> QColor | None:
+        """Gouraud: the mean of the near and far vertex colours; None for the other models."""
+        vc = self.controller.renderer.frame.vertex_colors
+        if vc is None or min(hw.ids) < 0:
+            return None
+        rgb = 0.5 * (vc[0][hw.ids[0]] + vc[0][hw.ids[1]])
+        if not np.any(rgb > 0):  # seen from behind: the back-facing colours
+            rgb = 0.5 * (vc[1][hw.ids[0]] + vc[1][hw.ids[1]])
+        return QColor.fromRgbF(*np.clip(rgb, 0.0, 1.0).tolist())
 
     @staticmethod
     def _z(hw, which: str) -> float:
@@ -212,8 +235,6 @@ class LessonOverlays:
             p.drawEllipse(QPointF(x, y), r, r)
         p.setFont(self._font(vp, s))
         n_unique = len({(round(x, 3), round(y, 3)) for x, y in cv.screen.tolist()})
-        text = f"{n_unique} vertices made by near-plane clipping"
-        if colors is not None:
-            text += " (colours recomputed)"
+        text = f"{n_unique} new vertices on the near plane"
         w, h = self._size()
         self._tag(p, w - 8 * s, h - 18 * s, text, CLIP_RING.lighter(130), s, right=True)

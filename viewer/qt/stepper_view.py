@@ -15,7 +15,9 @@ The triangle is a patch of a sphere facing the viewer: its vertex normals
 are the sphere's at the vertices, and they stay with their vertex when it is
 dragged (the shade of a moved vertex is relit, as its view position, and so
 V, changes). It is lit by the scene's lights, as seen from the scene's
-camera, with the scene's material: the Shading and Lights panels act on it.
+camera (a point light from where it stands relative to the focal point:
+:func:`stepper_lighting`), with the scene's material: the Shading and
+Lights panels act on it.
 The model is the scene's (Gouraud, or Phong; flat has nothing to
 interpolate and is stepped as Gouraud).
 
@@ -30,6 +32,7 @@ from __future__ import annotations
 
 import html
 import re
+from dataclasses import replace
 
 import numpy as np
 from PySide6.QtCore import Qt, QTimer
@@ -39,13 +42,15 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QPushButton,
+    QScrollArea,
     QSizePolicy,
     QVBoxLayout,
     QWidget,
 )
 
 from ..analysis.stepper import ScanConversion, SceneLighting, view_positions
-from ..render.illumination import DIRECTIONAL
+from ..render.illumination import DIRECTIONAL, POINT, ViewLights
+from ..render.transform import to_view
 from ..scene.schema import Shading
 from . import theme
 from .stepper_canvas import P_COLOR, Q_COLOR, X_COLOR, StepperCanvas, qcolor, to_u8
@@ -54,12 +59,16 @@ from .views import ViewMode, ViewPage, register_view_mode
 GRID = (16, 16)
 #: The triangle the view opens with (grid coordinates), and its sphere patch.
 START = np.array([[2.6, 1.7], [14.2, 6.1], [5.4, 14.6]])
-SPHERE_RADIUS = 14.0
+SPHERE_RADIUS = 14.0  # grid cells, at least: the sphere the triangle's normals come from
+MAX_TILT = 0.6  # the highlight normal's image-plane part, at most
+INSIDE = 0.85  # every vertex within this fraction of the sphere's radius from its centre
 SPEEDS = (1, 2, 4, 8, 16, 32, 64)  # steps per second when playing
 DEFAULT_SPEED = 3  # index into SPEEDS: 8 steps per second
 MONO_FAMILY = "DejaVu Sans Mono"
-MONO = f"'{MONO_FAMILY}', monospace"
-TABLE_PT = 1.0  # the values table, times the application's type size
+MONO = f'"{MONO_FAMILY}", monospace'  # inside style='...' attributes
+TABLE_PT = 0.95  # the values table, times the application's type size
+TEXT_PT = 1.0  # the step's text
+LINE_CHARS = 40  # the step's text breaks a clause longer than this
 SNAP = 1.0 / 16.0  # a dragged vertex lands on a 1/16-pixel position: short numbers
 
 KEYS = {
@@ -82,8 +91,31 @@ HELP = (
     ("Space", "play / pause"),
     ("+ −", "faster / slower"),
     ("G", "Gouraud ↔ Phong"),
-    ("drag", "move a vertex"),
+    ("Drag", "a vertex to move it"),
 )
+
+
+def stepper_lighting(scene) -> SceneLighting:
+    """The scene's lights and material, for a triangle at the scene camera's focal point.
+
+    Directional lights are taken as the scene's camera sees them (view
+    space). A point light becomes a directional one, from the focal point
+    towards the light: the stepper's board is 16 units wide (one per pixel),
+    so a point light placed for a scene a few units across would sit in
+    the middle of the board, a few units above it, and light it at grazing
+    angles. A light at the focal point itself shines along the view axis.
+    """
+    base = SceneLighting.from_scene(scene)
+    cam = getattr(scene, "config", scene).camera
+    lights = base.lights
+    vec = np.array(lights.vec, dtype=np.float64)
+    focal = to_view(np.array([cam.focal_point], dtype=np.float64), cam)[0]
+    for i in np.flatnonzero(lights.kind == POINT):
+        d = vec[i] - focal
+        n = float(np.linalg.norm(d))
+        vec[i] = d / n if n > 0.0 else (0.0, 0.0, 1.0)
+    directional = np.full_like(lights.kind, DIRECTIONAL)
+    return replace(base, lights=ViewLights(directional, vec, np.array(lights.color)))
 
 
 def sphere_normals(screen, centre, radius: float = SPHERE_RADIUS) -> np.ndarray:
@@ -105,8 +137,11 @@ def highlight_normals(screen, lighting: SceneLighting, grid=GRID) -> np.ndarray:
     The normal at the centroid is the halfway vector H = (L + V) / |L + V| of
     the brightest light: there R = V (and N.H = 1), the peak of the
     specular term, far from every vertex, which is where Gouraud misses it
-    and Phong finds it (lesson 2). A light behind the triangle (H facing
-    away) gets the sphere centred on the grid instead.
+    and Phong finds it (lesson 2). H's tilt is capped at :data:`MAX_TILT`
+    and the sphere made large enough that every vertex lies well inside its
+    outline (|p - centre| <= :data:`INSIDE` R), so no vertex normal lies in
+    the image plane, unlit. A light behind the triangle (H facing away)
+    gets the sphere centred on the grid instead.
     """
     screen = np.asarray(screen, dtype=np.float64)
     centroid = screen.mean(axis=0)
@@ -115,11 +150,17 @@ def highlight_normals(screen, lighting: SceneLighting, grid=GRID) -> np.ndarray:
     lights = lighting.lights
     i = int(np.argmax(lights.color.sum(axis=1)))
     to_light = lights.vec[i] if lights.kind[i] == DIRECTIONAL else lights.vec[i] - p
-    h = to_light / np.linalg.norm(to_light) + v
+    h = to_light / max(np.linalg.norm(to_light), 1e-12) + v
     h = h / max(np.linalg.norm(h), 1e-12)
+    tilt = np.array([h[0], -h[1]])  # towards the highlight, in screen directions
     if h[2] < 0.3:
-        return sphere_normals(screen, np.array(grid, dtype=np.float64) / 2.0)
-    return sphere_normals(screen, centroid - SPHERE_RADIUS * np.array([h[0], -h[1]]))
+        centroid, tilt = np.array(grid, dtype=np.float64) / 2.0, np.zeros(2)
+    elif np.linalg.norm(tilt) > MAX_TILT:
+        tilt *= MAX_TILT / np.linalg.norm(tilt)
+    # |p - centre| <= |p - centroid| + R |tilt| <= INSIDE R for every vertex
+    reach = float(np.max(np.linalg.norm(screen - centroid, axis=1)))
+    radius = max(SPHERE_RADIUS, reach / (INSIDE - np.linalg.norm(tilt)))
+    return sphere_normals(screen, centroid - radius * tilt, radius)
 
 
 def same_place(old, k: int, new) -> int:
@@ -156,18 +197,41 @@ _SUBSCRIPT = [
 ]
 
 
-def lecture_html(text: str) -> str:
-    """A step's text with the lecture's notation: subscripts, arrows, one clause a line."""
+def _break(clause: str, width: int) -> list[str]:
+    """A clause in lines of at most ``width``, cut before its last " -> " or " = (" first."""
+    if len(clause) <= width:
+        return [clause]
+    for sep in (" -> ", " = ("):
+        cut = clause.rfind(sep)
+        if cut > 8:
+            return [*_break(clause[:cut], width), "    " + clause[cut + 1 :]]
+    return [clause]
+
+
+def lecture_html(text: str, width: int = LINE_CHARS) -> str:
+    """A step's text with the lecture's notation: subscripts, arrows, one clause a line.
+
+    A clause longer than ``width`` characters is broken before its last
+    " -> " or " = (", as on the board (:func:`_break`); lines never break
+    inside (no "dI/" then "dx").
+    """
     head, _, rest = text.partition(": ")
-    clauses = re.split(r"; |, (?=\|N\||N/\|N\|)| (?=-> I = )", rest) if rest else []
-    out = [f"<b>{html.escape(head)}</b>"]
-    for c in clauses:
-        c = html.escape(c).replace("-&gt; ", "→ ")
-        out.append("&nbsp;&nbsp;" + c)
-    body = "<br>".join(out)
+    head = head.replace(" from P ", "\nfrom P ")  # a span: where, then between what
+    clauses = re.split(r"; |, (?=\|N\||N/\|N\|)| (?=-> I = )|(?<=\d): (?=[IN] = )", rest)
+    lines = [f"<b>{html.escape(h)}</b>" for h in head.split("\n")]
+    for c in (c for c in clauses if c):
+        for part in _break(c, width):
+            part = html.escape(part).replace("-&gt; ", "→ ")
+            lines.append("&nbsp;&nbsp;" + part.replace("  ", "&nbsp;&nbsp;"))
+    body = "<br>".join(f"<span style='white-space:nowrap'>{line}</span>" for line in lines)
     for pattern, repl in _SUBSCRIPT:
         body = pattern.sub(repl, body)
     return body
+
+
+def _nbsp(text: str) -> str:
+    """Escaped, with no line break inside (a key's help stays on one line)."""
+    return html.escape(text).replace(" ", "&nbsp;")
 
 
 def _vec(v) -> str:
@@ -201,6 +265,7 @@ class StepperPage(ViewPage):
         lay.setSpacing(0)
         lay.addWidget(self.canvas, 1)
         lay.addWidget(self._side_panel())
+        self.controller.replaced.connect(self._on_replaced)
         self.rebuild()
 
     # ------------------------------------------------------ page protocol
@@ -222,6 +287,11 @@ class StepperPage(ViewPage):
         s = self.controller.scene.config.render.shading
         return Shading.PHONG if s is Shading.PHONG else Shading.GOURAUD
 
+    @property
+    def lighting(self) -> SceneLighting:
+        """What lights the steps: :func:`stepper_lighting` of the scene."""
+        return self.conv.lighting
+
     def _inputs_key(self):
         c = self.controller.scene.config
         return (c.lights, c.camera, c.material, c.render.illumination, self.model())
@@ -233,11 +303,16 @@ class StepperPage(ViewPage):
             return
         self._key = key
         screen = START if self.conv is None else self.conv.screen
-        lighting = SceneLighting.from_scene(self.controller.scene)
+        lighting = stepper_lighting(self.controller.scene)
         if self.normals is None:
             self.normals = highlight_normals(screen, lighting)
         new = ScanConversion(screen, self.model(), GRID, normals=self.normals, lighting=lighting)
         self._replace(new)
+
+    def _on_replaced(self) -> None:
+        """Another scene, other lights: the normals are placed again at the next build."""
+        self.normals = None
+        self._key = None
 
     def _replace(self, new: ScanConversion) -> None:
         k = 0 if self.conv is None else same_place(self.conv, self.k, new)
@@ -255,7 +330,7 @@ class StepperPage(ViewPage):
 
     def reset_triangle(self) -> None:
         """The starting triangle, its normals placed again for the scene's lights as they are."""
-        lighting = SceneLighting.from_scene(self.controller.scene)
+        lighting = stepper_lighting(self.controller.scene)
         self.normals = highlight_normals(START, lighting)
         self._key = self._inputs_key()
         self._replace(
@@ -365,7 +440,6 @@ class StepperPage(ViewPage):
     def _side_panel(self) -> QWidget:
         side = QWidget()
         side.setObjectName("stepper-side")
-        side.setSizePolicy(QSizePolicy.Fixed, QSizePolicy.Expanding)
         col = QVBoxLayout(side)
         col.setContentsMargins(16, 14, 16, 14)
         col.setSpacing(10)
@@ -378,7 +452,6 @@ class StepperPage(ViewPage):
         self.step_text.setTextFormat(Qt.RichText)
         self.step_text.setWordWrap(True)
         self.step_text.setAlignment(Qt.AlignTop | Qt.AlignLeft)
-        self.step_text.setMinimumHeight(150)
         self.values = QLabel()
         self.values.setTextFormat(Qt.RichText)
         self.values.setAlignment(Qt.AlignTop | Qt.AlignLeft)
@@ -420,29 +493,49 @@ class StepperPage(ViewPage):
             b.setToolTip(tip)
             b.clicked.connect(fn)
             b.setFixedWidth(36)
-        reset = QPushButton("Reset triangle")
+        reset = QPushButton("Reset")
+        reset.setToolTip("The starting triangle, its normals placed for the scene's lights")
         reset.setFocusPolicy(Qt.NoFocus)
         reset.clicked.connect(self.reset_triangle)
         row.addWidget(self.model_button)
+        row.addWidget(reset)
         row.addStretch(1)
         row.addWidget(slower)
         row.addWidget(self.speed_label)
         row.addWidget(faster)
         col.addLayout(row)
-        col.addWidget(reset)
         self.help = QLabel()
         self.help.setTextFormat(Qt.RichText)
+        self.help.setWordWrap(True)
         col.addWidget(self.help)
         self.side = side
+        # never squeezed: on a short screen (presentation type) the panel scrolls
+        scroll = QScrollArea()
+        scroll.setWidget(side)
+        scroll.setWidgetResizable(True)
+        scroll.setFrameShape(QScrollArea.NoFrame)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        scroll.setSizePolicy(QSizePolicy.Fixed, QSizePolicy.Expanding)
+        self.side_scroll = scroll
         self._fit_side()
-        return side
+        return scroll
 
     def _fit_side(self) -> None:
-        """As wide as the widest row of the table at the current type size (presentation: wider)."""
+        """As wide as the step's lines and the table's rows at the current type size."""
+        widths = []
+        for factor, sample in (
+            (TABLE_PT, "N_X  14.20  14.60  (-0.450, -0.525, -0.722)  ████"),
+            (TEXT_PT, "x" * (LINE_CHARS + 3)),
+        ):
+            font = QFont(MONO_FAMILY)
+            font.setPointSizeF(QApplication.font().pointSizeF() * factor)
+            widths.append(QFontMetricsF(font).horizontalAdvance(sample))
+        bar = self.side_scroll.verticalScrollBar().sizeHint().width()
+        self.side_scroll.setFixedWidth(round(max(widths)) + 48 + bar)
+        # the step's text takes at most six lines: room for them, so the table below stays put
         font = QFont(MONO_FAMILY)
-        font.setPointSizeF(QApplication.font().pointSizeF() * TABLE_PT)
-        row = "N_X  14.199  14.60  (-0.450, -0.525, -0.722)  ████"
-        self.side.setFixedWidth(round(QFontMetricsF(font).horizontalAdvance(row)) + 48)
+        font.setPointSizeF(QApplication.font().pointSizeF() * TEXT_PT)
+        self.step_text.setMinimumHeight(round(6.3 * QFontMetricsF(font).lineSpacing()))
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
@@ -483,16 +576,13 @@ class StepperPage(ViewPage):
             f"{len(conv.steps)} · {kinds[s.kind]}{where}</span>"
         )
         self.step_text.setText(
-            f"<div style='font-size:{self._pt(1.2)}; font-family:{MONO}'>"
+            f"<div style='font-size:{self._pt(TEXT_PT)}; font-family:{MONO}'>"
             f"{lecture_html(s.text)}</div>"
         )
         self.values.setText(self._values_html())
         self.written.setText(self._written_html())
-        keys = "".join(
-            f"<tr><td><b>{html.escape(k)}</b>&nbsp;&nbsp;</td><td>{html.escape(v)}</td></tr>"
-            for k, v in HELP
-        )
-        self.help.setText(f"<table style='color:{theme.MUTED.name()}'>{keys}</table>")
+        keys = " · ".join(f"<b>{_nbsp(k)}</b>&nbsp;{_nbsp(v)}" for k, v in HELP)
+        self.help.setText(f"<span style='color:{theme.MUTED.name()}'>{keys}</span>")
         self._update_controls()
 
     def _values_html(self) -> str:
@@ -506,7 +596,7 @@ class StepperPage(ViewPage):
             v = _vec(value[:3])
             cells = [
                 f"<td style='color:{color}'><b>{label}</b></td>",
-                f"<td align='right'>{'' if x is None else f'{x:.3f}'}</td>",
+                f"<td align='right'>{'' if x is None else f'{x:.2f}'}</td>",
                 f"<td align='right'>{'' if y is None else f'{y:.2f}'}</td>",
                 f"<td>{'<b>' + v + '</b>' if bold else v}</td>",
                 f"<td>{'' if swatch is None else _swatch(swatch)}</td>",
