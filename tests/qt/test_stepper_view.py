@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 
 import viewer
@@ -105,7 +105,7 @@ def _distance(pt, p, q) -> float:
 
 @pytest.mark.parametrize("shading", ["gouraud", "phong"])
 def test_the_final_grid_is_the_renderers_image(make_window, tmp_path, shading):
-    w, page = stepper_window(make_window, shading)
+    _, page = stepper_window(make_window, shading)
     page.last()
     conv = page.conv
     assert conv.shading.value == shading
@@ -138,7 +138,7 @@ def test_phong_finds_the_highlight_gouraud_misses(make_window, tmp_path):
 
 
 def test_keys_step_forwards_and_backwards(make_window):
-    w, page = stepper_window(make_window)
+    _, page = stepper_window(make_window)
     canvas = page.canvas
     assert page.k == 0 and "vertex 1" in page.step_text.text()
     QTest.keyClick(canvas, Qt.Key_Right)
@@ -172,7 +172,7 @@ def test_keys_step_forwards_and_backwards(make_window):
 
 
 def test_dragging_a_vertex_rebuilds_and_keeps_the_place(make_window):
-    w, page = stepper_window(make_window)
+    _, page = stepper_window(make_window)
     # stand on a pixel in the middle of the triangle
     k = next(j for j, s in enumerate(page.conv.steps) if s.kind == "pixel" and s.row == 8)
     page.show_step(k)
@@ -181,11 +181,10 @@ def test_dragging_a_vertex_rebuilds_and_keeps_the_place(make_window):
     canvas = page.canvas
     start = canvas.from_grid(*before.screen[1])
     end = canvas.from_grid(before.screen[1][0] + 1.5, before.screen[1][1] + 2.0)
-    QTest.mousePress(canvas, Qt.LeftButton, Qt.NoModifier, QPoint(round(start.x()), round(start.y())))
+    QTest.mousePress(canvas, Qt.LeftButton, Qt.NoModifier, start.toPoint())
     for t in (0.3, 0.6, 1.0):
-        p = start + t * (end - start)
-        QTest.mouseMove(canvas, QPoint(round(p.x()), round(p.y())))
-    QTest.mouseRelease(canvas, Qt.LeftButton, Qt.NoModifier, QPoint(round(end.x()), round(end.y())))
+        QTest.mouseMove(canvas, (start + t * (end - start)).toPoint())
+    QTest.mouseRelease(canvas, Qt.LeftButton, Qt.NoModifier, end.toPoint())
     after = page.conv
     assert after is not before
     moved = canvas.to_grid(end)
@@ -214,7 +213,7 @@ def test_the_stepper_follows_the_scene_and_leaves_it_alone(make_window):
 
 def test_a_point_light_shines_from_where_it_stands(make_window):
     """Relative to the focal point, in view space: the board is far larger than the scene."""
-    w, page = stepper_window(make_window)
+    _, page = stepper_window(make_window)
     lights = page.lighting.lights
     focal = np.array([0.0, 0.0, -5.0])  # the default camera, 5 units from its focal point
     expected = np.array([4.0, 3.0, 2.0]) - focal
