@@ -33,3 +33,28 @@ def test_a_scene_with_fewer_lights_clamps_the_selected_light(make_window, tmp_pa
     QApplication.sendEvent(vp, wheel)
     settle(w)
     assert not errors
+
+
+def test_overlays_of_a_frame_with_nothing_in_view(make_window, errors, qtbot):
+    """Every triangle culled (the camera looks away): the edge overlay indexed an empty array."""
+    import sys
+
+    seen = []
+    w = make_window({"mesh": {"source": "torus", "resolution": 12}})
+    w.controller.set_display(wireframe=True, silhouette=True)
+    settle(w)
+    hook = sys.excepthook
+    sys.excepthook = lambda *exc: seen.append(exc)  # a paint event's exception lands here
+    try:
+        w.controller.apply(
+            {"camera": {"position": [0.0, 0.0, 5.0], "focal_point": [0.0, 0.0, 9.0]}}
+        )
+        settle(w)
+        for vp in w.page.viewports():
+            vp.repaint()
+        settle(w)
+    finally:
+        sys.excepthook = hook
+    assert not seen, seen
+    assert not errors
+    assert not w.page.viewports()[0].image_array().any()  # black: nothing in view

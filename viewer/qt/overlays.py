@@ -45,6 +45,8 @@ def edge_masks(frame) -> tuple[np.ndarray, np.ndarray]:
     ras = frame.raster
     tri = ras.gbuffer.tri  # (H, W) int32 clipped-triangle id, -1 background
     cov = tri >= 0
+    if not cov.any():  # nothing drawn: every triangle culled or clipped, the arrays are empty
+        return np.zeros(tri.shape, dtype=bool), np.zeros(tri.shape, dtype=bool)
     safe = np.maximum(tri, 0)
     src = np.where(cov, ras.clipped.source[safe], -1)  # original triangle: no clip seams
     wire = np.zeros(tri.shape, dtype=bool)
