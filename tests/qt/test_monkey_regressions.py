@@ -58,3 +58,18 @@ def test_overlays_of_a_frame_with_nothing_in_view(make_window, errors, qtbot):
     assert not seen, seen
     assert not errors
     assert not w.page.viewports()[0].image_array().any()  # black: nothing in view
+
+
+def test_a_profile_across_a_frame_with_nothing_in_view():
+    """The Profile dock samples every frame: with nothing in view it indexed an empty array."""
+    from viewer.analysis.profile import sample_line
+    from viewer.render.pipeline import Renderer
+    from viewer.scene import Scene
+
+    scene = Scene({
+        "mesh": {"source": "torus", "resolution": 12},
+        "render": {"size": [40, 30]},
+        "camera": {"position": [0.0, 0.0, 5.0], "focal_point": [0.0, 0.0, 9.0]},  # looking away
+    })  # fmt: skip
+    profile = sample_line(Renderer(scene), (0, 15), (39, 15), overlays=("flat", "gouraud"))
+    assert len(profile.curves) == 3

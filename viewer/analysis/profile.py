@@ -314,8 +314,9 @@ def sample_line(
     gb = renderer.frame.raster.gbuffer
     tri = gb.tri[row, col]
     covered = tri >= 0
-    source = np.where(covered, renderer.frame.raster.clipped.source[np.maximum(tri, 0)], -1)
-    source = source.astype(np.int32)
+    # indexed where covered only: with nothing in view the clipped arrays are empty
+    source = np.full(tri.shape, -1, dtype=np.int32)
+    source[covered] = renderer.frame.raster.clipped.source[tri[covered]]
     px = pixels(renderer, row[covered], col[covered])
     bg = 255.0 * np.clip(np.asarray(cfg.render.background, dtype=np.float64), 0, 1)
     xy = screen_xy(renderer)
