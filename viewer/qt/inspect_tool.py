@@ -33,7 +33,7 @@ from ..scene.schema import Shading
 from . import theme
 from .profile_tool import widget_scale
 
-ARROW_LENGTH = 0.45  # times the mesh's bounding radius
+ARROW_LENGTH = 0.8  # times the mesh's bounding radius
 N_COLOR = QColor(90, 215, 255)
 L_COLOR = QColor(255, 225, 80)
 R_COLOR = QColor(255, 120, 205)
@@ -178,11 +178,15 @@ class InspectTool:
             thin = _cosmetic(QColor(255, 255, 255, 110), 1.0, Qt.DashLine)
             p.setPen(thin)
             p.drawLines([QLineF(*pts[0], *v) for v in pts[1:]])
+            centre = pts[1:].mean(axis=0)
             for i, v in enumerate(pts[1:]):
                 col = QColor(*[int(x) for x in insp.gouraud.vertices[i].color_8bit])
                 self._dot(p, s, v, col, 6.0)
-                self._label(p, v + np.array([8.0, -8.0]) * s, f"λ{i}={insp.weights[i]:.2f}",
-                            V_COLOR, s)  # fmt: skip
+                # the weight outside the triangle, away from the arrows at the pixel
+                out = v - centre
+                out = out / max(float(np.hypot(*out)), 1e-9) * 16.0 * s
+                self._label(p, v + out - np.array([10.0, 0.0]) * s,
+                            f"λ{i} {insp.weights[i]:.2f}", V_COLOR, s)  # fmt: skip
 
     @staticmethod
     def _dot(p, s, at, color, r=4.0) -> None:

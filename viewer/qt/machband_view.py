@@ -48,7 +48,7 @@ from .viewport import ImageViewport
 from .views import ViewMode, ViewPage, register_view_mode
 from .widgets import LabeledSlider
 
-STRIP_HEIGHT = 120  # pixels of each stimulus on screen
+STRIP_HEIGHT = 100  # pixels of each stimulus on screen
 AXIS_WIDTH = 64  # the plots' left axis; the stimuli are inset by as much, to line up
 RIGHT_MARGIN = 12
 
@@ -67,19 +67,30 @@ class _Demo:
         self.description.setWordWrap(True)
         self.description.setStyleSheet(f"color: {theme.MUTED.name()};")
         self.glw = pg.GraphicsLayoutWidget()
-        self.glw.setMinimumHeight(170)
+        self.glw.setMinimumHeight(210)
         self.glw.ci.setContentsMargins(0, 4, RIGHT_MARGIN, 2)
-        self.plot = self.glw.addPlot()
-        plots.style_plot(self.plot, "x (pixels, the stimulus above)", "levels")
-        self.plot.getAxis("left").setWidth(AXIS_WIDTH)
-        self.plot.setMouseEnabled(x=False, y=False)
+        self.plot = self.glw.addPlot(row=0, col=0)
+        plots.style_plot(self.plot, "", "levels")
+        # the bands on their own scale: what the model adds to the luminance
+        self.bands = self.glw.addPlot(row=1, col=0)
+        plots.style_plot(self.bands, "x (pixels, the stimulus above)", "P − L")
+        self.glw.ci.layout.setRowStretchFactor(0, 3)
+        self.glw.ci.layout.setRowStretchFactor(1, 2)
+        self.bands.setXLink(self.plot)
+        for p in (self.plot, self.bands):
+            p.getAxis("left").setWidth(AXIS_WIDTH)
+            p.setMouseEnabled(x=False, y=False)
         self.legend = plots.legend(self.plot, offset=(10, 6))  # top left: the curves rise
         self.lum = self.plot.plot(name="luminance (what is there)")
         self.per = self.plot.plot(name="perceived brightness (model)")
+        self.diff = self.bands.plot()
+        self.bands.addItem(pg.InfiniteLine(pos=0.0, angle=0, pen=plots.pen(plots.EDGE, 1.0)))
         self.features: list[pg.InfiniteLine] = []
-        self.labels = [pg.TextItem(anchor=(0.5, 1.2)), pg.TextItem(anchor=(0.5, -0.2))]
+        self.band_features: list[pg.InfiniteLine] = []
+        # bright band: its name right of the peak; dark band: left of the trough
+        self.labels = [pg.TextItem(anchor=(-0.08, 0.5)), pg.TextItem(anchor=(1.08, 0.5))]
         for t in self.labels:
-            self.plot.addItem(t, ignoreBounds=True)
+            self.bands.addItem(t, ignoreBounds=True)
 
     def widgets(self) -> QWidget:
         w = QWidget()
@@ -107,23 +118,31 @@ class _Demo:
         halo.setAlpha(150)
         self.lum.setData(s.distance, s.luminance, pen=plots.pen(halo, 6.0))
         self.per.setData(s.distance, per, pen=plots.pen(plots.PERCEIVED, 2.2))
-        while len(self.features) < len(s.features):
-            line = pg.InfiniteLine(angle=90, pen=plots.pen(plots.EDGE, 1.4, Qt.DashLine))
-            self.plot.addItem(line, ignoreBounds=True)
-            self.features.append(line)
-        for line, x in zip(self.features, s.features, strict=False):
-            line.setPos(float(x))
-            line.show()
-        for line in self.features[len(s.features) :]:
-            line.hide()
+        band = per - s.luminance
+        self.diff.setData(s.distance, band, pen=plots.pen(plots.PERCEIVED, 2.2))
+        for plot, pool in ((self.plot, self.features), (self.bands, self.band_features)):
+            while len(pool) < len(s.features):
+                line = pg.InfiniteLine(angle=90, pen=plots.pen(plots.EDGE, 1.4, Qt.DashLine))
+                plot.addItem(line, ignoreBounds=True)
+                pool.append(line)
+            for line, x in zip(pool, s.features, strict=False):
+                line.setPos(float(x))
+                line.show()
+            for line in pool[len(s.features) :]:
+                line.hide()
         lo = float(min(per.min(), s.luminance.min()))
         hi = float(max(per.max(), s.luminance.max()))
-        pad = 0.16 * (hi - lo + 1.0)  # room for the band labels
+        pad = 0.1 * (hi - lo + 1.0)
         self.plot.setXRange(0.0, float(width), padding=0.0)
         self.plot.setYRange(lo - pad, hi + pad, padding=0.0)
-        self._label_bands(s, per)
+        # the ends of the strip reflect, and show bands of their own: the scale is the inside's
+        x = s.distance
+        inside = (x > 0.05 * width) & (x < 0.95 * width)
+        m = max(float(np.abs(band[inside]).max(initial=0.0)), 0.5)
+        self.bands.setYRange(-1.7 * m, 1.7 * m, padding=0.0)
+        self._label_bands(s, band)
 
-    def _label_bands(self, s, per) -> None:
+    def _label_bands(self, s, band) -> None:
         for t in self.labels:
             t.setText("")
         if s.name != "ramp to plateau":
@@ -134,13 +153,13 @@ class _Demo:
         hi = (x > xb - near) & (x < xb + 3 * near)
         lo = (x > xa - 3 * near) & (x < xa + near)
         if hi.any():
-            k = np.flatnonzero(hi)[np.argmax(per[hi])]
+            k = np.flatnonzero(hi)[np.argmax(band[hi])]
             self.labels[0].setText("bright band", color=plots.PERCEIVED)
-            self.labels[0].setPos(float(x[k]), float(per[k]))
+            self.labels[0].setPos(float(x[k]), float(band[k]))
         if lo.any():
-            k = np.flatnonzero(lo)[np.argmin(per[lo])]
+            k = np.flatnonzero(lo)[np.argmin(band[lo])]
             self.labels[1].setText("dark band", color=plots.PERCEIVED)
-            self.labels[1].setPos(float(x[k]), float(per[k]))
+            self.labels[1].setPos(float(x[k]), float(band[k]))
 
 
 class MachBandPage(ViewPage):

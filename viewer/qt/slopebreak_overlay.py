@@ -166,7 +166,10 @@ class SlopeBreakLayer:
         w = max(fm.horizontalAdvance(title), bar_w + fm.horizontalAdvance(scale) + 8) + 2 * pad
         h = fm.height() + bar_h + 3 * pad
         r = vp.image_rect()
-        box = QRectF(r.right() - w - 8, r.bottom() - h - 8, w, h)
+        if vp.height() - r.bottom() >= h + 8:  # a band under the image: the legend goes there
+            box = QRectF(r.right() - w - 8, r.bottom() + 4, w, h)
+        else:
+            box = QRectF(r.right() - w - 8, r.bottom() - h - 8, w, h)
         p.fillRect(box, QColor(0, 0, 0, 170))
         p.setPen(QColor(235, 235, 235))
         p.drawText(

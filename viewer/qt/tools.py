@@ -179,6 +179,8 @@ class AnalysisTools(QObject):
         # the right-hand docks run the full height; the profile dock sits under the views
         window.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
         window.setCorner(Qt.TopRightCorner, Qt.RightDockWidgetArea)
+        self._profile_put_away = False
+        window.stack.currentChanged.connect(self._on_page)
         self.scheduler.frame_done.connect(self._on_frame)
         self.scheduler.deferred_done.connect(self._fill_reference_pixel)
         self.controller.changed.connect(self._on_changed)
@@ -290,6 +292,20 @@ class AnalysisTools(QObject):
 
     def page(self):
         return getattr(self.window, "page", None)
+
+    def _on_page(self, _index: int) -> None:
+        """A page without the scene (the Mach-band view) has no use for the profile dock."""
+        try:
+            dock = self.window.panel("ProfilePanel")
+        except (StopIteration, AttributeError):
+            return
+        if not self.scene_viewports():
+            if dock.isVisible():
+                self._profile_put_away = True
+                dock.hide()
+        elif self._profile_put_away:
+            self._profile_put_away = False
+            dock.show()
 
     def scene_viewports(self, role: str | None = None) -> list:
         page = self.page()

@@ -243,6 +243,18 @@ class InspectorPanel(Panel):
     def _how(insp) -> str:
         if not insp.covered:
             return "The background colour: no triangle covers this pixel centre."
+        here = " · ".join(
+            f"{name} {swatch_html(c)} <tt>{', '.join(str(int(v)) for v in c)}</tt>"
+            for name, c in (
+                ("flat", insp.flat.color_8bit),
+                ("Gouraud", insp.gouraud.color_8bit),
+                ("Phong", insp.pixel.color_8bit),
+            )
+        )
+        return InspectorPanel._how_model(insp) + f"<br>This pixel in each model: {here}"
+
+    @staticmethod
+    def _how_model(insp) -> str:
         m = insp.shading
         if m is Shading.GOURAUD:
             g = insp.gouraud
@@ -272,6 +284,7 @@ class InspectorPanel(Panel):
             self._structure = structure
         for item, (_g, q, v) in zip(self._items, rows, strict=True):
             item.setText(1, v)
+            item.setToolTip(1, v)  # the whole value when the column is too narrow
             m = RGB8.search(v)
             if m and ("colour" in q or "pixel" in q):
                 item.setIcon(1, _icon(m.groups()))

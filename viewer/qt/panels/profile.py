@@ -35,6 +35,7 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QSize, Qt, QTimer
 from PySide6.QtWidgets import (
+    QApplication,
     QCheckBox,
     QComboBox,
     QDoubleSpinBox,
@@ -61,7 +62,7 @@ CHANNELS = (
     ("b", "Blue"),
     ("rgb", "R, G and B"),
 )
-Y_LABELS = {"luminance": "luminance Y", "r": "red", "g": "green", "b": "blue", "rgb": "R, G, B"}
+Y_LABELS = {"luminance": "Y", "r": "R", "g": "G", "b": "B", "rgb": "R, G, B"}
 
 
 class _LinePool:
@@ -87,12 +88,29 @@ class _LinePool:
             line.hide()
 
 
+class _Heading(pg.LabelItem):
+    """A LabelItem that does not ask for its text's width.
+
+    pyqtgraph's asks for it as its minimum; in a dock narrower than the text
+    the layout would then grow wider than the view and cut the plots off on
+    the right. This one lets the text be clipped instead.
+    """
+
+    def updateMin(self) -> None:
+        super().updateMin()
+        h = self.minimumHeight()
+        self.setMinimumWidth(10)
+        self._sizeHint[Qt.SizeHint.MinimumSize] = (10, h)
+        self._sizeHint[Qt.SizeHint.PreferredSize] = (10, h)
+        self.updateGeometry()
+
+
 @register_panel
 class ProfilePanel(Panel):
     title = "Intensity profile"
     area = Qt.BottomDockWidgetArea
     order = 60
-    watches = ("view.profile", "render.shading")
+    watches = ("view.profile", "view.overlays", "render.shading")
 
     def __init__(self, ctx):
         super().__init__(ctx)
@@ -141,9 +159,8 @@ class ProfilePanel(Panel):
             line.addWidget(b)
         col.addLayout(line)
 
-        show = QGroupBox("Plot")
-        grid = QGridLayout(show)
-        grid.setVerticalSpacing(4)
+        grid = QGridLayout()
+        grid.setVerticalSpacing(2)
         self.channel = QComboBox()
         for value, text in CHANNELS:
             self.channel.addItem(text, value)
@@ -178,35 +195,32 @@ class ProfilePanel(Panel):
             b.setChecked(True)
             b.toggled.connect(lambda _on: self._replot())
             grid.addWidget(b, 2, i)
-        col.addWidget(show)
+        col.addLayout(grid)
 
         inh = QGroupBox("Lateral inhibition")
+        inh.setToolTip(
+            "Perceived = (G_σc − k G_σs) ∗ Y / (1 − k): a difference of Gaussians; the centre "
+            "width σc is set in the Mach-band view (Ctrl+6)"
+        )
         form = QVBoxLayout(inh)
-        form.setSpacing(2)
-        m = self.tools.perception.model
+        form.setSpacing(0)
+        form.setContentsMargins(6, 2, 6, 2)
         self.surround = LabeledSlider(
-            "σs", 1.5, 40.0, 1, log=True, label_width=26,
+            "σs", 1.5, 40.0, 1, log=True, label_width=22,
             tip="Inhibition (surround) width, pixels: how far the inhibition reaches",
         )  # fmt: skip
-        self.centre = LabeledSlider(
-            "σc", 0.0, 5.0, 1, label_width=26, tip="Centre (excitation) width, pixels"
-        )
         self.strength = LabeledSlider(
-            "k", 0.0, 0.95, 2, label_width=26, tip="Inhibition strength k in [0, 1)"
+            "k", 0.0, 0.95, 2, label_width=22, tip="Inhibition strength k in [0, 1)"
         )
-        for s, name in (
-            (self.surround, "surround"),
-            (self.centre, "centre"),
-            (self.strength, "strength"),
-        ):
+        for s, name in ((self.surround, "surround"), (self.strength, "strength")):
             s.valueChanged.connect(lambda v, n=name: self.tools.perception.set(**{n: float(v)}))
             form.addWidget(s)
-        self._show_perception(m)
+        self._show_perception(self.tools.perception.model)
         col.addWidget(inh)
 
-        sb = QGroupBox("Slope-break map")
-        sbl = QGridLayout(sb)
-        self.slope_map = QCheckBox("On the view  [K]")
+        sbl = QGridLayout()
+        sbl.setVerticalSpacing(2)
+        self.slope_map = QCheckBox("Slope-break map on the view  [K]")
         self.slope_map.setToolTip(
             "Colour the software view where the intensity's slope jumps across a triangle "
             "edge (where Mach bands appear); flat shows its steps instead"
@@ -223,13 +237,14 @@ class ProfilePanel(Panel):
         self.slope_scale.setRange(0.05, 100.0)
         self.slope_scale.setDecimals(2)
         self.slope_scale.setSingleStep(0.25)
+        self.slope_scale.setPrefix("full at ")
         self.slope_scale.setValue(self.tools.slope_breaks.scale["slope"])
         self.slope_scale.setToolTip("Full colour at this slope break (levels per pixel)")
         self.slope_scale.valueChanged.connect(self._slope_style)
         sbl.addWidget(self.slope_map, 0, 0, 1, 2)
         sbl.addWidget(self.slope_kind, 1, 0)
         sbl.addWidget(self.slope_scale, 1, 1)
-        col.addWidget(sb)
+        col.addLayout(sbl)
 
         ex = QHBoxLayout()
         self.png_button = QPushButton("Export PNG...")
@@ -250,17 +265,24 @@ class ProfilePanel(Panel):
         lay = QVBoxLayout()
         lay.setSpacing(2)
         self.glw = pg.GraphicsLayoutWidget()
-        self.glw.setMinimumHeight(220)
+        self.glw.setMinimumHeight(190)
         self.glw.setMinimumWidth(360)
         self.glw.ci.setContentsMargins(4, 2, 10, 4)
-        self.heading = self.glw.addLabel("", row=0, col=0, justify="left")
-        self.plot = self.glw.addPlot(row=1, col=0)
-        self.dplot = self.glw.addPlot(row=2, col=0)
-        self.glw.ci.layout.setRowStretchFactor(1, 3)
-        self.glw.ci.layout.setRowStretchFactor(2, 2)
+        self.heading = _Heading("", justify="left")
+        self.glw.addItem(self.heading, row=0, col=0)
+        # the legend in a row of its own, above the plot: it never hides a curve
+        self.legend = pg.LegendItem(
+            colCount=4, labelTextSize=f"{QApplication.font().pointSizeF():.0f}pt"
+        )
+        self.legend.setLabelTextColor(plots.theme.TEXT)
+        self.legend.setMinimumWidth(10)  # as the heading: never wider than the view
+        self.glw.addItem(self.legend, row=1, col=0)
+        self.plot = self.glw.addPlot(row=2, col=0)
+        self.dplot = self.glw.addPlot(row=3, col=0)
+        self.glw.ci.layout.setRowStretchFactor(2, 5)
+        self.glw.ci.layout.setRowStretchFactor(3, 3)
         self.dplot.setXLink(self.plot)
         self._style()
-        self.legend = plots.legend(self.plot)
         self.curves: dict[Shading, pg.PlotDataItem] = {}
         self.dcurves: dict[Shading, pg.PlotDataItem] = {}
         for m in Shading:
@@ -282,6 +304,7 @@ class ProfilePanel(Panel):
         lay.addWidget(self.glw, 1)
         self.readout = QLabel("")
         self.readout.setTextFormat(Qt.RichText)
+        self.readout.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)  # clip, not widen
         self.hint = QLabel("")
         self.hint.setWordWrap(True)
         self.hint.setStyleSheet(f"color: {plots.theme.MUTED.name()};")
@@ -290,10 +313,12 @@ class ProfilePanel(Panel):
         return lay
 
     def _style(self) -> None:
-        plots.style_plot(self.plot, "", "luminance Y (8-bit levels)")
-        plots.style_plot(self.dplot, "distance along the line (pixels)", "dY/ds (levels/px)")
+        plots.style_plot(self.plot, "", "Y (levels)")
+        plots.style_plot(self.dplot, "distance along the line (pixels)", "dY/ds")
         for p in (self.plot, self.dplot):
             p.getAxis("left").setWidth(int(5.5 * self.fontMetrics().averageCharWidth()) + 40)
+        if hasattr(self, "legend"):
+            self.legend.setLabelTextSize(f"{QApplication.font().pointSizeF():.0f}pt")
 
     def fit_width(self) -> int:
         """A bottom dock: no minimum width forced on the window."""
@@ -306,6 +331,14 @@ class ProfilePanel(Panel):
         super().changeEvent(event)
         if event.type() == QEvent.FontChange and hasattr(self, "plot"):
             self._style()  # presentation mode: the axes grow with the type
+            self._replot()
+            QTimer.singleShot(0, self._keep_height)
+
+    def _keep_height(self) -> None:
+        """After presentation mode grew the views, give the plot its third of the window back."""
+        win = self.ctx.window
+        if self.isVisible() and not self.isFloating():
+            win.resizeDocks([self], [int(0.36 * win.height())], Qt.Vertical)
 
     # ---------------------------------------------------------------- model
     def sync(self, changed) -> None:
@@ -331,7 +364,6 @@ class ProfilePanel(Panel):
 
     def _show_perception(self, m) -> None:
         self.surround.set_value(m.surround)
-        self.centre.set_value(m.centre)
         self.strength.set_value(m.strength)
 
     def _on_perception(self) -> None:
@@ -399,10 +431,11 @@ class ProfilePanel(Panel):
             c.setData([], [])
         self.perceived_curve.setData([], [])
         self.legend.clear()
+        self.legend.setColumnCount(4 if self.glw.width() > 640 else 2)
         if prof is None or prof.n == 0:
             self.edge_lines.show([], [])
             self.dedge_lines.show([], [])
-            self.heading.setText("")
+            self._set_heading("")
             self.hint.setText(
                 "No profile line. Press <b>P</b> (or <i>Draw line</i>) and drag across the "
                 "software view; a click picks a scanline."
@@ -451,35 +484,70 @@ class ProfilePanel(Panel):
         dist = e.distance.tolist() if on else []
         self.edge_lines.show(dist, kinds)
         self.dedge_lines.show(dist if dplot_on else [], kinds)
-        self.plot.setLabel("left", f"{Y_LABELS[ch]} (8-bit levels)")
+        self.plot.setLabel("left", f"{Y_LABELS[ch]} (levels)")
         self.plot.setXRange(float(d[0]), float(d[-1]), padding=0.01)
-        self.heading.setText(self._heading(prof, shown))
+        self._fit_y(prof, shown, ch, dplot_on)
+        self._set_heading(self._heading(prof, shown))
+
+    def _fit_y(self, prof, shown, ch, dplot_on) -> None:
+        """Y ranges that show the surface: its values and slopes, not the silhouettes'."""
+        cov = prof.covered
+        inside = cov & np.roll(cov, 1) & np.roll(cov, -1)  # not next to the background
+        inside[[0, -1]] = False
+        if ch == "rgb":
+            ys = [prof.current.rgb.ravel()]
+        else:
+            ys = [prof.curves[m].values(ch) for m in shown]
+        if self.perceived.isChecked() and inside.any():
+            # the model over- and undershoots a step to black by half the range: those bands
+            # run off the scale, the surface's stay on it
+            ys.append(prof.perceived[inside])
+        lo, hi = min(float(y.min()) for y in ys), max(float(y.max()) for y in ys)
+        pad = 0.06 * (hi - lo) + 2.0
+        self.plot.setYRange(lo - pad, hi + pad, padding=0.0)
+        if not dplot_on:
+            return
+        # the derivative at a silhouette is the jump to the background, and flat's is a
+        # spike at every step: both left off the scale
+        smooth = [m for m in shown if m is not Shading.FLAT] or shown
+        ds = [prof.curves[m].derivative[inside] for m in smooth]
+        ds = [x for x in ds if x.size]
+        if not ds:
+            return
+        # the 2nd to 98th percentile: Gouraud's staircase, not the dark rim's steep fall
+        allv = np.concatenate(ds)
+        lo = min(0.0, float(np.percentile(allv, 2)))
+        hi = max(0.0, float(np.percentile(allv, 98)))
+        pad = 0.25 * (hi - lo) + 0.05
+        self.dplot.setYRange(lo - pad, hi + pad, padding=0.0)
 
     def _heading(self, prof, shown) -> str:
-        w, h = prof.size
-        inner = (prof.edges.before >= 0) & (prof.edges.after >= 0)
-        n_inner = int(np.count_nonzero(inner & (prof.edges.kind == "edge")))
-        parts = [
-            f"<b>{prof.n}</b> samples along {prof.distance[-1] - prof.distance[0]:.0f} px of the "
-            f"{w}x{h} image · <b>{n_inner}</b> triangle edges crossed"
-        ]
+        """Two short lines: the line, then what each model does at the crossed edges."""
+        inner = (prof.edges.before >= 0) & (prof.edges.after >= 0) & (prof.edges.kind == "edge")
+        n_inner = int(np.count_nonzero(inner))
+        length = prof.distance[-1] - prof.distance[0]
+        first = (
+            f"<b>{prof.shading.value.capitalize()}</b> · {prof.n} samples over {length:.0f} px"
+            f" · <b>{n_inner}</b> triangle edge{'' if n_inner == 1 else 's'} crossed"
+        )
+        if not n_inner:
+            return first
+        # what each model does at an edge: flat steps, Gouraud and Phong bend
+        parts = []
         for m in shown:
             c = prof.curves[m]
             color = plots.MODEL_COLORS[m].name()
-            if n_inner:
-                brk = float(np.nanmax(np.abs(c.edge_slope_break[inner])))
-                jump = float(np.nanmax(np.abs(c.edge_value_jump[inner])))
-                text = f"slope breaks ≤ {brk:.2f} levels/px, jumps ≤ {jump:.2f}"
+            if m is Shading.FLAT:
+                v = float(np.nanmax(np.abs(c.edge_value_jump[inner])))
+                what = f"step <b>{v:.1f}</b>"
             else:
-                text = "no edge crossed"
-            parts.append(
-                f"<span style='color:{color}'><b>{m.value.capitalize()}</b>: {text}</span>"
-            )
-        return (
-            "&nbsp;&nbsp;·&nbsp;&nbsp;".join(parts[:1])
-            + "<br>"
-            + "&nbsp;&nbsp;&nbsp;".join(parts[1:])
-        )
+                v = float(np.nanmax(np.abs(c.edge_slope_break[inner])))
+                what = f"Δslope <b>{v:.2f}</b>/px"
+            parts.append(f"<span style='color:{color}'>{m.value} {what}</span>")
+        return f"{first}<br>largest at an edge: " + " · ".join(parts)  # Δslope = [dY/ds]
+
+    def _set_heading(self, html: str) -> None:
+        self.heading.setText(html, size=f"{0.95 * QApplication.font().pointSizeF():.1f}pt")
 
     def _hover(self, pos) -> None:
         prof = self.profile
