@@ -1,6 +1,8 @@
 """Issue 5 in the app: the profile dock, the Profile and Inspect tools, the slope-break map,
 the Mach-band view and the exports."""
 
+import time
+
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
@@ -8,6 +10,7 @@ from PySide6.QtGui import QImage
 from PySide6.QtTest import QTest
 
 from tests.qt.helpers import drag, point, settle
+from viewer.qt.tools import scene_key
 from viewer.qt.viewport import qimage_to_array
 
 CYLINDER = {
@@ -31,7 +34,7 @@ def curve_data(panel, shading="gouraud") -> np.ndarray:
     return np.array(y)
 
 
-def test_the_profile_opens_placed_and_follows_a_light_drag(make_window):
+def test_the_profile_opens_placed_and_follows_a_light_drag(make_window, qtbot):
     w = make_window(CYLINDER)
     panel = w.panel("ProfilePanel")
     assert panel.isVisible() and panel.profile is not None  # view.profile: open and placed
@@ -48,6 +51,7 @@ def test_the_profile_opens_placed_and_follows_a_light_drag(make_window):
     frames, curves = [], []
 
     def each():
+        time.sleep(0.035)  # during a drag the plot follows at most every 30 ms
         if w.scheduler.flush_frame():
             frames.append(w.last_stats[0]["stages_run"])
             curves.append(curve_data(panel))
@@ -63,6 +67,13 @@ def test_the_profile_opens_placed_and_follows_a_light_drag(make_window):
     for a, b in zip([before, *curves], curves, strict=False):
         assert not np.array_equal(a, b)  # the plot followed every frame of the drag
     assert max(panel.sample_ms) < 200.0
+    # frames faster than that skip the plot, and it catches up once they stop
+    drag(vp, c, c + QPoint(60, -10), steps=4, modifiers=Qt.ControlModifier,
+         each=w.scheduler.flush_frame)  # fmt: skip
+    qtbot.waitUntil(lambda: not w.scheduler.pending and not panel._catch_up.isActive())
+    settle(w)
+    np.testing.assert_array_equal(curve_data(panel), panel.profile.curves[p.shading].luminance)
+    assert panel._key[0] == scene_key(w.controller.scene.config)
 
 
 def test_the_profile_tool_draws_the_line_and_a_click_picks_a_scanline(make_window):

@@ -62,6 +62,7 @@ CHANNELS = (
     ("b", "Blue"),
     ("rgb", "R, G and B"),
 )
+DRAG_INTERVAL_MS = 30.0  # the plot's fastest update while a drag is on (the view: every frame)
 Y_LABELS = {"luminance": "Y", "r": "R", "g": "G", "b": "B", "rgb": "R, G, B"}
 
 
@@ -71,6 +72,7 @@ class _LinePool:
     def __init__(self, plot: pg.PlotItem):
         self.plot = plot
         self.lines: list[pg.InfiniteLine] = []
+        self.kinds: list[str | None] = []  # the pen each line has
         self.edge_pen = plots.pen(plots.EDGE, 1.4, Qt.DashLine)
         self.sil_pen = plots.pen(plots.SILHOUETTE, 1.4, Qt.SolidLine)
 
@@ -80,8 +82,11 @@ class _LinePool:
             line.setZValue(-10)
             self.plot.addItem(line, ignoreBounds=True)
             self.lines.append(line)
-        for line, d, k in zip(self.lines, distances, kinds, strict=False):
-            line.setPen(self.edge_pen if k == "edge" else self.sil_pen)
+            self.kinds.append(None)
+        for i, (line, d, k) in enumerate(zip(self.lines, distances, kinds, strict=False)):
+            if self.kinds[i] != k:
+                line.setPen(self.edge_pen if k == "edge" else self.sil_pen)
+                self.kinds[i] = k
             line.setPos(float(d))
             line.show()
         for line in self.lines[len(distances) :]:
@@ -119,6 +124,12 @@ class ProfilePanel(Panel):
         self.sample_ms: deque[float] = deque(maxlen=240)  # sampling + plotting, per update
         self.updates = 0
         self._key = None
+        self._style_key: tuple | None = ()
+        self._heading_shown: tuple | None = None
+        self._last_update = 0.0
+        # a frame (a no-op render when nothing changed) brings the skipped update
+        self._catch_up = QTimer(self, singleShot=True)
+        self._catch_up.timeout.connect(self.ctx.scheduler.request)
         self._timer = QTimer(self, singleShot=True, interval=0)
         self._timer.timeout.connect(lambda: self.refresh(force=True))
 
@@ -331,6 +342,7 @@ class ProfilePanel(Panel):
         super().changeEvent(event)
         if event.type() == QEvent.FontChange and hasattr(self, "plot"):
             self._style()  # presentation mode: the axes grow with the type
+            self._style_key = ()  # the legend's type too
             self._replot()
             QTimer.singleShot(0, self._keep_height)
 
@@ -383,6 +395,19 @@ class ProfilePanel(Panel):
         layer.restyle()
 
     def on_frame(self, _stats: dict) -> None:
+        """After each frame; while a drag is on, at most every :data:`DRAG_INTERVAL_MS`.
+
+        Sampling three models and repainting the plot costs about as much as
+        the frame of a light drag itself; updating the plot at half the frame
+        rate leaves the view at the full rate. A frame skipped here asks for
+        another once the interval is over, so the plot always catches up.
+        """
+        if self.ctx.scheduler.interacting:
+            wait = DRAG_INTERVAL_MS - 1e3 * (time.perf_counter() - self._last_update)
+            if wait > 0.0:
+                if not self._catch_up.isActive():
+                    self._catch_up.start(max(1, int(wait + 0.5)))
+                return
         self.refresh()
 
     def overlay_models(self) -> list[Shading]:
@@ -420,19 +445,20 @@ class ProfilePanel(Panel):
         self.tools.profile = self.profile
         self._replot()
         self.sample_ms.append(1e3 * (time.perf_counter() - t0))
+        self._last_update = time.perf_counter()
         self.updates += 1
         self.tools.repaint()  # the edge ticks on the line
         return True
 
     # ------------------------------------------------------------- plotting
     def _replot(self) -> None:
+        """Show ``self.profile``. Per frame only the data and the positions change: pens,
+        the legend and the heading are set again only when what is plotted changes."""
         prof = self.profile
-        for c in [*self.curves.values(), *self.dcurves.values(), *self.rgb.values()]:
-            c.setData([], [])
-        self.perceived_curve.setData([], [])
-        self.legend.clear()
-        self.legend.setColumnCount(4 if self.glw.width() > 640 else 2)
         if prof is None or prof.n == 0:
+            self._restyle(None)
+            for c in self._all_curves():
+                c.setData([], [])
             self.edge_lines.show([], [])
             self.dedge_lines.show([], [])
             self._set_heading("")
@@ -448,46 +474,71 @@ class ProfilePanel(Panel):
         d = prof.distance
         cur = prof.shading
         shown = [cur, *[m for m in prof.curves if m is not cur]]
+        dplot_on = self.derivative.isChecked()
+        self._restyle((ch, tuple(shown), self.perceived.isChecked(), dplot_on, prof.model))
         if ch == "rgb":
             for i, c in enumerate("rgb"):
-                self.rgb[c].setData(
-                    d, prof.current.rgb[:, i], pen=plots.pen(plots.CHANNEL_COLORS[c], 2.5)
-                )
-                self.legend.addItem(self.rgb[c], f"{c.upper()} ({cur.value})")
+                self.rgb[c].setData(d, prof.current.rgb[:, i])
         else:
-            for m in reversed(shown):  # the current model drawn last, on top
-                width = 3.5 if m is cur else 2.0
-                self.curves[m].setData(
-                    d, prof.curves[m].values(ch), pen=plots.pen(plots.MODEL_COLORS[m], width)
-                )
             for m in shown:
-                self.legend.addItem(
-                    self.curves[m], m.value.capitalize() + ("  (current)" if m is cur else "")
-                )
+                self.curves[m].setData(d, prof.curves[m].values(ch))
         if self.perceived.isChecked():
-            self.perceived_curve.setData(
-                d, prof.perceived, pen=plots.pen(plots.PERCEIVED, 2.2, Qt.DashLine)
-            )
-            self.legend.addItem(self.perceived_curve, f"perceived, σs {prof.model.surround:g} px")
-        dplot_on = self.derivative.isChecked()
-        self.dplot.setVisible(dplot_on)
-        self.plot.getAxis("bottom").setLabel("" if dplot_on else "distance along the line (pixels)")
+            self.perceived_curve.setData(d, prof.perceived)
         if dplot_on:
-            for m in reversed(shown):
-                width = 2.8 if m is cur else 1.6
-                self.dcurves[m].setData(
-                    d, prof.curves[m].derivative, pen=plots.pen(plots.MODEL_COLORS[m], width)
-                )
+            for m in shown:
+                self.dcurves[m].setData(d, prof.curves[m].derivative)
         e = prof.edges
         on = self.edges.isChecked()
         kinds = e.kind.tolist() if on else []
         dist = e.distance.tolist() if on else []
         self.edge_lines.show(dist, kinds)
         self.dedge_lines.show(dist if dplot_on else [], kinds)
-        self.plot.setLabel("left", f"{Y_LABELS[ch]} (levels)")
         self.plot.setXRange(float(d[0]), float(d[-1]), padding=0.01)
         self._fit_y(prof, shown, ch, dplot_on)
         self._set_heading(self._heading(prof, shown))
+
+    def _all_curves(self) -> list:
+        return [*self.curves.values(), *self.dcurves.values(), *self.rgb.values(),
+                self.perceived_curve]  # fmt: skip
+
+    def _restyle(self, style) -> None:
+        """Pens, legend and axis labels for ``style`` = (channel, models, perceived, dY/ds,
+        model), or None for an empty plot; nothing to do if it is the one on show."""
+        if style == self._style_key and self.legend.columnCount == self._legend_columns():
+            return
+        self._style_key = style
+        self.legend.clear()
+        self.legend.setColumnCount(self._legend_columns())
+        for c in self._all_curves():
+            c.setData([], [])
+        if style is None:
+            return
+        ch, shown, perceived, dplot_on, model = style
+        cur = shown[0]
+        if ch == "rgb":
+            for c in "rgb":
+                self.rgb[c].setPen(plots.pen(plots.CHANNEL_COLORS[c], 2.5))
+                self.legend.addItem(self.rgb[c], f"{c.upper()} ({cur.value})")
+        else:
+            for m in shown:
+                self.curves[m].setPen(plots.pen(plots.MODEL_COLORS[m], 3.5 if m is cur else 2.0))
+                self.curves[m].setZValue(10 if m is cur else 0)  # the current model on top
+                self.legend.addItem(
+                    self.curves[m], m.value.capitalize() + ("  (current)" if m is cur else "")
+                )
+        if perceived:
+            self.perceived_curve.setPen(plots.pen(plots.PERCEIVED, 2.2, Qt.DashLine))
+            self.perceived_curve.setZValue(20)
+            self.legend.addItem(self.perceived_curve, f"perceived, σs {model.surround:g} px")
+        for m in shown:
+            self.dcurves[m].setPen(plots.pen(plots.MODEL_COLORS[m], 2.8 if m is cur else 1.6))
+            self.dcurves[m].setZValue(10 if m is cur else 0)
+        self.dplot.setVisible(dplot_on)
+        self.plot.getAxis("bottom").setLabel("" if dplot_on else "distance along the line (pixels)")
+        self.plot.setLabel("left", f"{Y_LABELS[ch]} (levels)")
+
+    def _legend_columns(self) -> int:
+        return 4 if self.glw.width() > 640 else 2
 
     def _fit_y(self, prof, shown, ch, dplot_on) -> None:
         """Y ranges that show the surface: its values and slopes, not the silhouettes'."""
@@ -547,7 +598,10 @@ class ProfilePanel(Panel):
         return f"{first}<br>largest at an edge: " + " · ".join(parts)  # Δslope = [dY/ds]
 
     def _set_heading(self, html: str) -> None:
-        self.heading.setText(html, size=f"{0.95 * QApplication.font().pointSizeF():.1f}pt")
+        size = f"{0.95 * QApplication.font().pointSizeF():.1f}pt"
+        if (html, size) != self._heading_shown:  # a new text layout costs a millisecond
+            self._heading_shown = (html, size)
+            self.heading.setText(html, size=size)
 
     def _hover(self, pos) -> None:
         prof = self.profile
