@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QImage
 from PySide6.QtTest import QTest
 
@@ -101,8 +101,9 @@ def test_the_profile_tool_draws_the_line_and_a_click_picks_a_scanline(make_windo
         differs += int(np.any(np.abs(shown[q.y(), q.x()].astype(int) - image[int(y), int(x)]) > 30))
     assert differs >= 36
     # one click: the scanline through that row, one sample per pixel
-    row = int(0.4 * height)
-    QTest.mouseClick(vp, Qt.LeftButton, Qt.NoModifier, point(vp, 0.5 * width, row + 0.5))
+    q = point(vp, 0.5 * width, int(0.4 * height) + 0.5)
+    row = int(vp.to_image(QPointF(q))[1])  # the row under the (whole-pixel) widget point
+    QTest.mouseClick(vp, Qt.LeftButton, Qt.NoModifier, q)
     settle(w)
     prof = panel.profile
     assert prof.n == width and np.all(prof.row == row)

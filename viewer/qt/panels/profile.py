@@ -93,6 +93,14 @@ class _LinePool:
             line.hide()
 
 
+class _PlotArea(pg.GraphicsLayoutWidget):
+    """The plots; its size hint is modest, so the dock's scroll area (which sizes its
+    word-wrapping content from the hints) fills the dock instead of scrolling."""
+
+    def sizeHint(self) -> QSize:
+        return QSize(600, 240)
+
+
 class _Heading(pg.LabelItem):
     """A LabelItem that does not ask for its text's width.
 
@@ -127,9 +135,8 @@ class ProfilePanel(Panel):
         self._style_key: tuple | None = ()
         self._heading_shown: tuple | None = None
         self._last_update = 0.0
-        # a frame (a no-op render when nothing changed) brings the skipped update
         self._catch_up = QTimer(self, singleShot=True)
-        self._catch_up.timeout.connect(self.ctx.scheduler.request)
+        self._catch_up.timeout.connect(self._catch_up_now)
         self._timer = QTimer(self, singleShot=True, interval=0)
         self._timer.timeout.connect(lambda: self.refresh(force=True))
 
@@ -275,7 +282,7 @@ class ProfilePanel(Panel):
     def _plots(self) -> QVBoxLayout:
         lay = QVBoxLayout()
         lay.setSpacing(2)
-        self.glw = pg.GraphicsLayoutWidget()
+        self.glw = _PlotArea()
         self.glw.setMinimumHeight(190)
         self.glw.setMinimumWidth(360)
         self.glw.ci.setContentsMargins(4, 2, 10, 4)
@@ -408,6 +415,12 @@ class ProfilePanel(Panel):
                 if not self._catch_up.isActive():
                     self._catch_up.start(max(1, int(wait + 0.5)))
                 return
+        self.refresh()
+
+    def _catch_up_now(self) -> None:
+        """The update a fast frame skipped; if another frame is on its way, it brings it."""
+        if self.ctx.scheduler._timer.isActive():  # the scheduler's pending software frame
+            return
         self.refresh()
 
     def overlay_models(self) -> list[Shading]:
