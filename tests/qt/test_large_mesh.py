@@ -16,8 +16,8 @@ from PySide6.QtWidgets import QApplication, QProgressDialog, QPushButton
 
 import viewer.qt.large_mesh as lm
 from tests.qt.helpers import settle, software
-from viewer.scene import decimate as dec
-from viewer.scene.decimate import save_mesh
+from viewer import decimate as dec
+from viewer.decimate import save_mesh
 from viewer.scene.sources import load_file, sphere
 
 THRESHOLD = 1000

@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 
 from tests.stress._support import look_at, render_checked
+from viewer.decimate import save_mesh
 from viewer.render.pipeline import Renderer
 from viewer.scene import Scene
-from viewer.scene.decimate import save_mesh
 from viewer.scene.sources import sphere
 
 LIMIT = 2 * 2**30  # bytes

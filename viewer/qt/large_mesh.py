@@ -54,7 +54,7 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
-from ..scene import decimate as dec
+from .. import decimate as dec
 from ..scene.schema import NormalsMode, SceneError
 
 THRESHOLD_KEY = "mesh/large_triangles"

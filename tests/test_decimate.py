@@ -9,10 +9,8 @@ import sys
 import numpy as np
 import pytest
 
-import viewer.scene.decimate as dec
-from viewer.render.pipeline import Renderer
-from viewer.scene import Scene, SceneError
-from viewer.scene.decimate import (
+import viewer.decimate as dec
+from viewer.decimate import (
     DecimationCancelled,
     decimate,
     decimate_file,
@@ -20,6 +18,8 @@ from viewer.scene.decimate import (
     save_mesh,
     target_reduction,
 )
+from viewer.render.pipeline import Renderer
+from viewer.scene import Scene, SceneError
 from viewer.scene.sources import load_file, sphere, torus
 
 
@@ -111,7 +111,7 @@ def test_save_mesh_into_a_missing_folder(tmp_path):
 
 def test_importing_it_pulls_in_neither_qt_nor_vtk():
     code = (
-        "import sys, viewer.scene.decimate\n"
+        "import sys, viewer.decimate\n"
         "bad = [m for m in ('PySide6', 'pyvista', 'vtkmodules') if m in sys.modules]\n"
         "assert not bad, bad\n"
     )

@@ -18,8 +18,10 @@ The decimated mesh has no ``file_normals`` and no ``corner_normals``: both
 belong to vertices that decimation removed or moved, so only
 ``mesh.normals = "computed"`` applies to it.
 
-pyvista (VTK) is imported only when a function here is called, as in
-:mod:`viewer.scene.sources`.
+pyvista (VTK) is imported only when a function here is called. The module
+sits beside the scene package rather than in it because ``viewer.scene`` and
+``viewer.render`` import no VTK (mesh *loading* in ``sources.py`` is the one
+exception the architecture allows).
 """
 
 from __future__ import annotations
@@ -31,8 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .mesh import Mesh, is_closed
-from .schema import SceneError
+from .scene.mesh import Mesh, is_closed
+from .scene.schema import SceneError
 
 # The app warns and offers decimation above this many triangles. Change it here,
 # or pass ``threshold=`` to needs_decimation (the app may keep its own setting).
@@ -186,7 +188,7 @@ def decimate_file(
     Progress: loading is the first 10%, decimation up to 95%, writing the
     rest. Loading errors are the usual SceneError of ``mesh.source``.
     """
-    from .sources import load_file
+    from .scene.sources import load_file
 
     _report(progress, 0.0)
     mesh = load_file(source)
