@@ -70,7 +70,7 @@ from tests.qt.helpers import drag, settle
 from viewer.qt.export import EXPORT_PANELS
 from viewer.qt.views import VIEW_MODES
 
-SEED = 20240607
+SEED = int(os.environ.get("MONKEY_SEED", 20240607))
 TRACE = os.environ.get("MONKEY_TRACE", "")  # "1": each step on stderr; "rss": with the RSS
 RANDOM = int(os.environ.get("MONKEY_RANDOM", 800))  # after the warm-up (about 70)
 RSS_LIMIT = 50 * 2**20
@@ -117,7 +117,7 @@ def one_numba_thread():
 def mesh_files(tmp_path):
     """Small mesh files, one of them above the large-mesh threshold the test sets."""
     from tests.conftest import write_obj
-    from viewer.scene.decimate import save_mesh
+    from viewer.decimate import save_mesh
     from viewer.scene.sources import cylinder, sphere, torus
 
     folder = tmp_path / "meshes"

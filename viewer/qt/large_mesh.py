@@ -10,10 +10,10 @@ controller touches the scene:
    thread behind a busy dialog when the file is big (the controller's own
    load is then a cache hit);
 3. above the threshold (:data:`THRESHOLD_KEY` in the settings, by default
-   :data:`viewer.scene.decimate.LARGE_MESH_TRIANGLES`) asks, in a
+   :data:`viewer.decimate.LARGE_MESH_TRIANGLES`) asks, in a
    :class:`LargeMeshDialog`, whether to decimate a copy (to a target the
    user picks) or open it as it is;
-4. decimates with :func:`viewer.scene.decimate.decimate_file` on a worker
+4. decimates with :func:`viewer.decimate.decimate_file` on a worker
    thread, a :class:`QProgressDialog` showing how far it got; Cancel stops
    VTK and leaves the scene as it was;
 5. opens the decimated binary PLY (written to :func:`cache_folder`, and
