@@ -39,7 +39,7 @@ import weakref
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QActionGroup
-from PySide6.QtWidgets import QLabel, QToolBar
+from PySide6.QtWidgets import QLabel, QSizePolicy, QToolBar, QWidget
 
 from ..analysis.perception import DEFAULT, LateralInhibition
 from ..scene.schema import Shading
@@ -48,12 +48,9 @@ from . import theme
 NAVIGATE, PROFILE, INSPECT = "navigate", "profile", "inspect"
 TOOLS = (NAVIGATE, PROFILE, INSPECT)
 TOOL_HINTS = {
-    NAVIGATE: "Navigate: left drag orbits, right drag pans, wheel dollies",
-    PROFILE: (
-        "Profile: drag across the view to draw a line, drag its ends to move them, "
-        "click for a scanline (Shift snaps to 45°; Esc: navigate)"
-    ),
-    INSPECT: "Inspect: click or drag over a pixel in either view (Esc: navigate)",
+    NAVIGATE: "left drag orbits · right drag pans · wheel dollies · Ctrl+drag moves the light",
+    PROFILE: "drag: draw the line · drag an end: move it · click: a scanline · Shift: 45°",
+    INSPECT: "click or drag over a pixel, in either view",
 }
 SLOPE_BREAKS = "slope-breaks"  # its name in the scene's view.overlays
 #: wait this long after the last frame before the slow work (reference pixel, slope-break map)
@@ -206,7 +203,7 @@ class AnalysisTools(QObject):
             self._show_panel("ProfilePanel")
         elif name == INSPECT:
             self._show_panel("InspectorPanel")
-        self.window.statusBar().showMessage(TOOL_HINTS[name], 8000)
+        self._show_hint()
         self.tool_changed.emit(name)
 
     # the action slots (checkable actions pass their state)
@@ -218,6 +215,12 @@ class AnalysisTools(QObject):
 
     def set_inspect(self, on: bool = True) -> None:
         self.set_tool(INSPECT if on else NAVIGATE)
+
+    def _show_hint(self) -> None:
+        hint = getattr(self, "hint", None)
+        if hint is not None:
+            hint.setText(TOOL_HINTS[self.tool])
+            hint.setToolTip(TOOL_HINTS[self.tool])
 
     def _show_panel(self, name: str):
         try:
@@ -252,8 +255,16 @@ class AnalysisTools(QObject):
         a = actions["slope_breaks"]
         a.setIconText(f"Slope-break map  [{a.shortcut().toString()}]")
         bar.addAction(a)
+        # what the left button does now, in the toolbar (the status bar is the frame's)
+        spacer = QWidget()
+        spacer.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Preferred)
+        bar.addWidget(spacer)
+        self.hint = QLabel("")
+        self.hint.setStyleSheet(f"color: {theme.MUTED.name()}; padding-right: 8px;")
+        bar.addWidget(self.hint)
         self.window.addToolBar(Qt.TopToolBarArea, bar)
         self.toolbar = bar
+        self._show_hint()
         self.sync_actions()
         return bar
 
@@ -279,16 +290,21 @@ class AnalysisTools(QObject):
 
     def _first_layout(self) -> None:
         """The profile dock opens with a placed line, else it waits for the Profile tool."""
-        if self.controller.scene.config.view.profile:
-            self._show_panel("ProfilePanel")
-            return
         settings = getattr(self.window, "settings", None)
         restored = settings is not None and settings.window_state()[1] is not None
-        if not restored:  # a first start: no dock under the views until it is wanted
-            try:
-                self.window.panel("ProfilePanel").hide()
-            except StopIteration:
-                pass
+        try:
+            dock = self.window.panel("ProfilePanel")
+        except StopIteration:
+            return
+        if not restored:  # a first start: the plot gets 45% of the height once shown
+            QTimer.singleShot(0, lambda: self._dock_height(dock))
+        if self.controller.scene.config.view.profile:
+            self._show_panel("ProfilePanel")
+        elif not restored:  # no dock under the views until it is wanted
+            dock.hide()
+
+    def _dock_height(self, dock) -> None:
+        self.window.resizeDocks([dock], [int(0.45 * self.window.height())], Qt.Vertical)
 
     def page(self):
         return getattr(self.window, "page", None)

@@ -297,8 +297,8 @@ class ProfilePanel(Panel):
         self.glw.addItem(self.legend, row=1, col=0)
         self.plot = self.glw.addPlot(row=2, col=0)
         self.dplot = self.glw.addPlot(row=3, col=0)
-        self.glw.ci.layout.setRowStretchFactor(2, 5)
-        self.glw.ci.layout.setRowStretchFactor(3, 3)
+        self.glw.ci.layout.setRowStretchFactor(2, 2)
+        self.glw.ci.layout.setRowStretchFactor(3, 1)
         self.dplot.setXLink(self.plot)
         self._style()
         self.curves: dict[Shading, pg.PlotDataItem] = {}
@@ -357,7 +357,7 @@ class ProfilePanel(Panel):
         """After presentation mode grew the views, give the plot its third of the window back."""
         win = self.ctx.window
         if self.isVisible() and not self.isFloating():
-            win.resizeDocks([self], [int(0.36 * win.height())], Qt.Vertical)
+            win.resizeDocks([self], [int(0.45 * win.height())], Qt.Vertical)
 
     # ---------------------------------------------------------------- model
     def sync(self, changed) -> None:
@@ -551,7 +551,7 @@ class ProfilePanel(Panel):
         self.plot.setLabel("left", f"{Y_LABELS[ch]} (levels)")
 
     def _legend_columns(self) -> int:
-        return 4 if self.glw.width() > 640 else 2
+        return 4 if self.glw.width() > 520 else 2
 
     def _fit_y(self, prof, shown, ch, dplot_on) -> None:
         """Y ranges that show the surface: its values and slopes, not the silhouettes'."""
