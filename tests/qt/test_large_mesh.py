@@ -156,8 +156,8 @@ def _click_cancel_when(condition):
 
 
 def test_cancel_during_a_real_decimation_leaves_the_scene(window, answer, tmp_path, errors):
-    # 59k triangles: VTK takes about half a second, reporting progress all along
-    path = save_mesh(sphere(173), tmp_path / "bigger.ply")
+    # 157k triangles: VTK takes over a second, reporting progress all along
+    path = save_mesh(sphere(400), tmp_path / "bigger.ply")
     settle(window)
     before = state(window)
     answer(lm.Choice.DECIMATE, target=1000)
