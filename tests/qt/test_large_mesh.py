@@ -176,7 +176,7 @@ def test_cancel_is_heard_while_decimating(window, answer, monkeypatch, big_ply):
     """A slow decimation (scripted): the bar moves, Cancel stops it within a step."""
     seen = []
 
-    def slow(source, out, target, progress):
+    def slow(mesh, target, progress):
         for k in range(10_000):
             if progress(k / 10_000) is False:
                 raise dec.DecimationCancelled
@@ -184,7 +184,7 @@ def test_cancel_is_heard_while_decimating(window, answer, monkeypatch, big_ply):
             time.sleep(0.002)  # on the worker thread: the dialog keeps painting
         raise AssertionError("never cancelled")
 
-    monkeypatch.setattr(dec, "decimate_file", slow)
+    monkeypatch.setattr(dec, "decimate", slow)
     answer(lm.Choice.DECIMATE)
     clicked = _click_cancel_when(lambda dlg: dlg.value() >= 10)
     assert not window.open_path(big_ply)

@@ -13,9 +13,11 @@ controller touches the scene:
    :data:`viewer.decimate.LARGE_MESH_TRIANGLES`) asks, in a
    :class:`LargeMeshDialog`, whether to decimate a copy (to a target the
    user picks) or open it as it is;
-4. decimates with :func:`viewer.decimate.decimate_file` on a worker
-   thread, a :class:`QProgressDialog` showing how far it got; Cancel stops
-   VTK and leaves the scene as it was;
+4. decimates the mesh it loaded (:func:`viewer.decimate.decimate`, then
+   :func:`~viewer.decimate.save_mesh`: what ``decimate_file`` does, without
+   reading the file a second time) on a worker thread, a
+   :class:`QProgressDialog` showing how far it got; Cancel stops VTK and
+   leaves the scene as it was;
 5. opens the decimated binary PLY (written to :func:`cache_folder`, and
    reused while the source file is unchanged) as ``mesh.source``.
 
@@ -259,9 +261,10 @@ class MeshOpener:
         if source is None or not source.is_file():
             return self.controller.open(path)  # a built-in, or an error it reports
         try:
-            n = self._load(source).n_triangles
+            mesh = self._load(source)
         except (SceneError, OSError, ValueError, RuntimeError):
             return self.controller.open(path)  # fails again, and says why, the usual way
+        n = mesh.n_triangles
         big = source.stat().st_size > BACKGROUND_BYTES
         if not dec.needs_decimation(n, self.threshold()):
             if big:
@@ -276,7 +279,7 @@ class MeshOpener:
         if choice is Choice.AS_IS:
             return self._open_busy(path, f"Opening {source.name}: {n:,} triangles...")
         self.settings.set(TARGET_KEY, int(target))
-        small = self._decimate(source, n, int(target))
+        small = self._decimate(source, mesh, int(target))
         if small is None:
             return False
         if not is_scene:
@@ -339,8 +342,14 @@ class MeshOpener:
             dlg.close()
             dlg.deleteLater()
 
-    def _decimate(self, source: Path, n: int, target: int) -> Path | None:
-        """The decimated copy of ``source`` in the cache folder; None if cancelled or failed."""
+    def _decimate(self, source: Path, mesh, target: int) -> Path | None:
+        """The decimated copy of ``source`` in the cache folder; None if cancelled or failed.
+
+        ``mesh`` is the one already loaded: a second copy of a 2M-triangle
+        mesh would take the peak past 2 GB (measured: 2.4 GB with
+        ``decimate_file``, which reads the file again).
+        """
+        n = mesh.n_triangles
         title = f"Cannot decimate {source.name}"
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
@@ -356,7 +365,7 @@ class MeshOpener:
             run_with_progress(
                 self.window,
                 f"Decimating {source.name}: {n:,} to about {target:,} triangles...",
-                lambda progress: dec.decimate_file(source, out, target, progress),
+                lambda progress: dec.save_mesh(dec.decimate(mesh, target, progress), out),
                 cancellable=True,
             )
         except dec.DecimationCancelled:
