@@ -169,6 +169,7 @@ class LargeMeshDialog(QDialog):
     def __init__(self, parent, name: str, n_triangles: int, threshold: int, target: int):
         super().__init__(parent)
         self.setWindowTitle("Large mesh")
+        self.setMinimumWidth(480)  # the explanation in a few lines, not a column
         self.choice = Choice.CANCEL
         lay = QVBoxLayout(self)
         text = QLabel(
