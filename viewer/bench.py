@@ -173,8 +173,8 @@ def measure_vtk(source, resolution, size, repeats) -> Point:
 
 
 # ------------------------------------------------------------------ extras
-def big_mesh_frame(size=(1280, 720), resolution=708, repeats=3) -> dict:
-    """A ~1M-triangle sphere at 1280x720: full-frame time and memory."""
+def big_mesh_frame(size=(1280, 720), resolution=1000, repeats=5) -> dict:
+    """A ~1M-triangle sphere (resolution 1000) at 1280x720: full-frame time and memory."""
     scene = bench_scene("sphere", resolution, size, "phong")
     rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     r = Renderer(scene)
@@ -400,7 +400,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     if not args.no_extras:
         _progress(0, 2, "1M triangles at 1280x720")
-        report["big_mesh"] = big_mesh_frame(resolution=300 if args.quick else 708)
+        report["big_mesh"] = big_mesh_frame(resolution=300 if args.quick else 1000)
         _progress(1, 2, "second launch")
         report["second_launch"] = second_launch_first_frame()
         _progress(2, 2, "done")
