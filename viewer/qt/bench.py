@@ -163,9 +163,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--event-hz", type=int, default=240)
     p.add_argument("--size", default="800x600", help="the software viewport's size")
     p.add_argument("--mode", default="software", help="the view mode to drag in")
-    p.add_argument(
-        "--first-frame", action="store_true", help="only time launch to the first frame"
-    )
+    p.add_argument("--first-frame", action="store_true", help="only time launch to the first frame")
     args = p.parse_args(argv)
     if args.first_frame:
         print(f"first frame {first_frame_seconds(args.scene):.2f} s after start", flush=True)

@@ -280,8 +280,10 @@ def _register_builtin_modes() -> None:
         ),
     ):
         register_view_mode(mode)
-    from . import machband_view  # noqa: F401  registers "machband", the Mach-band illusion
-    from . import stepper_view  # noqa: F401  registers "stepper", the scan-conversion stepper
+    from . import (
+        machband_view,  # noqa: F401  registers "machband", the Mach-band illusion
+        stepper_view,  # noqa: F401  registers "stepper", the scan-conversion stepper
+    )
 
 
 _register_builtin_modes()

@@ -90,6 +90,7 @@ def check_frame_memory(width: int, height: int) -> None:
         f"allowed here: at most about {side * side / 1e6:.0f} megapixels (e.g. {side}x{side})"
     )
 
+
 keep_freed_buffers()  # frame buffers are reused pages, not fresh ones (see memory.py)
 
 
