@@ -26,13 +26,12 @@ exception the architecture allows).
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from .imageio import ExportError, atomic_write
 from .scene.mesh import Mesh, is_closed
 from .scene.schema import SceneError
 
@@ -162,19 +161,9 @@ def save_mesh(mesh: Mesh, path: str | Path) -> Path:
     cells = np.hstack([np.full((mesh.n_triangles, 1), 3, np.int64), mesh.triangles]).ravel()
     poly = pv.PolyData(mesh.positions, cells)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".decimated-", suffix=".ply", dir=path.parent)
-        os.close(fd)
-    except OSError as e:
-        raise SceneError(
-            f"decimated mesh {str(path)!r}: cannot write there ({e.strerror})"
-        ) from None
-    try:
-        poly.save(tmp, binary=True)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+        return atomic_write(path, lambda tmp: poly.save(tmp, binary=True))
+    except ExportError as e:
+        raise SceneError(f"decimated mesh {str(path)!r}: cannot write there ({e})") from None
 
 
 def decimate_file(

@@ -30,13 +30,12 @@ Render size
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 from PySide6.QtCore import QObject, Signal
 
+from ..imageio import ExportError, write_text
 from ..render.pipeline import Renderer
 from ..scene import Scene, SceneError, load_scene
 from ..scene.camera import frame_camera
@@ -297,11 +296,10 @@ class SceneController(QObject):
         """Write the scene (atomically) so that opening it reproduces this image exactly."""
         path = Path(path)
         try:
-            text = self.scene_toml(path.parent)
-            fd, tmp = tempfile.mkstemp(prefix=".scene-", suffix=".toml", dir=path.parent)
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(text)
-            os.replace(tmp, path)
+            write_text(path, self.scene_toml(path.parent))
+        except ExportError as e:  # its message names the path already
+            self.error.emit("Cannot save the scene", str(e))
+            return False
         except OSError as e:
             self.error.emit("Cannot save the scene", f"{path}: {e.strerror or e}")
             return False
