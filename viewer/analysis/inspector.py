@@ -111,18 +111,11 @@ def _frame(renderer):
 def screen_xy(renderer, snapped: bool = True) -> np.ndarray:
     """(v, 2) screen positions of the extended vertices (pixels, y down).
 
-    As the raster stage computes them from the clip coordinates; ``snapped``
+    As the raster stage computed them from the clip coordinates; ``snapped``
     rounds them to the rasterizer's 1/256-pixel grid (halves up), the
     positions its edge functions, coverage and barycentrics are exact for.
     """
-    f = _frame(renderer)
-    w, h = renderer.scene.config.render.size
-    cl = f.raster.clipped
-    clip = np.concatenate([f.view.clip, cl.new_clip]) if cl.new_clip.size else f.view.clip
-    inv_w = f.raster.inv_w
-    xy = np.stack(
-        [(clip[:, 0] * inv_w + 1.0) * (0.5 * w), (1.0 - clip[:, 1] * inv_w) * (0.5 * h)], axis=1
-    )
+    xy = _frame(renderer).raster.screen
     if snapped:
         xy = np.floor(xy * SUBPIXEL + 0.5) / SUBPIXEL
     return xy

@@ -22,7 +22,7 @@ changes the transform key but not the normals key.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -123,6 +123,7 @@ class Raster:
     front: np.ndarray  # (t,) bool per clipped triangle
     gbuffer: GBuffer
     visible: np.ndarray  # (t,) bool: covers at least one pixel
+    screen: np.ndarray  # (v, 2) float64 screen x, y (pixels, y down), before snapping
 
     def __post_init__(self) -> None:
         # the per-pixel Phong kernel computes in float32, as a GPU does. It squares
@@ -154,11 +155,6 @@ class Frame:
     vertex_colors: tuple[np.ndarray, np.ndarray] | None = None  # Gouraud front, back
     tri_colors: np.ndarray | None = None  # flat, per clipped triangle
     image: np.ndarray | None = None
-
-
-@dataclass
-class _Cache:
-    keys: dict[str, Any] = field(default_factory=dict)
 
 
 class Renderer:
@@ -277,9 +273,10 @@ class Renderer:
         top = float(max_abs_over(key, cl.triangles))
         if top > 0.0:
             key = key / top
-        gb = rasterize(np.stack([sx, sy], axis=1), key, cl.triangles, w, h, self.count_writes)
+        screen = np.stack([sx, sy], axis=1)
+        gb = rasterize(screen, key, cl.triangles, w, h, self.count_writes)
         visible = marks(gb.tri.ravel(), cl.triangles.shape[0])
-        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, visible)
+        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, visible, screen)
         self.frame.raster = ras
 
     def _run_shade(self, shading) -> None:
