@@ -6,8 +6,9 @@ Coordinate systems, in pipeline order::
            --projection--> clip (x, y, z, w) --divide--> ndc in [-1, 1]^3
            --viewport--> screen (x right, y *down*, pixel (c, r) centred at (c + .5, r + .5))
 
-The view matrix is the look-at of ``camera.position``, ``focal_point`` and
-``view_up`` (VTK's ``GetModelViewTransformMatrix``); the projection is
+The view transform (``camera_basis``: a rotation and the eye) is the
+look-at of ``camera.position``, ``focal_point`` and ``view_up`` (VTK's
+``GetModelViewTransformMatrix``); the projection is
 ``glFrustum`` built from the vertical view angle, or ``glOrtho`` with half
 height ``parallel_scale`` (VTK's ``GetProjectionTransformMatrix(aspect, -1, 1)``).
 Screen y points down so that image row 0 is the top, as in ``screenshot()``.
@@ -51,15 +52,6 @@ def camera_basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     right /= np.linalg.norm(right)
     up = np.cross(right, forward)
     return np.stack([right, up, -forward]), eye
-
-
-def view_matrix(cam: CameraConfig) -> np.ndarray:
-    """(4, 4) float64 world -> view (look-at)."""
-    rot, eye = camera_basis(cam)
-    m = np.eye(4)
-    m[:3, :3] = rot
-    m[:3, 3] = -rot @ eye
-    return m
 
 
 def projection_matrix(cam: CameraConfig, aspect: float) -> np.ndarray:
