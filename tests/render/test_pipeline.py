@@ -100,6 +100,7 @@ def test_flat_lights_once_per_visible_triangle():
 def test_backface_culling_keeps_back_faces_from_the_rasterizer():
     s = make_scene(mesh={"resolution": 24}, render={"size": [64, 48]})
     r = Renderer(s)
+    r.occlusion_culling = False  # or the hidden back faces of the sphere are skipped anyway
     img = r.render().copy()
     all_tris = r.stats["triangles_rasterized"]
     s.update({"render": {"cull_backfaces": True}})

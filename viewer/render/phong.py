@@ -5,9 +5,11 @@ light, write) is branchy scalar code. Here each band of rows runs three
 passes over flat float32 work arrays instead:
 
 1. **gather**: for every covered pixel of a row, interpolate the view
-   position P and the normal N with the G-buffer's weights, renormalise N
-   and flip it on back faces (two-sided lighting), and pack the results
-   densely (background pixels are written directly and skipped);
+   position P and the normal N with the G-buffer's weights from its
+   triangle's row of ``triangle_planes`` (built once per G-buffer, with the
+   normal already flipped on back faces for two-sided lighting),
+   renormalise N and pack the results densely (background pixels are
+   written directly and skipped);
 2. **light**: for each light, a branch-free loop over the packed pixels
    evaluates the contract's equation (``max`` and selects instead of
    ``if``); the specular power is built by repeated squaring with the
@@ -30,11 +32,67 @@ BAND = 8  # rows per task: the work arrays are allocated once per band
 _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN / inf"
 
 
+# per-triangle interpolation table: for each of the 7 quantities q (P x, y, z and N x, y, z
+# divided by w, then 1/w itself) three float32s, q at corner 0 and its steps to corners
+# 1 and 2, so that q(b1, b2) = q0 + b1 (q1 - q0) + b2 (q2 - q0) at any pixel
+PLANE_COLUMNS = 21
+
+
+@nb.njit(cache=True, inline="always")
+def _relative_inv_w(iw, top, persp):
+    if not persp:
+        return np.float32(1.0)
+    if top > 0.0:
+        return np.float32(min(iw / top, 1.0))
+    return np.float32(0.0)
+
+
+@nb.njit(cache=True, parallel=True, error_model="numpy")
+def triangle_planes(tris, inv_w, inv_w_top, persp, front, P, p_scale, N):
+    """(t, 21) float32: each triangle's attributes as planes over the screen weights.
+
+    In perspective-correct mode the interpolated quantities are P/w, N/w and
+    1/w, which are affine in screen space; P and N at a pixel are the ratios.
+    In screen-space mode they are P, N and 1. Back faces carry -N (two-sided
+    lighting), so the per-pixel loop never branches on facing. The pixel loop
+    then reads one contiguous row per triangle instead of three scattered
+    vertices, and the table is built once per G-buffer, not per light move.
+
+    P (k, 3), N (k, 3), inv_w (k,) are float64; P is scaled by ``p_scale``
+    and 1/w divided by ``inv_w_top`` (then capped at 1), so that every
+    entry fits float32 whatever the scene's scale (see ``Raster``).
+    """
+    t = tris.shape[0]
+    out = np.empty((t, PLANE_COLUMNS), np.float32)
+    for i in nb.prange(t):
+        sign = 1.0 if front[i] else -1.0
+        v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
+        w0 = _relative_inv_w(inv_w[v0], inv_w_top, persp)
+        w1 = _relative_inv_w(inv_w[v1], inv_w_top, persp)
+        w2 = _relative_inv_w(inv_w[v2], inv_w_top, persp)
+        for q in range(7):
+            if q < 3:
+                a0 = np.float32(P[v0, q] * p_scale) * w0
+                a1 = np.float32(P[v1, q] * p_scale) * w1
+                a2 = np.float32(P[v2, q] * p_scale) * w2
+            elif q < 6:
+                a0 = np.float32(sign * N[v0, q - 3]) * w0
+                a1 = np.float32(sign * N[v1, q - 3]) * w1
+                a2 = np.float32(sign * N[v2, q - 3]) * w2
+            else:
+                a0, a1, a2 = w0, w1, w2
+            out[i, 3 * q] = a0
+            out[i, 3 * q + 1] = a1 - a0
+            out[i, 3 * q + 2] = a2 - a0
+    return out
+
+
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
-def _gather_row(r, tri_buf, b1_buf, b2_buf, tris, inv_w, persp, front, P, N, renorm,
-                background, img, col, px, py, pz, nx, ny, nz):  # fmt: skip
+def _gather_row(r, tri_buf, b1_buf, b2_buf, planes, renorm, background, img, col,
+                px, py, pz, nx, ny, nz):  # fmt: skip
     w = tri_buf.shape[1]
     cnt = 0
+    one = np.float32(1.0)
     for c in range(w):
         t = tri_buf[r, c]
         if t < 0:
@@ -42,31 +100,20 @@ def _gather_row(r, tri_buf, b1_buf, b2_buf, tris, inv_w, persp, front, P, N, ren
             img[r, c, 1] = background[1]
             img[r, c, 2] = background[2]
             continue
-        i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
-        l1 = b1_buf[r, c]
-        l2 = b2_buf[r, c]
-        l0 = np.float32(1.0) - l1 - l2
-        if persp:
-            l0 *= inv_w[i0]
-            l1 *= inv_w[i1]
-            l2 *= inv_w[i2]
-            s = np.float32(1.0) / (l0 + l1 + l2)
-            l0 *= s
-            l1 *= s
-            l2 *= s
-        x = l0 * N[i0, 0] + l1 * N[i1, 0] + l2 * N[i2, 0]
-        y = l0 * N[i0, 1] + l1 * N[i1, 1] + l2 * N[i2, 1]
-        z = l0 * N[i0, 2] + l1 * N[i1, 2] + l2 * N[i2, 2]
+        b1 = b1_buf[r, c]
+        b2 = b2_buf[r, c]
+        inv = one / (planes[t, 18] + b1 * planes[t, 19] + b2 * planes[t, 20])  # 1/(1/w), or 1
+        x = (planes[t, 9] + b1 * planes[t, 10] + b2 * planes[t, 11]) * inv
+        y = (planes[t, 12] + b1 * planes[t, 13] + b2 * planes[t, 14]) * inv
+        z = (planes[t, 15] + b1 * planes[t, 16] + b2 * planes[t, 17]) * inv
         if renorm:
             d = math.sqrt(x * x + y * y + z * z)
-            d = np.float32(1.0) / d if d > 0 else np.float32(0.0)
+            d = one / d if d > 0 else np.float32(0.0)
             x, y, z = x * d, y * d, z * d
-        if not front[t]:
-            x, y, z = -x, -y, -z
         col[cnt] = c
-        px[cnt] = l0 * P[i0, 0] + l1 * P[i1, 0] + l2 * P[i2, 0]
-        py[cnt] = l0 * P[i0, 1] + l1 * P[i1, 1] + l2 * P[i2, 1]
-        pz[cnt] = l0 * P[i0, 2] + l1 * P[i1, 2] + l2 * P[i2, 2]
+        px[cnt] = (planes[t, 0] + b1 * planes[t, 1] + b2 * planes[t, 2]) * inv
+        py[cnt] = (planes[t, 3] + b1 * planes[t, 4] + b2 * planes[t, 5]) * inv
+        pz[cnt] = (planes[t, 6] + b1 * planes[t, 7] + b2 * planes[t, 8]) * inv
         nx[cnt], ny[cnt], nz[cnt] = x, y, z
         cnt += 1
     return cnt
@@ -159,11 +206,11 @@ def _byte(x):
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
-def shade_phong(tri_buf, b1_buf, b2_buf, tris, inv_w, persp, front, P, N, renorm,
-                lk, lv, lc, mat, n_int, blinn, background):  # fmt: skip
+def shade_phong(tri_buf, b1_buf, b2_buf, planes, renorm, lk, lv, lc, mat, n_int, blinn,
+                background):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
 
-    P, N: (k, 3) float32 view-space positions and normals; inv_w: (k,) float32.
+    planes: the (t, 21) float32 table of ``triangle_planes``.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
@@ -180,8 +227,8 @@ def shade_phong(tri_buf, b1_buf, b2_buf, tris, inv_w, persp, front, P, N, renorm
         ndl, s, pw, base = work[12], work[13], work[14], work[15]
         ar, ag, ab = work[16], work[17], work[18]
         for r in range(band * BAND, min(band * BAND + BAND, h)):
-            cnt = _gather_row(r, tri_buf, b1_buf, b2_buf, tris, inv_w, persp, front, P, N,
-                              renorm, background, img, col, px, py, pz, nx, ny, nz)  # fmt: skip
+            cnt = _gather_row(r, tri_buf, b1_buf, b2_buf, planes, renorm, background, img,
+                              col, px, py, pz, nx, ny, nz)  # fmt: skip
             spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,
                                      bits, blinn, vx, vy, vz, lx, ly, lz, ndl, s, pw, base,
                                      ar, ag, ab)  # fmt: skip

@@ -30,11 +30,11 @@ import numpy as np
 from ..scene.mesh import Mesh, NormalMesh
 from ..scene.schema import Illumination, Projection, SceneError, Shading
 from . import geometry as geo
-from .clip import Clipped, clip_triangles, extend
+from .clip import Clipped, clip_triangles, extend, min_near_distance
 from .illumination import POINT, ViewLights, view_lights
 from .memory import keep_freed_buffers
-from .phong import shade_phong
-from .raster import GBuffer, marks, max_abs_over, rasterize
+from .phong import shade_phong, triangle_planes
+from .raster import GBuffer, marks, max_abs_over, project, rasterize
 from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_colors, shade_points
 from .transform import normalize
 from .vertex import transform_vertices
@@ -132,15 +132,24 @@ class Raster:
         # all within [-1, 1]. V and L are directions, so nothing else changes.
         self.extent = float(np.abs(self.P).max()) if self.P.size else 0.0  # L-inf, view
         self.unit = self.extent if 0.0 < self.extent < np.inf else 1.0
-        self.P32 = np.ascontiguousarray(self.P / self.unit, dtype=np.float32)
-        self.N32 = np.ascontiguousarray(self.N, dtype=np.float32)
         # 1/w only weighs one triangle's corners against each other (the weights are
         # renormalised), so any common factor will do: in units of the largest 1/w
         # that is drawn it lies in (0, 1] and fits float32 at any scene scale, and a
         # vertex that is never drawn, (almost) in the eye plane, cannot overflow it
-        top = float(max_abs_over(self.inv_w, self.clipped.triangles))
-        rel = np.minimum(self.inv_w / top, 1.0) if top > 0.0 else np.zeros_like(self.inv_w)
-        self.inv_w32 = np.ascontiguousarray(rel, dtype=np.float32)
+        self.inv_w_top = float(max_abs_over(self.inv_w, self.clipped.triangles))
+        self._planes: dict[bool, np.ndarray] = {}
+
+    def planes(self, perspective_correct: bool) -> np.ndarray:
+        """The per-triangle interpolation table of the Phong kernel, built once per G-buffer.
+
+        Positions are in units of ``unit``, 1/w in units of ``inv_w_top``.
+        """
+        if perspective_correct not in self._planes:
+            self._planes[perspective_correct] = triangle_planes(
+                self.clipped.triangles, self.inv_w, self.inv_w_top, perspective_correct,
+                self.front, self.P, 1.0 / self.unit, self.N,
+            )  # fmt: skip
+        return self._planes[perspective_correct]
 
 
 @dataclass
@@ -167,6 +176,10 @@ class Renderer:
     which illumination terms were evaluated.
     """
 
+    #: skip the faces of a closed solid that its own front faces must hide (see
+    #: ``hidden_side``); off only to show that the image does not change
+    occlusion_culling = True
+
     def __init__(self, scene, count_writes: bool = False):
         self.scene = scene
         self.frame = Frame()
@@ -176,6 +189,7 @@ class Renderer:
         self._last_shading = ""
         self._memory_checked: tuple[int, int] | None = None
         self._shade_counts: dict[str, int] = {}
+        self._n_hidden = 0
 
     # ------------------------------------------------------------ keys
     def _stage_keys(self, shading: Shading | None = None) -> dict[str, Any]:
@@ -184,7 +198,7 @@ class Renderer:
         k_geo = (c.mesh.source, c.mesh.resolution, str(self.scene.base_dir))
         k_nrm = (k_geo, c.mesh)
         k_xf = (k_nrm, c.transform, c.camera, r.size, r.normal_matrix, r.renormalize)
-        k_ras = (k_xf, r.cull_backfaces, self.count_writes)
+        k_ras = (k_xf, r.cull_backfaces, self.count_writes, self.occlusion_culling)
         k_sh = (
             k_ras,
             c.lights,
@@ -250,22 +264,17 @@ class Renderer:
             check_frame_memory(w, h)
             self._memory_checked = (w, h)
         keep = v.front | (not c.render.cull_backfaces)
+        hidden = self.hidden_side()
+        if hidden is not None:
+            keep = v.front != hidden  # the side that can be seen
+        self._n_hidden = int(tri.shape[0] - np.count_nonzero(keep)) if hidden is not None else 0
         cl = clip_triangles(v.clip, tri, keep, w, h)
         clip = np.concatenate([v.clip, cl.new_clip]) if cl.new_clip.size else v.clip
         P = extend(v.P, tri, cl)
         N = extend(v.N, tri, cl)
         if c.render.renormalize and cl.new_source.size:
             N = np.concatenate([N[: v.N.shape[0]], normalize(N[v.N.shape[0] :])])
-        # vertices with w <= 0 (at or behind the eye) belong only to clipped or culled
-        # triangles, which never read them; keep them finite anyway. So do vertices in
-        # front of the eye but (all but) in its plane: their 1/w and screen position
-        # overflow, so 1/w is capped and the rasterizer's snap clamps the position
-        w_ = clip[:, 3]
-        with np.errstate(over="ignore", divide="ignore"):
-            inv_w = np.divide(1.0, w_, out=np.zeros_like(w_), where=w_ > 0.0)
-            inv_w = np.minimum(inv_w, np.finfo(np.float64).max)
-            sx = (clip[:, 0] * inv_w + 1.0) * (0.5 * w)
-            sy = (1.0 - clip[:, 1] * inv_w) * (0.5 * h)
+        inv_w, screen = project(clip, w, h)
         # the G-buffer keeps depth in float32: in units of the largest drawn key it lies
         # in [-1, 1] at any scene scale (1/w of a scene 1e-40 across, or the view z of
         # one 1e40 wide, leaves float32's range and ties every pixel)
@@ -273,11 +282,46 @@ class Renderer:
         top = float(max_abs_over(key, cl.triangles))
         if top > 0.0:
             key = key / top
-        screen = np.stack([sx, sy], axis=1)
         gb = rasterize(screen, key, cl.triangles, w, h, self.count_writes)
-        visible = marks(gb.tri.ravel(), cl.triangles.shape[0])
-        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, visible, screen)
+        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, gb.visible, screen)
         self.frame.raster = ras
+
+    def hidden_side(self) -> bool | None:
+        """Which facing (``front`` True or False) is certainly hidden, or None to draw both.
+
+        Lighting is two-sided, so back faces are drawn by default. But the
+        inside of a closed solid cannot be seen from outside it: seen from
+        any eye outside an embedded closed surface, a viewing ray crosses
+        the surface first where it enters, through a face turned towards
+        the eye, and that face is nearer than every face turned away behind
+        it. Those back faces then lose every depth test they take; here
+        they are not rasterized at all (a sphere from 4.5 radii away: 62% of
+        its triangles). The image is unchanged (tested), except that where
+        a front and a back face meet at the silhouette their depths can tie.
+
+        It applies when:
+
+        * the mesh is a built-in solid (``Mesh.closed``: watertight,
+          consistently oriented outward, never self-intersecting; a file is
+          never assumed to be all three);
+        * the whole mesh lies beyond the near plane, so the eye is outside
+          it and the clipped surface is still closed where it is seen;
+        * the model transform is invertible; a mirroring one (negative
+          determinant) turns the winding, so the hidden side is then the
+          faces the winding calls front;
+        * back faces are not being culled anyway.
+        """
+        c = self.scene.config
+        if not self.occlusion_culling or c.render.cull_backfaces or not self.frame.mesh.closed:
+            return None
+        sx, sy, sz = c.transform.scale
+        det = sx * sy * sz  # of the model's linear part: rotations have determinant 1
+        if not (det != 0.0 and np.isfinite(det)):
+            return None
+        clip = self.frame.view.clip
+        if clip.shape[0] == 0 or not min_near_distance(clip) > 0.0:
+            return None  # some vertex at or before the near plane
+        return det < 0.0  # outward winding: back faces (front False) are hidden
 
     def _run_shade(self, shading) -> None:
         c = self.scene.config
@@ -333,8 +377,8 @@ class Renderer:
             point = (lights.kind == POINT)[:, None]
             lv = np.where(point, lights.vec / ras.unit, lights.vec)
             img, n = shade_phong(
-                gb.tri, gb.b1, gb.b2, tris, ras.inv_w32, persp, ras.front,
-                ras.P32, ras.N32, r.renormalize, lights.kind, lv, *args[2:], bg,
+                gb.tri, gb.b1, gb.b2, ras.planes(persp), r.renormalize, lights.kind, lv,
+                *args[2:], bg,
             )  # fmt: skip
         else:
             img = shade_colors(
@@ -346,7 +390,7 @@ class Renderer:
         self.frame.image = img
         self._shade_counts = {
             "specular_evaluations": int(n_spec + n),
-            "points_lit": int(n_lit) if mode != PHONG else int(np.count_nonzero(gb.tri >= 0)),
+            "points_lit": int(n_lit) if mode != PHONG else gb.covered,
         }
         self._last_shading = shading.value
 
@@ -363,11 +407,12 @@ class Renderer:
             "ms": ms,
             "triangles": m,
             "triangles_culled_backface": culled_back,
+            "triangles_culled_hidden": self._n_hidden,
             "triangles_culled_frustum": ras.clipped.n_culled_frustum,
             "triangles_clipped": ras.clipped.n_clipped,
             "triangles_rasterized": int(ras.clipped.triangles.shape[0]),
             "triangles_visible": int(np.count_nonzero(ras.visible)),
-            "covered_pixels": int(np.count_nonzero(ras.gbuffer.tri >= 0)),
+            "covered_pixels": ras.gbuffer.covered,
             "terms": {
                 "ambient": c.material.ambient > 0,
                 "diffuse": c.material.diffuse > 0,

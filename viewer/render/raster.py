@@ -11,11 +11,11 @@ Coverage follows the GPU rules, so it can match VTK pixel for pixel:
   rule in framebuffer rows, which count from the bottom, as measured
   against VTK), so two triangles sharing an edge never both cover, nor
   both miss, a pixel;
-* within a row of a wide triangle the covered span is solved for exactly
-  from the three edge inequalities, so the work is proportional to covered
-  pixels, not to the bounding box (long slivers cost nothing); narrow
-  triangles, the common case, step the edge functions across their box,
-  which is cheaper than three integer divisions per row.
+* within a row the covered span is solved for exactly from the three edge
+  inequalities (one integer division each), so the work is proportional to
+  covered pixels, not to the bounding box (long slivers cost nothing); this
+  measured faster, even for the 3-8 pixel boxes of a fine mesh, than
+  stepping the edge functions across the box.
 
 The G-buffer stores, per pixel, the triangle id (-1 for background), two
 *screen-space* barycentrics (b1, b2; b0 = 1 - b1 - b2) and a depth key.
@@ -44,7 +44,6 @@ SUBPIXEL_BITS = 8
 SUBPIXEL = 1 << SUBPIXEL_BITS
 HALF = SUBPIXEL // 2
 BAND_ROWS = 16
-NARROW = 24  # boxes narrower than this are scanned; wider ones solve their spans
 
 
 @dataclass(frozen=True)
@@ -56,6 +55,8 @@ class GBuffer:
     b2: np.ndarray  # (H, W) float32 screen-space barycentric of vertex 2
     depth: np.ndarray  # (H, W) float32 depth key (1/w or view z), larger is closer
     writes: np.ndarray | None = None  # (H, W) int32 coverage count, when asked for
+    visible: np.ndarray | None = None  # (t,) bool: the triangle won at least one pixel
+    covered: int = 0  # pixels with tri >= 0
 
     @property
     def mask(self) -> np.ndarray:
@@ -80,32 +81,44 @@ def _clip_span(e, a, c0, lo, hi):
     return lo, hi
 
 
+# the integer record of a triangle (int64): its pixel box, the edge functions' steps per
+# column (A) and per row (S), their biased values at the centre of pixel (c0, r0) (E) and
+# the fill-rule bias of each edge (0 for edges that own their centres, -1 otherwise)
+C0, C1, R0, R1 = 0, 1, 2, 3
+A_, S_, E_, BIAS = 4, 7, 10, 13
+INT_FIELDS = 16
+# the float record (float64): 1 / twice the area, the steps per column of the depth key
+# and of the weights of the triangle's own corners 1 and 2, and the corners' depth keys
+INV_AREA, DZ, D1, D2, K_ = 0, 1, 2, 3, 4
+SWAPPED = 7
+FLOAT_FIELDS = 8
+
+
 @nb.njit(cache=True, parallel=True)
-def _setup(X, Y, tris, width, height):
-    """Per-triangle constants: oriented corners, area, bounding box, edge steps, fill bias."""
+def _setup(X, Y, key, tris, width, height):
+    """Per-triangle constants, one contiguous record each (see INT_FIELDS, FLOAT_FIELDS).
+
+    Returns area (t,) int64, twice the snapped area in 1/256^2 pixel units (0: draws
+    nothing), and the integer and float records. Each triangle is oriented clockwise on
+    screen (y down) here; SWAPPED says its corners 1 and 2 were exchanged to do so.
+    """
     t = tris.shape[0]
-    order = np.empty((t, 3), np.int32)  # corner order after orientation
-    area = np.zeros(t, np.int64)  # twice the area, in 1/256^2 pixel units; 0 = skip
-    box = np.empty((t, 4), np.int64)  # c0, c1, r0, r1 (inclusive pixel range)
-    ea = np.empty((t, 3), np.int64)  # edge function step per column
-    eb = np.empty((t, 3), np.int64)  # edge function step per row
-    bias = np.empty((t, 3), np.int64)  # 0 for edges that own their centres, -1 otherwise
-    e0 = np.empty((t, 3), np.int64)  # biased edge functions at the centre of pixel (c0, r0)
+    area = np.zeros(t, np.int64)
+    ints = np.empty((t, INT_FIELDS), np.int64)
+    flts = np.empty((t, FLOAT_FIELDS), np.float64)
     for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
-        o0, o1, o2 = 0, 1, 2
-        if a2 < 0:  # make every triangle clockwise on screen (y down): positive area
-            o1, o2 = 2, 1
+        swapped = a2 < 0
+        if swapped:  # make every triangle clockwise on screen (y down): positive area
+            v1, v2 = v2, v1
             a2 = -a2
         if a2 == 0:
             continue  # degenerate after snapping: covers no pixel centre
-        order[i, 0], order[i, 1], order[i, 2] = o0, o1, o2
-        idx = (tris[i, o0], tris[i, o1], tris[i, o2])
-        xmin = min(X[idx[0]], min(X[idx[1]], X[idx[2]]))
-        xmax = max(X[idx[0]], max(X[idx[1]], X[idx[2]]))
-        ymin = min(Y[idx[0]], min(Y[idx[1]], Y[idx[2]]))
-        ymax = max(Y[idx[0]], max(Y[idx[1]], Y[idx[2]]))
+        xmin = min(X[v0], min(X[v1], X[v2]))
+        xmax = max(X[v0], max(X[v1], X[v2]))
+        ymin = min(Y[v0], min(Y[v1], Y[v2]))
+        ymax = max(Y[v0], max(Y[v1], Y[v2]))
         # pixels whose centres 256c + 128 can lie in [xmin, xmax]
         c0 = max(_ceil_div(xmin - HALF, SUBPIXEL), 0)
         c1 = min((xmax - HALF) // SUBPIXEL, width - 1)
@@ -114,29 +127,41 @@ def _setup(X, Y, tris, width, height):
         if c0 > c1 or r0 > r1:
             continue
         area[i] = a2
-        box[i, 0], box[i, 1], box[i, 2], box[i, 3] = c0, c1, r0, r1
+        rec = ints[i]
+        rec[C0], rec[C1], rec[R0], rec[R1] = c0, c1, r0, r1
+        px = c0 * SUBPIXEL + HALF
+        py = r0 * SUBPIXEL + HALF
+        idx = (v0, v1, v2)
         for e in range(3):
             # edge e is opposite corner e and runs from corner e+1 to corner e+2
             a = idx[(e + 1) % 3]
             b = idx[(e + 2) % 3]
             dx = X[b] - X[a]
             dy = Y[b] - Y[a]
-            ea[i, e] = -dy * SUBPIXEL
-            eb[i, e] = dx * SUBPIXEL
             # GL's top-left rule, applied (as by Mesa's llvmpipe, VTK's rasterizer here)
             # to framebuffer rows counted from the *bottom*: on our y-down screen that
             # owns centres on left and bottom edges. Clockwise on a y-down screen, a
             # bottom edge runs horizontally to the left, a left edge runs upwards.
             owns = (dy == 0 and dx < 0) or dy < 0
-            bias[i, e] = 0 if owns else -1
-            px = c0 * SUBPIXEL + HALF
-            py = r0 * SUBPIXEL + HALF
-            e0[i, e] = dx * (py - Y[a]) - dy * (px - X[a]) + bias[i, e]
-    return order, area, box, ea, eb, bias, e0
+            bias = 0 if owns else -1
+            rec[A_ + e] = -dy * SUBPIXEL
+            rec[S_ + e] = dx * SUBPIXEL
+            rec[E_ + e] = dx * (py - Y[a]) - dy * (px - X[a]) + bias
+            rec[BIAS + e] = bias
+        inv_area = 1.0 / float(a2)
+        f = flts[i]
+        f[INV_AREA] = inv_area
+        f[DZ] = (rec[A_] * key[v0] + rec[A_ + 1] * key[v1] + rec[A_ + 2] * key[v2]) * inv_area
+        # weights of the triangle's *own* corners 1 and 2 (before the swap)
+        f[D1] = (rec[A_ + 2] if swapped else rec[A_ + 1]) * inv_area
+        f[D2] = (rec[A_ + 1] if swapped else rec[A_ + 2]) * inv_area
+        f[K_], f[K_ + 1], f[K_ + 2] = key[v0], key[v1], key[v2]
+        f[SWAPPED] = 1.0 if swapped else 0.0
+    return area, ints, flts
 
 
 @nb.njit(cache=True)
-def _bin(area, box, n_bands):
+def _bin(area, ints, n_bands):
     """Triangle ids per horizontal band, in triangle order (a counting sort).
 
     Each band then walks only the triangles that overlap it, instead of
@@ -145,14 +170,14 @@ def _bin(area, box, n_bands):
     count = np.zeros(n_bands + 1, np.int64)
     for i in range(area.shape[0]):
         if area[i] != 0:
-            for b in range(box[i, 2] // BAND_ROWS, box[i, 3] // BAND_ROWS + 1):
+            for b in range(ints[i, R0] // BAND_ROWS, ints[i, R1] // BAND_ROWS + 1):
                 count[b + 1] += 1
     start = np.cumsum(count)
     fill = start[:-1].copy()
     ids = np.empty(start[-1], np.int32)
     for i in range(area.shape[0]):
         if area[i] != 0:
-            for b in range(box[i, 2] // BAND_ROWS, box[i, 3] // BAND_ROWS + 1):
+            for b in range(ints[i, R0] // BAND_ROWS, ints[i, R1] // BAND_ROWS + 1):
                 ids[fill[b]] = i
                 fill[b] += 1
     return start, ids
@@ -160,15 +185,19 @@ def _bin(area, box, n_bands):
 
 @nb.njit(cache=True, parallel=True)
 def _raster(X, Y, key, tris, width, height, count_writes):
-    order, area, box, ea, eb, bias, e0 = _setup(X, Y, tris, width, height)
+    area, ints, flts = _setup(X, Y, key, tris, width, height)
     # cleared band by band in the parallel loop; b1, b2 are read only where tri >= 0
     tri_buf = np.empty((height, width), np.int32)
     b1_buf = np.empty((height, width), np.float32)
     b2_buf = np.empty((height, width), np.float32)
     depth = np.empty((height, width), np.float32)
     writes = np.zeros((height if count_writes else 1, width if count_writes else 1), np.int32)
+    visible = np.zeros(tris.shape[0], np.bool_)
     n_bands = (height + BAND_ROWS - 1) // BAND_ROWS
-    start, ids = _bin(area, box, n_bands)
+    covered = np.zeros(n_bands, np.int64)
+    start, ids = _bin(area, ints, n_bands)
+    # Everything is indexed as array[i, k] and array[r, c]: a row view (ints[i],
+    # depth[r]) is a new array object whose reference count the loop would update
     for band in nb.prange(n_bands):
         br0 = band * BAND_ROWS
         br1 = min(br0 + BAND_ROWS, height) - 1
@@ -178,71 +207,86 @@ def _raster(X, Y, key, tris, width, height, count_writes):
         b2_buf[br0 : br1 + 1] = 0.0
         for j in range(start[band], start[band + 1]):
             i = ids[j]
-            c0, c1 = box[i, 0], box[i, 1]
-            r0, r1 = max(box[i, 2], br0), min(box[i, 3], br1)
-            o = order[i]
-            vid0, vid1, vid2 = tris[i, o[0]], tris[i, o[1]], tris[i, o[2]]
-            swapped = o[1] == 2
-            inv_area = 1.0 / float(area[i])
-            k0, k1, k2 = key[vid0], key[vid1], key[vid2]
+            c0, c1 = ints[i, C0], ints[i, C1]
+            r0, r1 = max(ints[i, R0], br0), min(ints[i, R1], br1)
+            swapped = flts[i, SWAPPED] != 0.0
+            inv_area = flts[i, INV_AREA]
+            k0, k1, k2 = flts[i, K_], flts[i, K_ + 1], flts[i, K_ + 2]
             # the triangle's constants in scalars (registers), not small arrays
-            a0, a1, a2 = ea[i, 0], ea[i, 1], ea[i, 2]
-            s0, s1, s2 = eb[i, 0], eb[i, 1], eb[i, 2]
+            a0, a1, a2 = ints[i, A_], ints[i, A_ + 1], ints[i, A_ + 2]
+            s0, s1, s2 = ints[i, S_], ints[i, S_ + 1], ints[i, S_ + 2]
+            g0, g1, g2 = ints[i, BIAS], ints[i, BIAS + 1], ints[i, BIAS + 2]
             # edge functions at the centre of pixel (c0, r0), stepped down to the band
-            dr = r0 - box[i, 2]
-            e0_, e1_, e2_ = e0[i, 0] + s0 * dr, e0[i, 1] + s1 * dr, e0[i, 2] + s2 * dr
+            dr = r0 - ints[i, R0]
+            e0_ = ints[i, E_] + s0 * dr
+            e1_ = ints[i, E_ + 1] + s1 * dr
+            e2_ = ints[i, E_ + 2] + s2 * dr
             # per column: depth and the weights of the triangle's own corners 1 and 2
-            dz = (a0 * k0 + a1 * k1 + a2 * k2) * inv_area
-            d1 = (a2 if swapped else a1) * inv_area
-            d2 = (a1 if swapped else a2) * inv_area
-            narrow = c1 - c0 < NARROW
+            dz, d1, d2 = flts[i, DZ], flts[i, D1], flts[i, D2]
             for r in range(r0, r1 + 1):
-                # the exact covered span of this row: e_k + a_k * (c - c0) >= 0 for all k
-                if narrow:
-                    # narrow box: step the edge functions across it (no division)
-                    lo, hi = c1 + 1, c1
-                    t0, t1, t2 = e0_, e1_, e2_
-                    for c in range(c0, c1 + 1):
-                        if (t0 | t1 | t2) >= 0:  # all three signs non-negative
-                            if lo > c1:
-                                lo = c
-                            hi = c
-                        elif lo <= c1:
-                            break  # a row of a triangle is one span: it has ended
-                        t0 += a0
-                        t1 += a1
-                        t2 += a2
-                else:
-                    # wide box: solve each edge inequality for its end of the span
-                    lo, hi = c0, c1
-                    lo, hi = _clip_span(e0_, a0, c0, lo, hi)
-                    lo, hi = _clip_span(e1_, a1, c0, lo, hi)
-                    lo, hi = _clip_span(e2_, a2, c0, lo, hi)
+                # the exact covered span of this row: e_k + a_k * (c - c0) >= 0 for all k,
+                # each edge inequality solved for its end of the span
+                lo, hi = c0, c1
+                lo, hi = _clip_span(e0_, a0, c0, lo, hi)
+                lo, hi = _clip_span(e1_, a1, c0, lo, hi)
+                lo, hi = _clip_span(e2_, a2, c0, lo, hi)
                 if lo <= hi:
                     # exact weights at the span start, from the true (unbiased) edge
                     # values; along the span they are affine and step by constants
-                    l0 = (e0_ - bias[i, 0] + a0 * (lo - c0)) * inv_area
-                    l1 = (e1_ - bias[i, 1] + a1 * (lo - c0)) * inv_area
-                    l2 = (e2_ - bias[i, 2] + a2 * (lo - c0)) * inv_area
+                    l0 = (e0_ - g0 + a0 * (lo - c0)) * inv_area
+                    l1 = (e1_ - g1 + a1 * (lo - c0)) * inv_area
+                    l2 = (e2_ - g2 + a2 * (lo - c0)) * inv_area
                     z = l0 * k0 + l1 * k1 + l2 * k2
                     if swapped:
                         l1, l2 = l2, l1
-                    drow, trow, b1row, b2row = depth[r], tri_buf[r], b1_buf[r], b2_buf[r]
                     for c in range(lo, hi + 1):
                         if count_writes:
                             writes[r, c] += 1
-                        if z >= drow[c]:
-                            drow[c] = z
-                            trow[c] = i
-                            b1row[c] = l1
-                            b2row[c] = l2
+                        if z >= depth[r, c]:
+                            depth[r, c] = z
+                            tri_buf[r, c] = i
+                            b1_buf[r, c] = l1
+                            b2_buf[r, c] = l2
                         z += dz
                         l1 += d1
                         l2 += d2
                 e0_ += s0
                 e1_ += s1
                 e2_ += s2
-    return tri_buf, b1_buf, b2_buf, depth, writes
+        # which triangles won a pixel of this band (bands may mark the same one: the
+        # same value), and how many pixels are covered
+        n = 0
+        for r in range(br0, br1 + 1):
+            for c in range(width):
+                t = tri_buf[r, c]
+                if t >= 0:
+                    visible[t] = True
+                    n += 1
+        covered[band] = n
+    return tri_buf, b1_buf, b2_buf, depth, writes, visible, covered.sum()
+
+
+@nb.njit(cache=True)
+def project(clip, width, height):
+    """1/w (k,) and screen x, y (k, 2) in pixels, y down, of clip coordinates (k, 4).
+
+    Vertices with w <= 0 (at or behind the eye) belong only to clipped or culled
+    triangles, which never read them; they get 1/w = 0 and stay finite anyway.
+    So do vertices in front of the eye but (all but) in its plane: their 1/w is
+    capped at the largest float and ``_snap`` clamps their screen position.
+    """
+    k = clip.shape[0]
+    inv_w = np.empty(k)
+    screen = np.empty((k, 2))
+    big = np.finfo(np.float64).max
+    hx, hy = 0.5 * width, 0.5 * height
+    for i in range(k):
+        w = clip[i, 3]
+        iw = min(1.0 / w, big) if w > 0.0 else 0.0
+        inv_w[i] = iw
+        screen[i, 0] = (clip[i, 0] * iw + 1.0) * hx
+        screen[i, 1] = (1.0 - clip[i, 1] * iw) * hy
+    return inv_w, screen
 
 
 @nb.njit(cache=True, parallel=True)
@@ -316,7 +360,7 @@ def rasterize(
     """
     X, Y = _snap(np.ascontiguousarray(screen_xy, dtype=np.float64))
     tris = np.ascontiguousarray(triangles, dtype=np.int32)
-    tri, b1, b2, depth, writes = _raster(
+    tri, b1, b2, depth, writes, visible, covered = _raster(
         X,
         Y,
         np.ascontiguousarray(key, dtype=np.float64),
@@ -325,4 +369,4 @@ def rasterize(
         int(height),
         bool(count_writes),
     )
-    return GBuffer(tri, b1, b2, depth, writes if count_writes else None)
+    return GBuffer(tri, b1, b2, depth, writes if count_writes else None, visible, int(covered))
