@@ -28,6 +28,8 @@ import math
 import numba as nb
 import numpy as np
 
+from .shading import fill_background
+
 BAND = 8  # rows per task: the work arrays are allocated once per band
 _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN / inf"
 
@@ -88,12 +90,11 @@ def triangle_planes(tris, inv_w, inv_w_top, persp, front, P, p_scale, N):
 
 
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
-def _gather_row(r, tri_buf, b1_buf, b2_buf, planes, renorm, background, img, col,
+def _gather_row(r, lo, hi, tri_buf, b1_buf, b2_buf, planes, renorm, background, img, col,
                 px, py, pz, nx, ny, nz):  # fmt: skip
-    w = tri_buf.shape[1]
     cnt = 0
     one = np.float32(1.0)
-    for c in range(w):
+    for c in range(lo, hi + 1):
         t = tri_buf[r, c]
         if t < 0:
             img[r, c, 0] = background[0]
@@ -206,11 +207,12 @@ def _byte(x):
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
-def shade_phong(tri_buf, b1_buf, b2_buf, planes, renorm, lk, lv, lc, mat, n_int, blinn,
-                background):  # fmt: skip
+def shade_phong(tri_buf, b1_buf, b2_buf, extent, planes, renorm, lk, lv, lc, mat, n_int,
+                blinn, background):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
 
-    planes: the (t, 21) float32 table of ``triangle_planes``.
+    planes: the (t, 21) float32 table of ``triangle_planes``; extent: the
+    G-buffer's (H, 2) covered column range per row (the rest is background).
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
@@ -227,8 +229,13 @@ def shade_phong(tri_buf, b1_buf, b2_buf, planes, renorm, lk, lv, lc, mat, n_int,
         ndl, s, pw, base = work[12], work[13], work[14], work[15]
         ar, ag, ab = work[16], work[17], work[18]
         for r in range(band * BAND, min(band * BAND + BAND, h)):
-            cnt = _gather_row(r, tri_buf, b1_buf, b2_buf, planes, renorm, background, img,
-                              col, px, py, pz, nx, ny, nz)  # fmt: skip
+            lo, hi = extent[r, 0], extent[r, 1]
+            if hi < lo:
+                lo, hi = w, w - 1
+            fill_background(img, r, 0, lo, background)
+            fill_background(img, r, hi + 1, w, background)
+            cnt = _gather_row(r, lo, hi, tri_buf, b1_buf, b2_buf, planes, renorm, background,
+                              img, col, px, py, pz, nx, ny, nz)  # fmt: skip
             spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,
                                      bits, blinn, vx, vy, vz, lx, ly, lz, ndl, s, pw, base,
                                      ar, ag, ab)  # fmt: skip

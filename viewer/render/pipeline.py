@@ -21,6 +21,7 @@ changes the transform key but not the normals key.
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -37,7 +38,7 @@ from .phong import shade_phong, triangle_planes
 from .raster import GBuffer, marks, max_abs_over, project, rasterize
 from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_colors, shade_points
 from .transform import normalize
-from .vertex import transform_vertices
+from .vertex import face_data, transform_vertices
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
 
@@ -106,10 +107,25 @@ class ViewGeometry:
     P: np.ndarray  # (k, 3) float64 view-space positions
     N: np.ndarray  # (k, 3) float64 view-space vertex normals
     clip: np.ndarray  # (k, 4) float64 clip coordinates
-    face_normals: np.ndarray  # (m, 3) float64 unit view-space face normals
-    centroids: np.ndarray  # (m, 3) float64 view-space centroids
     front: np.ndarray  # (m,) bool: faces the viewer
     parallel: bool
+    triangles: np.ndarray  # (m, 3) int32, the normal mesh's
+
+    @functools.cached_property
+    def _face_data(self) -> tuple[np.ndarray, np.ndarray]:
+        fn, centroids = face_data(self.P, self.triangles)
+        _readonly(fn, centroids)
+        return fn, centroids
+
+    @property
+    def face_normals(self) -> np.ndarray:
+        """(m, 3) float64 unit view-space face normals (computed on first use)."""
+        return self._face_data[0]
+
+    @property
+    def centroids(self) -> np.ndarray:
+        """(m, 3) float64 view-space centroids (computed on first use)."""
+        return self._face_data[1]
 
 
 @dataclass
@@ -246,13 +262,13 @@ class Renderer:
         c = self.scene.config
         nm = self.frame.normal_mesh
         w, h = c.render.size
-        P, N, clip, fn, centroids, front = transform_vertices(
+        P, N, clip, front = transform_vertices(
             nm.positions, nm.normals, nm.triangles, c.transform, c.camera, w / h,
             c.render.normal_matrix, c.render.renormalize,
         )  # fmt: skip
         parallel = c.camera.projection is Projection.PARALLEL
-        view = ViewGeometry(P, N, clip, fn, centroids, front, parallel)
-        _readonly(view.P, view.N, view.clip, view.face_normals, view.centroids, view.front)
+        view = ViewGeometry(P, N, clip, front, parallel, nm.triangles)
+        _readonly(view.P, view.N, view.clip, view.front)
         self.frame.view = view
 
     def _run_raster(self, _shading) -> None:
@@ -377,12 +393,12 @@ class Renderer:
             point = (lights.kind == POINT)[:, None]
             lv = np.where(point, lights.vec / ras.unit, lights.vec)
             img, n = shade_phong(
-                gb.tri, gb.b1, gb.b2, ras.planes(persp), r.renormalize, lights.kind, lv,
+                gb.tri, gb.b1, gb.b2, gb.extent, ras.planes(persp), r.renormalize, lights.kind, lv,
                 *args[2:], bg,
             )  # fmt: skip
         else:
             img = shade_colors(
-                gb.tri, gb.b1, gb.b2, tris, ras.inv_w, persp, mode,
+                gb.tri, gb.b1, gb.b2, gb.extent, tris, ras.inv_w, persp, mode,
                 tri_color, vc_front, vc_back, ras.front, bg,
             )  # fmt: skip
             n = 0

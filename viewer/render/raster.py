@@ -57,6 +57,9 @@ class GBuffer:
     writes: np.ndarray | None = None  # (H, W) int32 coverage count, when asked for
     visible: np.ndarray | None = None  # (t,) bool: the triangle won at least one pixel
     covered: int = 0  # pixels with tri >= 0
+    # (H, 2) int32: per row, the first and last column any triangle touched (first >
+    # last: none); outside them the row is background, so later passes skip it
+    extent: np.ndarray | None = None
 
     @property
     def mask(self) -> np.ndarray:
@@ -193,6 +196,7 @@ def _raster(X, Y, key, tris, width, height, count_writes):
     depth = np.empty((height, width), np.float32)
     writes = np.zeros((height if count_writes else 1, width if count_writes else 1), np.int32)
     visible = np.zeros(tris.shape[0], np.bool_)
+    extent = np.empty((height, 2), np.int32)
     n_bands = (height + BAND_ROWS - 1) // BAND_ROWS
     covered = np.zeros(n_bands, np.int64)
     start, ids = _bin(area, ints, n_bands)
@@ -205,6 +209,8 @@ def _raster(X, Y, key, tris, width, height, count_writes):
         depth[br0 : br1 + 1] = -np.inf
         b1_buf[br0 : br1 + 1] = 0.0
         b2_buf[br0 : br1 + 1] = 0.0
+        extent[br0 : br1 + 1, 0] = width
+        extent[br0 : br1 + 1, 1] = -1
         for j in range(start[band], start[band + 1]):
             i = ids[j]
             c0, c1 = ints[i, C0], ints[i, C1]
@@ -231,6 +237,8 @@ def _raster(X, Y, key, tris, width, height, count_writes):
                 lo, hi = _clip_span(e1_, a1, c0, lo, hi)
                 lo, hi = _clip_span(e2_, a2, c0, lo, hi)
                 if lo <= hi:
+                    extent[r, 0] = min(extent[r, 0], lo)
+                    extent[r, 1] = max(extent[r, 1], hi)
                     # exact weights at the span start, from the true (unbiased) edge
                     # values; along the span they are affine and step by constants
                     l0 = (e0_ - g0 + a0 * (lo - c0)) * inv_area
@@ -257,13 +265,13 @@ def _raster(X, Y, key, tris, width, height, count_writes):
         # same value), and how many pixels are covered
         n = 0
         for r in range(br0, br1 + 1):
-            for c in range(width):
+            for c in range(extent[r, 0], extent[r, 1] + 1):
                 t = tri_buf[r, c]
                 if t >= 0:
                     visible[t] = True
                     n += 1
         covered[band] = n
-    return tri_buf, b1_buf, b2_buf, depth, writes, visible, covered.sum()
+    return tri_buf, b1_buf, b2_buf, depth, writes, visible, covered.sum(), extent
 
 
 @nb.njit(cache=True)
@@ -360,7 +368,7 @@ def rasterize(
     """
     X, Y = _snap(np.ascontiguousarray(screen_xy, dtype=np.float64))
     tris = np.ascontiguousarray(triangles, dtype=np.int32)
-    tri, b1, b2, depth, writes, visible, covered = _raster(
+    tri, b1, b2, depth, writes, visible, covered, extent = _raster(
         X,
         Y,
         np.ascontiguousarray(key, dtype=np.float64),
@@ -369,4 +377,6 @@ def rasterize(
         int(height),
         bool(count_writes),
     )
-    return GBuffer(tri, b1, b2, depth, writes if count_writes else None, visible, int(covered))
+    return GBuffer(
+        tri, b1, b2, depth, writes if count_writes else None, visible, int(covered), extent
+    )

@@ -126,6 +126,15 @@ def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
 
 
 @nb.njit(cache=True, inline="always")
+def fill_background(img, r, c0, c1, background):
+    """img[r, c0:c1] = background."""
+    for c in range(c0, c1):
+        img[r, c, 0] = background[0]
+        img[r, c, 1] = background[1]
+        img[r, c, 2] = background[2]
+
+
+@nb.njit(cache=True, inline="always")
 def _to_byte(x):
     if x <= 0.0:
         return 0
@@ -136,7 +145,7 @@ def _to_byte(x):
 
 @nb.njit(cache=True, parallel=True, error_model="numpy")
 def shade_colors(
-    tri_buf, b1_buf, b2_buf, tris, inv_w, persp, mode,
+    tri_buf, b1_buf, b2_buf, extent, tris, inv_w, persp, mode,
     tri_color, vcol_front, vcol_back, tri_front, background,
 ):  # fmt: skip
     """Resolve the G-buffer into an (H, W, 3) uint8 image from precomputed colours.
@@ -144,11 +153,17 @@ def shade_colors(
     mode FLAT reads ``tri_color`` (t, 3), one colour per triangle; GOURAUD
     interpolates ``vcol_front`` / ``vcol_back`` (k, 3) by the triangle's
     facing. (Phong lights every pixel: see :mod:`viewer.render.phong`.)
+    ``extent`` is the G-buffer's covered column range per row.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
     for r in nb.prange(h):
-        for c in range(w):
+        lo, hi = extent[r, 0], extent[r, 1]
+        if hi < lo:
+            lo, hi = w, w - 1
+        fill_background(img, r, 0, lo, background)
+        fill_background(img, r, hi + 1, w, background)
+        for c in range(lo, hi + 1):
             t = tri_buf[r, c]
             if t < 0:
                 for k in range(3):

@@ -48,10 +48,17 @@ def camera_basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     eye = np.asarray(cam.position, dtype=np.float64)
     forward = np.asarray(cam.focal_point, dtype=np.float64) - eye
     forward /= np.linalg.norm(forward)
-    right = np.cross(forward, np.asarray(cam.view_up, dtype=np.float64))
+    right = _cross(forward, np.asarray(cam.view_up, dtype=np.float64))
     right /= np.linalg.norm(right)
-    up = np.cross(right, forward)
+    up = _cross(right, forward)
     return np.stack([right, up, -forward]), eye
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    # np.cross of two 3-vectors, without its axis handling (which costs 50 us a call)
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
 
 
 def projection_matrix(cam: CameraConfig, aspect: float) -> np.ndarray:

@@ -49,23 +49,15 @@ def _vertices(positions, normals, A, b, G, proj, renorm):
 
 
 @nb.njit(cache=True, parallel=True)
-def _faces(P, tris, parallel):
+def face_data(P, tris):
+    """Unit face normals (m, 3) and centroids (m, 3) of triangles over view positions P."""
     m = tris.shape[0]
     fn = np.empty((m, 3))
     centroid = np.empty((m, 3))
-    front = np.empty(m, np.bool_)
     for t in nb.prange(m):
         a, b, c = tris[t, 0], tris[t, 1], tris[t, 2]
-        ux, uy, uz = P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], P[b, 2] - P[a, 2]
-        vx, vy, vz = P[c, 0] - P[a, 0], P[c, 1] - P[a, 1], P[c, 2] - P[a, 2]
-        nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-        # |n| is the square of the triangle's size and d squares it again: bring n near 1
-        # first, or a scene 1e-80 (1e80) across gets zero (infinite) face normals
-        big = max(abs(nx), abs(ny), abs(nz))
-        d = 0.0
-        if big > 0.0:
-            nx, ny, nz = nx / big, ny / big, nz / big
-            d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        nx, ny, nz = _scaled_normal(P, a, b, c)
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
         if d > 0.0:
             nx, ny, nz = nx / d, ny / d, nz / d
         else:
@@ -73,12 +65,39 @@ def _faces(P, tris, parallel):
         fn[t, 0], fn[t, 1], fn[t, 2] = nx, ny, nz
         for r in range(3):
             centroid[t, r] = (P[a, r] + P[b, r] + P[c, r]) / 3.0
+    return fn, centroid
+
+
+@nb.njit(cache=True, inline="always")
+def _scaled_normal(P, a, b, c):
+    """The triangle's (b - a) x (c - a), divided by its largest component (or zero).
+
+    |n| is the square of the triangle's size and a length squares it again: brought
+    near 1 first, a scene 1e-80 (1e80) across gets no zero (infinite) normals.
+    """
+    ux, uy, uz = P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], P[b, 2] - P[a, 2]
+    vx, vy, vz = P[c, 0] - P[a, 0], P[c, 1] - P[a, 1], P[c, 2] - P[a, 2]
+    nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    big = max(abs(nx), abs(ny), abs(nz))
+    if big > 0.0:
+        return nx / big, ny / big, nz / big
+    return 0.0, 0.0, 0.0
+
+
+@nb.njit(cache=True, parallel=True)
+def _front(P, tris, parallel):
+    """(m,) bool: the triangle faces the viewer (the eye on the positive side of its plane)."""
+    m = tris.shape[0]
+    front = np.empty(m, np.bool_)
+    for t in nb.prange(m):
+        a = tris[t, 0]
+        nx, ny, nz = _scaled_normal(P, a, tris[t, 1], tris[t, 2])
         if parallel:
             facing = nz  # the eye is at +infinity along view z
         else:
             facing = -(nx * P[a, 0] + ny * P[a, 1] + nz * P[a, 2])
         front[t] = facing >= 0.0
-    return fn, centroid, front
+    return front
 
 
 def transform_vertices(
@@ -91,10 +110,11 @@ def transform_vertices(
     mode: NormalMatrix = NormalMatrix.INVERSE_TRANSPOSE,
     renormalize: bool = True,
 ):
-    """View positions, normals, clip coordinates (per vertex) and face data (per triangle).
+    """View positions, normals, clip coordinates (per vertex) and facing (per triangle).
 
-    Returns P (k, 3), N (k, 3), clip (k, 4), face_normals (m, 3), centroids (m, 3),
-    front (m,) bool; all float64 but ``front``.
+    Returns P (k, 3), N (k, 3), clip (k, 4) float64 and front (m,) bool. Face
+    normals and centroids, which only flat shading and the overlays read, are
+    ``face_data(P, triangles)``.
     """
     m = model_matrix(transform)
     rot, eye = camera_basis(camera)
@@ -108,5 +128,5 @@ def transform_vertices(
         A, b, G, proj, bool(renormalize),
     )  # fmt: skip
     parallel = camera.projection is Projection.PARALLEL
-    fn, centroid, front = _faces(P, np.ascontiguousarray(triangles, dtype=np.int32), parallel)
-    return P, N, clip, fn, centroid, front
+    front = _front(P, np.ascontiguousarray(triangles, dtype=np.int32), parallel)
+    return P, N, clip, front
