@@ -201,6 +201,32 @@ def _clip_polygons(clip, triangles, todo, g, n_vertices):
     return out_tris[:nt], out_src[:nt], new_src[:nv], new_w[:nv], new_c[:nv]
 
 
+@nb.njit(cache=True)
+def _sort_out(cls, keep, triangles):
+    """The inside triangles (ids and corners), the ids to clip, and how many were culled."""
+    m = cls.shape[0]
+    n_in = n_todo = n_kept = 0
+    for t in range(m):
+        n_in += cls[t] == 1
+        n_todo += cls[t] == 2
+        n_kept += keep[t]
+    inside = np.empty(n_in, np.int32)
+    inside_tris = np.empty((n_in, 3), np.int32)
+    todo = np.empty(n_todo, np.int64)
+    i = j = 0
+    for t in range(m):
+        if cls[t] == 1:
+            inside[i] = t
+            inside_tris[i, 0] = triangles[t, 0]
+            inside_tris[i, 1] = triangles[t, 1]
+            inside_tris[i, 2] = triangles[t, 2]
+            i += 1
+        elif cls[t] == 2:
+            todo[j] = t
+            j += 1
+    return inside, inside_tris, todo, n_kept - n_in - n_todo
+
+
 def clip_triangles(
     clip: np.ndarray, triangles: np.ndarray, keep: np.ndarray, width: int, height: int
 ) -> Clipped:
@@ -214,13 +240,11 @@ def clip_triangles(
     """
     g = guard_factor(width, height)
     cls = _classify(clip, triangles, keep, g)
-    inside = np.flatnonzero(cls == 1)
-    todo = np.flatnonzero(cls == 2)
-    n_culled = int(np.count_nonzero(keep)) - inside.size - todo.size
+    inside, inside_tris, todo, n_culled = _sort_out(cls, keep, triangles)
     if todo.size == 0:
         return Clipped(
-            triangles if inside.size == triangles.shape[0] else triangles[inside],
-            inside.astype(np.int32),
+            triangles if inside.size == triangles.shape[0] else inside_tris,
+            inside,
             np.empty(0, np.int32),
             np.empty((0, 3)),
             np.empty((0, 4)),
@@ -229,7 +253,7 @@ def clip_triangles(
         )
     tris, src, new_src, new_w, new_c = _clip_polygons(clip, triangles, todo, g, clip.shape[0])
     return Clipped(
-        np.concatenate([triangles[inside], tris]).astype(np.int32),
+        np.concatenate([inside_tris, tris]).astype(np.int32),
         np.concatenate([inside, src]).astype(np.int32),
         new_src,
         new_w,

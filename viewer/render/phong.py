@@ -91,9 +91,10 @@ def triangle_planes(tris, inv_w, inv_w_top, persp, front, P, p_scale, N):
 
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _gather_row(r, lo, hi, tri_buf, b1_buf, b2_buf, planes, renorm, background, img, col,
-                px, py, pz, nx, ny, nz):  # fmt: skip
+                px, py, pz, nx, ny, nz, den):  # fmt: skip
+    # pass 1 (scalar: it reads each pixel's triangle row): the interpolated P/w, N/w
+    # and 1/w, packed densely; the background is written here
     cnt = 0
-    one = np.float32(1.0)
     for c in range(lo, hi + 1):
         t = tri_buf[r, c]
         if t < 0:
@@ -103,20 +104,35 @@ def _gather_row(r, lo, hi, tri_buf, b1_buf, b2_buf, planes, renorm, background, 
             continue
         b1 = b1_buf[r, c]
         b2 = b2_buf[r, c]
-        inv = one / (planes[t, 18] + b1 * planes[t, 19] + b2 * planes[t, 20])  # 1/(1/w), or 1
-        x = (planes[t, 9] + b1 * planes[t, 10] + b2 * planes[t, 11]) * inv
-        y = (planes[t, 12] + b1 * planes[t, 13] + b2 * planes[t, 14]) * inv
-        z = (planes[t, 15] + b1 * planes[t, 16] + b2 * planes[t, 17]) * inv
-        if renorm:
-            d = math.sqrt(x * x + y * y + z * z)
-            d = one / d if d > 0 else np.float32(0.0)
-            x, y, z = x * d, y * d, z * d
         col[cnt] = c
-        px[cnt] = (planes[t, 0] + b1 * planes[t, 1] + b2 * planes[t, 2]) * inv
-        py[cnt] = (planes[t, 3] + b1 * planes[t, 4] + b2 * planes[t, 5]) * inv
-        pz[cnt] = (planes[t, 6] + b1 * planes[t, 7] + b2 * planes[t, 8]) * inv
-        nx[cnt], ny[cnt], nz[cnt] = x, y, z
+        px[cnt] = planes[t, 0] + b1 * planes[t, 1] + b2 * planes[t, 2]
+        py[cnt] = planes[t, 3] + b1 * planes[t, 4] + b2 * planes[t, 5]
+        pz[cnt] = planes[t, 6] + b1 * planes[t, 7] + b2 * planes[t, 8]
+        nx[cnt] = planes[t, 9] + b1 * planes[t, 10] + b2 * planes[t, 11]
+        ny[cnt] = planes[t, 12] + b1 * planes[t, 13] + b2 * planes[t, 14]
+        nz[cnt] = planes[t, 15] + b1 * planes[t, 16] + b2 * planes[t, 17]
+        den[cnt] = planes[t, 18] + b1 * planes[t, 19] + b2 * planes[t, 20]
         cnt += 1
+    # pass 2 (SIMD): divide by the interpolated 1/w (1 in screen-space mode), renormalise
+    one, zero = np.float32(1.0), np.float32(0.0)
+    for k in range(cnt):
+        inv = one / den[k]
+        px[k] *= inv
+        py[k] *= inv
+        pz[k] *= inv
+    if renorm:
+        for k in range(cnt):  # the scale of N/w drops out
+            d = math.sqrt(nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k])
+            d = one / d if d > zero else zero
+            nx[k] *= d
+            ny[k] *= d
+            nz[k] *= d
+    else:
+        for k in range(cnt):
+            inv = one / den[k]
+            nx[k] *= inv
+            ny[k] *= inv
+            nz[k] *= inv
     return cnt
 
 
@@ -199,11 +215,8 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
 @nb.njit(cache=True, inline="always")
 def _byte(x):
     # clamp to [0, 1], then round(255 x), halves up
-    if x <= 0.0:
-        return np.uint8(0)
-    if x >= 1.0:
-        return np.uint8(255)
-    return np.uint8(int(x * np.float32(255.0) + np.float32(0.5)))
+    y = min(max(x, np.float32(0.0)), np.float32(1.0))  # branch-free (and NaN -> 0)
+    return np.uint8(np.int32(y * np.float32(255.0) + np.float32(0.5)))
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
@@ -235,7 +248,7 @@ def shade_phong(tri_buf, b1_buf, b2_buf, extent, planes, renorm, lk, lv, lc, mat
             fill_background(img, r, 0, lo, background)
             fill_background(img, r, hi + 1, w, background)
             cnt = _gather_row(r, lo, hi, tri_buf, b1_buf, b2_buf, planes, renorm, background,
-                              img, col, px, py, pz, nx, ny, nz)  # fmt: skip
+                              img, col, px, py, pz, nx, ny, nz, s)  # fmt: skip
             spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,
                                      bits, blinn, vx, vy, vz, lx, ly, lz, ndl, s, pw, base,
                                      ar, ag, ab)  # fmt: skip

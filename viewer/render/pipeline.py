@@ -35,7 +35,7 @@ from .clip import Clipped, clip_triangles, extend, min_near_distance
 from .illumination import POINT, ViewLights, view_lights
 from .memory import keep_freed_buffers
 from .phong import shade_phong, triangle_planes
-from .raster import GBuffer, marks, max_abs_over, project, rasterize
+from .raster import GBuffer, marks, max_abs, max_abs_over, project, rasterize
 from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_colors, shade_points
 from .transform import normalize
 from .vertex import face_data, transform_vertices
@@ -146,7 +146,7 @@ class Raster:
         # view positions (and light offsets), which leaves float32's range for a scene
         # 1e20 (or 1e-20) across; in units of the farthest vertex from the eye they are
         # all within [-1, 1]. V and L are directions, so nothing else changes.
-        self.extent = float(np.abs(self.P).max()) if self.P.size else 0.0  # L-inf, view
+        self.extent = float(max_abs(self.P))  # L-inf norm, view space
         self.unit = self.extent if 0.0 < self.extent < np.inf else 1.0
         # 1/w only weighs one triangle's corners against each other (the weights are
         # renormalised), so any common factor will do: in units of the largest 1/w

@@ -336,6 +336,18 @@ def max_abs_over(values, tris):
 
 
 @nb.njit(cache=True)
+def max_abs(values):
+    """max |v| over a 2-d array (0 when empty; NaN is skipped), without a temporary."""
+    top = 0.0
+    for i in range(values.shape[0]):
+        for j in range(values.shape[1]):
+            a = abs(values[i, j])
+            if a > top:
+                top = a
+    return top
+
+
+@nb.njit(cache=True)
 def marks(ids, n):
     """(n,) bool: which of 0..n-1 occur in ``ids`` (negative ids are skipped).
 

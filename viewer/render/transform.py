@@ -16,6 +16,8 @@ Screen y points down so that image row 0 is the top, as in ``screenshot()``.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
@@ -43,15 +45,29 @@ def camera_basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     """(3, 3) rotation whose rows are the view axes (right, up, back) in world, and the eye.
 
     ``view_up`` is re-orthogonalised against the direction of projection, as
-    VTK's ``vtkCamera`` does.
+    VTK's ``vtkCamera`` does. Cached per camera (the transform and shade stages
+    and the analysis tools all ask for it), so both arrays are read-only.
     """
+    try:
+        return _cached_basis(cam)
+    except TypeError:  # a camera built by hand with lists in it: not hashable
+        return _basis(cam)
+
+
+def _basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     eye = np.asarray(cam.position, dtype=np.float64)
     forward = np.asarray(cam.focal_point, dtype=np.float64) - eye
     forward /= np.linalg.norm(forward)
     right = _cross(forward, np.asarray(cam.view_up, dtype=np.float64))
     right /= np.linalg.norm(right)
     up = _cross(right, forward)
-    return np.stack([right, up, -forward]), eye
+    rot = np.stack([right, up, -forward])
+    rot.flags.writeable = False
+    eye.flags.writeable = False
+    return rot, eye
+
+
+_cached_basis = functools.lru_cache(maxsize=16)(_basis)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
