@@ -274,6 +274,9 @@ def _raster(X, Y, key, tris, width, height, count_writes):
     return tri_buf, b1_buf, b2_buf, depth, writes, visible, covered.sum(), extent
 
 
+_BIG = float(np.finfo(np.float64).max)
+
+
 @nb.njit(cache=True)
 def project(clip, width, height):
     """1/w (k,) and screen x, y (k, 2) in pixels, y down, of clip coordinates (k, 4).
@@ -286,7 +289,7 @@ def project(clip, width, height):
     k = clip.shape[0]
     inv_w = np.empty(k)
     screen = np.empty((k, 2))
-    big = np.finfo(np.float64).max
+    big = _BIG
     hx, hy = 0.5 * width, 0.5 * height
     for i in range(k):
         w = clip[i, 3]

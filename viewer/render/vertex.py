@@ -14,6 +14,7 @@ faces the viewer when the eye lies on the positive side of its plane.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numba as nb
@@ -100,6 +101,27 @@ def _front(P, tris, parallel):
     return front
 
 
+def _model_and_normal(transform: TransformConfig, mode: NormalMatrix):
+    m = model_matrix(transform)
+    g = normal_matrix(m[:3, :3], mode)
+    out = (m[:3, :3].copy(), m[:3, 3].copy(), g)
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+_cached_model_and_normal = functools.lru_cache(maxsize=16)(_model_and_normal)
+
+
+def _object_matrices(transform: TransformConfig, mode: NormalMatrix):
+    """The model's linear part, its translation and the normal matrix (cached: an orbit
+    changes the camera only, and the inverse is not free)."""
+    try:
+        return _cached_model_and_normal(transform, mode)
+    except TypeError:  # a transform built by hand with lists in it
+        return _model_and_normal(transform, mode)
+
+
 def transform_vertices(
     positions: np.ndarray,
     normals: np.ndarray,
@@ -116,11 +138,11 @@ def transform_vertices(
     normals and centroids, which only flat shading and the overlays read, are
     ``face_data(P, triangles)``.
     """
-    m = model_matrix(transform)
+    linear, translate, g = _object_matrices(transform, mode)
     rot, eye = camera_basis(camera)
-    A = rot @ m[:3, :3]
-    b = rot @ (m[:3, 3] - eye)
-    G = rot @ normal_matrix(m[:3, :3], mode)
+    A = rot @ linear
+    b = rot @ (translate - eye)
+    G = rot @ g
     proj = projection_matrix(camera, aspect)
     P, N, clip = _vertices(
         np.ascontiguousarray(positions, dtype=np.float64),
