@@ -30,6 +30,7 @@ from tests.stress._support import (
 )
 from viewer.render.illumination import shade, view_lights
 from viewer.render.pipeline import Renderer
+from viewer.render.raster import rasterize
 from viewer.render.transform import camera_basis
 from viewer.scene import Scene, SceneError
 from viewer.scene.schema import CameraConfig, MaterialConfig
@@ -479,14 +480,24 @@ def parallel_planes(draw, mesh_files) -> tuple[dict, int]:
 @stress(500)
 @given(data=st.data())
 def test_parallel_planes_a_thousandth_apart_never_z_fight(data, mesh_files):
-    """near/far up to 1e9, surfaces 1e-3 of the viewing distance apart: the nearer wins."""
+    """near/far up to 1e9, surfaces 1e-3 of the viewing distance apart: the nearer wins.
+
+    Wherever, that is, the nearer plane is drawn at all: a tilted plane crosses the
+    near plane, and between where the nearer and the farther one are cut off there
+    is a sliver where only the farther one lies inside the view volume.
+    """
     case, (lo, hi) = data.draw(parallel_planes(mesh_files))
     r = Renderer(Scene(case))
     r.render()
     check_frame(r)
     ras = r.frame.raster
-    src = ras.clipped.source[ras.gbuffer.tri[ras.gbuffer.tri >= 0]]
-    assert src.size > 0
+    winner = ras.gbuffer.tri
+    assert (winner >= 0).any()
+    tris = ras.clipped.triangles
+    nearer = (ras.clipped.source >= lo) & (ras.clipped.source < hi)
+    w, h = r.scene.config.render.size
+    drawn = rasterize(ras.screen, np.ones(len(ras.screen)), tris[nearer], w, h).tri >= 0
+    src = ras.clipped.source[winner[drawn]]
     wrong = (src < lo) | (src >= hi)
     assert not wrong.any(), f"{int(wrong.sum())} of {src.size} pixels show the farther plane"
 

@@ -34,10 +34,11 @@ BAND = 8  # rows per task: the work arrays are allocated once per band
 _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN / inf"
 
 
-# per-triangle interpolation table: for each of the 7 quantities q (P x, y, z and N x, y, z
-# divided by w, then 1/w itself) three float32s, q at corner 0 and its steps to corners
-# 1 and 2, so that q(b1, b2) = q0 + b1 (q1 - q0) + b2 (q2 - q0) at any pixel
-PLANE_COLUMNS = 21
+# per-triangle interpolation table: the triangle's pixel origin (c0, r0), then for each of
+# the 7 quantities q (P x, y, z and N x, y, z divided by w, then 1/w itself) three float32s,
+# q at the centre of pixel (c0, r0) and its steps per column and per row, so that
+# q(r, c) = q0 + (c - c0) qc + (r - r0) qr at any pixel of the triangle
+PLANE_COLUMNS = 23
 
 
 @nb.njit(cache=True, inline="always")
@@ -50,15 +51,17 @@ def _relative_inv_w(iw, top, persp):
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy")
-def triangle_planes(tris, inv_w, inv_w_top, persp, front, P, p_scale, N):
-    """(t, 21) float32: each triangle's attributes as planes over the screen weights.
+def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N):
+    """(t, 23) float32: each triangle's attributes as planes over the screen.
 
     In perspective-correct mode the interpolated quantities are P/w, N/w and
     1/w, which are affine in screen space; P and N at a pixel are the ratios.
-    In screen-space mode they are P, N and 1. Back faces carry -N (two-sided
-    lighting), so the per-pixel loop never branches on facing. The pixel loop
-    then reads one contiguous row per triangle instead of three scattered
-    vertices, and the table is built once per G-buffer, not per light move.
+    In screen-space mode they are P, N and 1. Each is affine in the corner
+    weights, which are affine over the screen (``weights``: the G-buffer's
+    ``planes``), so each is a plane over pixel rows and columns. Back faces
+    carry -N (two-sided lighting), so the pixel loop never branches on
+    facing; it reads one contiguous row per triangle and no weights at all.
+    The table is built once per G-buffer, not per light move.
 
     P (k, 3), N (k, 3), inv_w (k,) are float64; P is scaled by ``p_scale``
     and 1/w divided by ``inv_w_top`` (then capped at 1), so that every
@@ -72,6 +75,10 @@ def triangle_planes(tris, inv_w, inv_w_top, persp, front, P, p_scale, N):
         w0 = _relative_inv_w(inv_w[v0], inv_w_top, persp)
         w1 = _relative_inv_w(inv_w[v1], inv_w_top, persp)
         w2 = _relative_inv_w(inv_w[v2], inv_w_top, persp)
+        c0, r0 = weights[i, 0], weights[i, 1]
+        b1, b1c, b1r = weights[i, 2], weights[i, 3], weights[i, 4]
+        b2, b2c, b2r = weights[i, 5], weights[i, 6], weights[i, 7]
+        out[i, 0], out[i, 1] = c0, r0
         for q in range(7):
             if q < 3:
                 a0 = np.float32(P[v0, q] * p_scale) * w0
@@ -83,18 +90,20 @@ def triangle_planes(tris, inv_w, inv_w_top, persp, front, P, p_scale, N):
                 a2 = np.float32(sign * N[v2, q - 3]) * w2
             else:
                 a0, a1, a2 = w0, w1, w2
-            out[i, 3 * q] = a0
-            out[i, 3 * q + 1] = a1 - a0
-            out[i, 3 * q + 2] = a2 - a0
+            e1, e2 = float(a1) - float(a0), float(a2) - float(a0)
+            out[i, 2 + 3 * q] = a0 + b1 * e1 + b2 * e2
+            out[i, 3 + 3 * q] = b1c * e1 + b2c * e2
+            out[i, 4 + 3 * q] = b1r * e1 + b2r * e2
     return out
 
 
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
-def _gather_row(r, lo, hi, tri_buf, b1_buf, b2_buf, planes, renorm, background, img, col,
+def _gather_row(r, lo, hi, tri_buf, planes, renorm, background, img, col,
                 px, py, pz, nx, ny, nz, den):  # fmt: skip
     # pass 1 (scalar: it reads each pixel's triangle row): the interpolated P/w, N/w
     # and 1/w, packed densely; the background is written here
     cnt = 0
+    fr = np.float32(r)
     for c in range(lo, hi + 1):
         t = tri_buf[r, c]
         if t < 0:
@@ -102,16 +111,16 @@ def _gather_row(r, lo, hi, tri_buf, b1_buf, b2_buf, planes, renorm, background, 
             img[r, c, 1] = background[1]
             img[r, c, 2] = background[2]
             continue
-        b1 = b1_buf[r, c]
-        b2 = b2_buf[r, c]
+        dc = np.float32(c) - planes[t, 0]
+        dr = fr - planes[t, 1]
         col[cnt] = c
-        px[cnt] = planes[t, 0] + b1 * planes[t, 1] + b2 * planes[t, 2]
-        py[cnt] = planes[t, 3] + b1 * planes[t, 4] + b2 * planes[t, 5]
-        pz[cnt] = planes[t, 6] + b1 * planes[t, 7] + b2 * planes[t, 8]
-        nx[cnt] = planes[t, 9] + b1 * planes[t, 10] + b2 * planes[t, 11]
-        ny[cnt] = planes[t, 12] + b1 * planes[t, 13] + b2 * planes[t, 14]
-        nz[cnt] = planes[t, 15] + b1 * planes[t, 16] + b2 * planes[t, 17]
-        den[cnt] = planes[t, 18] + b1 * planes[t, 19] + b2 * planes[t, 20]
+        px[cnt] = planes[t, 2] + dc * planes[t, 3] + dr * planes[t, 4]
+        py[cnt] = planes[t, 5] + dc * planes[t, 6] + dr * planes[t, 7]
+        pz[cnt] = planes[t, 8] + dc * planes[t, 9] + dr * planes[t, 10]
+        nx[cnt] = planes[t, 11] + dc * planes[t, 12] + dr * planes[t, 13]
+        ny[cnt] = planes[t, 14] + dc * planes[t, 15] + dr * planes[t, 16]
+        nz[cnt] = planes[t, 17] + dc * planes[t, 18] + dr * planes[t, 19]
+        den[cnt] = planes[t, 20] + dc * planes[t, 21] + dr * planes[t, 22]
         cnt += 1
     # pass 2 (SIMD): divide by the interpolated 1/w (1 in screen-space mode), renormalise
     one, zero = np.float32(1.0), np.float32(0.0)
@@ -220,7 +229,7 @@ def _byte(x):
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
-def shade_phong(tri_buf, b1_buf, b2_buf, extent, planes, renorm, lk, lv, lc, mat, n_int,
+def shade_phong(tri_buf, extent, planes, renorm, lk, lv, lc, mat, n_int,
                 blinn, background):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
 
@@ -247,8 +256,8 @@ def shade_phong(tri_buf, b1_buf, b2_buf, extent, planes, renorm, lk, lv, lc, mat
                 lo, hi = w, w - 1
             fill_background(img, r, 0, lo, background)
             fill_background(img, r, hi + 1, w, background)
-            cnt = _gather_row(r, lo, hi, tri_buf, b1_buf, b2_buf, planes, renorm, background,
-                              img, col, px, py, pz, nx, ny, nz, s)  # fmt: skip
+            cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, background, img, col,
+                              px, py, pz, nx, ny, nz, s)  # fmt: skip
             spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,
                                      bits, blinn, vx, vy, vz, lx, ly, lz, ndl, s, pw, base,
                                      ar, ag, ab)  # fmt: skip

@@ -162,8 +162,8 @@ class Raster:
         """
         if perspective_correct not in self._planes:
             self._planes[perspective_correct] = triangle_planes(
-                self.clipped.triangles, self.inv_w, self.inv_w_top, perspective_correct,
-                self.front, self.P, 1.0 / self.unit, self.N,
+                self.clipped.triangles, self.gbuffer.planes, self.inv_w, self.inv_w_top,
+                perspective_correct, self.front, self.P, 1.0 / self.unit, self.N,
             )  # fmt: skip
         return self._planes[perspective_correct]
 
@@ -393,12 +393,12 @@ class Renderer:
             point = (lights.kind == POINT)[:, None]
             lv = np.where(point, lights.vec / ras.unit, lights.vec)
             img, n = shade_phong(
-                gb.tri, gb.b1, gb.b2, gb.extent, ras.planes(persp), r.renormalize, lights.kind, lv,
+                gb.tri, gb.extent, ras.planes(persp), r.renormalize, lights.kind, lv,
                 *args[2:], bg,
             )  # fmt: skip
         else:
             img = shade_colors(
-                gb.tri, gb.b1, gb.b2, gb.extent, tris, ras.inv_w, persp, mode,
+                gb.tri, gb.planes, gb.extent, tris, ras.inv_w, persp, mode,
                 tri_color, vc_front, vc_back, ras.front, bg,
             )  # fmt: skip
             n = 0

@@ -17,11 +17,13 @@ Coverage follows the GPU rules, so it can match VTK pixel for pixel:
   measured faster, even for the 3-8 pixel boxes of a fine mesh, than
   stepping the edge functions across the box.
 
-The G-buffer stores, per pixel, the triangle id (-1 for background), two
-*screen-space* barycentrics (b1, b2; b0 = 1 - b1 - b2) and a depth key.
-Shading turns these into perspective-correct weights when asked, so one
-G-buffer serves flat, Gouraud and Phong, with or without perspective
-correction, and a light drag never re-rasterizes.
+The G-buffer stores, per pixel, the triangle id (-1 for background) and a
+depth key, and per triangle the planes of its *screen-space* barycentrics
+(b1, b2; b0 = 1 - b1 - b2), from which any pixel's weights follow: two
+stores per fragment instead of four. Shading turns these into
+perspective-correct weights when asked, so one G-buffer serves flat,
+Gouraud and Phong, with or without perspective correction, and a light
+drag never re-rasterizes.
 
 The depth key is larger-is-closer: 1/w in perspective (affine in screen
 space, and its float precision is relative, so near/far ratios of 1e9
@@ -34,6 +36,7 @@ each band walks the triangle list in order, so the result is deterministic.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -48,12 +51,21 @@ BAND_ROWS = 16
 
 @dataclass(frozen=True)
 class GBuffer:
-    """Per-pixel visibility: which triangle, where in it, how deep."""
+    """Per-pixel visibility: which triangle, where in it, how deep.
+
+    The rasterizer writes only the triangle id and the depth of each pixel.
+    Where in its triangle a pixel lies follows from the triangle alone: the
+    screen-space weights of its corners are affine over the screen, so
+    ``planes`` holds, per triangle, the weights of corners 1 and 2 at one
+    pixel and their steps per column and per row, and ``b1`` / ``b2`` are
+    evaluated from them (on first use: the shading kernels read ``planes``).
+    """
 
     tri: np.ndarray  # (H, W) int32, -1 where nothing is drawn
-    b1: np.ndarray  # (H, W) float32 screen-space barycentric of vertex 1
-    b2: np.ndarray  # (H, W) float32 screen-space barycentric of vertex 2
     depth: np.ndarray  # (H, W) float32 depth key (1/w or view z), larger is closer
+    # (t, 8) float64 per triangle: c0, r0, then b1 at the centre of pixel (c0, r0), its
+    # step per column and per row, then the same for b2 (see ``weights_at``)
+    planes: np.ndarray
     writes: np.ndarray | None = None  # (H, W) int32 coverage count, when asked for
     visible: np.ndarray | None = None  # (t,) bool: the triangle won at least one pixel
     covered: int = 0  # pixels with tri >= 0
@@ -64,6 +76,46 @@ class GBuffer:
     @property
     def mask(self) -> np.ndarray:
         return self.tri >= 0
+
+    @functools.cached_property
+    def _weights(self) -> tuple[np.ndarray, np.ndarray]:
+        b1, b2 = _weight_images(self.tri, self.planes)
+        b1.flags.writeable = False
+        b2.flags.writeable = False
+        return b1, b2
+
+    @property
+    def b1(self) -> np.ndarray:
+        """(H, W) float32 screen-space weight of each pixel's triangle's corner 1 (0: none)."""
+        return self._weights[0]
+
+    @property
+    def b2(self) -> np.ndarray:
+        """(H, W) float32 screen-space weight of corner 2 (corner 0 has 1 - b1 - b2)."""
+        return self._weights[1]
+
+
+@nb.njit(cache=True, inline="always")
+def weights_at(planes, t, r, c):
+    """(b1, b2) float64 of triangle t at the centre of pixel (r, c)."""
+    dc = c - planes[t, 0]
+    dr = r - planes[t, 1]
+    b1 = planes[t, 2] + planes[t, 3] * dc + planes[t, 4] * dr
+    b2 = planes[t, 5] + planes[t, 6] * dc + planes[t, 7] * dr
+    return b1, b2
+
+
+@nb.njit(cache=True, parallel=True)
+def _weight_images(tri_buf, planes):
+    h, w = tri_buf.shape
+    b1 = np.zeros((h, w), np.float32)
+    b2 = np.zeros((h, w), np.float32)
+    for r in nb.prange(h):
+        for c in range(w):
+            t = tri_buf[r, c]
+            if t >= 0:
+                b1[r, c], b2[r, c] = weights_at(planes, t, r, c)
+    return b1, b2
 
 
 @nb.njit(cache=True)
@@ -85,16 +137,15 @@ def _clip_span(e, a, c0, lo, hi):
 
 
 # the integer record of a triangle (int64): its pixel box, the edge functions' steps per
-# column (A) and per row (S), their biased values at the centre of pixel (c0, r0) (E) and
-# the fill-rule bias of each edge (0 for edges that own their centres, -1 otherwise)
+# column (A) and per row (S) and their values at the centre of pixel (c0, r0) (E), biased
+# by the fill rule (0 for edges that own their centres, -1 otherwise)
 C0, C1, R0, R1 = 0, 1, 2, 3
-A_, S_, E_, BIAS = 4, 7, 10, 13
-INT_FIELDS = 16
-# the float record (float64): 1 / twice the area, the steps per column of the depth key
-# and of the weights of the triangle's own corners 1 and 2, and the corners' depth keys
-INV_AREA, DZ, D1, D2, K_ = 0, 1, 2, 3, 4
-SWAPPED = 7
-FLOAT_FIELDS = 8
+A_, S_, E_ = 4, 7, 10
+INT_FIELDS = 13
+# the float record (float64): the depth key at the centre of pixel (c0, r0) and its
+# steps per column and per row
+Z, DZ, RZ = 0, 1, 2
+FLOAT_FIELDS = 3
 
 
 @nb.njit(cache=True, parallel=True)
@@ -109,6 +160,7 @@ def _setup(X, Y, key, tris, width, height):
     area = np.zeros(t, np.int64)
     ints = np.empty((t, INT_FIELDS), np.int64)
     flts = np.empty((t, FLOAT_FIELDS), np.float64)
+    planes = np.zeros((t, 8), np.float64)
     for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
@@ -135,6 +187,12 @@ def _setup(X, Y, key, tris, width, height):
         px = c0 * SUBPIXEL + HALF
         py = r0 * SUBPIXEL + HALF
         idx = (v0, v1, v2)
+        inv_area = 1.0 / float(a2)
+        z = dz = rz = 0.0
+        # the triangle's own corners 1 and 2 are oriented corners 2 and 1 if turned
+        own1 = 2 if swapped else 1
+        own2 = 1 if swapped else 2
+        planes[i, 0], planes[i, 1] = c0, r0
         for e in range(3):
             # edge e is opposite corner e and runs from corner e+1 to corner e+2
             a = idx[(e + 1) % 3]
@@ -146,21 +204,22 @@ def _setup(X, Y, key, tris, width, height):
             # owns centres on left and bottom edges. Clockwise on a y-down screen, a
             # bottom edge runs horizontally to the left, a left edge runs upwards.
             owns = (dy == 0 and dx < 0) or dy < 0
-            bias = 0 if owns else -1
+            true_e = dx * (py - Y[a]) - dy * (px - X[a])  # corner e's weight times a2
             rec[A_ + e] = -dy * SUBPIXEL
             rec[S_ + e] = dx * SUBPIXEL
-            rec[E_ + e] = dx * (py - Y[a]) - dy * (px - X[a]) + bias
-            rec[BIAS + e] = bias
-        inv_area = 1.0 / float(a2)
-        f = flts[i]
-        f[INV_AREA] = inv_area
-        f[DZ] = (rec[A_] * key[v0] + rec[A_ + 1] * key[v1] + rec[A_ + 2] * key[v2]) * inv_area
-        # weights of the triangle's *own* corners 1 and 2 (before the swap)
-        f[D1] = (rec[A_ + 2] if swapped else rec[A_ + 1]) * inv_area
-        f[D2] = (rec[A_ + 1] if swapped else rec[A_ + 2]) * inv_area
-        f[K_], f[K_ + 1], f[K_ + 2] = key[v0], key[v1], key[v2]
-        f[SWAPPED] = 1.0 if swapped else 0.0
-    return area, ints, flts
+            rec[E_ + e] = true_e + (0 if owns else -1)
+            # corner e's weight at (c0, r0) and its steps: the edge function / a2
+            we, wc, wr = true_e * inv_area, -dy * SUBPIXEL * inv_area, dx * SUBPIXEL * inv_area
+            k = key[idx[e]]
+            z += we * k
+            dz += wc * k
+            rz += wr * k
+            if e == own1:
+                planes[i, 2], planes[i, 3], planes[i, 4] = we, wc, wr
+            elif e == own2:
+                planes[i, 5], planes[i, 6], planes[i, 7] = we, wc, wr
+        flts[i, Z], flts[i, DZ], flts[i, RZ] = z, dz, rz
+    return area, ints, flts, planes
 
 
 @nb.njit(cache=True)
@@ -188,11 +247,9 @@ def _bin(area, ints, n_bands):
 
 @nb.njit(cache=True, parallel=True)
 def _raster(X, Y, key, tris, width, height, count_writes):
-    area, ints, flts = _setup(X, Y, key, tris, width, height)
-    # cleared band by band in the parallel loop; b1, b2 are read only where tri >= 0
+    area, ints, flts, planes = _setup(X, Y, key, tris, width, height)
+    # cleared band by band in the parallel loop
     tri_buf = np.empty((height, width), np.int32)
-    b1_buf = np.empty((height, width), np.float32)
-    b2_buf = np.empty((height, width), np.float32)
     depth = np.empty((height, width), np.float32)
     writes = np.zeros((height if count_writes else 1, width if count_writes else 1), np.int32)
     visible = np.zeros(tris.shape[0], np.bool_)
@@ -207,28 +264,22 @@ def _raster(X, Y, key, tris, width, height, count_writes):
         br1 = min(br0 + BAND_ROWS, height) - 1
         tri_buf[br0 : br1 + 1] = -1
         depth[br0 : br1 + 1] = -np.inf
-        b1_buf[br0 : br1 + 1] = 0.0
-        b2_buf[br0 : br1 + 1] = 0.0
         extent[br0 : br1 + 1, 0] = width
         extent[br0 : br1 + 1, 1] = -1
         for j in range(start[band], start[band + 1]):
             i = ids[j]
             c0, c1 = ints[i, C0], ints[i, C1]
             r0, r1 = max(ints[i, R0], br0), min(ints[i, R1], br1)
-            swapped = flts[i, SWAPPED] != 0.0
-            inv_area = flts[i, INV_AREA]
-            k0, k1, k2 = flts[i, K_], flts[i, K_ + 1], flts[i, K_ + 2]
             # the triangle's constants in scalars (registers), not small arrays
             a0, a1, a2 = ints[i, A_], ints[i, A_ + 1], ints[i, A_ + 2]
             s0, s1, s2 = ints[i, S_], ints[i, S_ + 1], ints[i, S_ + 2]
-            g0, g1, g2 = ints[i, BIAS], ints[i, BIAS + 1], ints[i, BIAS + 2]
             # edge functions at the centre of pixel (c0, r0), stepped down to the band
             dr = r0 - ints[i, R0]
             e0_ = ints[i, E_] + s0 * dr
             e1_ = ints[i, E_ + 1] + s1 * dr
             e2_ = ints[i, E_ + 2] + s2 * dr
-            # per column: depth and the weights of the triangle's own corners 1 and 2
-            dz, d1, d2 = flts[i, DZ], flts[i, D1], flts[i, D2]
+            dz, rz = flts[i, DZ], flts[i, RZ]
+            zr = flts[i, Z] + rz * dr  # depth at (c0, r)
             for r in range(r0, r1 + 1):
                 # the exact covered span of this row: e_k + a_k * (c - c0) >= 0 for all k,
                 # each edge inequality solved for its end of the span
@@ -239,28 +290,18 @@ def _raster(X, Y, key, tris, width, height, count_writes):
                 if lo <= hi:
                     extent[r, 0] = min(extent[r, 0], lo)
                     extent[r, 1] = max(extent[r, 1], hi)
-                    # exact weights at the span start, from the true (unbiased) edge
-                    # values; along the span they are affine and step by constants
-                    l0 = (e0_ - g0 + a0 * (lo - c0)) * inv_area
-                    l1 = (e1_ - g1 + a1 * (lo - c0)) * inv_area
-                    l2 = (e2_ - g2 + a2 * (lo - c0)) * inv_area
-                    z = l0 * k0 + l1 * k1 + l2 * k2
-                    if swapped:
-                        l1, l2 = l2, l1
+                    z = zr + dz * (lo - c0)
                     for c in range(lo, hi + 1):
                         if count_writes:
                             writes[r, c] += 1
                         if z >= depth[r, c]:
                             depth[r, c] = z
                             tri_buf[r, c] = i
-                            b1_buf[r, c] = l1
-                            b2_buf[r, c] = l2
                         z += dz
-                        l1 += d1
-                        l2 += d2
                 e0_ += s0
                 e1_ += s1
                 e2_ += s2
+                zr += rz
         # which triangles won a pixel of this band (bands may mark the same one: the
         # same value), and how many pixels are covered
         n = 0
@@ -271,7 +312,7 @@ def _raster(X, Y, key, tris, width, height, count_writes):
                     visible[t] = True
                     n += 1
         covered[band] = n
-    return tri_buf, b1_buf, b2_buf, depth, writes, visible, covered.sum(), extent
+    return tri_buf, depth, planes, writes, visible, covered.sum(), extent
 
 
 _BIG = float(np.finfo(np.float64).max)
@@ -383,7 +424,7 @@ def rasterize(
     """
     X, Y = _snap(np.ascontiguousarray(screen_xy, dtype=np.float64))
     tris = np.ascontiguousarray(triangles, dtype=np.int32)
-    tri, b1, b2, depth, writes, visible, covered, extent = _raster(
+    tri, depth, planes, writes, visible, covered, extent = _raster(
         X,
         Y,
         np.ascontiguousarray(key, dtype=np.float64),
@@ -393,5 +434,5 @@ def rasterize(
         bool(count_writes),
     )
     return GBuffer(
-        tri, b1, b2, depth, writes if count_writes else None, visible, int(covered), extent
+        tri, depth, planes, writes if count_writes else None, visible, int(covered), extent
     )

@@ -29,6 +29,8 @@ import math
 import numba as nb
 import numpy as np
 
+from .raster import weights_at
+
 FLAT, GOURAUD, PHONG = 0, 1, 2
 
 
@@ -145,7 +147,7 @@ def _to_byte(x):
 
 @nb.njit(cache=True, parallel=True, error_model="numpy")
 def shade_colors(
-    tri_buf, b1_buf, b2_buf, extent, tris, inv_w, persp, mode,
+    tri_buf, weights, extent, tris, inv_w, persp, mode,
     tri_color, vcol_front, vcol_back, tri_front, background,
 ):  # fmt: skip
     """Resolve the G-buffer into an (H, W, 3) uint8 image from precomputed colours.
@@ -153,7 +155,8 @@ def shade_colors(
     mode FLAT reads ``tri_color`` (t, 3), one colour per triangle; GOURAUD
     interpolates ``vcol_front`` / ``vcol_back`` (k, 3) by the triangle's
     facing. (Phong lights every pixel: see :mod:`viewer.render.phong`.)
-    ``extent`` is the G-buffer's covered column range per row.
+    ``weights`` and ``extent`` are the G-buffer's ``planes`` and covered column
+    range per row.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
@@ -173,8 +176,7 @@ def shade_colors(
                     img[r, c, k] = _to_byte(tri_color[t, k])
             else:
                 i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
-                l1 = float(b1_buf[r, c])
-                l2 = float(b2_buf[r, c])
+                l1, l2 = weights_at(weights, t, r, c)
                 l0 = 1.0 - l1 - l2
                 if persp:
                     l0 *= inv_w[i0]
