@@ -28,7 +28,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .shading import fill_background
+from .shading import fill_background, relative_inv_w
 
 BAND = 8  # rows per task: the work arrays are allocated once per band
 _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN / inf"
@@ -39,15 +39,6 @@ _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN /
 # q at the centre of pixel (c0, r0) and its steps per column and per row, so that
 # q(r, c) = q0 + (c - c0) qc + (r - r0) qr at any pixel of the triangle
 PLANE_COLUMNS = 23
-
-
-@nb.njit(cache=True, inline="always")
-def _relative_inv_w(iw, top, persp):
-    if not persp:
-        return np.float32(1.0)
-    if top > 0.0:
-        return np.float32(min(iw / top, 1.0))
-    return np.float32(0.0)
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy")
@@ -72,9 +63,9 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
     for i in nb.prange(t):
         sign = 1.0 if front[i] else -1.0
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
-        w0 = _relative_inv_w(inv_w[v0], inv_w_top, persp)
-        w1 = _relative_inv_w(inv_w[v1], inv_w_top, persp)
-        w2 = _relative_inv_w(inv_w[v2], inv_w_top, persp)
+        w0 = relative_inv_w(inv_w[v0], inv_w_top, persp)
+        w1 = relative_inv_w(inv_w[v1], inv_w_top, persp)
+        w2 = relative_inv_w(inv_w[v2], inv_w_top, persp)
         c0, r0 = weights[i, 0], weights[i, 1]
         b1, b1c, b1r = weights[i, 2], weights[i, 3], weights[i, 4]
         b2, b2c, b2r = weights[i, 5], weights[i, 6], weights[i, 7]

@@ -36,7 +36,15 @@ from .illumination import POINT, ViewLights, view_lights
 from .memory import keep_freed_buffers
 from .phong import shade_phong, triangle_planes
 from .raster import GBuffer, marks, max_abs, max_abs_over, project, rasterize
-from .shading import FLAT, GOURAUD, PHONG, material_vector, shade_colors, shade_points
+from .shading import (
+    FLAT,
+    GOURAUD,
+    PHONG,
+    color_planes,
+    material_vector,
+    shade_colors,
+    shade_points,
+)
 from .transform import normalize
 from .vertex import face_data, transform_vertices
 
@@ -154,6 +162,30 @@ class Raster:
         # vertex that is never drawn, (almost) in the eye plane, cannot overflow it
         self.inv_w_top = float(max_abs_over(self.inv_w, self.clipped.triangles))
         self._planes: dict[bool, np.ndarray] = {}
+        self._points: dict[Any, tuple] = {}
+
+    # What flat and Gouraud shading light depends on the G-buffer only, not on the
+    # lights: worked out once per G-buffer, so a light drag only evaluates the equation
+
+    def flat_points(self, view: ViewGeometry):
+        """Flat shading's points: the visible original triangles, their view-space
+        centroids and face normals, and which are seen from behind (ids, C, N, flip)."""
+        if "flat" not in self._points:
+            src = self.clipped.source[self.visible]
+            orig = np.flatnonzero(marks(src, view.front.shape[0]))
+            normals, centroids = face_data(view.P, view.triangles[orig])
+            self._points["flat"] = (orig, centroids, normals, ~view.front[orig])
+        return self._points["flat"]
+
+    def gouraud_points(self, facing: bool):
+        """Gouraud's points for one facing: the vertices of the visible triangles seen
+        with it, their positions and normals, and the flip flags (ids, P, N, flip)."""
+        if facing not in self._points:
+            k = self.P.shape[0]
+            sel = self.visible & (self.front == facing)
+            ids = np.flatnonzero(marks(self.clipped.triangles[sel].ravel(), k))
+            self._points[facing] = (ids, self.P[ids], self.N[ids], np.full(ids.size, not facing))
+        return self._points[facing]
 
     def planes(self, perspective_correct: bool) -> np.ndarray:
         """The per-triangle interpolation table of the Phong kernel, built once per G-buffer.
@@ -357,12 +389,10 @@ class Renderer:
         if shading is Shading.FLAT:
             # one evaluation per visible original triangle: centroid and face normal
             src = ras.clipped.source
-            orig = np.flatnonzero(marks(src[ras.visible], v.front.shape[0]))
+            orig, centroids, normals, flip = ras.flat_points(v)
             colors = np.zeros((v.front.shape[0], 3), np.float32)
             if orig.size:
-                colors[orig], n = shade_points(
-                    v.centroids[orig], v.face_normals[orig], ~v.front[orig], *args
-                )
+                colors[orig], n = shade_points(centroids, normals, flip, *args)
                 n_spec += n
                 n_lit += orig.size
             tri_color = colors[src] if t else empty3
@@ -374,11 +404,9 @@ class Renderer:
             vc_front = np.zeros((k, 3), np.float32)
             vc_back = np.zeros((k, 3), np.float32)
             for facing, out in ((True, vc_front), (False, vc_back)):
-                sel = ras.visible & (ras.front == facing)
-                ids = np.flatnonzero(marks(tris[sel].ravel(), k))
+                ids, P, N, flip = ras.gouraud_points(facing)
                 if ids.size:
-                    flip = np.full(ids.size, not facing)
-                    out[ids], n = shade_points(ras.P[ids], ras.N[ids], flip, *args)
+                    out[ids], n = shade_points(P, N, flip, *args)
                     n_spec += n
                     n_lit += ids.size
             self.frame.vertex_colors = (vc_front, vc_back)
@@ -397,10 +425,13 @@ class Renderer:
                 *args[2:], bg,
             )  # fmt: skip
         else:
-            img = shade_colors(
-                gb.tri, gb.planes, gb.extent, tris, ras.inv_w, persp, mode,
-                tri_color, vc_front, vc_back, ras.front, bg,
-            )  # fmt: skip
+            colors = np.zeros((0, 14))
+            if mode == GOURAUD:
+                colors = color_planes(
+                    tris, gb.planes, ras.inv_w, ras.inv_w_top, persp, ras.front,
+                    vc_front, vc_back,
+                )  # fmt: skip
+            img = shade_colors(gb.tri, gb.extent, mode, tri_color, colors, bg)
             n = 0
         self.frame.lights = lights
         self.frame.image = img

@@ -29,8 +29,6 @@ import math
 import numba as nb
 import numpy as np
 
-from .raster import weights_at
-
 FLAT, GOURAUD, PHONG = 0, 1, 2
 
 
@@ -115,9 +113,10 @@ def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
     m = P.shape[0]
     out = np.empty((m, 3), np.float32)
     spec = np.zeros(m, np.int64)
+    scratch = np.empty((m, 3))  # one allocation, not one per point
     for i in nb.prange(m):
         s = -1.0 if flip[i] else 1.0
-        rgb = np.empty(3)
+        rgb = scratch[i]
         spec[i] = _illuminate(
             P[i, 0], P[i, 1], P[i, 2], s * N[i, 0], s * N[i, 1], s * N[i, 2],
             lk, lv, lc, mat, n_int, blinn, rgb,
@@ -137,29 +136,74 @@ def fill_background(img, r, c0, c1, background):
 
 
 @nb.njit(cache=True, inline="always")
+def relative_inv_w(iw, top, persp):
+    """float32 1/w of a vertex in units of the largest drawn 1/w (capped at 1), or 1
+    without perspective correction: the weight interpolation gives each corner."""
+    if not persp:
+        return np.float32(1.0)
+    if top > 0.0:
+        return np.float32(min(iw / top, 1.0))
+    return np.float32(0.0)
+
+
+@nb.njit(cache=True, parallel=True)
+def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol_back):
+    """(t, 14) float64: each triangle's Gouraud colour as planes over the screen.
+
+    Columns: the pixel origin (c0, r0), then for R w, G w, B w and w (w = 1/w of
+    clip space in perspective-correct mode, 1 otherwise) the value at the centre
+    of pixel (c0, r0) and the steps per column and per row: the colour at a pixel
+    is the ratio, perspective-correct interpolation of the vertex colours. A
+    triangle takes the colours its facing was lit with (two-sided lighting).
+    """
+    t = tris.shape[0]
+    out = np.empty((t, 14))
+    for i in nb.prange(t):
+        c0, r0 = weights[i, 0], weights[i, 1]
+        b1, b1c, b1r = weights[i, 2], weights[i, 3], weights[i, 4]
+        b2, b2c, b2r = weights[i, 5], weights[i, 6], weights[i, 7]
+        out[i, 0], out[i, 1] = c0, r0
+        v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
+        w0 = float(relative_inv_w(inv_w[v0], inv_w_top, persp))
+        w1 = float(relative_inv_w(inv_w[v1], inv_w_top, persp))
+        w2 = float(relative_inv_w(inv_w[v2], inv_w_top, persp))
+        for q in range(4):
+            if q == 3:
+                a0, a1, a2 = w0, w1, w2
+            elif front[i]:
+                a0, a1, a2 = vcol_front[v0, q] * w0, vcol_front[v1, q] * w1, vcol_front[v2, q] * w2
+            else:
+                a0, a1, a2 = vcol_back[v0, q] * w0, vcol_back[v1, q] * w1, vcol_back[v2, q] * w2
+            e1, e2 = a1 - a0, a2 - a0
+            out[i, 2 + 3 * q] = a0 + b1 * e1 + b2 * e2
+            out[i, 3 + 3 * q] = b1c * e1 + b2c * e2
+            out[i, 4 + 3 * q] = b1r * e1 + b2r * e2
+    return out
+
+
+@nb.njit(cache=True, inline="always")
 def _to_byte(x):
-    if x <= 0.0:
-        return 0
-    if x >= 1.0:
-        return 255
-    return int(x * 255.0 + 0.5)  # round half up; x >= 0 here
+    # clamp to [0, 1], then round(255 x), halves up; branch-free (and NaN -> 0)
+    return np.uint8(np.int32(min(max(x, 0.0), 1.0) * 255.0 + 0.5))
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy")
-def shade_colors(
-    tri_buf, weights, extent, tris, inv_w, persp, mode,
-    tri_color, vcol_front, vcol_back, tri_front, background,
-):  # fmt: skip
+def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
     """Resolve the G-buffer into an (H, W, 3) uint8 image from precomputed colours.
 
     mode FLAT reads ``tri_color`` (t, 3), one colour per triangle; GOURAUD
-    interpolates ``vcol_front`` / ``vcol_back`` (k, 3) by the triangle's
-    facing. (Phong lights every pixel: see :mod:`viewer.render.phong`.)
-    ``weights`` and ``extent`` are the G-buffer's ``planes`` and covered column
-    range per row.
+    interpolates the vertex colours with ``colors``, the (t, 14) planes of
+    ``color_planes``. (Phong lights every pixel: see :mod:`viewer.render.phong`.)
+    ``extent`` is the G-buffer's covered column range per row.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
+    # flat: each triangle's colour as bytes, once, not once per pixel
+    n_flat = tri_color.shape[0] if mode == FLAT else 0
+    flat = np.empty((n_flat, 3), np.uint8)
+    for t in nb.prange(n_flat):
+        for k in range(3):
+            flat[t, k] = _to_byte(tri_color[t, k])
     for r in nb.prange(h):
         lo, hi = extent[r, 0], extent[r, 1]
         if hi < lo:
@@ -173,20 +217,15 @@ def shade_colors(
                     img[r, c, k] = background[k]
             elif mode == FLAT:
                 for k in range(3):
-                    img[r, c, k] = _to_byte(tri_color[t, k])
+                    img[r, c, k] = flat[t, k]
             else:
-                i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
-                l1, l2 = weights_at(weights, t, r, c)
-                l0 = 1.0 - l1 - l2
-                if persp:
-                    l0 *= inv_w[i0]
-                    l1 *= inv_w[i1]
-                    l2 *= inv_w[i2]
-                    s = l0 + l1 + l2
-                    l0, l1, l2 = l0 / s, l1 / s, l2 / s
-                vc = vcol_front if tri_front[t] else vcol_back
+                dc = c - colors[t, 0]
+                dr = r - colors[t, 1]
+                inv = 1.0 / (colors[t, 11] + colors[t, 12] * dc + colors[t, 13] * dr)
                 for k in range(3):
-                    img[r, c, k] = _to_byte(l0 * vc[i0, k] + l1 * vc[i1, k] + l2 * vc[i2, k])
+                    j = 2 + 3 * k
+                    x = (colors[t, j] + colors[t, j + 1] * dc + colors[t, j + 2] * dr) * inv
+                    img[r, c, k] = _to_byte(x)
     return img
 
 
