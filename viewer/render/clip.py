@@ -78,46 +78,54 @@ def _plane_distance(p: int, x: float, y: float, z: float, w: float, g: float) ->
 
 
 @nb.njit(cache=True, parallel=True)
+def _outcodes(clip, g):
+    """Per vertex, which planes it is outside: bits 0-5 for culling (x <= w, -x <= w,
+    y <= w, -y <= w, near, far; NaN counts as outside), bits 8-13 for clipping (the
+    near, far and guard planes of ``_plane_distance``, strictly outside)."""
+    k = clip.shape[0]
+    out = np.empty(k, np.int32)
+    for i in nb.prange(k):
+        x, y, z, w = clip[i, 0], clip[i, 1], clip[i, 2], clip[i, 3]
+        code = 0
+        for p in range(6):
+            if p == 0:
+                d = w - x
+            elif p == 1:
+                d = w + x
+            elif p == 2:
+                d = w - y
+            elif p == 3:
+                d = w + y
+            elif p == 4:
+                d = z + w
+            else:
+                d = w - z
+            if not (d >= 0.0):
+                code |= 1 << p
+            if _plane_distance(p, x, y, z, w, g) < 0.0:
+                code |= 1 << (8 + p)
+        out[i] = code
+    return out
+
+
+@nb.njit(cache=True, parallel=True)
 def _classify(clip, triangles, keep, g):
-    """0: drop (outside a frustum plane or not kept), 1: inside, 2: must be clipped."""
+    """0: drop (outside a frustum plane or not kept), 1: inside, 2: must be clipped.
+
+    Cohen-Sutherland outcodes: a triangle is culled when its three vertices are
+    outside one frustum plane (the AND of their codes), and clipped when any is
+    outside a clipping plane (the OR).
+    """
+    codes = _outcodes(clip, g)
     m = triangles.shape[0]
     out = np.zeros(m, np.int8)
     for t in nb.prange(m):
         if not keep[t]:
             continue
-        outside_all = False
-        # frustum planes, for culling only: x <= w, -x <= w, y <= w, -y <= w, near, far
-        for p in range(6):
-            n_out = 0
-            for c in range(3):
-                v = triangles[t, c]
-                x, y, z, w = clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3]
-                if p == 0:
-                    d = w - x
-                elif p == 1:
-                    d = w + x
-                elif p == 2:
-                    d = w - y
-                elif p == 3:
-                    d = w + y
-                elif p == 4:
-                    d = z + w
-                else:
-                    d = w - z
-                if not (d >= 0.0):  # NaN counts as outside
-                    n_out += 1
-            if n_out == 3:
-                outside_all = True
-                break
-        if outside_all:
+        a, b, c = codes[triangles[t, 0]], codes[triangles[t, 1]], codes[triangles[t, 2]]
+        if a & b & c & 0x3F:
             continue
-        straddle = False
-        for p in range(6):
-            for c in range(3):
-                v = triangles[t, c]
-                if _plane_distance(p, clip[v, 0], clip[v, 1], clip[v, 2], clip[v, 3], g) < 0.0:
-                    straddle = True
-        out[t] = 2 if straddle else 1
+        out[t] = 2 if (a | b | c) >> 8 else 1
     return out
 
 
