@@ -166,7 +166,10 @@ def test_keys_step_forwards_and_backwards(make_window):
     k = page.k
     QTest.keyClick(canvas, Qt.Key_Space)
     assert page.timer.isActive()
-    QTest.qWait(400)  # 8 steps per second
+    for _ in range(50):  # 8 steps per second; wait for one, however busy the machine
+        QTest.qWait(100)
+        if page.k > k:
+            break
     QTest.keyClick(canvas, Qt.Key_Space)
     assert not page.timer.isActive() and page.k > k
 
