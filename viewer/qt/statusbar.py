@@ -52,9 +52,11 @@ def counts_text(stats: dict) -> str:
     if not stats:
         return ""
     culled = stats.get("triangles_culled_backface", 0) + stats.get("triangles_culled_frustum", 0)
+    hidden = stats.get("triangles_culled_hidden", 0)
+    skipped = f" · {hidden:,} hidden (inside the solid)" if hidden else ""
     return (
         f"{stats.get('triangles', 0):,} tris · {stats.get('triangles_visible', 0):,} visible"
-        f" · {culled:,} culled · {stats.get('covered_pixels', 0):,} px"
+        f" · {culled:,} culled{skipped} · {stats.get('covered_pixels', 0):,} px"
     )
 
 
