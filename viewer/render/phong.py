@@ -88,13 +88,31 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
     return out
 
 
+def pixel_rays(p00: float, p11: float, unit: float, inv_w_top: float, width: int, height: int):
+    """(5,) float32 for ``shade_phong``: how a pixel's view position follows from its ray.
+
+    With the symmetric perspective of ``projection_matrix``, the point seen at
+    NDC (x, y) with clip w is P = w (x / p00, y / p11, -1). The kernel's P is
+    in units of ``unit`` and its interpolated 1/w in units of ``inv_w_top``, so
+    P / w = (x kx, y ky, kz) with k = 1 / (p unit inv_w_top): nine fewer loads
+    per pixel than interpolating P. The last two entries map a pixel centre to
+    NDC: x = (c + 0.5) 2 / W - 1 and y = 1 - (r + 0.5) 2 / H.
+    """
+    s = unit * inv_w_top
+    return np.array(
+        [1.0 / (p00 * s), 1.0 / (p11 * s), -1.0 / s, 2.0 / width, 2.0 / height], np.float32
+    )
+
+
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
-def _gather_row(r, lo, hi, tri_buf, planes, renorm, background, img, col,
+def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
                 px, py, pz, nx, ny, nz, den):  # fmt: skip
     # pass 1 (scalar: it reads each pixel's triangle row): the interpolated P/w, N/w
     # and 1/w, packed densely; the background is written here
     cnt = 0
     fr = np.float32(r)
+    use_ray = ray[0] != 0.0
+    ray_y = (np.float32(1.0) - (fr + np.float32(0.5)) * ray[4]) * ray[1]
     for c in range(lo, hi + 1):
         t = tri_buf[r, c]
         if t < 0:
@@ -105,9 +123,14 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, background, img, col,
         dc = np.float32(c) - planes[t, 0]
         dr = fr - planes[t, 1]
         col[cnt] = c
-        px[cnt] = planes[t, 2] + dc * planes[t, 3] + dr * planes[t, 4]
-        py[cnt] = planes[t, 5] + dc * planes[t, 6] + dr * planes[t, 7]
-        pz[cnt] = planes[t, 8] + dc * planes[t, 9] + dr * planes[t, 10]
+        if use_ray:  # P/w is the pixel's ray: P = w (ndc x / p00, ndc y / p11, -1)
+            px[cnt] = ((np.float32(c) + np.float32(0.5)) * ray[3] - np.float32(1.0)) * ray[0]
+            py[cnt] = ray_y
+            pz[cnt] = ray[2]
+        else:
+            px[cnt] = planes[t, 2] + dc * planes[t, 3] + dr * planes[t, 4]
+            py[cnt] = planes[t, 5] + dc * planes[t, 6] + dr * planes[t, 7]
+            pz[cnt] = planes[t, 8] + dc * planes[t, 9] + dr * planes[t, 10]
         nx[cnt] = planes[t, 11] + dc * planes[t, 12] + dr * planes[t, 13]
         ny[cnt] = planes[t, 14] + dc * planes[t, 15] + dr * planes[t, 16]
         nz[cnt] = planes[t, 17] + dc * planes[t, 18] + dr * planes[t, 19]
@@ -220,12 +243,14 @@ def _byte(x):
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
-def shade_phong(tri_buf, extent, planes, renorm, lk, lv, lc, mat, n_int,
+def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
                 blinn, background):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
 
-    planes: the (t, 21) float32 table of ``triangle_planes``; extent: the
+    planes: the (t, 23) float32 table of ``triangle_planes``; extent: the
     G-buffer's (H, 2) covered column range per row (the rest is background).
+    ray: (5,) float32 ``pixel_rays`` in perspective-correct perspective, where a
+    pixel's view position follows from its ray and its 1/w alone; zeros otherwise.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
@@ -247,7 +272,7 @@ def shade_phong(tri_buf, extent, planes, renorm, lk, lv, lc, mat, n_int,
                 lo, hi = w, w - 1
             fill_background(img, r, 0, lo, background)
             fill_background(img, r, hi + 1, w, background)
-            cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, background, img, col,
+            cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
                               px, py, pz, nx, ny, nz, s)  # fmt: skip
             spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,
                                      bits, blinn, vx, vy, vz, lx, ly, lz, ndl, s, pw, base,

@@ -34,7 +34,7 @@ from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend, min_near_distance
 from .illumination import POINT, ViewLights, view_lights
 from .memory import keep_freed_buffers
-from .phong import shade_phong, triangle_planes
+from .phong import pixel_rays, shade_phong, triangle_planes
 from .raster import GBuffer, marks, max_abs, max_abs_over, project, rasterize
 from .shading import (
     FLAT,
@@ -45,7 +45,7 @@ from .shading import (
     shade_colors,
     shade_points,
 )
-from .transform import normalize
+from .transform import normalize, projection_matrix
 from .vertex import face_data, transform_vertices
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
@@ -420,8 +420,14 @@ class Renderer:
             # point lights in the units of P32 (directional ones are unit vectors)
             point = (lights.kind == POINT)[:, None]
             lv = np.where(point, lights.vec / ras.unit, lights.vec)
+            ray = np.zeros(5, np.float32)
+            if persp and ras.inv_w_top > 0.0:
+                proj = projection_matrix(c.camera, r.size[0] / r.size[1])
+                ray = pixel_rays(proj[0, 0], proj[1, 1], ras.unit, ras.inv_w_top, *r.size)
+                if not np.isfinite(ray).all() or ray[0] == 0.0:
+                    ray = np.zeros(5, np.float32)  # out of float32's range: interpolate P
             img, n = shade_phong(
-                gb.tri, gb.extent, ras.planes(persp), r.renormalize, lights.kind, lv,
+                gb.tri, gb.extent, ras.planes(persp), r.renormalize, ray, lights.kind, lv,
                 *args[2:], bg,
             )  # fmt: skip
         else:
