@@ -45,7 +45,7 @@ from .shading import (
     shade_colors,
     shade_points,
 )
-from .transform import normalize, projection_matrix
+from .transform import normalize
 from .vertex import face_data, transform_vertices
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
@@ -103,6 +103,13 @@ def check_frame_memory(width: int, height: int) -> None:
 keep_freed_buffers()  # frame buffers are reused pages, not fresh ones (see memory.py)
 
 
+@functools.lru_cache(maxsize=8)
+def _background_bytes(background: tuple[float, float, float]) -> np.ndarray:
+    out = np.floor(np.clip(np.asarray(background), 0, 1) * 255 + 0.5).astype(np.uint8)
+    out.flags.writeable = False
+    return out
+
+
 def _readonly(*arrays: np.ndarray) -> None:
     for a in arrays:
         a.flags.writeable = False
@@ -118,6 +125,7 @@ class ViewGeometry:
     front: np.ndarray  # (m,) bool: faces the viewer
     parallel: bool
     triangles: np.ndarray  # (m, 3) int32, the normal mesh's
+    proj: np.ndarray  # (4, 4) float64 the projection matrix (view -> clip)
 
     @functools.cached_property
     def _face_data(self) -> tuple[np.ndarray, np.ndarray]:
@@ -294,12 +302,12 @@ class Renderer:
         c = self.scene.config
         nm = self.frame.normal_mesh
         w, h = c.render.size
-        P, N, clip, front = transform_vertices(
+        P, N, clip, front, proj = transform_vertices(
             nm.positions, nm.normals, nm.triangles, c.transform, c.camera, w / h,
             c.render.normal_matrix, c.render.renormalize,
         )  # fmt: skip
         parallel = c.camera.projection is Projection.PARALLEL
-        view = ViewGeometry(P, N, clip, front, parallel, nm.triangles)
+        view = ViewGeometry(P, N, clip, front, parallel, nm.triangles, proj)
         _readonly(view.P, view.N, view.clip, view.front)
         self.frame.view = view
 
@@ -413,7 +421,7 @@ class Renderer:
             mode = GOURAUD
         else:
             mode = PHONG
-        bg = np.floor(np.clip(np.asarray(r.background), 0, 1) * 255 + 0.5).astype(np.uint8)
+        bg = _background_bytes(tuple(r.background))
         gb = ras.gbuffer
         persp = r.perspective_correct and not v.parallel
         if mode == PHONG:
@@ -422,8 +430,7 @@ class Renderer:
             lv = np.where(point, lights.vec / ras.unit, lights.vec)
             ray = np.zeros(5, np.float32)
             if persp and ras.inv_w_top > 0.0:
-                proj = projection_matrix(c.camera, r.size[0] / r.size[1])
-                ray = pixel_rays(proj[0, 0], proj[1, 1], ras.unit, ras.inv_w_top, *r.size)
+                ray = pixel_rays(v.proj[0, 0], v.proj[1, 1], ras.unit, ras.inv_w_top, *r.size)
                 if not np.isfinite(ray).all() or ray[0] == 0.0:
                     ray = np.zeros(5, np.float32)  # out of float32's range: interpolate P
             img, n = shade_phong(

@@ -24,6 +24,7 @@ does not need: no diffuse work when kd = 0, no specular power when ks = 0.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numba as nb
@@ -230,11 +231,25 @@ def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
 
 
 def material_vector(material, terms_on=(True, True, True)) -> tuple[np.ndarray, int]:
-    """Pack the material for the kernels; ``n_int`` >= 0 when the exponent is whole."""
+    """Pack the material for the kernels; ``n_int`` >= 0 when the exponent is whole.
+
+    Cached per material (a read-only array): the shade stage asks on every frame.
+    """
+    try:
+        return _cached_material(material, tuple(terms_on))
+    except TypeError:  # a material built by hand with lists in it
+        return _material_vector(material, terms_on)
+
+
+def _material_vector(material, terms_on) -> tuple[np.ndarray, int]:
     ka = material.ambient if terms_on[0] else 0.0
     kd = material.diffuse if terms_on[1] else 0.0
     ks = material.specular if terms_on[2] else 0.0
     n = float(material.shininess)
     mat = np.array([*material.color, *material.specular_color, ka, kd, ks, n], dtype=np.float64)
     n_int = int(n) if n.is_integer() and n < 2**31 else -1
+    mat.flags.writeable = False
     return mat, n_int
+
+
+_cached_material = functools.lru_cache(maxsize=16)(_material_vector)

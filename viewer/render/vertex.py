@@ -134,7 +134,8 @@ def transform_vertices(
 ):
     """View positions, normals, clip coordinates (per vertex) and facing (per triangle).
 
-    Returns P (k, 3), N (k, 3), clip (k, 4) float64 and front (m,) bool. Face
+    Returns P (k, 3), N (k, 3), clip (k, 4) float64, front (m,) bool and the
+    (4, 4) projection matrix. Face
     normals and centroids, which only flat shading and the overlays read, are
     ``face_data(P, triangles)``.
     """
@@ -151,4 +152,4 @@ def transform_vertices(
     )  # fmt: skip
     parallel = camera.projection is Projection.PARALLEL
     front = _front(P, np.ascontiguousarray(triangles, dtype=np.int32), parallel)
-    return P, N, clip, front
+    return P, N, clip, front, proj
