@@ -42,7 +42,7 @@ PLANE_COLUMNS = 23
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy")
-def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N):
+def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N, positions):
     """(t, 23) float32: each triangle's attributes as planes over the screen.
 
     In perspective-correct mode the interpolated quantities are P/w, N/w and
@@ -56,10 +56,16 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
 
     P (k, 3), N (k, 3), inv_w (k,) are float64; P is scaled by ``p_scale``
     and 1/w divided by ``inv_w_top`` (then capped at 1), so that every
-    entry fits float32 whatever the scene's scale (see ``Raster``).
+    entry fits float32 whatever the scene's scale (see ``Raster``). Without
+    ``positions`` the P columns are left at zero (``shade_phong`` follows each
+    pixel's ray instead).
     """
     t = tris.shape[0]
-    out = np.empty((t, PLANE_COLUMNS), np.float32)
+    out = (
+        np.empty((t, PLANE_COLUMNS), np.float32)
+        if positions
+        else np.zeros((t, PLANE_COLUMNS), np.float32)
+    )
     for i in nb.prange(t):
         sign = 1.0 if front[i] else -1.0
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
@@ -70,7 +76,7 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
         b1, b1c, b1r = weights[i, 2], weights[i, 3], weights[i, 4]
         b2, b2c, b2r = weights[i, 5], weights[i, 6], weights[i, 7]
         out[i, 0], out[i, 1] = c0, r0
-        for q in range(7):
+        for q in range(0 if positions else 3, 7):
             if q < 3:
                 a0 = np.float32(P[v0, q] * p_scale) * w0
                 a1 = np.float32(P[v1, q] * p_scale) * w1

@@ -169,7 +169,7 @@ class Raster:
         # that is drawn it lies in (0, 1] and fits float32 at any scene scale, and a
         # vertex that is never drawn, (almost) in the eye plane, cannot overflow it
         self.inv_w_top = float(max_abs_over(self.inv_w, self.clipped.triangles))
-        self._planes: dict[bool, np.ndarray] = {}
+        self._planes: dict[tuple[bool, bool], np.ndarray] = {}
         self._points: dict[Any, tuple] = {}
 
     # What flat and Gouraud shading light depends on the G-buffer only, not on the
@@ -195,17 +195,19 @@ class Raster:
             self._points[facing] = (ids, self.P[ids], self.N[ids], np.full(ids.size, not facing))
         return self._points[facing]
 
-    def planes(self, perspective_correct: bool) -> np.ndarray:
+    def planes(self, perspective_correct: bool, positions: bool = True) -> np.ndarray:
         """The per-triangle interpolation table of the Phong kernel, built once per G-buffer.
 
-        Positions are in units of ``unit``, 1/w in units of ``inv_w_top``.
+        Positions are in units of ``unit``, 1/w in units of ``inv_w_top``;
+        ``positions=False`` leaves them out (the kernel follows the pixel rays).
         """
-        if perspective_correct not in self._planes:
-            self._planes[perspective_correct] = triangle_planes(
+        key = (perspective_correct, positions)
+        if key not in self._planes:
+            self._planes[key] = triangle_planes(
                 self.clipped.triangles, self.gbuffer.planes, self.inv_w, self.inv_w_top,
-                perspective_correct, self.front, self.P, 1.0 / self.unit, self.N,
+                perspective_correct, self.front, self.P, 1.0 / self.unit, self.N, positions,
             )  # fmt: skip
-        return self._planes[perspective_correct]
+        return self._planes[key]
 
 
 @dataclass
@@ -433,9 +435,9 @@ class Renderer:
                 ray = pixel_rays(v.proj[0, 0], v.proj[1, 1], ras.unit, ras.inv_w_top, *r.size)
                 if not np.isfinite(ray).all() or ray[0] == 0.0:
                     ray = np.zeros(5, np.float32)  # out of float32's range: interpolate P
+            planes = ras.planes(persp, positions=bool(ray[0] == 0.0))
             img, n = shade_phong(
-                gb.tri, gb.extent, ras.planes(persp), r.renormalize, ray, lights.kind, lv,
-                *args[2:], bg,
+                gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lv, *args[2:], bg,
             )  # fmt: skip
         else:
             colors = np.zeros((0, 14))
