@@ -26,6 +26,13 @@ def test_quick_benchmark_writes_json_plot_and_table(tmp_path, monkeypatch, capsy
         assert by[(model, "software", 24)] < by[(model, "software", 10)]
     # VTK's Phong error equals ours within a fraction of a level: same triangles, same rule
     assert abs(by[("phong", "vtk", 24)] - by[("phong", "software", 24)]) < 0.1
+    # the headline ratio, software and VTK frame for frame on one scene
+    (case,) = report["paired_phong_20k"].values()
+    assert case["triangles"] == 19880 and case["pairs"] == 41
+    for kind in ("full", "relight"):
+        r = case[kind]
+        assert r["software_ms"] > 0 and r["vtk_ms"] > 0
+        assert 0 < r["ratio_q1"] <= r["ratio"] <= r["ratio_q3"]
     assert plot.stat().st_size > 10_000
     out = capsys.readouterr().out
-    assert "renderer" in out and "machine:" in out
+    assert "renderer" in out and "machine:" in out and "paired, phong sphere 96x96" in out

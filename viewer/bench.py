@@ -13,7 +13,10 @@ viewport, the benchmark measures
 and the same scenes drawn by VTK (pyvista off screen, anti-aliasing off,
 render + read-back), whose Phong error is measured the same way. Times are
 medians over repeated runs with their spread (min and max); the machine is
-shared, so only ratios measured in the same run mean much.
+shared, so only ratios measured in the same run mean much. The headline
+ratios (Phong, ~20k triangles) are measured *paired*: each camera or light
+move drawn by both renderers back to back, the median of 41 per-frame
+ratios with its quartiles, so that both see the same machine.
 
 Output: a table on stdout, ``bench.json`` (with the machine described) and
 a log-log plot of time against error (``screenshots/cost_of_appearance.png``
@@ -170,6 +173,47 @@ def measure_vtk(source, resolution, size, repeats) -> Point:
         float(np.median(relight)), float(relight.min()), float(relight.max()),
         rmse, emax, cov,
     )  # fmt: skip
+
+
+def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 41) -> dict:
+    """Phong software against VTK, frame for frame, on one scene.
+
+    The sweep measures each renderer in its own stretch of time, and on a
+    shared machine the speed drifts by tens of percent from one second to
+    the next. Here each camera move (then each light move) is drawn by both
+    renderers back to back, so both see the same conditions; the ratio is
+    the median of the per-pair ratios, with its spread.
+    """
+    from .reference import reference_renderer
+
+    scene = bench_scene(source, resolution, size, "phong")
+    sw = Renderer(scene)
+    ref = reference_renderer(scene)
+    sw.render()
+    ref.render("phong")
+    cam, light = _camera_moves(scene), _light_moves(scene)
+    out = {"triangles": 0, "pairs": repeats}
+    for name, move in (("full", cam), ("relight", light)):
+        t_sw, t_vtk = np.empty(repeats), np.empty(repeats)
+        for i in range(repeats):
+            move()
+            t0 = time.perf_counter()
+            sw.render()
+            t1 = time.perf_counter()
+            ref.render("phong")
+            t2 = time.perf_counter()
+            t_sw[i], t_vtk[i] = (t1 - t0) * 1e3, (t2 - t1) * 1e3
+        ratio = t_sw / t_vtk
+        out[name] = {
+            "software_ms": float(np.median(t_sw)),
+            "vtk_ms": float(np.median(t_vtk)),
+            "ratio": float(np.median(ratio)),
+            "ratio_q1": float(np.percentile(ratio, 25)),
+            "ratio_q3": float(np.percentile(ratio, 75)),
+        }
+    out["triangles"] = sw.stats["triangles"]
+    ref.close()
+    return out
 
 
 # ------------------------------------------------------------------ extras
@@ -398,6 +442,13 @@ def main(argv: list[str] | None = None) -> int:
         "ratios_phong_20k": ratios(points),
         "cheapest_at_1_level": cheapest(points),
     }
+    if not args.no_vtk:
+        cases = [(src, size) for size in viewports for src in sources]
+        report["paired_phong_20k"] = {}
+        for i, (src, size) in enumerate(cases):
+            _progress(i, len(cases), f"paired with VTK: {src} {size[0]}x{size[1]}")
+            report["paired_phong_20k"][f"{src} {size[0]}x{size[1]}"] = paired(src, 142, size)
+        _progress(len(cases), len(cases), "done")
     if not args.no_extras:
         _progress(0, 2, "1M triangles at 1280x720")
         report["big_mesh"] = big_mesh_frame(resolution=300 if args.quick else 1000)
@@ -420,6 +471,15 @@ def main(argv: list[str] | None = None) -> int:
             f"phong {key}: full {r['software_full_ms']:.2f} ms = {r['full_ratio']:.2f}x VTK "
             f"({r['vtk_full_ms']:.2f} ms); relight {r['software_relight_ms']:.2f} ms = "
             f"{r['relight_ratio']:.2f}x"
+        )
+    for key, r in report.get("paired_phong_20k", {}).items():
+        f, rl = r["full"], r["relight"]
+        print(
+            f"paired, phong {key} ({r['triangles']} tris), {r['pairs']} frames each, median "
+            f"(quartiles): full {f['software_ms']:.2f} ms vs VTK {f['vtk_ms']:.2f} ms = "
+            f"{f['ratio']:.2f}x ({f['ratio_q1']:.2f}-{f['ratio_q3']:.2f}); relight "
+            f"{rl['software_ms']:.2f} ms = {rl['ratio']:.2f}x ({rl['ratio_q1']:.2f}-"
+            f"{rl['ratio_q3']:.2f})"
         )
     for key, c in report["cheapest_at_1_level"].items():
         print(
