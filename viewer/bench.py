@@ -375,6 +375,7 @@ def plot(points: list[Point], path: Path) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
     for ax, source in zip(axes, ("sphere", "torus"), strict=True):
         size = max((p.width, p.height) for p in points)
+        plotted = False
         for key, style in STYLES.items():
             sel = [
                 p for p in points
@@ -389,14 +390,16 @@ def plot(points: list[Point], path: Path) -> None:
                     style,
                     label=f"{key} (VTK phong)" if key == "vtk" else key,
                 )
+                plotted = True
         ax.axhline(1.0, color="grey", lw=0.8)
         ax.set_title(f"{source}, {size[0]}x{size[1]}: cost of appearance")
         ax.set_xlabel("full frame (ms, median)")
         # plain numbers at 1, 2, 5, 10, ... ms: the default labels every minor tick,
         # and on a short decade those labels run into each other
-        ax.xaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
-        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
-        ax.xaxis.set_minor_formatter(NullFormatter())
+        if plotted:  # an empty axis (a quick run has no torus) keeps its defaults
+            ax.xaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+            ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
+            ax.xaxis.set_minor_formatter(NullFormatter())
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("RMSE against the ideal surface (8-bit levels)")
     axes[0].legend()
