@@ -4,12 +4,12 @@ The straightforward loop (for each pixel: fetch the triangle, interpolate,
 light, write) is branchy scalar code. Here each band of rows runs three
 passes over flat float32 work arrays instead:
 
-1. **gather**: for every covered pixel of a row, interpolate the view
-   position P and the normal N with the G-buffer's weights from its
-   triangle's row of ``triangle_planes`` (built once per G-buffer, with the
-   normal already flipped on back faces for two-sided lighting),
-   renormalise N and pack the results densely (background pixels are
-   written directly and skipped);
+1. **gather**: for every covered pixel of a row, evaluate N/w and 1/w
+   (and P/w, unless the pixel's ray gives P) from its triangle's row of
+   ``triangle_planes``: planes over the screen, built once per G-buffer,
+   the normal already flipped on back faces for two-sided lighting; pack
+   them densely (background pixels are written directly and skipped), then
+   divide by 1/w and renormalise N in a SIMD loop;
 2. **light**: for each light, a branch-free loop over the packed pixels
    evaluates the contract's equation (``max`` and selects instead of
    ``if``); the specular power is built by repeated squaring with the

@@ -427,7 +427,7 @@ class Renderer:
         gb = ras.gbuffer
         persp = r.perspective_correct and not v.parallel
         if mode == PHONG:
-            # point lights in the units of P32 (directional ones are unit vectors)
+            # point lights in the kernel's units, ``ras.unit`` (directional: unit vectors)
             point = (lights.kind == POINT)[:, None]
             lv = np.where(point, lights.vec / ras.unit, lights.vec)
             ray = np.zeros(5, np.float32)

@@ -153,8 +153,9 @@ def _setup(X, Y, key, tris, width, height):
     """Per-triangle constants, one contiguous record each (see INT_FIELDS, FLOAT_FIELDS).
 
     Returns area (t,) int64, twice the snapped area in 1/256^2 pixel units (0: draws
-    nothing), and the integer and float records. Each triangle is oriented clockwise on
-    screen (y down) here; SWAPPED says its corners 1 and 2 were exchanged to do so.
+    nothing), the integer and float records, and the G-buffer's barycentric planes
+    (``GBuffer.planes``). Each triangle is oriented clockwise on screen (y down) here;
+    the planes are of its *own* corners 1 and 2 all the same.
     """
     t = tris.shape[0]
     area = np.zeros(t, np.int64)
