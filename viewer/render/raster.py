@@ -161,7 +161,7 @@ def _setup(X, Y, key, tris, width, height):
     area = np.zeros(t, np.int64)
     ints = np.empty((t, INT_FIELDS), np.int64)
     flts = np.empty((t, FLOAT_FIELDS), np.float64)
-    planes = np.zeros((t, 8), np.float64)
+    planes = np.empty((t, 8), np.float64)  # rows of triangles that draw nothing: zeros
     for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
@@ -170,6 +170,7 @@ def _setup(X, Y, key, tris, width, height):
             v1, v2 = v2, v1
             a2 = -a2
         if a2 == 0:
+            planes[i, :] = 0.0
             continue  # degenerate after snapping: covers no pixel centre
         xmin = min(X[v0], min(X[v1], X[v2]))
         xmax = max(X[v0], max(X[v1], X[v2]))
@@ -181,6 +182,7 @@ def _setup(X, Y, key, tris, width, height):
         r0 = max(_ceil_div(ymin - HALF, SUBPIXEL), 0)
         r1 = min((ymax - HALF) // SUBPIXEL, height - 1)
         if c0 > c1 or r0 > r1:
+            planes[i, :] = 0.0
             continue
         area[i] = a2
         rec = ints[i]
