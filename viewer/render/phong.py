@@ -28,7 +28,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .shading import fill_background, relative_inv_w
+from .shading import relative_inv_w, row_span, write_plane
 
 BAND = 8  # rows per task: the work arrays are allocated once per band
 _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN / inf"
@@ -72,10 +72,7 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
         w0 = relative_inv_w(inv_w[v0], inv_w_top, persp)
         w1 = relative_inv_w(inv_w[v1], inv_w_top, persp)
         w2 = relative_inv_w(inv_w[v2], inv_w_top, persp)
-        c0, r0 = weights[i, 0], weights[i, 1]
-        b1, b1c, b1r = weights[i, 2], weights[i, 3], weights[i, 4]
-        b2, b2c, b2r = weights[i, 5], weights[i, 6], weights[i, 7]
-        out[i, 0], out[i, 1] = c0, r0
+        out[i, 0], out[i, 1] = weights[i, 0], weights[i, 1]
         for q in range(0 if positions else 3, 7):
             if q < 3:
                 a0 = np.float32(P[v0, q] * p_scale) * w0
@@ -87,10 +84,7 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
                 a2 = np.float32(sign * N[v2, q - 3]) * w2
             else:
                 a0, a1, a2 = w0, w1, w2
-            e1, e2 = float(a1) - float(a0), float(a2) - float(a0)
-            out[i, 2 + 3 * q] = a0 + b1 * e1 + b2 * e2
-            out[i, 3 + 3 * q] = b1c * e1 + b2c * e2
-            out[i, 4 + 3 * q] = b1r * e1 + b2r * e2
+            write_plane(out, i, 2 + 3 * q, weights, a0, a1, a2)
     return out
 
 
@@ -273,11 +267,7 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
         ndl, s, pw, base = work[12], work[13], work[14], work[15]
         ar, ag, ab = work[16], work[17], work[18]
         for r in range(band * BAND, min(band * BAND + BAND, h)):
-            lo, hi = extent[r, 0], extent[r, 1]
-            if hi < lo:
-                lo, hi = w, w - 1
-            fill_background(img, r, 0, lo, background)
-            fill_background(img, r, hi + 1, w, background)
+            lo, hi = row_span(img, r, extent, background)
             cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
                               px, py, pz, nx, ny, nz, s)  # fmt: skip
             spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,

@@ -33,6 +33,7 @@ from ..scene.schema import Illumination, Projection, SceneError, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend, min_near_distance
 from .illumination import POINT, ViewLights, view_lights
+from .memo import by_value
 from .memory import keep_freed_buffers
 from .phong import pixel_rays, shade_phong, triangle_planes
 from .raster import GBuffer, marks, max_abs, max_abs_over, project, rasterize
@@ -103,7 +104,7 @@ def check_frame_memory(width: int, height: int) -> None:
 keep_freed_buffers()  # frame buffers are reused pages, not fresh ones (see memory.py)
 
 
-@functools.lru_cache(maxsize=8)
+@by_value()
 def _background_bytes(background: tuple[float, float, float]) -> np.ndarray:
     out = np.floor(np.clip(np.asarray(background), 0, 1) * 255 + 0.5).astype(np.uint8)
     out.flags.writeable = False
@@ -156,6 +157,11 @@ class Raster:
     gbuffer: GBuffer
     visible: np.ndarray  # (t,) bool: covers at least one pixel
     screen: np.ndarray  # (v, 2) float64 screen x, y (pixels, y down), before snapping
+    # 1/w only weighs one triangle's corners against each other (the weights are
+    # renormalised), so any common factor will do: in units of the largest 1/w that
+    # is drawn it lies in (0, 1] and fits float32 at any scene scale, and a vertex
+    # that is never drawn, (almost) in the eye plane, cannot overflow it
+    inv_w_top: float  # max |1/w| over the corners of the drawn triangles (0: none)
 
     def __post_init__(self) -> None:
         # the per-pixel Phong kernel computes in float32, as a GPU does. It squares
@@ -164,11 +170,6 @@ class Raster:
         # all within [-1, 1]. V and L are directions, so nothing else changes.
         self.extent = float(max_abs(self.P))  # L-inf norm, view space
         self.unit = self.extent if 0.0 < self.extent < np.inf else 1.0
-        # 1/w only weighs one triangle's corners against each other (the weights are
-        # renormalised), so any common factor will do: in units of the largest 1/w
-        # that is drawn it lies in (0, 1] and fits float32 at any scene scale, and a
-        # vertex that is never drawn, (almost) in the eye plane, cannot overflow it
-        self.inv_w_top = float(max_abs_over(self.inv_w, self.clipped.triangles))
         self._planes: dict[tuple[bool, bool], np.ndarray] = {}
         self._points: dict[Any, tuple] = {}
 
@@ -336,12 +337,13 @@ class Renderer:
         # the G-buffer keeps depth in float32: in units of the largest drawn key it lies
         # in [-1, 1] at any scene scale (1/w of a scene 1e-40 across, or the view z of
         # one 1e40 wide, leaves float32's range and ties every pixel)
+        inv_w_top = float(max_abs_over(inv_w, cl.triangles))
         key = P[:, 2] if v.parallel else inv_w
-        top = float(max_abs_over(key, cl.triangles))
+        top = float(max_abs_over(key, cl.triangles)) if v.parallel else inv_w_top
         if top > 0.0:
             key = key / top
         gb = rasterize(screen, key, cl.triangles, w, h, self.count_writes)
-        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, gb.visible, screen)
+        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, gb.visible, screen, inv_w_top)
         self.frame.raster = ras
 
     def hidden_side(self) -> bool | None:

@@ -24,11 +24,12 @@ does not need: no diffuse work when kd = 0, no specular power when ks = 0.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numba as nb
 import numpy as np
+
+from .memo import by_value
 
 FLAT, GOURAUD, PHONG = 0, 1, 2
 
@@ -147,6 +148,34 @@ def relative_inv_w(iw, top, persp):
     return np.float32(0.0)
 
 
+@nb.njit(cache=True, inline="always")
+def write_plane(out, i, col, weights, a0, a1, a2):
+    """out[i, col:col + 3] = the plane over the screen of a quantity whose values at
+    triangle i's corners 0, 1 and 2 are a0, a1 and a2.
+
+    The quantity is a0 + b1 (a1 - a0) + b2 (a2 - a0), and the weights b1, b2 are
+    planes themselves (``weights``: the G-buffer's ``planes``), so it is one: its
+    value at the centre of pixel (c0, r0) and its steps per column and per row.
+    """
+    e1, e2 = float(a1) - float(a0), float(a2) - float(a0)
+    out[i, col] = a0 + weights[i, 2] * e1 + weights[i, 5] * e2
+    out[i, col + 1] = weights[i, 3] * e1 + weights[i, 6] * e2
+    out[i, col + 2] = weights[i, 4] * e1 + weights[i, 7] * e2
+
+
+@nb.njit(cache=True, inline="always")
+def row_span(img, r, extent, background):
+    """Row r's covered columns (lo, hi) from the G-buffer's ``extent``, with the
+    background written outside them (lo > hi: the row is all background)."""
+    w = img.shape[1]
+    lo, hi = extent[r, 0], extent[r, 1]
+    if hi < lo:
+        lo, hi = w, w - 1
+    fill_background(img, r, 0, lo, background)
+    fill_background(img, r, hi + 1, w, background)
+    return lo, hi
+
+
 @nb.njit(cache=True, parallel=True)
 def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol_back):
     """(t, 14) float64: each triangle's Gouraud colour as planes over the screen.
@@ -160,10 +189,7 @@ def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol
     t = tris.shape[0]
     out = np.empty((t, 14))
     for i in nb.prange(t):
-        c0, r0 = weights[i, 0], weights[i, 1]
-        b1, b1c, b1r = weights[i, 2], weights[i, 3], weights[i, 4]
-        b2, b2c, b2r = weights[i, 5], weights[i, 6], weights[i, 7]
-        out[i, 0], out[i, 1] = c0, r0
+        out[i, 0], out[i, 1] = weights[i, 0], weights[i, 1]
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         w0 = float(relative_inv_w(inv_w[v0], inv_w_top, persp))
         w1 = float(relative_inv_w(inv_w[v1], inv_w_top, persp))
@@ -175,10 +201,7 @@ def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol
                 a0, a1, a2 = vcol_front[v0, q] * w0, vcol_front[v1, q] * w1, vcol_front[v2, q] * w2
             else:
                 a0, a1, a2 = vcol_back[v0, q] * w0, vcol_back[v1, q] * w1, vcol_back[v2, q] * w2
-            e1, e2 = a1 - a0, a2 - a0
-            out[i, 2 + 3 * q] = a0 + b1 * e1 + b2 * e2
-            out[i, 3 + 3 * q] = b1c * e1 + b2c * e2
-            out[i, 4 + 3 * q] = b1r * e1 + b2r * e2
+            write_plane(out, i, 2 + 3 * q, weights, a0, a1, a2)
     return out
 
 
@@ -206,11 +229,7 @@ def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
         for k in range(3):
             flat[t, k] = _to_byte(tri_color[t, k])
     for r in nb.prange(h):
-        lo, hi = extent[r, 0], extent[r, 1]
-        if hi < lo:
-            lo, hi = w, w - 1
-        fill_background(img, r, 0, lo, background)
-        fill_background(img, r, hi + 1, w, background)
+        lo, hi = row_span(img, r, extent, background)
         for c in range(lo, hi + 1):
             t = tri_buf[r, c]
             if t < 0:
@@ -230,18 +249,12 @@ def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
     return img
 
 
+@by_value()
 def material_vector(material, terms_on=(True, True, True)) -> tuple[np.ndarray, int]:
     """Pack the material for the kernels; ``n_int`` >= 0 when the exponent is whole.
 
     Cached per material (a read-only array): the shade stage asks on every frame.
     """
-    try:
-        return _cached_material(material, tuple(terms_on))
-    except TypeError:  # a material built by hand with lists in it
-        return _material_vector(material, terms_on)
-
-
-def _material_vector(material, terms_on) -> tuple[np.ndarray, int]:
     ka = material.ambient if terms_on[0] else 0.0
     kd = material.diffuse if terms_on[1] else 0.0
     ks = material.specular if terms_on[2] else 0.0
@@ -250,6 +263,3 @@ def _material_vector(material, terms_on) -> tuple[np.ndarray, int]:
     n_int = int(n) if n.is_integer() and n < 2**31 else -1
     mat.flags.writeable = False
     return mat, n_int
-
-
-_cached_material = functools.lru_cache(maxsize=16)(_material_vector)

@@ -16,11 +16,10 @@ Screen y points down so that image row 0 is the top, as in ``screenshot()``.
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
+from .memo import by_value
 
 
 def _rotation(axis: int, degrees: float) -> np.ndarray:
@@ -41,6 +40,7 @@ def model_matrix(t: TransformConfig) -> np.ndarray:
     return m
 
 
+@by_value()
 def camera_basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     """(3, 3) rotation whose rows are the view axes (right, up, back) in world, and the eye.
 
@@ -48,13 +48,6 @@ def camera_basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     VTK's ``vtkCamera`` does. Cached per camera (the transform and shade stages
     and the analysis tools all ask for it), so both arrays are read-only.
     """
-    try:
-        return _cached_basis(cam)
-    except TypeError:  # a camera built by hand with lists in it: not hashable
-        return _basis(cam)
-
-
-def _basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     eye = np.asarray(cam.position, dtype=np.float64)
     forward = np.asarray(cam.focal_point, dtype=np.float64) - eye
     forward /= np.linalg.norm(forward)
@@ -65,9 +58,6 @@ def _basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     rot.flags.writeable = False
     eye.flags.writeable = False
     return rot, eye
-
-
-_cached_basis = functools.lru_cache(maxsize=16)(_basis)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -14,13 +14,13 @@ faces the viewer when the eye lies on the positive side of its plane.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numba as nb
 import numpy as np
 
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
+from .memo import by_value
 from .transform import camera_basis, model_matrix, normal_matrix, projection_matrix
 
 
@@ -101,25 +101,15 @@ def _front(P, tris, parallel):
     return front
 
 
-def _model_and_normal(transform: TransformConfig, mode: NormalMatrix):
-    m = model_matrix(transform)
-    g = normal_matrix(m[:3, :3], mode)
-    out = (m[:3, :3].copy(), m[:3, 3].copy(), g)
-    for a in out:
-        a.flags.writeable = False
-    return out
-
-
-_cached_model_and_normal = functools.lru_cache(maxsize=16)(_model_and_normal)
-
-
+@by_value()
 def _object_matrices(transform: TransformConfig, mode: NormalMatrix):
     """The model's linear part, its translation and the normal matrix (cached: an orbit
     changes the camera only, and the inverse is not free)."""
-    try:
-        return _cached_model_and_normal(transform, mode)
-    except TypeError:  # a transform built by hand with lists in it
-        return _model_and_normal(transform, mode)
+    m = model_matrix(transform)
+    out = (m[:3, :3].copy(), m[:3, 3].copy(), normal_matrix(m[:3, :3], mode))
+    for a in out:
+        a.flags.writeable = False
+    return out
 
 
 def transform_vertices(
@@ -135,9 +125,8 @@ def transform_vertices(
     """View positions, normals, clip coordinates (per vertex) and facing (per triangle).
 
     Returns P (k, 3), N (k, 3), clip (k, 4) float64, front (m,) bool and the
-    (4, 4) projection matrix. Face
-    normals and centroids, which only flat shading and the overlays read, are
-    ``face_data(P, triangles)``.
+    (4, 4) projection matrix. Face normals and centroids, which only flat
+    shading and the overlays read, are ``face_data(P, triangles)``.
     """
     linear, translate, g = _object_matrices(transform, mode)
     rot, eye = camera_basis(camera)

@@ -1,0 +1,35 @@
+"""``by_value``: memoise a function of frozen configuration values.
+
+The shade and transform stages ask for the same small derived arrays
+(camera basis, model and normal matrices, the packed material) on every
+frame. The schema's configs are frozen dataclasses of tuples, so they are
+hashable and can key a cache; one built by hand with lists in it is not,
+and is then simply computed afresh. Cached arrays are shared, so the
+wrapped function must return read-only ones.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import TypeVar
+
+T = TypeVar("T")
+
+
+def by_value(maxsize: int = 16) -> Callable[[Callable[..., T]], Callable[..., T]]:
+    """Decorator: an LRU cache keyed on the arguments, skipped when they are unhashable."""
+
+    def wrap(fn: Callable[..., T]) -> Callable[..., T]:
+        cached = functools.lru_cache(maxsize=maxsize)(fn)
+
+        @functools.wraps(fn)
+        def call(*args, **kwargs):
+            try:
+                return cached(*args, **kwargs)
+            except TypeError:  # an argument built by hand with lists in it
+                return fn(*args, **kwargs)
+
+        return call
+
+    return wrap
