@@ -53,7 +53,7 @@ def counts_text(stats: dict) -> str:
         return ""
     culled = stats.get("triangles_culled_backface", 0) + stats.get("triangles_culled_frustum", 0)
     hidden = stats.get("triangles_culled_hidden", 0)
-    skipped = f" · {hidden:,} hidden (inside the solid)" if hidden else ""
+    skipped = f" · {hidden:,} hidden" if hidden else ""
     return (
         f"{stats.get('triangles', 0):,} tris · {stats.get('triangles_visible', 0):,} visible"
         f" · {culled:,} culled{skipped} · {stats.get('covered_pixels', 0):,} px"
@@ -72,6 +72,12 @@ class StatusPanel:
             "grey and struck through = skipped because its inputs had not changed"
         )
         self.counts = QLabel("")
+        self.counts.setToolTip(
+            "Triangles in the mesh; visible: won at least one pixel; culled: back faces "
+            "(when culling is on) and triangles outside the view; hidden: the inside of a "
+            "closed solid seen from outside, never rasterized because its own front faces "
+            "cover it"
+        )
         self.reference = QLabel("")
         self.fps = QLabel("idle")
         self.fps.setMinimumWidth(90)
