@@ -36,7 +36,8 @@ def assert_same_picture(a, img_a, b, img_b):
         edge = mask_b & ~ndimage.binary_erosion(mask_b, iterations=2)
         assert not (differ & ~edge).any()
         tri_b = b.frame.raster.gbuffer.tri[differ]
-        hidden = b.hidden_side()
+        hidden = a.hidden_side()  # the side a skipped (b skips none)
+        assert hidden is not None
         assert (b.frame.raster.front[tri_b] == hidden).all()
 
 

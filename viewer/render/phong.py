@@ -37,13 +37,15 @@ _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN /
 # per-triangle interpolation table: the triangle's pixel origin (c0, r0), then for each of
 # the 7 quantities q (P x, y, z and N x, y, z divided by w, then 1/w itself) three float32s,
 # q at the centre of pixel (c0, r0) and its steps per column and per row, so that
-# q(r, c) = q0 + (c - c0) qc + (r - r0) qr at any pixel of the triangle
+# q(r, c) = q0 + (c - c0) qc + (r - r0) qr at any pixel of the triangle. A table without
+# positions (the kernel follows the pixel rays) leaves out P: N starts at column 2.
 PLANE_COLUMNS = 23
+PLANE_COLUMNS_NO_P = 14
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy")
 def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N, positions):
-    """(t, 23) float32: each triangle's attributes as planes over the screen.
+    """(t, 23) float32 ((t, 14) without positions): each triangle's attributes as planes.
 
     In perspective-correct mode the interpolated quantities are P/w, N/w and
     1/w, which are affine in screen space; P and N at a pixel are the ratios.
@@ -57,15 +59,12 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
     P (k, 3), N (k, 3), inv_w (k,) are float64; P is scaled by ``p_scale``
     and 1/w divided by ``inv_w_top`` (then capped at 1), so that every
     entry fits float32 whatever the scene's scale (see ``Raster``). Without
-    ``positions`` the P columns are left at zero (``shade_phong`` follows each
-    pixel's ray instead).
+    ``positions`` the table has no P columns, (t, 14) (``shade_phong``
+    follows each pixel's ray instead).
     """
     t = tris.shape[0]
-    out = (
-        np.empty((t, PLANE_COLUMNS), np.float32)
-        if positions
-        else np.zeros((t, PLANE_COLUMNS), np.float32)
-    )
+    out = np.empty((t, PLANE_COLUMNS if positions else PLANE_COLUMNS_NO_P), np.float32)
+    n0 = 11 if positions else 2  # N's first column
     for i in nb.prange(t):
         sign = 1.0 if front[i] else -1.0
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
@@ -73,18 +72,18 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
         w1 = relative_inv_w(inv_w[v1], inv_w_top, persp)
         w2 = relative_inv_w(inv_w[v2], inv_w_top, persp)
         out[i, 0], out[i, 1] = weights[i, 0], weights[i, 1]
-        for q in range(0 if positions else 3, 7):
-            if q < 3:
+        if positions:
+            for q in range(3):
                 a0 = np.float32(P[v0, q] * p_scale) * w0
                 a1 = np.float32(P[v1, q] * p_scale) * w1
                 a2 = np.float32(P[v2, q] * p_scale) * w2
-            elif q < 6:
-                a0 = np.float32(sign * N[v0, q - 3]) * w0
-                a1 = np.float32(sign * N[v1, q - 3]) * w1
-                a2 = np.float32(sign * N[v2, q - 3]) * w2
-            else:
-                a0, a1, a2 = w0, w1, w2
-            write_plane(out, i, 2 + 3 * q, weights, a0, a1, a2)
+                write_plane(out, i, 2 + 3 * q, weights, a0, a1, a2)
+        for q in range(3):
+            a0 = np.float32(sign * N[v0, q]) * w0
+            a1 = np.float32(sign * N[v1, q]) * w1
+            a2 = np.float32(sign * N[v2, q]) * w2
+            write_plane(out, i, n0 + 3 * q, weights, a0, a1, a2)
+        write_plane(out, i, n0 + 9, weights, w0, w1, w2)
     return out
 
 
@@ -112,6 +111,7 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
     cnt = 0
     fr = np.float32(r)
     use_ray = ray[0] != 0.0
+    n0 = 2 if use_ray else 11  # N's first column: the table has no P columns with rays
     ray_y = (np.float32(1.0) - (fr + np.float32(0.5)) * ray[4]) * ray[1]
     for c in range(lo, hi + 1):
         t = tri_buf[r, c]
@@ -131,10 +131,10 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
             px[cnt] = planes[t, 2] + dc * planes[t, 3] + dr * planes[t, 4]
             py[cnt] = planes[t, 5] + dc * planes[t, 6] + dr * planes[t, 7]
             pz[cnt] = planes[t, 8] + dc * planes[t, 9] + dr * planes[t, 10]
-        nx[cnt] = planes[t, 11] + dc * planes[t, 12] + dr * planes[t, 13]
-        ny[cnt] = planes[t, 14] + dc * planes[t, 15] + dr * planes[t, 16]
-        nz[cnt] = planes[t, 17] + dc * planes[t, 18] + dr * planes[t, 19]
-        den[cnt] = planes[t, 20] + dc * planes[t, 21] + dr * planes[t, 22]
+        nx[cnt] = planes[t, n0] + dc * planes[t, n0 + 1] + dr * planes[t, n0 + 2]
+        ny[cnt] = planes[t, n0 + 3] + dc * planes[t, n0 + 4] + dr * planes[t, n0 + 5]
+        nz[cnt] = planes[t, n0 + 6] + dc * planes[t, n0 + 7] + dr * planes[t, n0 + 8]
+        den[cnt] = planes[t, n0 + 9] + dc * planes[t, n0 + 10] + dr * planes[t, n0 + 11]
         cnt += 1
     # pass 2 (SIMD): divide by the interpolated 1/w (1 in screen-space mode), renormalise
     one, zero = np.float32(1.0), np.float32(0.0)
@@ -161,7 +161,7 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
 
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
-               vx, vy, vz, lx, ly, lz, ndl, s, pw, base, ar, ag, ab):  # fmt: skip
+               vx, vy, vz, s, pw, ar, ag, ab):  # fmt: skip
     """Accumulate I for ``cnt`` packed pixels; returns the specular evaluations."""
     f32 = np.float32
     cr, cg, cb = f32(mat[0]), f32(mat[1]), f32(mat[2])
@@ -176,51 +176,46 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
     n_spec = 0
     for j in range(lk.shape[0]):
         ir, ig, ib = f32(lc[j, 0]), f32(lc[j, 1]), f32(lc[j, 2])
-        if lk[j] == 0:  # directional: one L for every pixel
-            for k in range(cnt):
-                lx[k], ly[k], lz[k] = f32(lv[j, 0]), f32(lv[j, 1]), f32(lv[j, 2])
-        else:  # point: L = normalize(position - P)
-            qx, qy, qz = f32(lv[j, 0]), f32(lv[j, 1]), f32(lv[j, 2])
-            for k in range(cnt):
+        fr, fg, fb = kd * cr * ir, kd * cg * ig, kd * cb * ib
+        point = lk[j] != 0
+        qx, qy, qz = f32(lv[j, 0]), f32(lv[j, 1]), f32(lv[j, 2])
+        lit = 0
+        # one pass: L, N.L, the diffuse term and the specular base s (0 where N.L <= 0)
+        for k in range(cnt):
+            if point:  # L = normalize(position - P)
                 ex, ey, ez = qx - px[k], qy - py[k], qz - pz[k]
                 d = math.sqrt(ex * ex + ey * ey + ez * ez)
                 inv = one / d if d > zero else zero
-                lx[k], ly[k], lz[k] = ex * inv, ey * inv, ez * inv
-        for k in range(cnt):
-            ndl[k] = nx[k] * lx[k] + ny[k] * ly[k] + nz[k] * lz[k]
-        if kd > zero:
-            fr, fg, fb = kd * cr * ir, kd * cg * ig, kd * cb * ib
-            for k in range(cnt):
-                dd = max(ndl[k], zero)
-                ar[k] += dd * fr
-                ag[k] += dd * fg
-                ab[k] += dd * fb
-        if ks > zero:
-            if blinn:
-                for k in range(cnt):
-                    hx, hy, hz = lx[k] + vx[k], ly[k] + vy[k], lz[k] + vz[k]
-                    d = math.sqrt(hx * hx + hy * hy + hz * hz)
-                    dot = (nx[k] * hx + ny[k] * hy + nz[k] * hz) / d if d > zero else zero
-                    # S = 0 wherever N.L <= 0 (the contract); <= 1 exactly for unit
-                    # vectors, and clamped so rounding past 1 cannot overflow s^n
-                    s[k] = min(max(dot, zero), one) if ndl[k] > zero else zero
+                ux, uy, uz = ex * inv, ey * inv, ez * inv
             else:
-                for k in range(cnt):
-                    two = f32(2.0) * ndl[k]
-                    rx, ry, rz = two * nx[k] - lx[k], two * ny[k] - ly[k], two * nz[k] - lz[k]
-                    dot = rx * vx[k] + ry * vy[k] + rz * vz[k]
-                    s[k] = min(max(dot, zero), one) if ndl[k] > zero else zero
+                ux, uy, uz = qx, qy, qz
+            nd = nx[k] * ux + ny[k] * uy + nz[k] * uz
+            dd = max(nd, zero)
+            ar[k] += dd * fr
+            ag[k] += dd * fg
+            ab[k] += dd * fb
+            if blinn:
+                hx, hy, hz = ux + vx[k], uy + vy[k], uz + vz[k]
+                d = math.sqrt(hx * hx + hy * hy + hz * hz)
+                dot = (nx[k] * hx + ny[k] * hy + nz[k] * hz) / d if d > zero else zero
+            else:
+                two = f32(2.0) * nd
+                rx, ry, rz = two * nx[k] - ux, two * ny[k] - uy, two * nz[k] - uz
+                dot = rx * vx[k] + ry * vy[k] + rz * vz[k]
+            s[k] = min(max(dot, zero), one) if nd > zero else zero
+            lit += nd > zero
+        if ks > zero:
+            n_spec += lit
             if n_int >= 0:
                 # s^n by repeated squaring, bit by bit of n, for all pixels at once
                 for k in range(cnt):
                     pw[k] = one
-                    base[k] = s[k]
                 for b in range(bits):
                     if (n_int >> b) & 1:
                         for k in range(cnt):
-                            pw[k] *= base[k]
+                            pw[k] *= s[k]
                     for k in range(cnt):
-                        base[k] *= base[k]
+                        s[k] *= s[k]
             else:
                 for k in range(cnt):
                     pw[k] = f32(math.pow(s[k], n))
@@ -229,9 +224,6 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
                 ar[k] += pw[k] * gr
                 ag[k] += pw[k] * gg
                 ab[k] += pw[k] * gb
-            for k in range(cnt):
-                if ndl[k] > zero:
-                    n_spec += 1
     return n_spec
 
 
@@ -247,8 +239,9 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
                 blinn, background):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
 
-    planes: the (t, 23) float32 table of ``triangle_planes``; extent: the
-    G-buffer's (H, 2) covered column range per row (the rest is background).
+    planes: the float32 table of ``triangle_planes``, (t, 23), or (t, 14)
+    without positions when rays are given; extent: the G-buffer's (H, 2)
+    covered column range per row (the rest is background).
     ray: (5,) float32 ``pixel_rays`` in perspective-correct perspective, where a
     pixel's view position follows from its ray and its 1/w alone; zeros otherwise.
     """
@@ -261,18 +254,16 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
         bits += 1
     for band in nb.prange(n_bands):
         col = np.empty(w, np.int32)
-        work = np.empty((19, w), np.float32)
+        work = np.empty((14, w), np.float32)
         px, py, pz, nx, ny, nz = work[0], work[1], work[2], work[3], work[4], work[5]
-        vx, vy, vz, lx, ly, lz = work[6], work[7], work[8], work[9], work[10], work[11]
-        ndl, s, pw, base = work[12], work[13], work[14], work[15]
-        ar, ag, ab = work[16], work[17], work[18]
+        vx, vy, vz, s, pw = work[6], work[7], work[8], work[9], work[10]
+        ar, ag, ab = work[11], work[12], work[13]
         for r in range(band * BAND, min(band * BAND + BAND, h)):
             lo, hi = row_span(img, r, extent, background)
             cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
                               px, py, pz, nx, ny, nz, s)  # fmt: skip
             spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,
-                                     bits, blinn, vx, vy, vz, lx, ly, lz, ndl, s, pw, base,
-                                     ar, ag, ab)  # fmt: skip
+                                     bits, blinn, vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
             for k in range(cnt):
                 c = col[k]
                 img[r, c, 0] = _byte(ar[k])

@@ -248,8 +248,28 @@ def _bin(area, ints, n_bands):
     return start, ids
 
 
+@nb.njit(cache=True)
+def _band_order(n_bands, threads):
+    """The bands in the order the parallel loop takes them: every T-th band first.
+
+    A prange hands each of its T threads one contiguous run of iterations. In
+    image order that would give one thread the top of the picture and another
+    the bottom, and a scene drawn mostly in one half keeps one thread busy
+    while the other waits (the sphere's frame: raster kernel 5% slower).
+    Taking every T-th band gives each thread bands spread down the image.
+    """
+    t = max(1, threads)
+    order = np.empty(n_bands, np.int64)
+    k = 0
+    for first in range(t):
+        for band in range(first, n_bands, t):
+            order[k] = band
+            k += 1
+    return order
+
+
 @nb.njit(cache=True, parallel=True)
-def _raster(X, Y, key, tris, width, height, count_writes):
+def _raster(X, Y, key, tris, width, height, count_writes, threads):
     area, ints, flts, planes = _setup(X, Y, key, tris, width, height)
     # cleared band by band in the parallel loop
     tri_buf = np.empty((height, width), np.int32)
@@ -262,7 +282,9 @@ def _raster(X, Y, key, tris, width, height, count_writes):
     start, ids = _bin(area, ints, n_bands)
     # Everything is indexed as array[i, k] and array[r, c]: a row view (ints[i],
     # depth[r]) is a new array object whose reference count the loop would update
-    for band in nb.prange(n_bands):
+    order = _band_order(n_bands, threads)
+    for k in nb.prange(n_bands):
+        band = order[k]
         br0 = band * BAND_ROWS
         br1 = min(br0 + BAND_ROWS, height) - 1
         tri_buf[br0 : br1 + 1] = -1
@@ -435,6 +457,7 @@ def rasterize(
         int(width),
         int(height),
         bool(count_writes),
+        nb.get_num_threads(),
     )
     return GBuffer(
         tri, depth, planes, writes if count_writes else None, visible, int(covered), extent
