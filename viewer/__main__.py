@@ -40,7 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--bench-drag",
         action="store_true",
-        help="open the window, run a scripted light drag and orbit, print frames per second",
+        help="open the window, run a scripted light drag and orbit, print frames per second "
+        "(at the 60 Hz cadence, then uncapped)",
     )
     return p
 
@@ -110,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
         from .qt.bench import main as bench_drag
 
         size = ["--size", "x".join(map(str, args.size))] if args.size else []
-        return bench_drag([*([args.scene] if args.scene else []), *size])
+        return bench_drag([*([args.scene] if args.scene else []), *size, "--capacity"])
     from .imageio import ExportError
     from .scene.schema import SceneError
 

@@ -46,6 +46,33 @@ def leave_a_core_for_the_display() -> int:
     return numba.get_num_threads()
 
 
+def freeze_startup_objects(window) -> None:
+    """Once the first frame and the first reference render are done, exempt every
+    object alive then from the garbage collector's full passes (``gc.freeze``).
+
+    Python's collector walks every container object it tracks in a full
+    (generation 2) pass, and the app holds hundreds of thousands after start
+    (Qt, VTK, numba, pyqtgraph). One such pass took 50-100 ms in the middle
+    of a light drag: four frames lost at once (58.9 fps for 60). Objects
+    that live from start-up on are never garbage; frozen, they are skipped,
+    and what the app creates later is still collected as before.
+    """
+    import gc
+
+    for signal in (window.scheduler.frame_done, window.scheduler.deferred_done):
+        _once(signal, gc.freeze)
+
+
+def _once(signal, slot) -> None:
+    """Connect ``slot`` to ``signal`` for its next emission only."""
+
+    def run() -> None:
+        signal.disconnect(run)
+        slot()
+
+    signal.connect(run)
+
+
 def make_window(scene=None, arg: str | None = None, settings=None):
     """A MainWindow on ``scene``; ``arg`` is the scene file or mesh it came from, if any."""
     from .controller import SCENE_SUFFIXES, SceneController
@@ -98,6 +125,7 @@ def run_app(scene=None, arg: str | None = None, render: dict | None = None) -> i
     window = make_window(scene, arg if scene is not None else None)
     if scene is None or arg is None:
         window.restore_last_scene()
+    freeze_startup_objects(window)
     window.show()
     status = 0
     if scene is None and arg:

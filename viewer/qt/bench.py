@@ -8,7 +8,8 @@ events along a circle faster than any mouse does (``--event-hz``, default
 measured: the navigation maths, ``Scene.update``, the coalescing scheduler,
 the software render and the paint. The scheduler caps frames at one per
 displayed frame (60 Hz), so the fps reported is what the user sees; the
-per-stage milliseconds show the headroom. The VTK reference is held back
+per-stage milliseconds show the headroom, and ``--capacity`` adds a run
+with the cap lifted: the frame rate the app could sustain. The VTK reference is held back
 during the drag, as in use, and catches up when it ends.
 """
 
@@ -30,8 +31,14 @@ def _mouse(vp, kind, pos: QPointF, button, buttons, mods) -> None:
     QApplication.sendEvent(vp, ev)
 
 
-def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: int = 240) -> dict:
+def drag_benchmark(
+    window, kind: str = "light", seconds: float = 2.0, event_hz: int = 240, uncapped: bool = False
+) -> dict:
     """Drag in ``window``'s primary viewport for ``seconds``; the measured figures.
+
+    ``uncapped`` lifts the scheduler's 60 Hz cadence for the run (and should come
+    with a high ``event_hz``): the frame rate is then what the app could sustain,
+    its capacity, rather than what a 60 Hz display shows.
 
     Returns ``fps`` (software frames per second shown), ``frames``,
     ``events``, ``paints``, ``stages`` (which stages ran, over all frames),
@@ -64,6 +71,9 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
             tick_ms.append(1e3 * (time.perf_counter() - t0))
 
     window.scheduler._render_frame = timed_frame
+    cadence = window.scheduler.frame_ms
+    if uncapped:
+        window.scheduler.frame_ms = 0.0
     start = c + QPointF(radius, 0.0)
     _mouse(vp, QMouseEvent.MouseButtonPress, start, Qt.LeftButton, Qt.LeftButton, mods)
     events = 0
@@ -90,6 +100,7 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
     _mouse(vp, QMouseEvent.MouseButtonRelease, start, Qt.LeftButton, Qt.NoButton, mods)
     window.scheduler.frame_done.disconnect(on_frame)
     window.scheduler._render_frame = render_frame
+    window.scheduler.frame_ms = cadence
     frames = window.scheduler.frames - frames0
     ran = sorted({s for st in stats for s in st.get("stages_run", ())})
     per_stage = {}
@@ -98,6 +109,7 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
             per_stage.setdefault(k, []).append(v)
     return {
         "kind": kind,
+        "uncapped": uncapped,
         "fps": frames / elapsed,
         "frames": frames,
         "events": events,
@@ -113,8 +125,9 @@ def drag_benchmark(window, kind: str = "light", seconds: float = 2.0, event_hz: 
 
 def report(result: dict) -> str:
     ms = " ".join(f"{k} {v:.1f}" for k, v in result["ms"].items())
+    shown = "fps rendered uncapped (capacity)" if result.get("uncapped") else "fps shown"
     return (
-        f"{result['kind']:>5} drag: {result['fps']:.1f} fps shown, {result['frames']} frames from "
+        f"{result['kind']:>5} drag: {result['fps']:.1f} {shown}, {result['frames']} frames from "
         f"{result['events']} mouse events, {result['triangles']:,} triangles at "
         f"{result['size'][0]}x{result['size'][1]}; stages run {','.join(result['stages'])}; "
         f"median ms {ms}; whole frame {result['frame_ms']:.1f}, paint {result['paint_ms']:.1f}"
@@ -163,13 +176,23 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--event-hz", type=int, default=240)
     p.add_argument("--size", default="800x600", help="the software viewport's size")
     p.add_argument("--mode", default="software", help="the view mode to drag in")
+    p.add_argument(
+        "--capacity",
+        action="store_true",
+        help="also drag with the 60 Hz cadence lifted (1000 events/s): the frames/s it sustains",
+    )
     p.add_argument("--first-frame", action="store_true", help="only time launch to the first frame")
     args = p.parse_args(argv)
     if args.first_frame:
         print(f"first frame {first_frame_seconds(args.scene):.2f} s after start", flush=True)
         return 0
     from ..__main__ import scene_from_argument
-    from .app import create_application, leave_a_core_for_the_display, make_window
+    from .app import (
+        create_application,
+        freeze_startup_objects,
+        leave_a_core_for_the_display,
+        make_window,
+    )
     from .settings import Settings
 
     app = create_application()
@@ -184,6 +207,7 @@ def main(argv: list[str] | None = None) -> int:
     window = make_window(scene, args.scene, Settings(tmp.name))  # do not touch the user's
     window.set_view_mode(args.mode)
     w, h = (int(v) for v in args.size.split("x"))
+    freeze_startup_objects(window)  # as run_app does
     window.show()
     vp = window.page.primary()
     # grow the window until the viewport has the requested size
@@ -194,10 +218,13 @@ def main(argv: list[str] | None = None) -> int:
     while time.perf_counter() - t < 1.0 or window.scheduler.pending:
         app.processEvents()
     for kind in ("light", "orbit") if args.kind == "both" else (args.kind,):
-        print(report(drag_benchmark(window, kind, args.seconds, args.event_hz)), flush=True)
-        t = time.perf_counter()
-        while time.perf_counter() - t < 0.5 or window.scheduler.pending:
-            app.processEvents()
+        runs = [(args.event_hz, False)] + ([(1000, True)] if args.capacity else [])
+        for event_hz, uncapped in runs:
+            result = drag_benchmark(window, kind, args.seconds, event_hz, uncapped)
+            print(report(result), flush=True)
+            t = time.perf_counter()
+            while time.perf_counter() - t < 0.5 or window.scheduler.pending:
+                app.processEvents()
     window.close()
     return 0
 

@@ -3,9 +3,14 @@
 Nothing renders while idle. A change calls :meth:`FrameScheduler.request`,
 which arms one single-shot timer; more changes before it fires (a burst of
 slider or mouse events) only set the flag again, so they render once.
-The timer waits out the rest of the frame interval (16 ms) after the last
-frame, so the first event after idle renders at once and a burst renders
-at 60 Hz.
+The first change after idle renders at once; a burst renders on a fixed
+60 Hz cadence counted from that first frame. Each frame is due one
+interval after the slot of the frame before, not after the moment that
+frame's timer happened to fire: timer wake-ups are late by a fraction of a
+millisecond, and counting from them would lose those fractions every frame
+(58 frames a second instead of 60). A frame late by less than an interval
+keeps the cadence; a later one (after idle, or a slow frame) starts a new
+one.
 
 The slow part of a frame (the VTK reference, the difference heat map) is
 *deferred*: it runs from its own timer after the fast frame has been
@@ -59,7 +64,8 @@ class FrameScheduler(QObject):
         self._deferred = QTimer(self, singleShot=True)
         self._deferred.timeout.connect(self._tick_deferred)
         self._in_tick = False
-        self._last_frame = 0.0
+        self._slot = -1e9  # when the last frame was due, in perf_counter seconds
+        self.frame_ms = FRAME_MS  # the cadence (the drag benchmark's capacity run sets 0)
         self._last_change = 0.0
         self._drags = 0
         self._deferred_due = False
@@ -75,7 +81,7 @@ class FrameScheduler(QObject):
         if self._in_tick:
             return  # the frame being rendered already sees this change
         if not self._timer.isActive():
-            wait = FRAME_MS - 1e3 * (time.perf_counter() - self._last_frame)
+            wait = self.frame_ms - 1e3 * (time.perf_counter() - self._slot)
             self._timer.start(max(0, int(wait)))  # whole ms, rounded down: never a frame late
 
     def begin_interaction(self) -> None:
@@ -138,9 +144,12 @@ class FrameScheduler(QObject):
 
     # ------------------------------------------------------------ internals
     def _tick(self) -> None:
-        # the interval is counted from the *start* of a frame, so a frame that
-        # takes 8 ms still allows 60 frames per second, not 1000 / (16 + 8)
-        self._last_frame = time.perf_counter()
+        # the interval is counted from the *slot* a frame was due in, not from when
+        # it rendered or finished: a frame that takes 8 ms still allows 60 frames per
+        # second, not 1000 / (16 + 8), and timer latency does not add up
+        now = time.perf_counter()
+        slot = self._slot + self.frame_ms / 1e3
+        self._slot = slot if abs(now - slot) < self.frame_ms / 1e3 else now
         self._in_tick = True
         try:
             due = self._render_frame()

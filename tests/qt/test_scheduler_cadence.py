@@ -1,0 +1,80 @@
+"""The frame scheduler keeps a fixed 60 Hz cadence: late timer wake-ups do not add up.
+
+Time is faked (``time.perf_counter`` in the scheduler module), so these
+check the arithmetic of the cadence, never the machine's timing.
+"""
+
+import pytest
+
+from viewer.qt import scheduler as sched
+
+INTERVAL = sched.FRAME_MS / 1e3
+
+
+@pytest.fixture
+def clock(monkeypatch):
+    now = [100.0]
+    monkeypatch.setattr(sched.time, "perf_counter", lambda: now[0])
+    return now
+
+
+@pytest.fixture
+def scheduler(qtbot, clock):
+    s = sched.FrameScheduler(lambda: False, lambda: None)
+    yield s
+    s._timer.stop()
+    s._deferred.stop()
+
+
+def test_the_first_change_after_idle_renders_at_once(scheduler, clock):
+    scheduler.request()
+    assert scheduler._timer.isActive() and scheduler._timer.interval() == 0
+
+
+def test_late_wake_ups_keep_the_cadence(scheduler, clock):
+    scheduler.request()
+    scheduler.flush_frame()  # frame 0 at t = 100 s: the cadence starts here
+    start = clock[0]
+    for k in range(1, 200):
+        # every timer fires 0.9 ms late; the next change comes 2 ms after the frame
+        clock[0] = start + k * INTERVAL + 0.0009
+        scheduler.flush_frame() if scheduler._timer.isActive() else scheduler._tick()
+        clock[0] += 0.002
+        scheduler.request()
+        wait_ms = scheduler._timer.interval()
+        # the next frame is due at start + (k + 1) intervals, whole ms rounded down
+        due_ms = 1e3 * (start + (k + 1) * INTERVAL - clock[0])
+        assert wait_ms == int(due_ms)
+    # 200 frames in 199 intervals: 60 per second, not 1000 / (16.67 + 0.9) = 56.9
+    assert scheduler._slot == pytest.approx(start + 199 * INTERVAL)
+
+
+def test_a_frame_more_than_an_interval_late_starts_a_new_cadence(scheduler, clock):
+    scheduler.request()
+    scheduler.flush_frame()
+    clock[0] += 0.5  # idle for half a second
+    scheduler.request()
+    assert scheduler._timer.interval() == 0
+    scheduler.flush_frame()
+    assert scheduler._slot == clock[0]
+    clock[0] += 0.004
+    scheduler.request()
+    assert scheduler._timer.interval() == int(sched.FRAME_MS - 4.0)
+
+
+def test_startup_objects_are_frozen_after_the_first_frame(make_window, monkeypatch):
+    # a full garbage collection in the middle of a drag cost 50-100 ms (four frames)
+    import gc
+
+    from viewer.qt.app import freeze_startup_objects
+
+    frozen = []
+    monkeypatch.setattr(gc, "freeze", lambda: frozen.append(True))
+    w = make_window()
+    freeze_startup_objects(w)
+    w.controller.apply({"material": {"specular": 0.3}})
+    w.scheduler.flush()
+    assert len(frozen) == 2  # after the first frame and after the first reference render
+    w.controller.apply({"material": {"specular": 0.4}})
+    w.scheduler.flush()
+    assert len(frozen) == 2  # once each, not on every frame
