@@ -1,5 +1,7 @@
 """The Mach-band view: the illusion on its own, without any shading (View > Mode, Ctrl+6).
 
+Registered by :mod:`.views` (which imports this module on the mode's first use).
+
 Two classic stimuli (:mod:`viewer.analysis.machband`), each drawn 1:1 at
 the width of the page and, right under it on the same pixel axis, its
 luminance (what is there) and the perceived brightness of the
@@ -45,7 +47,7 @@ from ..analysis.machband import ramp_plateau, stepped_strip
 from . import plots, theme
 from .tools import perception_for
 from .viewport import ImageViewport
-from .views import ViewMode, ViewPage, register_view_mode
+from .views import ViewPage
 from .widgets import LabeledSlider
 
 STRIP_HEIGHT = 100  # pixels of each stimulus on screen
@@ -305,14 +307,3 @@ class MachBandPage(ViewPage):
                 self.export_png(path if path.lower().endswith(".png") else path + ".png")
             except (ExportError, OSError) as e:
                 self.window().show_error("Export failed", str(e))
-
-
-register_view_mode(
-    ViewMode(
-        "machband",
-        "Mach bands (the illusion)",
-        "Ctrl+6",
-        MachBandPage,
-        "The stepped strip and the ramp to a plateau, with perceived-brightness curves",
-    )
-)

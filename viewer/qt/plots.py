@@ -5,13 +5,17 @@ text), thick lines, type at the app's size, the app's dark chrome; and
 :func:`export_plot_png`, which writes a plot through pyqtgraph's
 ``ImageExporter`` atomically (a temporary file in the target folder,
 renamed into place by :func:`viewer.imageio.atomic_write`).
+
+pyqtgraph is imported on first use (:func:`load_pyqtgraph`), not with this
+module: it takes 0.2-0.3 s, and the window's first frame needs no plot
+(the profile dock starts hidden, the Mach-band view is a later mode).
 """
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
-import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor, QFont
 from PySide6.QtWidgets import QApplication
@@ -34,18 +38,26 @@ SILHOUETTE = QColor(200, 205, 215, 70)
 PLOT_BACKGROUND = QColor(28, 29, 32)
 GRID_ALPHA = 0.18
 
-pg.setConfigOptions(antialias=True, background=PLOT_BACKGROUND, foreground=theme.TEXT)
+
+@functools.cache
+def load_pyqtgraph():
+    """The pyqtgraph module, imported and configured for the app on the first call."""
+    import pyqtgraph as pg
+
+    pg.setConfigOptions(antialias=True, background=PLOT_BACKGROUND, foreground=theme.TEXT)
+    return pg
 
 
 def pen(color: QColor, width: float = 2.0, style=Qt.SolidLine):
-    p = pg.mkPen(color, width=width)
+    p = load_pyqtgraph().mkPen(color, width=width)
     p.setStyle(style)
     p.setCapStyle(Qt.FlatCap)  # round caps on dashes cost a lot in Qt's stroker
     return p
 
 
-def style_plot(plot: pg.PlotItem, x_label: str = "", y_label: str = "") -> None:
+def style_plot(plot, x_label: str = "", y_label: str = "") -> None:
     """Axis labels and tick type at the app's size, a faint grid, no mouse zoom surprises."""
+    pg = load_pyqtgraph()
     font = QFont(QApplication.font())
     size = font.pointSizeF()
     for name in ("left", "bottom", "right", "top"):
@@ -63,8 +75,9 @@ def style_plot(plot: pg.PlotItem, x_label: str = "", y_label: str = "") -> None:
     plot.hideButtons()  # the "A" auto-range button: the plots range themselves
 
 
-def legend(plot: pg.PlotItem, offset=(-10, 8)) -> pg.LegendItem:
-    """A legend in the plot's top-right corner, on a translucent dark box."""
+def legend(plot, offset=(-10, 8)):
+    """A legend (pg.LegendItem) in the plot's top-right corner, on a translucent dark box."""
+    pg = load_pyqtgraph()
     item = plot.addLegend(offset=offset, labelTextSize=f"{QApplication.font().pointSizeF():.0f}pt")
     item.setBrush(pg.mkBrush(20, 21, 23, 200))
     item.setPen(pg.mkPen(theme.MUTED))
@@ -78,6 +91,7 @@ def export_plot_png(item, path: str | Path, scale: float = 2.0) -> Path:
     ``scale`` multiplies the on-screen width (the text and lines grow with
     it, so a 2x export reads well in a slide or a printed handout).
     """
+    load_pyqtgraph()
     import pyqtgraph.exporters
 
     exporter = pyqtgraph.exporters.ImageExporter(item)

@@ -280,10 +280,24 @@ def _register_builtin_modes() -> None:
         ),
     ):
         register_view_mode(mode)
-    from . import (
-        machband_view,  # noqa: F401  registers "machband", the Mach-band illusion
-        stepper_view,  # noqa: F401  registers "stepper", the scan-conversion stepper
+    # the Mach-band view plots with pyqtgraph (0.2-0.3 s to import): its module is
+    # imported when the mode is first chosen, not when the window opens
+    register_view_mode(
+        ViewMode(
+            "machband",
+            "Mach bands (the illusion)",
+            "Ctrl+6",
+            _machband_page,
+            "The stepped strip and the ramp to a plateau, with perceived-brightness curves",
+        )
     )
+    from . import stepper_view  # noqa: F401  registers "stepper", the scan-conversion stepper
+
+
+def _machband_page(ctx: ViewContext) -> ViewPage:
+    from .machband_view import MachBandPage
+
+    return MachBandPage(ctx)
 
 
 _register_builtin_modes()

@@ -32,7 +32,6 @@ from collections import deque
 from pathlib import Path
 
 import numpy as np
-import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QSize, Qt, QTimer
 from PySide6.QtWidgets import (
     QApplication,
@@ -64,58 +63,11 @@ CHANNELS = (
 )
 DRAG_INTERVAL_MS = 30.0  # the plot's fastest update while a drag is on (the view: every frame)
 Y_LABELS = {"luminance": "Y", "r": "R", "g": "G", "b": "B", "rgb": "R, G, B"}
-
-
-class _LinePool:
-    """Vertical lines at the edge crossings, reused from frame to frame."""
-
-    def __init__(self, plot: pg.PlotItem):
-        self.plot = plot
-        self.lines: list[pg.InfiniteLine] = []
-        self.kinds: list[str | None] = []  # the pen each line has
-        self.edge_pen = plots.pen(plots.EDGE, 1.4, Qt.DashLine)
-        self.sil_pen = plots.pen(plots.SILHOUETTE, 1.4, Qt.SolidLine)
-
-    def show(self, distances, kinds) -> None:
-        while len(self.lines) < len(distances):
-            line = pg.InfiniteLine(angle=90, movable=False)
-            line.setZValue(-10)
-            self.plot.addItem(line, ignoreBounds=True)
-            self.lines.append(line)
-            self.kinds.append(None)
-        for i, (line, d, k) in enumerate(zip(self.lines, distances, kinds, strict=False)):
-            if self.kinds[i] != k:
-                line.setPen(self.edge_pen if k == "edge" else self.sil_pen)
-                self.kinds[i] = k
-            line.setPos(float(d))
-            line.show()
-        for line in self.lines[len(distances) :]:
-            line.hide()
-
-
-class _PlotArea(pg.GraphicsLayoutWidget):
-    """The plots; its size hint is modest, so the dock's scroll area (which sizes its
-    word-wrapping content from the hints) fills the dock instead of scrolling."""
-
-    def sizeHint(self) -> QSize:
-        return QSize(600, 240)
-
-
-class _Heading(pg.LabelItem):
-    """A LabelItem that does not ask for its text's width.
-
-    pyqtgraph's asks for it as its minimum; in a dock narrower than the text
-    the layout would then grow wider than the view and cut the plots off on
-    the right. This one lets the text be clipped instead.
-    """
-
-    def updateMin(self) -> None:
-        super().updateMin()
-        h = self.minimumHeight()
-        self.setMinimumWidth(10)
-        self._sizeHint[Qt.SizeHint.MinimumSize] = (10, h)
-        self._sizeHint[Qt.SizeHint.PreferredSize] = (10, h)
-        self.updateGeometry()
+#: what ``profile_plots.build_plot_area`` sets on the panel
+PLOT_ATTRIBUTES = frozenset(
+    "glw heading legend plot dplot curves dcurves rgb perceived_curve zero edge_lines "
+    "dedge_lines cursor_lines".split()
+)
 
 
 @register_panel
@@ -127,6 +79,7 @@ class ProfilePanel(Panel):
 
     def __init__(self, ctx):
         super().__init__(ctx)
+        self._plots_built = False
         self.tools = ctx.window.tools
         self.profile = None
         self.sample_ms: deque[float] = deque(maxlen=240)  # sampling + plotting, per update
@@ -147,7 +100,7 @@ class ProfilePanel(Panel):
         self.body.addLayout(row, 1)
         self.tools.perception.changed.connect(self._on_perception)
         self.tools.tool_changed.connect(lambda _t: self._sync_tool())
-        self.visibilityChanged.connect(lambda on: on and self._timer.start())
+        self.visibilityChanged.connect(self._on_visibility)
         self.sync(None)
 
     # -------------------------------------------------------------- widgets
@@ -282,44 +235,7 @@ class ProfilePanel(Panel):
     def _plots(self) -> QVBoxLayout:
         lay = QVBoxLayout()
         lay.setSpacing(2)
-        self.glw = _PlotArea()
-        self.glw.setMinimumHeight(190)
-        self.glw.setMinimumWidth(360)
-        self.glw.ci.setContentsMargins(4, 2, 10, 4)
-        self.heading = _Heading("", justify="left")
-        self.glw.addItem(self.heading, row=0, col=0)
-        # the legend in a row of its own, above the plot: it never hides a curve
-        self.legend = pg.LegendItem(
-            colCount=4, labelTextSize=f"{QApplication.font().pointSizeF():.0f}pt"
-        )
-        self.legend.setLabelTextColor(plots.theme.TEXT)
-        self.legend.setMinimumWidth(10)  # as the heading: never wider than the view
-        self.glw.addItem(self.legend, row=1, col=0)
-        self.plot = self.glw.addPlot(row=2, col=0)
-        self.dplot = self.glw.addPlot(row=3, col=0)
-        self.glw.ci.layout.setRowStretchFactor(2, 2)
-        self.glw.ci.layout.setRowStretchFactor(3, 1)
-        self.dplot.setXLink(self.plot)
-        self._style()
-        self.curves: dict[Shading, pg.PlotDataItem] = {}
-        self.dcurves: dict[Shading, pg.PlotDataItem] = {}
-        for m in Shading:
-            self.curves[m] = self.plot.plot(name=m.value.capitalize())
-            self.dcurves[m] = self.dplot.plot()
-        self.rgb = {ch: self.plot.plot(name=ch.upper()) for ch in "rgb"}
-        self.perceived_curve = self.plot.plot(name="perceived")
-        self.zero = pg.InfiniteLine(pos=0.0, angle=0, pen=plots.pen(plots.EDGE, 1.0))
-        self.dplot.addItem(self.zero, ignoreBounds=True)
-        self.edge_lines = _LinePool(self.plot)
-        self.dedge_lines = _LinePool(self.dplot)
-        self.cursor_lines = []
-        for p in (self.plot, self.dplot):
-            c = pg.InfiniteLine(angle=90, movable=False, pen=plots.pen(plots.theme.ACCENT, 1.5))
-            c.hide()
-            p.addItem(c, ignoreBounds=True)
-            self.cursor_lines.append(c)
-        self.glw.scene().sigMouseMoved.connect(self._hover)
-        lay.addWidget(self.glw, 1)
+        self._plot_layout = lay  # the plot area goes in on first use (_ensure_plots)
         self.readout = QLabel("")
         self.readout.setTextFormat(Qt.RichText)
         self.readout.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)  # clip, not widen
@@ -330,13 +246,38 @@ class ProfilePanel(Panel):
         lay.addWidget(self.hint)
         return lay
 
+    def _ensure_plots(self) -> None:
+        """Build the pyqtgraph plots, once: when the dock is first shown or read.
+
+        The dock starts hidden, and pyqtgraph takes 0.2-0.3 s to import, so
+        the window's first frame does not wait for it.
+        """
+        if self._plots_built:
+            return
+        self._plots_built = True
+        from .profile_plots import build_plot_area
+
+        self._plot_layout.insertWidget(0, build_plot_area(self), 1)
+
+    def __getattr__(self, name: str):
+        # the plot widgets (self.plot, self.curves, ...) are built on first read
+        if name in PLOT_ATTRIBUTES and not self.__dict__.get("_plots_built", True):
+            self._ensure_plots()
+            return getattr(self, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
     def _style(self) -> None:
         plots.style_plot(self.plot, "", "Y (levels)")
         plots.style_plot(self.dplot, "distance along the line (pixels)", "dY/ds")
         for p in (self.plot, self.dplot):
             p.getAxis("left").setWidth(int(5.5 * self.fontMetrics().averageCharWidth()) + 40)
-        if hasattr(self, "legend"):
+        if self._plots_built:
             self.legend.setLabelTextSize(f"{QApplication.font().pointSizeF():.0f}pt")
+
+    def _on_visibility(self, on: bool) -> None:
+        if on:
+            self._ensure_plots()
+            self._timer.start()
 
     def fit_width(self) -> int:
         """A bottom dock: no minimum width forced on the window."""
@@ -347,7 +288,7 @@ class ProfilePanel(Panel):
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
-        if event.type() == QEvent.FontChange and hasattr(self, "plot"):
+        if event.type() == QEvent.FontChange and self.__dict__.get("_plots_built"):
             self._style()  # presentation mode: the axes grow with the type
             self._style_key = ()  # the legend's type too
             self._replot()
