@@ -1,7 +1,12 @@
-"""The frame scheduler keeps a fixed 60 Hz cadence: late timer wake-ups do not add up.
+"""What keeps a drag at 60 frames a second and the launch short.
 
-Time is faked (``time.perf_counter`` in the scheduler module), so these
-check the arithmetic of the cadence, never the machine's timing.
+* The frame scheduler keeps a fixed 60 Hz cadence: late timer wake-ups do
+  not add up. Time is faked (``time.perf_counter`` in the scheduler
+  module), so these check the arithmetic of the cadence, never the
+  machine's timing.
+* The app freezes its start-up objects out of the garbage collector's full
+  passes, once, after the first frame and the first reference render.
+* The window opens without importing pyqtgraph.
 """
 
 import pytest
@@ -78,3 +83,32 @@ def test_startup_objects_are_frozen_after_the_first_frame(make_window, monkeypat
     w.controller.apply({"material": {"specular": 0.4}})
     w.scheduler.flush()
     assert len(frozen) == 2  # once each, not on every frame
+
+
+def test_the_window_opens_without_importing_pyqtgraph(tmp_path):
+    # pyqtgraph takes 0.2-0.3 s to import: the first frame must not wait for it
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from viewer.qt.app import create_application, make_window\n"
+        "from viewer.qt.settings import Settings\n"
+        "from viewer.qt.panels.profile import ProfilePanel\n"
+        "app = create_application()\n"
+        f"w = make_window(None, None, Settings({str(tmp_path / 's.ini')!r}))\n"
+        "w.show()\n"
+        "for _ in range(10): app.processEvents()\n"
+        "w.scheduler.flush()\n"
+        "print('before', 'pyqtgraph' in sys.modules)\n"
+        "w.findChildren(ProfilePanel)[0].show()\n"
+        "for _ in range(10): app.processEvents()\n"
+        "print('after', 'pyqtgraph' in sys.modules)\n"
+    )
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120
+    )
+    assert out.returncode == 0, out.stderr
+    assert "before False" in out.stdout and "after True" in out.stdout
