@@ -180,6 +180,7 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
         point = lk[j] != 0
         qx, qy, qz = f32(lv[j, 0]), f32(lv[j, 1]), f32(lv[j, 2])
         lit = 0
+        spec = ks > zero  # ks = 0: no R (or H), no s, no power
         # one pass: L, N.L, the diffuse term and the specular base s (0 where N.L <= 0)
         for k in range(cnt):
             if point:  # L = normalize(position - P)
@@ -194,17 +195,20 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
             ar[k] += dd * fr
             ag[k] += dd * fg
             ab[k] += dd * fb
-            if blinn:
-                hx, hy, hz = ux + vx[k], uy + vy[k], uz + vz[k]
-                d = math.sqrt(hx * hx + hy * hy + hz * hz)
-                dot = (nx[k] * hx + ny[k] * hy + nz[k] * hz) / d if d > zero else zero
-            else:
-                two = f32(2.0) * nd
-                rx, ry, rz = two * nx[k] - ux, two * ny[k] - uy, two * nz[k] - uz
-                dot = rx * vx[k] + ry * vy[k] + rz * vz[k]
-            s[k] = min(max(dot, zero), one) if nd > zero else zero
-            lit += nd > zero
-        if ks > zero:
+            if spec:
+                if blinn:
+                    hx, hy, hz = ux + vx[k], uy + vy[k], uz + vz[k]
+                    d = math.sqrt(hx * hx + hy * hy + hz * hz)
+                    dot = (nx[k] * hx + ny[k] * hy + nz[k] * hz) / d if d > zero else zero
+                else:
+                    two = f32(2.0) * nd
+                    rx, ry, rz = two * nx[k] - ux, two * ny[k] - uy, two * nz[k] - uz
+                    dot = rx * vx[k] + ry * vy[k] + rz * vz[k]
+                # S = 0 wherever N.L <= 0 (the contract); <= 1 exactly for unit
+                # vectors, and clamped so rounding past 1 cannot overflow s^n
+                s[k] = min(max(dot, zero), one) if nd > zero else zero
+                lit += nd > zero
+        if spec:
             n_spec += lit
             if n_int >= 0:
                 # s^n by repeated squaring, bit by bit of n, for all pixels at once
