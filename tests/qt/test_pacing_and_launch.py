@@ -67,22 +67,27 @@ def test_a_frame_more_than_an_interval_late_starts_a_new_cadence(scheduler, cloc
     assert scheduler._timer.interval() == int(sched.FRAME_MS - 4.0)
 
 
-def test_startup_objects_are_frozen_after_the_first_frame(make_window, monkeypatch):
+def test_startup_objects_are_frozen_after_the_first_frame(make_window, monkeypatch, qtbot):
     # a full garbage collection in the middle of a drag cost 50-100 ms (four frames)
     import gc
 
     from viewer.qt.app import freeze_startup_objects
 
-    frozen = []
-    monkeypatch.setattr(gc, "freeze", lambda: frozen.append(True))
+    calls = []
+    monkeypatch.setattr(gc, "collect", lambda *a: calls.append("collect") or 0)
+    monkeypatch.setattr(gc, "freeze", lambda: calls.append("freeze"))
     w = make_window()
     freeze_startup_objects(w)
     w.controller.apply({"material": {"specular": 0.3}})
     w.scheduler.flush()
-    assert len(frozen) == 2  # after the first frame and after the first reference render
+    # from the event loop, once the frame is shown: after the first frame and after
+    # the first reference render, each time collected first
+    qtbot.waitUntil(lambda: len(calls) == 4, timeout=5000)
+    assert calls == ["collect", "freeze"] * 2
     w.controller.apply({"material": {"specular": 0.4}})
     w.scheduler.flush()
-    assert len(frozen) == 2  # once each, not on every frame
+    qtbot.wait(50)
+    assert len(calls) == 4  # once each, not on every frame
 
 
 def test_the_window_opens_without_importing_pyqtgraph(tmp_path):
@@ -112,3 +117,21 @@ def test_the_window_opens_without_importing_pyqtgraph(tmp_path):
     )
     assert out.returncode == 0, out.stderr
     assert "before False" in out.stdout and "after True" in out.stdout
+
+
+@pytest.mark.parametrize("uncapped", [False, True])
+def test_the_drag_benchmark_drags_the_light_and_the_camera(make_window, uncapped):
+    # what the in-app benchmark (python -m viewer --bench-drag) measures; never its timings
+    from viewer.qt.bench import drag_benchmark, report
+
+    w = make_window()
+    cadence = w.scheduler.frame_ms
+    light = drag_benchmark(w, "light", seconds=0.3, event_hz=240, uncapped=uncapped)
+    assert light["frames"] >= 2 and light["events"] >= light["frames"] - 1
+    assert light["stages"] == ["shade"]  # a light drag never re-rasterizes
+    assert light["fps"] > 0.0 and light["uncapped"] is uncapped
+    orbit = drag_benchmark(w, "orbit", seconds=0.3, event_hz=240, uncapped=uncapped)
+    assert {"transform", "raster", "shade"} <= set(orbit["stages"])
+    assert "normals" not in orbit["stages"]  # a camera move never recomputes normals
+    assert w.scheduler.frame_ms == cadence  # the cadence is put back
+    assert ("capacity" in report(light)) is uncapped

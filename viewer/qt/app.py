@@ -47,20 +47,30 @@ def leave_a_core_for_the_display() -> int:
 
 
 def freeze_startup_objects(window) -> None:
-    """Once the first frame and the first reference render are done, exempt every
-    object alive then from the garbage collector's full passes (``gc.freeze``).
+    """After the first frame, and again after the first reference render, collect
+    the garbage and exempt every object then alive from the collector's full
+    passes (``gc.freeze``).
 
     Python's collector walks every container object it tracks in a full
     (generation 2) pass, and the app holds hundreds of thousands after start
-    (Qt, VTK, numba, pyqtgraph). One such pass took 50-100 ms in the middle
-    of a light drag: four frames lost at once (58.9 fps for 60). Objects
-    that live from start-up on are never garbage; frozen, they are skipped,
-    and what the app creates later is still collected as before.
+    (Qt, VTK, numba). One such pass took 50-100 ms in the middle of a light
+    drag: four frames lost at once (58.9 fps for 60). Frozen, they are
+    skipped, and what the app creates later is still collected as before.
+    The collection just before each freeze (run from the event loop, once
+    the frame is on screen) leaves no garbage among the frozen objects; a
+    start-up object that later becomes cyclic garbage is never freed, which
+    bounds the cost to what existed at start (the first scene).
     """
     import gc
 
+    from PySide6.QtCore import QTimer
+
+    def settle() -> None:
+        gc.collect()  # cheap the second time: the first freeze exempts nearly everything
+        gc.freeze()
+
     for signal in (window.scheduler.frame_done, window.scheduler.deferred_done):
-        _once(signal, gc.freeze)
+        _once(signal, lambda: QTimer.singleShot(0, settle))
 
 
 def _once(signal, slot) -> None:

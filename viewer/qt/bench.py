@@ -9,8 +9,9 @@ measured: the navigation maths, ``Scene.update``, the coalescing scheduler,
 the software render and the paint. The scheduler caps frames at one per
 displayed frame (60 Hz), so the fps reported is what the user sees; the
 per-stage milliseconds show the headroom, and ``--capacity`` adds a run
-with the cap lifted: the frame rate the app could sustain. The VTK reference is held back
-during the drag, as in use, and catches up when it ends.
+with the cap lifted: the frame rate the app could sustain. The VTK
+reference is held back during the drag, as in use, and catches up when it
+ends.
 """
 
 from __future__ import annotations
@@ -53,7 +54,10 @@ def drag_benchmark(
     stats: list[dict] = []
     clock = QElapsedTimer()
 
+    frame_at: list[float] = []
+
     def on_frame() -> None:
+        frame_at.append(time.perf_counter())
         stats.append(dict(window.controller.renderer.stats))
 
     window.scheduler.frame_done.connect(on_frame)
@@ -110,7 +114,10 @@ def drag_benchmark(
     return {
         "kind": kind,
         "uncapped": uncapped,
-        "fps": frames / elapsed,
+        "seconds": elapsed,
+        # frames per second over the span the frames occupy (n frames, n - 1 intervals);
+        # frames / elapsed would also count the wait for the first and after the last
+        "fps": (len(frame_at) - 1) / (frame_at[-1] - frame_at[0]) if len(frame_at) > 1 else 0.0,
         "frames": frames,
         "events": events,
         "paints": vp.paints - paints0,

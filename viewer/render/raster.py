@@ -255,7 +255,7 @@ def _band_order(n_bands, threads):
     A prange hands each of its T threads one contiguous run of iterations. In
     image order that would give one thread the top of the picture and another
     the bottom, and a scene drawn mostly in one half keeps one thread busy
-    while the other waits (the sphere's frame: raster kernel 5% slower).
+    while the other waits (the sphere's frame: raster kernel 3-5% slower).
     Taking every T-th band gives each thread bands spread down the image.
     """
     t = max(1, threads)
