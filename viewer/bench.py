@@ -12,8 +12,9 @@ viewport, the benchmark measures
 
 and the same scenes drawn by VTK (pyvista off screen, anti-aliasing off,
 render + read-back), whose Phong error is measured the same way. Times are
-medians over repeated runs with their spread (min and max); the machine is
-shared, so only ratios measured in the same run mean much. The headline
+medians over repeated runs with their spread (min and max); the renderers
+of one configuration are timed round-robin (``measure_group``), so they see
+the same seconds of a shared machine whose speed drifts. The headline
 ratios (Phong, ~20k triangles) are measured *paired*: each camera or light
 move drawn by both renderers back to back, the median of 41 per-frame
 ratios with its quartiles, so that both see the same machine.
@@ -135,54 +136,95 @@ def _error(
     return c.inside.rmse, c.inside.max, c.coverage_fraction_of_object
 
 
-def measure_software(source, resolution, size, model, repeats) -> Point:
-    scene = bench_scene(source, resolution, size, model)
+@dataclass
+class _Contender:
+    """One renderer of one configuration, set up to be timed."""
+
+    model: str  # a key of MODELS, or "vtk"
+    scene: Scene
+    triangles: int
+    error: tuple[float, float, float]  # RMSE, max, coverage error against the ideal
+    software: Renderer | None = None
+    reference: object = None  # the VTK reference renderer
+
+    def draw(self) -> None:
+        if self.software is not None:
+            self.software.render()
+        else:
+            self.reference.render("phong")
+
+
+def _contender(source: str, resolution: int, size, model: str) -> _Contender:
+    """Build the renderer (``model`` "vtk" for the reference) and measure its error."""
+    scene = bench_scene(source, resolution, size, "phong" if model == "vtk" else model)
+    ideal, mask = render_analytic(scene)
+    bg = scene.config.render.background
+    if model == "vtk":
+        from .reference import reference_renderer
+
+        ref = reference_renderer(scene)
+        error = _error(ref.render("phong").copy(), ideal, mask, bg)
+        return _Contender(model, scene, int(world_mesh(scene)[1].shape[0]), error, reference=ref)
     r = Renderer(scene)
-    image = r.render().copy()
-    ideal, mask = render_analytic(scene)
-    rmse, emax, cov = _error(image, ideal, mask, scene.config.render.background)
-    cam, light = _camera_moves(scene), _light_moves(scene)
-    r.render()
-    full = _timed(lambda: (cam(), r.render()), repeats)
-    relight = _timed(lambda: (light(), r.render()), repeats)
-    assert r.stats["stages_run"] == ["shade"]  # a relight must not re-rasterize
-    return Point(
-        "software", model, source, resolution, r.stats["triangles"], *size,
-        float(np.median(full)), float(full.min()), float(full.max()),
-        float(np.median(relight)), float(relight.min()), float(relight.max()),
-        rmse, emax, cov,
-    )  # fmt: skip
+    error = _error(r.render().copy(), ideal, mask, bg)
+    return _Contender(model, scene, r.stats["triangles"], error, software=r)
 
 
-def measure_vtk(source, resolution, size, repeats) -> Point:
-    from .reference import reference_renderer
+def measure_group(source, resolution, size, models, repeats) -> list[Point]:
+    """Every model (and "vtk") of one scene, timed round-robin: one Point each.
 
-    scene = bench_scene(source, resolution, size, "phong")
-    ref = reference_renderer(scene)
-    image = ref.render("phong").copy()
-    ideal, mask = render_analytic(scene)
-    rmse, emax, cov = _error(image, ideal, mask, scene.config.render.background)
-    cam, light = _camera_moves(scene), _light_moves(scene)
-    full = _timed(lambda: (cam(), ref.render("phong")), repeats)
-    relight = _timed(lambda: (light(), ref.render("phong")), repeats)
-    triangles = int(world_mesh(scene)[1].shape[0])
-    ref.close()
-    return Point(
-        "vtk", "phong", source, resolution, triangles, *size,
-        float(np.median(full)), float(full.min()), float(full.max()),
-        float(np.median(relight)), float(relight.min()), float(relight.max()),
-        rmse, emax, cov,
-    )  # fmt: skip
+    Each repeat moves the camera of every contender and draws it, one after
+    the other, then the same for a light move. So the models of one
+    configuration are timed in the same seconds, and a drift in the
+    machine's speed shows in all of them alike instead of bending one
+    model's curve; and no contender is timed with its data still in cache
+    from a frame drawn just before, as in the app, where frames are apart.
+    """
+    cs = [_contender(source, resolution, size, m) for m in models]
+    moves = [(_camera_moves(c.scene), _light_moves(c.scene)) for c in cs]
+    times = {kind: np.empty((len(cs), repeats)) for kind in ("full", "relight")}
+    for kind, which in (("full", 0), ("relight", 1)):
+        for i in range(repeats):
+            for k, c in enumerate(cs):
+                moves[k][which]()
+                t0 = time.perf_counter()
+                c.draw()
+                times[kind][k, i] = (time.perf_counter() - t0) * 1e3
+    points = []
+    for k, c in enumerate(cs):
+        if c.software is not None:  # its last frame was a relight
+            assert c.software.stats["stages_run"] == ["shade"]  # no re-rasterizing
+        else:
+            c.reference.close()
+        full, relight = times["full"][k], times["relight"][k]
+        kind, model = ("vtk", "phong") if c.software is None else ("software", c.model)
+        point = Point(
+            kind, model, source, resolution, c.triangles, *size,
+            float(np.median(full)), float(full.min()), float(full.max()),
+            float(np.median(relight)), float(relight.min()), float(relight.max()),
+            *c.error,
+        )  # fmt: skip
+        points.append(point)
+    return points
 
 
 def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 41) -> dict:
     """Phong software against VTK, frame for frame, on one scene.
 
-    The sweep measures each renderer in its own stretch of time, and on a
-    shared machine the speed drifts by tens of percent from one second to
-    the next. Here each camera move (then each light move) is drawn by both
+    The sweep takes each renderer's median on its own, and on a shared
+    machine the speed drifts by tens of percent from one second to the
+    next. Here each camera move (then each light move) is drawn by both
     renderers back to back, so both see the same conditions; the ratio is
     the median of the per-pair ratios, with its spread.
+
+    The order alternates, software first in even pairs and VTK first in odd
+    ones (sw VTK | VTK sw | sw VTK ...), so each renderer draws half its
+    frames right after its own previous frame and half right after the
+    other's. Always drawing ours second would time every one of our frames
+    after a 10-15 ms VTK frame, with our second thread asleep and our data
+    out of cache, and every VTK frame after a 2-3 ms one of ours. The
+    medians over each half are kept too (``ratio_after_vtk``: our frame
+    drawn right after VTK's; ``ratio_after_self``).
     """
     from .reference import reference_renderer
 
@@ -197,12 +239,13 @@ def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 4
         t_sw, t_vtk = np.empty(repeats), np.empty(repeats)
         for i in range(repeats):
             move()
-            t0 = time.perf_counter()
-            sw.render()
-            t1 = time.perf_counter()
-            ref.render("phong")
-            t2 = time.perf_counter()
-            t_sw[i], t_vtk[i] = (t1 - t0) * 1e3, (t2 - t1) * 1e3
+            for ours in (True, False) if i % 2 == 0 else (False, True):
+                t0 = time.perf_counter()
+                if ours:
+                    sw.render()
+                else:
+                    ref.render("phong")
+                (t_sw if ours else t_vtk)[i] = (time.perf_counter() - t0) * 1e3
         ratio = t_sw / t_vtk
         out[name] = {
             "software_ms": float(np.median(t_sw)),
@@ -210,6 +253,8 @@ def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 4
             "ratio": float(np.median(ratio)),
             "ratio_q1": float(np.percentile(ratio, 25)),
             "ratio_q3": float(np.percentile(ratio, 75)),
+            "ratio_after_vtk": float(np.median(ratio[1::2])),
+            "ratio_after_self": float(np.median(ratio[2::2])),  # pair 0 follows set-up
         }
     out["triangles"] = sw.stats["triangles"]
     ref.close()
@@ -425,22 +470,15 @@ def main(argv: list[str] | None = None) -> int:
     viewports = QUICK_VIEWPORTS if args.quick else FULL_VIEWPORTS
     repeats = args.repeats or (5 if args.quick else 11)
     sources = ("sphere",) if args.quick else ("sphere", "torus")
-    jobs = [
-        (src, res, size, model)
-        for size in viewports
-        for src in sources
-        for res in resolutions
-        for model in (*MODELS, *(() if args.no_vtk else ("vtk",)))
-    ]
+    models = (*MODELS, *(() if args.no_vtk else ("vtk",)))
+    jobs = [(src, res, size) for size in viewports for src in sources for res in resolutions]
     # warm the numba kernels so the first point does not pay for compilation
-    Renderer(bench_scene("sphere", 8, (64, 64), "phong")).render()
+    for model in MODELS:
+        Renderer(bench_scene("sphere", 8, (64, 64), model)).render()
     points: list[Point] = []
-    for i, (src, res, size, model) in enumerate(jobs):
-        _progress(i, len(jobs), f"{model} {src} res {res} {size[0]}x{size[1]}")
-        if model == "vtk":
-            points.append(measure_vtk(src, res, size, repeats))
-        else:
-            points.append(measure_software(src, res, size, model, repeats))
+    for i, (src, res, size) in enumerate(jobs):
+        _progress(i, len(jobs), f"{src} res {res} {size[0]}x{size[1]}, {len(models)} renderers")
+        points.extend(measure_group(src, res, size, models, repeats))
     _progress(len(jobs), len(jobs), "done")
 
     report = {
@@ -488,7 +526,8 @@ def main(argv: list[str] | None = None) -> int:
             f"(quartiles): full {f['software_ms']:.2f} ms vs VTK {f['vtk_ms']:.2f} ms = "
             f"{f['ratio']:.2f}x ({f['ratio_q1']:.2f}-{f['ratio_q3']:.2f}); relight "
             f"{rl['software_ms']:.2f} ms = {rl['ratio']:.2f}x ({rl['ratio_q1']:.2f}-"
-            f"{rl['ratio_q3']:.2f})"
+            f"{rl['ratio_q3']:.2f}); ours right after VTK's: full {f['ratio_after_vtk']:.2f}x, "
+            f"relight {rl['ratio_after_vtk']:.2f}x"
         )
     for key, c in report["cheapest_at_1_level"].items():
         print(
