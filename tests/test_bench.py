@@ -33,8 +33,6 @@ def test_quick_benchmark_writes_json_plot_and_table(tmp_path, monkeypatch, capsy
         r = case[kind]
         assert r["software_ms"] > 0 and r["vtk_ms"] > 0
         assert 0 < r["ratio_q1"] <= r["ratio"] <= r["ratio_q3"]
-        assert r["ratio_after_vtk"] > 0 and r["ratio_after_self"] > 0  # the two orders
     assert plot.stat().st_size > 10_000
     out = capsys.readouterr().out
     assert "renderer" in out and "machine:" in out and "paired, phong sphere 96x96" in out
-    assert "ours right after VTK's" in out

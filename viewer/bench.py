@@ -215,16 +215,10 @@ def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 4
     machine the speed drifts by tens of percent from one second to the
     next. Here each camera move (then each light move) is drawn by both
     renderers back to back, so both see the same conditions; the ratio is
-    the median of the per-pair ratios, with its spread.
-
-    The order alternates, software first in even pairs and VTK first in odd
-    ones (sw VTK | VTK sw | sw VTK ...), so each renderer draws half its
-    frames right after its own previous frame and half right after the
-    other's. Always drawing ours second would time every one of our frames
-    after a 10-15 ms VTK frame, with our second thread asleep and our data
-    out of cache, and every VTK frame after a 2-3 ms one of ours. The
-    medians over each half are kept too (``ratio_after_vtk``: our frame
-    drawn right after VTK's; ``ratio_after_self``).
+    the median of the per-pair ratios, with its spread. Ours is drawn
+    first, so each of our frames follows a 10-15 ms VTK frame (our second
+    thread asleep, our data out of cache) and each VTK frame follows a
+    2-3 ms one of ours: the harder order for us.
     """
     from .reference import reference_renderer
 
@@ -239,13 +233,12 @@ def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 4
         t_sw, t_vtk = np.empty(repeats), np.empty(repeats)
         for i in range(repeats):
             move()
-            for ours in (True, False) if i % 2 == 0 else (False, True):
-                t0 = time.perf_counter()
-                if ours:
-                    sw.render()
-                else:
-                    ref.render("phong")
-                (t_sw if ours else t_vtk)[i] = (time.perf_counter() - t0) * 1e3
+            t0 = time.perf_counter()
+            sw.render()
+            t1 = time.perf_counter()
+            ref.render("phong")
+            t2 = time.perf_counter()
+            t_sw[i], t_vtk[i] = (t1 - t0) * 1e3, (t2 - t1) * 1e3
         ratio = t_sw / t_vtk
         out[name] = {
             "software_ms": float(np.median(t_sw)),
@@ -253,8 +246,6 @@ def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 4
             "ratio": float(np.median(ratio)),
             "ratio_q1": float(np.percentile(ratio, 25)),
             "ratio_q3": float(np.percentile(ratio, 75)),
-            "ratio_after_vtk": float(np.median(ratio[1::2])),
-            "ratio_after_self": float(np.median(ratio[2::2])),  # pair 0 follows set-up
         }
     out["triangles"] = sw.stats["triangles"]
     ref.close()
@@ -526,8 +517,7 @@ def main(argv: list[str] | None = None) -> int:
             f"(quartiles): full {f['software_ms']:.2f} ms vs VTK {f['vtk_ms']:.2f} ms = "
             f"{f['ratio']:.2f}x ({f['ratio_q1']:.2f}-{f['ratio_q3']:.2f}); relight "
             f"{rl['software_ms']:.2f} ms = {rl['ratio']:.2f}x ({rl['ratio_q1']:.2f}-"
-            f"{rl['ratio_q3']:.2f}); ours right after VTK's: full {f['ratio_after_vtk']:.2f}x, "
-            f"relight {rl['ratio_after_vtk']:.2f}x"
+            f"{rl['ratio_q3']:.2f})"
         )
     for key, c in report["cheapest_at_1_level"].items():
         print(
