@@ -26,6 +26,7 @@ This module is the readable float64 reference: the numba kernels in
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,13 +54,24 @@ class ViewLights:
     color: np.ndarray  # (k, 3) float64: colour * intensity (I_l)
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    """v / |v| without squaring v itself (no overflow for |v| > 1e154, no underflow)."""
-    big = np.abs(v).max()
-    if not 0.0 < big < np.inf:
-        return np.zeros(3)
-    u = v / big
-    return u / np.sqrt(u @ u)
+def _unit3(x: float, y: float, z: float) -> tuple[float, float, float]:
+    """(x, y, z) / |(x, y, z)| without squaring the vector itself (no overflow for a
+    length over 1e154, no underflow); zero for a zero, infinite or NaN vector.
+
+    Three floats, not an array: view_lights runs once per frame, and on a
+    3-vector each numpy call costs more than the arithmetic.
+    """
+    big = max(abs(x), abs(y), abs(z))
+    if not 0.0 < big < math.inf or x != x or y != y or z != z:  # zero, infinite or NaN
+        return 0.0, 0.0, 0.0
+    x, y, z = x / big, y / big, z / big
+    n = math.sqrt(x * x + y * y + z * z)
+    return x / n, y / n, z / n
+
+
+def _rotate(rot, x: float, y: float, z: float) -> tuple[float, float, float]:
+    (a, b, c), (d, e, f), (g, h, i) = rot
+    return a * x + b * y + c * z, d * x + e * y + f * z, g * x + h * y + i * z
 
 
 def view_lights(
@@ -77,27 +89,32 @@ def view_lights(
     L its direction from the eye.
     """
     rot, eye = camera_basis(cam)
+    rot = rot.tolist()
+    ex, ey, ez = eye.tolist()
     kind, vec, color = [], [], []
     for light in lights:
-        pos = np.asarray(light.position, dtype=np.float64)
-        foc = np.asarray(light.focal_point, dtype=np.float64)
+        px, py, pz = (float(c) for c in light.position)
         if light.kind is LightKind.DIRECTIONAL:
-            d = pos - foc
+            fx, fy, fz = (float(c) for c in light.focal_point)
+            d = (px - fx, py - fy, pz - fz)
             if not light.follow_camera:
-                d = rot @ d
+                d = _rotate(rot, *d)
             kind.append(DIRECTIONAL)
-            vec.append(_unit(d))
+            vec.append(_unit3(*d))
         else:
-            p = pos if light.follow_camera else rot @ (pos - eye)
-            if extent is not None and np.abs(p).max() > FAR_LIGHT * extent:
+            p = (px, py, pz) if light.follow_camera else _rotate(rot, px - ex, py - ey, pz - ez)
+            if extent is not None and max(abs(p[0]), abs(p[1]), abs(p[2])) > FAR_LIGHT * extent:
                 kind.append(DIRECTIONAL)
-                vec.append(_unit(p))
+                vec.append(_unit3(*p))
             else:
                 kind.append(POINT)
                 vec.append(p)
-        color.append(np.asarray(light.color, dtype=np.float64) * light.intensity)
+        k = float(light.intensity)
+        color.append(tuple(float(c) * k for c in light.color))
     return ViewLights(
-        np.array(kind, dtype=np.int32), np.array(vec, dtype=np.float64), np.array(color)
+        np.array(kind, dtype=np.int32),
+        np.array(vec, dtype=np.float64).reshape(-1, 3),
+        np.array(color, dtype=np.float64).reshape(-1, 3),
     )
 
 
