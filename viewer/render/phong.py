@@ -106,8 +106,8 @@ def pixel_rays(p00: float, p11: float, unit: float, inv_w_top: float, width: int
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
                 px, py, pz, nx, ny, nz, den):  # fmt: skip
-    # pass 1 (scalar: it reads each pixel's triangle row): the interpolated P/w, N/w
-    # and 1/w, packed densely; the background is written here
+    # pass 1 (scalar: it reads each pixel's triangle row): the interpolated N/w, 1/w
+    # and (without rays) P/w, packed densely; the background is written here
     cnt = 0
     fr = np.float32(r)
     use_ray = ray[0] != 0.0
@@ -123,11 +123,7 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
         dc = np.float32(c) - planes[t, 0]
         dr = fr - planes[t, 1]
         col[cnt] = c
-        if use_ray:  # P/w is the pixel's ray: P = w (ndc x / p00, ndc y / p11, -1)
-            px[cnt] = ((np.float32(c) + np.float32(0.5)) * ray[3] - np.float32(1.0)) * ray[0]
-            py[cnt] = ray_y
-            pz[cnt] = ray[2]
-        else:
+        if not use_ray:  # with rays, P/w follows from the column, in pass 2
             px[cnt] = planes[t, 2] + dc * planes[t, 3] + dr * planes[t, 4]
             py[cnt] = planes[t, 5] + dc * planes[t, 6] + dr * planes[t, 7]
             pz[cnt] = planes[t, 8] + dc * planes[t, 9] + dr * planes[t, 10]
@@ -138,11 +134,19 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
         cnt += 1
     # pass 2 (SIMD): divide by the interpolated 1/w (1 in screen-space mode), renormalise
     one, zero = np.float32(1.0), np.float32(0.0)
-    for k in range(cnt):
-        inv = one / den[k]
-        px[k] *= inv
-        py[k] *= inv
-        pz[k] *= inv
+    if use_ray:  # P/w is the pixel's ray: P = w (ndc x / p00, ndc y / p11, -1)
+        half = np.float32(0.5)
+        for k in range(cnt):
+            inv = one / den[k]
+            px[k] = ((np.float32(col[k]) + half) * ray[3] - one) * ray[0] * inv
+            py[k] = ray_y * inv
+            pz[k] = ray[2] * inv
+    else:
+        for k in range(cnt):
+            inv = one / den[k]
+            px[k] *= inv
+            py[k] *= inv
+            pz[k] *= inv
     if renorm:
         for k in range(cnt):  # the scale of N/w drops out
             d = math.sqrt(nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k])
