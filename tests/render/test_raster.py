@@ -155,3 +155,42 @@ def test_large_coordinates_within_the_guard_band():
     P = np.array([[-1e6, -1e6], [1e6, -1e6], [0, 1e6]])
     g = rasterize(P, np.ones(3), np.array([[0, 1, 2]], np.int32), 16, 8)
     assert g.mask.all()
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_many_coplanar_triangles_the_last_wins_whatever_the_threads(threads):
+    # the band lists are built in parallel runs of triangles; the order must survive,
+    # or an equally near earlier triangle would win pixels in some bands
+    import numba
+
+    if threads > numba.config.NUMBA_NUM_THREADS:
+        pytest.skip("not enough threads")
+    P = np.array([[-2, -2], [200, -2], [-2, 200], [40, 40]], float)
+    tris = np.array([[0, 1, 2] if k % 2 else [0, 2, 1] for k in range(101)], np.int32)
+    tris[::7] = [0, 1, 3]  # some cover fewer bands
+    before = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        g = rasterize(P, np.ones(4), tris, 64, 64)
+    finally:
+        numba.set_num_threads(before)
+    assert g.mask.all()
+    assert (g.tri == 100).all()  # the last triangle covers everything, and ties go to it
+
+
+def test_the_g_buffer_is_the_same_on_one_thread_and_on_all():
+    import numba
+
+    rng = np.random.default_rng(7)
+    P = rng.uniform(-10, 110, (300, 2))
+    key = rng.uniform(0.1, 1.0, 300)
+    tris = rng.integers(0, 300, (500, 3)).astype(np.int32)
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        one = rasterize(P, key, tris, 100, 90)
+    finally:
+        numba.set_num_threads(before)
+    full = rasterize(P, key, tris, 100, 90)
+    assert np.array_equal(one.tri, full.tri) and np.array_equal(one.depth, full.depth)
+    assert np.array_equal(one.visible, full.visible) and one.covered == full.covered

@@ -225,26 +225,42 @@ def _setup(X, Y, key, tris, width, height):
     return area, ints, flts, planes
 
 
-@nb.njit(cache=True)
-def _bin(area, ints, n_bands):
+@nb.njit(cache=True, parallel=True)
+def _bin(area, ints, n_bands, chunks):
     """Triangle ids per horizontal band, in triangle order (a counting sort).
 
     Each band then walks only the triangles that overlap it, instead of
-    testing every triangle's bounding box.
+    testing every triangle's bounding box. The triangles are cut into
+    ``chunks`` runs, counted and placed in parallel; a band lists the
+    first run's triangles, then the second's, and so on, so the order (and
+    with it which of two equally near triangles wins a pixel) is kept.
     """
-    count = np.zeros(n_bands + 1, np.int64)
-    for i in range(area.shape[0]):
-        if area[i] != 0:
-            for b in range(ints[i, R0] // BAND_ROWS, ints[i, R1] // BAND_ROWS + 1):
-                count[b + 1] += 1
-    start = np.cumsum(count)
-    fill = start[:-1].copy()
-    ids = np.empty(start[-1], np.int32)
-    for i in range(area.shape[0]):
-        if area[i] != 0:
-            for b in range(ints[i, R0] // BAND_ROWS, ints[i, R1] // BAND_ROWS + 1):
-                ids[fill[b]] = i
-                fill[b] += 1
+    t = area.shape[0]
+    chunks = max(1, chunks)
+    size = (t + chunks - 1) // chunks
+    count = np.zeros((chunks, n_bands), np.int64)
+    for k in nb.prange(chunks):
+        for i in range(k * size, min(t, (k + 1) * size)):
+            if area[i] != 0:
+                for b in range(ints[i, R0] // BAND_ROWS, ints[i, R1] // BAND_ROWS + 1):
+                    count[k, b] += 1
+    # where each run's ids start in each band: band by band, run by run
+    fill = np.empty((chunks, n_bands), np.int64)
+    start = np.empty(n_bands + 1, np.int64)
+    total = 0
+    for b in range(n_bands):
+        start[b] = total
+        for k in range(chunks):
+            fill[k, b] = total
+            total += count[k, b]
+    start[n_bands] = total
+    ids = np.empty(total, np.int32)
+    for k in nb.prange(chunks):
+        for i in range(k * size, min(t, (k + 1) * size)):
+            if area[i] != 0:
+                for b in range(ints[i, R0] // BAND_ROWS, ints[i, R1] // BAND_ROWS + 1):
+                    ids[fill[k, b]] = i
+                    fill[k, b] += 1
     return start, ids
 
 
@@ -279,7 +295,7 @@ def _raster(X, Y, key, tris, width, height, count_writes, threads):
     extent = np.empty((height, 2), np.int32)
     n_bands = (height + BAND_ROWS - 1) // BAND_ROWS
     covered = np.zeros(n_bands, np.int64)
-    start, ids = _bin(area, ints, n_bands)
+    start, ids = _bin(area, ints, n_bands, threads)
     # Everything is indexed as array[i, k] and array[r, c]: a row view (ints[i],
     # depth[r]) is a new array object whose reference count the loop would update
     order = _band_order(n_bands, threads)
