@@ -322,11 +322,13 @@ class Renderer:
         if self._memory_checked != (w, h):  # once per size, not on every camera move
             check_frame_memory(w, h)
             self._memory_checked = (w, h)
-        keep = v.front | (not c.render.cull_backfaces)
         hidden = self.hidden_side()
         if hidden is not None:
             keep = v.front != hidden  # the side that can be seen
-        self._n_hidden = int(tri.shape[0] - np.count_nonzero(keep)) if hidden is not None else 0
+            self._n_hidden = int(tri.shape[0] - np.count_nonzero(keep))
+        else:
+            keep = v.front | (not c.render.cull_backfaces)
+            self._n_hidden = 0
         cl = clip_triangles(v.clip, tri, keep, w, h)
         clip = np.concatenate([v.clip, cl.new_clip]) if cl.new_clip.size else v.clip
         P = extend(v.P, tri, cl)
