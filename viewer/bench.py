@@ -45,6 +45,7 @@ from .render.analytic import render_analytic
 from .render.geometry import world_mesh
 from .render.pipeline import Renderer
 from .scene import Scene
+from .threads import release_cores_after_frames
 
 MODELS = {
     "flat": {"shading": "flat", "illumination": "phong"},
@@ -456,6 +457,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-vtk", action="store_true")
     p.add_argument("--no-extras", action="store_true", help="skip the 1M-triangle and launch runs")
     args = p.parse_args(argv)
+    # before the first kernel starts numba's threads: spinning on after our frame, they
+    # would take a core from the VTK frame timed next (see viewer.threads)
+    release_cores_after_frames()
 
     resolutions = QUICK_RESOLUTIONS if args.quick else FULL_RESOLUTIONS
     viewports = QUICK_VIEWPORTS if args.quick else FULL_VIEWPORTS

@@ -39,6 +39,9 @@ def leave_a_core_for_the_display() -> int:
     all cores but one it is steady (3.6 ms, 60 fps). ``NUMBA_NUM_THREADS``
     set by the user wins.
     """
+    from ..threads import release_cores_after_frames
+
+    release_cores_after_frames()  # before numba starts its threads; the reference renders next
     import numba
 
     if "NUMBA_NUM_THREADS" not in os.environ:
