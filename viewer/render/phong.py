@@ -28,7 +28,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .shading import relative_inv_w, row_span, write_plane
+from .shading import fill_background, relative_inv_w, row_span, write_plane
 
 BAND = 8  # rows per task: the work arrays are allocated once per band
 _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN / inf"
@@ -116,9 +116,7 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
     for c in range(lo, hi + 1):
         t = tri_buf[r, c]
         if t < 0:
-            img[r, c, 0] = background[0]
-            img[r, c, 1] = background[1]
-            img[r, c, 2] = background[2]
+            fill_background(img, r, c, c + 1, background)
             continue
         dc = np.float32(c) - planes[t, 0]
         dr = fr - planes[t, 1]
@@ -142,11 +140,7 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
             py[k] = ray_y * inv
             pz[k] = ray[2] * inv
     else:
-        for k in range(cnt):
-            inv = one / den[k]
-            px[k] *= inv
-            py[k] *= inv
-            pz[k] *= inv
+        _divide(cnt, den, px, py, pz)
     if renorm:
         for k in range(cnt):  # the scale of N/w drops out
             d = math.sqrt(nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k])
@@ -155,12 +149,19 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
             ny[k] *= d
             nz[k] *= d
     else:
-        for k in range(cnt):
-            inv = one / den[k]
-            nx[k] *= inv
-            ny[k] *= inv
-            nz[k] *= inv
+        _divide(cnt, den, nx, ny, nz)
     return cnt
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy", fastmath=_FAST)
+def _divide(cnt, den, x, y, z):
+    """x, y, z[:cnt] /= den[:cnt]: an interpolated q/w back to q."""
+    one = np.float32(1.0)
+    for k in range(cnt):
+        inv = one / den[k]
+        x[k] *= inv
+        y[k] *= inv
+        z[k] *= inv
 
 
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)

@@ -233,8 +233,7 @@ def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
         for c in range(lo, hi + 1):
             t = tri_buf[r, c]
             if t < 0:
-                for k in range(3):
-                    img[r, c, k] = background[k]
+                fill_background(img, r, c, c + 1, background)
             elif mode == FLAT:
                 for k in range(3):
                     img[r, c, k] = flat[t, k]
