@@ -33,3 +33,9 @@ def by_value(maxsize: int = 16) -> Callable[[Callable[..., T]], Callable[..., T]
         return call
 
     return wrap
+
+
+def readonly(*arrays) -> None:
+    """Mark arrays read-only: cached or shared results that no caller may change."""
+    for a in arrays:
+        a.flags.writeable = False

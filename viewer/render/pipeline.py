@@ -33,7 +33,7 @@ from ..scene.schema import Illumination, Projection, SceneError, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend, min_near_distance
 from .illumination import POINT, ViewLights, view_lights
-from .memo import by_value
+from .memo import by_value, readonly
 from .memory import keep_freed_buffers
 from .phong import pixel_rays, shade_phong, triangle_planes
 from .raster import GBuffer, marks, max_abs, max_abs_over, project, rasterize
@@ -107,13 +107,8 @@ keep_freed_buffers()  # frame buffers are reused pages, not fresh ones (see memo
 @by_value()
 def _background_bytes(background: tuple[float, float, float]) -> np.ndarray:
     out = np.floor(np.clip(np.asarray(background), 0, 1) * 255 + 0.5).astype(np.uint8)
-    out.flags.writeable = False
+    readonly(out)
     return out
-
-
-def _readonly(*arrays: np.ndarray) -> None:
-    for a in arrays:
-        a.flags.writeable = False
 
 
 @dataclass
@@ -131,7 +126,7 @@ class ViewGeometry:
     @functools.cached_property
     def _face_data(self) -> tuple[np.ndarray, np.ndarray]:
         fn, centroids = face_data(self.P, self.triangles)
-        _readonly(fn, centroids)
+        readonly(fn, centroids)
         return fn, centroids
 
     @property
@@ -311,7 +306,7 @@ class Renderer:
         )  # fmt: skip
         parallel = c.camera.projection is Projection.PARALLEL
         view = ViewGeometry(P, N, clip, front, parallel, nm.triangles, proj)
-        _readonly(view.P, view.N, view.clip, view.front)
+        readonly(view.P, view.N, view.clip, view.front)
         self.frame.view = view
 
     def _run_raster(self, _shading) -> None:

@@ -43,6 +43,8 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from .memo import readonly
+
 SUBPIXEL_BITS = 8
 SUBPIXEL = 1 << SUBPIXEL_BITS
 HALF = SUBPIXEL // 2
@@ -80,8 +82,7 @@ class GBuffer:
     @functools.cached_property
     def _weights(self) -> tuple[np.ndarray, np.ndarray]:
         b1, b2 = _weight_images(self.tri, self.planes)
-        b1.flags.writeable = False
-        b2.flags.writeable = False
+        readonly(b1, b2)
         return b1, b2
 
     @property

@@ -29,7 +29,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .memo import by_value
+from .memo import by_value, readonly
 
 FLAT, GOURAUD, PHONG = 0, 1, 2
 
@@ -260,5 +260,5 @@ def material_vector(material, terms_on=(True, True, True)) -> tuple[np.ndarray, 
     n = float(material.shininess)
     mat = np.array([*material.color, *material.specular_color, ka, kd, ks, n], dtype=np.float64)
     n_int = int(n) if n.is_integer() and n < 2**31 else -1
-    mat.flags.writeable = False
+    readonly(mat)
     return mat, n_int

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
-from .memo import by_value
+from .memo import by_value, readonly
 
 
 def _rotation(axis: int, degrees: float) -> np.ndarray:
@@ -55,8 +55,7 @@ def camera_basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
     right /= np.linalg.norm(right)
     up = _cross(right, forward)
     rot = np.stack([right, up, -forward])
-    rot.flags.writeable = False
-    eye.flags.writeable = False
+    readonly(rot, eye)
     return rot, eye
 
 

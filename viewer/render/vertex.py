@@ -20,7 +20,7 @@ import numba as nb
 import numpy as np
 
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
-from .memo import by_value
+from .memo import by_value, readonly
 from .transform import camera_basis, model_matrix, normal_matrix, projection_matrix
 
 
@@ -107,8 +107,7 @@ def _object_matrices(transform: TransformConfig, mode: NormalMatrix):
     changes the camera only, and the inverse is not free)."""
     m = model_matrix(transform)
     out = (m[:3, :3].copy(), m[:3, 3].copy(), normal_matrix(m[:3, :3], mode))
-    for a in out:
-        a.flags.writeable = False
+    readonly(*out)
     return out
 
 
