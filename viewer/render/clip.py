@@ -39,6 +39,8 @@ class Clipped:
     new_source: np.ndarray  # (v,) int32 original triangle of each new vertex
     new_weights: np.ndarray  # (v, 3) float64 weights over that triangle's vertices
     new_clip: np.ndarray  # (v, 4) float64 clip coordinates of the new vertices, as clipped
+    front: np.ndarray  # (t,) bool: the output triangle's original faces the viewer
+    n_kept: int  # original triangles the facing test let through
     n_culled_frustum: int
     n_clipped: int  # original triangles that were split by a plane
 
@@ -109,24 +111,62 @@ def _outcodes(clip, g):
 
 
 @nb.njit(cache=True, parallel=True)
-def _classify(clip, triangles, keep, g):
-    """0: drop (outside a frustum plane or not kept), 1: inside, 2: must be clipped.
+def _sort(clip, triangles, front, facing, g):
+    """Cull by facing and frustum, and sort the rest into inside and to-be-clipped.
 
-    Cohen-Sutherland outcodes: a triangle is culled when its three vertices are
-    outside one frustum plane (the AND of their codes), and clipped when any is
-    outside a clipping plane (the OR).
+    ``facing``: 1 keeps the triangles that face the viewer, -1 those that face
+    away, 0 all. A kept triangle is culled when its three vertices are outside
+    one frustum plane (the AND of their Cohen-Sutherland outcodes) and must be
+    clipped when any is outside a clipping plane (the OR); the others are
+    inside. Returns the inside triangles' ids, corners and facing, the ids to
+    clip, and how many were kept and then culled. The triangles are cut into
+    runs, classified and counted in parallel, then placed in parallel, run
+    after run, so the order is kept (whatever the number of runs).
     """
     codes = _outcodes(clip, g)
     m = triangles.shape[0]
-    out = np.zeros(m, np.int8)
-    for t in nb.prange(m):
-        if not keep[t]:
-            continue
-        a, b, c = codes[triangles[t, 0]], codes[triangles[t, 1]], codes[triangles[t, 2]]
-        if a & b & c & 0x3F:
-            continue
-        out[t] = 2 if (a | b | c) >> 8 else 1
-    return out
+    runs = 16
+    size = (m + runs - 1) // runs
+    cls = np.empty(m, np.int8)  # 0: dropped, 1: inside, 2: to clip
+    counts = np.zeros((runs, 3), np.int64)  # per run: inside, to clip, kept
+    for j in nb.prange(runs):
+        run_in = run_clip = run_kept = 0
+        for t in range(j * size, min(m, (j + 1) * size)):
+            c = 0
+            if facing == 0 or front[t] == (facing > 0):
+                run_kept += 1
+                a, b, d = codes[triangles[t, 0]], codes[triangles[t, 1]], codes[triangles[t, 2]]
+                if not (a & b & d & 0x3F):
+                    c = 2 if (a | b | d) >> 8 else 1
+            cls[t] = c
+            run_in += c == 1
+            run_clip += c == 2
+        counts[j, 0], counts[j, 1], counts[j, 2] = run_in, run_clip, run_kept
+    first = np.empty((runs, 2), np.int64)  # where each run's ids start in the outputs
+    n_in = n_todo = n_kept = 0
+    for j in range(runs):
+        first[j, 0], first[j, 1] = n_in, n_todo
+        n_in += counts[j, 0]
+        n_todo += counts[j, 1]
+        n_kept += counts[j, 2]
+    inside = np.empty(n_in, np.int32)
+    inside_tris = np.empty((n_in, 3), np.int32)
+    inside_front = np.empty(n_in, np.bool_)
+    todo = np.empty(n_todo, np.int64)
+    for j in nb.prange(runs):
+        i, k = first[j, 0], first[j, 1]
+        for t in range(j * size, min(m, (j + 1) * size)):
+            if cls[t] == 1:
+                inside[i] = t
+                inside_tris[i, 0] = triangles[t, 0]
+                inside_tris[i, 1] = triangles[t, 1]
+                inside_tris[i, 2] = triangles[t, 2]
+                inside_front[i] = front[t]
+                i += 1
+            elif cls[t] == 2:
+                todo[k] = t
+                k += 1
+    return inside, inside_tris, inside_front, todo, n_kept, n_kept - n_in - n_todo
 
 
 @nb.njit(cache=True)
@@ -209,34 +249,13 @@ def _clip_polygons(clip, triangles, todo, g, n_vertices):
     return out_tris[:nt], out_src[:nt], new_src[:nv], new_w[:nv], new_c[:nv]
 
 
-@nb.njit(cache=True)
-def _sort_out(cls, keep, triangles):
-    """The inside triangles (ids and corners), the ids to clip, and how many were culled."""
-    m = cls.shape[0]
-    n_in = n_todo = n_kept = 0
-    for t in range(m):
-        n_in += cls[t] == 1
-        n_todo += cls[t] == 2
-        n_kept += keep[t]
-    inside = np.empty(n_in, np.int32)
-    inside_tris = np.empty((n_in, 3), np.int32)
-    todo = np.empty(n_todo, np.int64)
-    i = j = 0
-    for t in range(m):
-        if cls[t] == 1:
-            inside[i] = t
-            inside_tris[i, 0] = triangles[t, 0]
-            inside_tris[i, 1] = triangles[t, 1]
-            inside_tris[i, 2] = triangles[t, 2]
-            i += 1
-        elif cls[t] == 2:
-            todo[j] = t
-            j += 1
-    return inside, inside_tris, todo, n_kept - n_in - n_todo
-
-
 def clip_triangles(
-    clip: np.ndarray, triangles: np.ndarray, keep: np.ndarray, width: int, height: int
+    clip: np.ndarray,
+    triangles: np.ndarray,
+    front: np.ndarray,
+    facing: int,
+    width: int,
+    height: int,
 ) -> Clipped:
     """Cull and clip triangles in clip space.
 
@@ -244,11 +263,14 @@ def clip_triangles(
     ----------
     clip : (n, 4) float64 clip coordinates of the vertices
     triangles : (m, 3) int32
-    keep : (m,) bool, False for triangles already culled (back faces)
+    front : (m,) bool, the triangle faces the viewer
+    facing : 1 draws only the triangles facing the viewer, -1 only those facing
+        away (the ones ``front`` calls hidden), 0 all of them
     """
     g = guard_factor(width, height)
-    cls = _classify(clip, triangles, keep, g)
-    inside, inside_tris, todo, n_culled = _sort_out(cls, keep, triangles)
+    inside, inside_tris, inside_front, todo, n_kept, n_culled = _sort(
+        clip, triangles, front, int(facing), g
+    )
     if todo.size == 0:
         return Clipped(
             triangles if inside.size == triangles.shape[0] else inside_tris,
@@ -256,7 +278,9 @@ def clip_triangles(
             np.empty(0, np.int32),
             np.empty((0, 3)),
             np.empty((0, 4)),
-            n_culled,
+            inside_front,
+            int(n_kept),
+            int(n_culled),
             0,
         )
     tris, src, new_src, new_w, new_c = _clip_polygons(clip, triangles, todo, g, clip.shape[0])
@@ -266,7 +290,9 @@ def clip_triangles(
         new_src,
         new_w,
         new_c,
-        n_culled,
+        np.concatenate([inside_front, front[src]]),
+        int(n_kept),
+        int(n_culled),
         int(todo.size),
     )
 

@@ -21,7 +21,7 @@ changes the transform key but not the normals key.
 
 from __future__ import annotations
 
-import functools
+import math
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -29,14 +29,14 @@ from typing import Any
 import numpy as np
 
 from ..scene.mesh import Mesh, NormalMesh
-from ..scene.schema import Illumination, Projection, SceneError, Shading
+from ..scene.schema import Illumination, SceneError, Shading
 from . import geometry as geo
-from .clip import Clipped, clip_triangles, extend, min_near_distance
+from .clip import Clipped, clip_triangles, extend
 from .illumination import POINT, ViewLights, view_lights
 from .memo import by_value, readonly
 from .memory import keep_freed_buffers
 from .phong import pixel_rays, shade_phong, triangle_planes
-from .raster import GBuffer, marks, max_abs, max_abs_over, project, rasterize
+from .raster import GBuffer, marks, max_abs, rasterize_clip
 from .shading import (
     FLAT,
     GOURAUD,
@@ -47,7 +47,7 @@ from .shading import (
     shade_points,
 )
 from .transform import normalize
-from .vertex import face_data, transform_vertices
+from .vertex import ViewGeometry, face_data, transform_vertices
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
 
@@ -112,35 +112,6 @@ def _background_bytes(background: tuple[float, float, float]) -> np.ndarray:
 
 
 @dataclass
-class ViewGeometry:
-    """Output of the transform stage, per original vertex / triangle."""
-
-    P: np.ndarray  # (k, 3) float64 view-space positions
-    N: np.ndarray  # (k, 3) float64 view-space vertex normals
-    clip: np.ndarray  # (k, 4) float64 clip coordinates
-    front: np.ndarray  # (m,) bool: faces the viewer
-    parallel: bool
-    triangles: np.ndarray  # (m, 3) int32, the normal mesh's
-    proj: np.ndarray  # (4, 4) float64 the projection matrix (view -> clip)
-
-    @functools.cached_property
-    def _face_data(self) -> tuple[np.ndarray, np.ndarray]:
-        fn, centroids = face_data(self.P, self.triangles)
-        readonly(fn, centroids)
-        return fn, centroids
-
-    @property
-    def face_normals(self) -> np.ndarray:
-        """(m, 3) float64 unit view-space face normals (computed on first use)."""
-        return self._face_data[0]
-
-    @property
-    def centroids(self) -> np.ndarray:
-        """(m, 3) float64 view-space centroids (computed on first use)."""
-        return self._face_data[1]
-
-
-@dataclass
 class Raster:
     """Output of the raster stage: the clipped triangle list and the G-buffer."""
 
@@ -157,13 +128,13 @@ class Raster:
     # is drawn it lies in (0, 1] and fits float32 at any scene scale, and a vertex
     # that is never drawn, (almost) in the eye plane, cannot overflow it
     inv_w_top: float  # max |1/w| over the corners of the drawn triangles (0: none)
+    extent: float  # max |P| (L-inf norm, view space)
 
     def __post_init__(self) -> None:
         # the per-pixel Phong kernel computes in float32, as a GPU does. It squares
         # view positions (and light offsets), which leaves float32's range for a scene
         # 1e20 (or 1e-20) across; in units of the farthest vertex from the eye they are
         # all within [-1, 1]. V and L are directions, so nothing else changes.
-        self.extent = float(max_abs(self.P))  # L-inf norm, view space
         self.unit = self.extent if 0.0 < self.extent < np.inf else 1.0
         self._planes: dict[tuple[bool, bool], np.ndarray] = {}
         self._points: dict[Any, tuple] = {}
@@ -300,48 +271,40 @@ class Renderer:
         c = self.scene.config
         nm = self.frame.normal_mesh
         w, h = c.render.size
-        P, N, clip, front, proj = transform_vertices(
+        self.frame.view = transform_vertices(
             nm.positions, nm.normals, nm.triangles, c.transform, c.camera, w / h,
             c.render.normal_matrix, c.render.renormalize,
         )  # fmt: skip
-        parallel = c.camera.projection is Projection.PARALLEL
-        view = ViewGeometry(P, N, clip, front, parallel, nm.triangles, proj)
-        readonly(view.P, view.N, view.clip, view.front)
-        self.frame.view = view
 
     def _run_raster(self, _shading) -> None:
         c = self.scene.config
         v = self.frame.view
-        tri = self.frame.normal_mesh.triangles
+        tri = v.triangles
         w, h = c.render.size
         if self._memory_checked != (w, h):  # once per size, not on every camera move
             check_frame_memory(w, h)
             self._memory_checked = (w, h)
         hidden = self.hidden_side()
         if hidden is not None:
-            keep = v.front != hidden  # the side that can be seen
-            self._n_hidden = int(tri.shape[0] - np.count_nonzero(keep))
+            facing = 1 if hidden is False else -1  # draw the side that can be seen
         else:
-            keep = v.front | (not c.render.cull_backfaces)
-            self._n_hidden = 0
-        cl = clip_triangles(v.clip, tri, keep, w, h)
+            facing = 1 if c.render.cull_backfaces else 0
+        cl = clip_triangles(v.clip, tri, v.front, facing, w, h)
+        self._n_hidden = int(tri.shape[0] - cl.n_kept) if hidden is not None else 0
         clip = np.concatenate([v.clip, cl.new_clip]) if cl.new_clip.size else v.clip
         P = extend(v.P, tri, cl)
         N = extend(v.N, tri, cl)
-        if c.render.renormalize and cl.new_source.size:
-            N = np.concatenate([N[: v.N.shape[0]], normalize(N[v.N.shape[0] :])])
-        inv_w, screen = project(clip, w, h)
-        # the G-buffer keeps depth in float32: in units of the largest drawn key it lies
-        # in [-1, 1] at any scene scale (1/w of a scene 1e-40 across, or the view z of
-        # one 1e40 wide, leaves float32's range and ties every pixel)
-        inv_w_top = float(max_abs_over(inv_w, cl.triangles))
-        key = P[:, 2] if v.parallel else inv_w
-        top = float(max_abs_over(key, cl.triangles)) if v.parallel else inv_w_top
-        if top > 0.0:
-            key = key / top
-        gb = rasterize(screen, key, cl.triangles, w, h, self.count_writes)
-        ras = Raster(cl, P, N, inv_w, v.front[cl.source], gb, gb.visible, screen, inv_w_top)
-        self.frame.raster = ras
+        extent = v.extent
+        if cl.new_source.size:
+            extent = max(extent, float(max_abs(P[v.P.shape[0] :])))
+            if c.render.renormalize:
+                N = np.concatenate([N[: v.N.shape[0]], normalize(N[v.N.shape[0] :])])
+        gb, inv_w, screen, inv_w_top = rasterize_clip(
+            clip, P, cl.triangles, v.parallel, w, h, self.count_writes
+        )
+        self.frame.raster = Raster(
+            cl, P, N, inv_w, cl.front, gb, gb.visible, screen, inv_w_top, extent
+        )
 
     def hidden_side(self) -> bool | None:
         """Which facing (``front`` True or False) is certainly hidden, or None to draw both.
@@ -373,10 +336,10 @@ class Renderer:
             return None
         sx, sy, sz = c.transform.scale
         det = sx * sy * sz  # of the model's linear part: rotations have determinant 1
-        if not (det != 0.0 and np.isfinite(det)):
+        if not (det != 0.0 and math.isfinite(det)):
             return None
-        clip = self.frame.view.clip
-        if clip.shape[0] == 0 or not min_near_distance(clip) > 0.0:
+        view = self.frame.view
+        if view.clip.shape[0] == 0 or not view.near > 0.0:
             return None  # some vertex at or before the near plane
         return det < 0.0  # outward winding: back faces (front False) are hidden
 
@@ -472,7 +435,7 @@ class Renderer:
             "triangles_culled_frustum": ras.clipped.n_culled_frustum,
             "triangles_clipped": ras.clipped.n_clipped,
             "triangles_rasterized": int(ras.clipped.triangles.shape[0]),
-            "triangles_visible": int(np.count_nonzero(ras.visible)),
+            "triangles_visible": ras.gbuffer.n_visible,
             "covered_pixels": ras.gbuffer.covered,
             "terms": {
                 "ambient": c.material.ambient > 0,

@@ -74,6 +74,7 @@ class GBuffer:
     # (H, 2) int32: per row, the first and last column any triangle touched (first >
     # last: none); outside them the row is background, so later passes skip it
     extent: np.ndarray | None = None
+    n_visible: int = 0  # triangles that won at least one pixel
 
     @property
     def mask(self) -> np.ndarray:
@@ -354,13 +355,38 @@ def _raster(X, Y, key, tris, width, height, count_writes, threads):
                     visible[t] = True
                     n += 1
         covered[band] = n
-    return tri_buf, depth, planes, writes, visible, covered.sum(), extent
+    n_visible = 0
+    for i in range(visible.shape[0]):
+        n_visible += visible[i]
+    return tri_buf, depth, planes, writes, visible, covered.sum(), extent, n_visible
+
+
+@nb.njit(cache=True, parallel=True)
+def _draw(clip, P, tris, parallel, width, height, count_writes, threads):
+    """The raster stage from clip coordinates on, in one call (see ``rasterize_clip``)."""
+    inv_w, screen = project(clip, width, height)
+    inv_w_top = max_abs_over(inv_w, tris)
+    k = inv_w.shape[0]
+    key = np.empty(k)
+    top = inv_w_top
+    if parallel:  # the depth key: view z in parallel projection, 1/w in perspective
+        for i in range(k):
+            key[i] = P[i, 2]
+        top = max_abs_over(key, tris)
+    else:
+        key[:] = inv_w
+    if top > 0.0:
+        for i in nb.prange(k):
+            key[i] = key[i] / top
+    X, Y = _snap(screen)
+    out = _raster(X, Y, key, tris, width, height, count_writes, threads)
+    return inv_w, screen, inv_w_top, out
 
 
 _BIG = float(np.finfo(np.float64).max)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, parallel=True)
 def project(clip, width, height):
     """1/w (k,) and screen x, y (k, 2) in pixels, y down, of clip coordinates (k, 4).
 
@@ -374,7 +400,7 @@ def project(clip, width, height):
     screen = np.empty((k, 2))
     big = _BIG
     hx, hy = 0.5 * width, 0.5 * height
-    for i in range(k):
+    for i in nb.prange(k):
         w = clip[i, 3]
         iw = min(1.0 / w, big) if w > 0.0 else 0.0
         inv_w[i] = iw
@@ -466,16 +492,42 @@ def rasterize(
     """
     X, Y = _snap(np.ascontiguousarray(screen_xy, dtype=np.float64))
     tris = np.ascontiguousarray(triangles, dtype=np.int32)
-    tri, depth, planes, writes, visible, covered, extent = _raster(
-        X,
-        Y,
-        np.ascontiguousarray(key, dtype=np.float64),
-        tris,
-        int(width),
-        int(height),
-        bool(count_writes),
-        nb.get_num_threads(),
-    )
+    out = _raster(
+        X, Y, np.ascontiguousarray(key, dtype=np.float64), tris, int(width), int(height),
+        bool(count_writes), nb.get_num_threads(),
+    )  # fmt: skip
+    return _gbuffer(out, count_writes)
+
+
+def _gbuffer(out: tuple, count_writes: bool) -> GBuffer:
+    tri, depth, planes, writes, visible, covered, extent, n_visible = out
     return GBuffer(
-        tri, depth, planes, writes if count_writes else None, visible, int(covered), extent
-    )
+        tri, depth, planes, writes if count_writes else None, visible, int(covered), extent,
+        int(n_visible),
+    )  # fmt: skip
+
+
+def rasterize_clip(
+    clip: np.ndarray,
+    P: np.ndarray,
+    triangles: np.ndarray,
+    parallel: bool,
+    width: int,
+    height: int,
+    count_writes: bool = False,
+) -> tuple[GBuffer, np.ndarray, np.ndarray, float]:
+    """The raster stage from clip coordinates: project, snap, rasterize, in one call.
+
+    The depth key is 1/w in perspective and view z (``P[:, 2]``) in parallel
+    projection, divided by its largest value over the drawn corners so that the
+    float32 depth buffer holds it at any scene scale (1/w of a scene 1e-40
+    across, or the view z of one 1e40 wide, would leave float32's range and tie
+    every pixel). Returns the G-buffer, 1/w (k,), the screen coordinates (k, 2)
+    before snapping and the largest |1/w| over the drawn corners (0: none).
+    """
+    inv_w, screen, inv_w_top, out = _draw(
+        np.ascontiguousarray(clip, dtype=np.float64), np.ascontiguousarray(P, dtype=np.float64),
+        np.ascontiguousarray(triangles, dtype=np.int32), bool(parallel), int(width),
+        int(height), bool(count_writes), nb.get_num_threads(),
+    )  # fmt: skip
+    return _gbuffer(out, count_writes), inv_w, screen, float(inv_w_top)

@@ -67,21 +67,38 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def projection_matrix(cam: CameraConfig, aspect: float) -> np.ndarray:
-    """(4, 4) float64 view -> clip, OpenGL depth range [-1, 1]; aspect = width / height."""
-    near, far = cam.clipping_range
+    """(4, 4) float64 view -> clip, OpenGL depth range [-1, 1]; aspect = width / height.
+
+    Read-only: cached on the lens alone, which an orbit does not change.
+    """
+    return _projection(
+        cam.projection, cam.view_angle, cam.parallel_scale, tuple(cam.clipping_range), aspect
+    )
+
+
+@by_value()
+def _projection(
+    projection: Projection,
+    view_angle: float,
+    parallel_scale: float,
+    clipping_range: tuple[float, float],
+    aspect: float,
+) -> np.ndarray:
+    near, far = clipping_range
     p = np.zeros((4, 4))
-    if cam.projection is Projection.PARALLEL:
-        h = cam.parallel_scale
+    if projection is Projection.PARALLEL:
+        h = parallel_scale
         w = h * aspect
         p[0, 0], p[1, 1] = 1.0 / w, 1.0 / h
         p[2, 2], p[2, 3] = -2.0 / (far - near), -(far + near) / (far - near)
         p[3, 3] = 1.0
     else:
-        h = near * np.tan(np.radians(cam.view_angle) / 2.0)
+        h = near * np.tan(np.radians(view_angle) / 2.0)
         w = h * aspect
         p[0, 0], p[1, 1] = near / w, near / h
         p[2, 2], p[2, 3] = -(far + near) / (far - near), -2.0 * far * near / (far - near)
         p[3, 2] = -1.0
+    readonly(p)
     return p
 
 

@@ -14,7 +14,9 @@ faces the viewer when the eye lies on the positive side of its plane.
 
 from __future__ import annotations
 
+import functools
 import math
+from dataclasses import dataclass
 
 import numba as nb
 import numpy as np
@@ -25,28 +27,80 @@ from .transform import camera_basis, model_matrix, normal_matrix, projection_mat
 
 
 @nb.njit(cache=True, parallel=True)
-def _vertices(positions, normals, A, b, G, proj, renorm):
+def _view_space(positions, normals, triangles, rot, eye, linear, translate, g, proj, renorm,
+                parallel):  # fmt: skip
+    """P, N, clip (k, 3 / 3 / 4), front (m,) and two summaries of the view, in one call.
+
+    The summaries are the L-inf extent of P (NaN skipped) and the least distance
+    z + w of a vertex inside the near plane (``clip.min_near_distance``). One
+    kernel instead of numpy's 3 x 3 products and three kernel calls: right after
+    another program's frame (VTK's, in the benchmark), each Python-level step of
+    a frame costs several times what it costs back to back.
+    """
+    # A = R M3, b = R (t - e), G = R (normal matrix): the translation before the rotation
+    A = np.empty((3, 3))
+    G = np.empty((3, 3))
+    b = np.empty(3)
+    for r in range(3):
+        b[r] = (
+            rot[r, 0] * (translate[0] - eye[0])
+            + rot[r, 1] * (translate[1] - eye[1])
+            + rot[r, 2] * (translate[2] - eye[2])
+        )
+        for c in range(3):
+            A[r, c] = rot[r, 0] * linear[0, c] + rot[r, 1] * linear[1, c] + rot[r, 2] * linear[2, c]
+            G[r, c] = rot[r, 0] * g[0, c] + rot[r, 1] * g[1, c] + rot[r, 2] * g[2, c]
     k = positions.shape[0]
     P = np.empty((k, 3))
     N = np.empty((k, 3))
     clip = np.empty((k, 4))
-    for i in nb.prange(k):
-        for r in range(3):
-            P[i, r] = (
-                A[r, 0] * positions[i, 0] + A[r, 1] * positions[i, 1] + A[r, 2] * positions[i, 2]
-            ) + b[r]
-            N[i, r] = G[r, 0] * normals[i, 0] + G[r, 1] * normals[i, 1] + G[r, 2] * normals[i, 2]
-        if renorm:
-            d = math.sqrt(N[i, 0] ** 2 + N[i, 1] ** 2 + N[i, 2] ** 2)
-            if d > 0.0:
-                N[i, 0] /= d
-                N[i, 1] /= d
-                N[i, 2] /= d
-        for r in range(4):
-            clip[i, r] = (
-                proj[r, 0] * P[i, 0] + proj[r, 1] * P[i, 1] + proj[r, 2] * P[i, 2] + proj[r, 3]
-            )
-    return P, N, clip
+    # the vertices in runs shared out among the threads, each run keeping its own extent and
+    # near distance (how many runs changes nothing but the sharing)
+    runs = 16
+    size = (k + runs - 1) // runs
+    tops = np.zeros(runs)
+    nears = np.full(runs, np.inf)
+    for j in nb.prange(runs):
+        top, near = 0.0, np.inf
+        for i in range(j * size, min(k, (j + 1) * size)):
+            for r in range(3):
+                P[i, r] = (
+                    A[r, 0] * positions[i, 0]
+                    + A[r, 1] * positions[i, 1]
+                    + A[r, 2] * positions[i, 2]
+                ) + b[r]
+                N[i, r] = (
+                    G[r, 0] * normals[i, 0] + G[r, 1] * normals[i, 1] + G[r, 2] * normals[i, 2]
+                )
+                a = abs(P[i, r])
+                if a > top:
+                    top = a
+            if renorm:
+                d = math.sqrt(N[i, 0] ** 2 + N[i, 1] ** 2 + N[i, 2] ** 2)
+                if d > 0.0:
+                    N[i, 0] /= d
+                    N[i, 1] /= d
+                    N[i, 2] /= d
+            for r in range(4):
+                clip[i, r] = (
+                    proj[r, 0] * P[i, 0] + proj[r, 1] * P[i, 1] + proj[r, 2] * P[i, 2]
+                    + proj[r, 3]
+                )  # fmt: skip
+            d = clip[i, 2] + clip[i, 3]
+            if not (d >= near):
+                near = d if d == d else -np.inf  # NaN counts as -inf
+        tops[j], nears[j] = top, near
+    m = triangles.shape[0]
+    front = np.empty(m, np.bool_)
+    for t in nb.prange(m):
+        a0 = triangles[t, 0]
+        nx, ny, nz = _scaled_normal(P, a0, triangles[t, 1], triangles[t, 2])
+        if parallel:
+            facing = nz  # the eye is at +infinity along view z
+        else:  # the eye (the origin) on the positive side of the triangle's plane
+            facing = -(nx * P[a0, 0] + ny * P[a0, 1] + nz * P[a0, 2])
+        front[t] = facing >= 0.0
+    return P, N, clip, front, tops.max(), nears.min()
 
 
 @nb.njit(cache=True, parallel=True)
@@ -85,22 +139,6 @@ def _scaled_normal(P, a, b, c):
     return 0.0, 0.0, 0.0
 
 
-@nb.njit(cache=True, parallel=True)
-def _front(P, tris, parallel):
-    """(m,) bool: the triangle faces the viewer (the eye on the positive side of its plane)."""
-    m = tris.shape[0]
-    front = np.empty(m, np.bool_)
-    for t in nb.prange(m):
-        a = tris[t, 0]
-        nx, ny, nz = _scaled_normal(P, a, tris[t, 1], tris[t, 2])
-        if parallel:
-            facing = nz  # the eye is at +infinity along view z
-        else:
-            facing = -(nx * P[a, 0] + ny * P[a, 1] + nz * P[a, 2])
-        front[t] = facing >= 0.0
-    return front
-
-
 @by_value()
 def _object_matrices(transform: TransformConfig, mode: NormalMatrix):
     """The model's linear part, its translation and the normal matrix (cached: an orbit
@@ -120,24 +158,52 @@ def transform_vertices(
     aspect: float,
     mode: NormalMatrix = NormalMatrix.INVERSE_TRANSPOSE,
     renormalize: bool = True,
-):
+) -> ViewGeometry:
     """View positions, normals, clip coordinates (per vertex) and facing (per triangle).
 
-    Returns P (k, 3), N (k, 3), clip (k, 4) float64, front (m,) bool and the
-    (4, 4) projection matrix. Face normals and centroids, which only flat
-    shading and the overlays read, are ``face_data(P, triangles)``.
+    Face normals and centroids, which only flat shading and the overlays
+    read, are computed on first use (``ViewGeometry.face_normals``).
     """
     linear, translate, g = _object_matrices(transform, mode)
     rot, eye = camera_basis(camera)
-    A = rot @ linear
-    b = rot @ (translate - eye)
-    G = rot @ g
     proj = projection_matrix(camera, aspect)
-    P, N, clip = _vertices(
+    parallel = camera.projection is Projection.PARALLEL
+    tris = np.ascontiguousarray(triangles, dtype=np.int32)
+    P, N, clip, front, extent, near = _view_space(
         np.ascontiguousarray(positions, dtype=np.float64),
         np.ascontiguousarray(normals, dtype=np.float64),
-        A, b, G, proj, bool(renormalize),
+        tris, rot, eye, linear, translate, g, proj, bool(renormalize), parallel,
     )  # fmt: skip
-    parallel = camera.projection is Projection.PARALLEL
-    front = _front(P, np.ascontiguousarray(triangles, dtype=np.int32), parallel)
-    return P, N, clip, front, proj
+    readonly(P, N, clip, front)
+    return ViewGeometry(P, N, clip, front, parallel, tris, proj, float(extent), float(near))
+
+
+@dataclass
+class ViewGeometry:
+    """Output of the transform stage, per original vertex / triangle."""
+
+    P: np.ndarray  # (k, 3) float64 view-space positions
+    N: np.ndarray  # (k, 3) float64 view-space vertex normals
+    clip: np.ndarray  # (k, 4) float64 clip coordinates
+    front: np.ndarray  # (m,) bool: faces the viewer
+    parallel: bool
+    triangles: np.ndarray  # (m, 3) int32, the normal mesh's
+    proj: np.ndarray  # (4, 4) float64 the projection matrix (view -> clip)
+    extent: float  # max |P| over the vertices (L-inf, view space; NaN skipped)
+    near: float  # min over the vertices of z + w (``clip.min_near_distance``)
+
+    @functools.cached_property
+    def _face_data(self) -> tuple[np.ndarray, np.ndarray]:
+        fn, centroids = face_data(self.P, self.triangles)
+        readonly(fn, centroids)
+        return fn, centroids
+
+    @property
+    def face_normals(self) -> np.ndarray:
+        """(m, 3) float64 unit view-space face normals (computed on first use)."""
+        return self._face_data[0]
+
+    @property
+    def centroids(self) -> np.ndarray:
+        """(m, 3) float64 view-space centroids (computed on first use)."""
+        return self._face_data[1]
