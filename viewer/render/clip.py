@@ -119,53 +119,41 @@ def _sort(clip, triangles, front, facing, g):
     one frustum plane (the AND of their Cohen-Sutherland outcodes) and must be
     clipped when any is outside a clipping plane (the OR); the others are
     inside. Returns the inside triangles' ids, corners and facing, the ids to
-    clip, and how many were kept and then culled. The triangles are cut into
-    runs, classified and counted in parallel, then placed in parallel, run
-    after run, so the order is kept (whatever the number of runs).
+    clip, and how many were kept and then culled. Classified in parallel,
+    placed in order in one serial pass (placing in parallel runs measured
+    slower at 20k triangles).
     """
     codes = _outcodes(clip, g)
     m = triangles.shape[0]
-    runs = 16
-    size = (m + runs - 1) // runs
-    cls = np.empty(m, np.int8)  # 0: dropped, 1: inside, 2: to clip
-    counts = np.zeros((runs, 3), np.int64)  # per run: inside, to clip, kept
-    for j in nb.prange(runs):
-        run_in = run_clip = run_kept = 0
-        for t in range(j * size, min(m, (j + 1) * size)):
-            c = 0
-            if facing == 0 or front[t] == (facing > 0):
-                run_kept += 1
-                a, b, d = codes[triangles[t, 0]], codes[triangles[t, 1]], codes[triangles[t, 2]]
-                if not (a & b & d & 0x3F):
-                    c = 2 if (a | b | d) >> 8 else 1
-            cls[t] = c
-            run_in += c == 1
-            run_clip += c == 2
-        counts[j, 0], counts[j, 1], counts[j, 2] = run_in, run_clip, run_kept
-    first = np.empty((runs, 2), np.int64)  # where each run's ids start in the outputs
+    cls = np.empty(m, np.int8)  # 0: dropped, 1: inside, 2: to clip, 3: kept then culled
+    for t in nb.prange(m):
+        c = 0
+        if facing == 0 or front[t] == (facing > 0):
+            a, b, d = codes[triangles[t, 0]], codes[triangles[t, 1]], codes[triangles[t, 2]]
+            c = 3 if a & b & d & 0x3F else (2 if (a | b | d) >> 8 else 1)
+        cls[t] = c
     n_in = n_todo = n_kept = 0
-    for j in range(runs):
-        first[j, 0], first[j, 1] = n_in, n_todo
-        n_in += counts[j, 0]
-        n_todo += counts[j, 1]
-        n_kept += counts[j, 2]
+    for t in range(m):
+        c = cls[t]
+        n_in += c == 1
+        n_todo += c == 2
+        n_kept += c != 0
     inside = np.empty(n_in, np.int32)
     inside_tris = np.empty((n_in, 3), np.int32)
     inside_front = np.empty(n_in, np.bool_)
     todo = np.empty(n_todo, np.int64)
-    for j in nb.prange(runs):
-        i, k = first[j, 0], first[j, 1]
-        for t in range(j * size, min(m, (j + 1) * size)):
-            if cls[t] == 1:
-                inside[i] = t
-                inside_tris[i, 0] = triangles[t, 0]
-                inside_tris[i, 1] = triangles[t, 1]
-                inside_tris[i, 2] = triangles[t, 2]
-                inside_front[i] = front[t]
-                i += 1
-            elif cls[t] == 2:
-                todo[k] = t
-                k += 1
+    i = k = 0
+    for t in range(m):
+        if cls[t] == 1:
+            inside[i] = t
+            inside_tris[i, 0] = triangles[t, 0]
+            inside_tris[i, 1] = triangles[t, 1]
+            inside_tris[i, 2] = triangles[t, 2]
+            inside_front[i] = front[t]
+            i += 1
+        elif cls[t] == 2:
+            todo[k] = t
+            k += 1
     return inside, inside_tris, inside_front, todo, n_kept, n_kept - n_in - n_todo
 
 
