@@ -57,6 +57,58 @@ def test_a_light_drag_never_rasterizes(renderer):
         assert renderer.stats["stages_run"] == ["shade"]
 
 
+def _fresh(scene):
+    return Renderer(make_scene(**scene.to_dict())).render()
+
+
+@pytest.mark.parametrize(
+    "setting",
+    [
+        {},
+        {"render": {"perspective_correct": False}},
+        {"render": {"renormalize": False}},
+        {"render": {"illumination": "blinn-phong"}},
+        {"camera": {"projection": "parallel"}},
+        {"lights": [{"kind": "point", "position": [1.0, 2.0, 3.0]}]},
+    ],
+)
+def test_a_light_drag_reuses_each_pixels_p_and_n(setting):
+    s = make_scene(mesh={"source": "torus", "resolution": 20}, render={"size": [64, 48]})
+    s.update(setting)
+    r = Renderer(s)
+    r.render()
+    assert r.stats["phong_geometry"] == "interpolated"  # a camera move is drawn once
+    seen = []
+    for k in range(1, 5):
+        s.update({"lights": [{"position": [1.0, 1.0 + 0.3 * k, 1.0]}]})
+        img = r.render()
+        seen.append(r.stats["phong_geometry"])
+        assert np.array_equal(img, _fresh(s))  # bit for bit what interpolating gives
+    assert seen == ["interpolated, kept", "reused", "reused", "reused"]
+
+
+def test_reused_pixel_geometry_follows_what_it_depends_on(renderer):
+    s = renderer.scene
+    for k in range(3):
+        s.update({"material": {"shininess": 10.0 + k}})
+        renderer.render()
+    assert renderer.stats["phong_geometry"] == "reused"
+    # perspective correction changes the interpolated values: interpolated afresh
+    s.update({"render": {"perspective_correct": False}})
+    assert np.array_equal(renderer.render(), _fresh(s))
+    assert renderer.stats["phong_geometry"] == "interpolated"
+    # another model in between, then Phong again: still the kept geometry
+    renderer.render("gouraud")
+    assert renderer.stats["phong_geometry"] is None
+    s.update({"render": {"perspective_correct": True}})
+    renderer.render()
+    assert renderer.stats["phong_geometry"] == "reused"
+    # a camera move makes a new G-buffer, with nothing kept
+    s.update({"camera": {"position": [0.3, 0.0, 5.0]}})
+    assert np.array_equal(renderer.render(), _fresh(s))
+    assert renderer.stats["phong_geometry"] == "interpolated"
+
+
 def test_a_camera_orbit_never_recomputes_normals(renderer):
     for k in range(3):
         renderer.scene.update({"camera": {"position": [np.sin(k), 0.0, 5 * np.cos(0.2 * k)]}})

@@ -243,9 +243,28 @@ def _byte(x):
     return np.uint8(np.int32(y * np.float32(255.0) + np.float32(0.5)))
 
 
+# what shade_phong does with each row's pixel geometry (the packed P and N of pass 1)
+INTERPOLATE, KEEP, REUSE = 0, 1, 2
+
+
+@nb.njit(cache=True, parallel=True)
+def row_starts(tri_buf, extent):
+    """(H + 1,) int64: where each row's covered pixels start in a packed per-pixel array."""
+    h = tri_buf.shape[0]
+    count = np.zeros(h + 1, np.int64)
+    for r in nb.prange(h):
+        n = 0
+        for c in range(extent[r, 0], extent[r, 1] + 1):
+            n += tri_buf[r, c] >= 0
+        count[r + 1] = n
+    for r in range(h):
+        count[r + 1] += count[r]
+    return count
+
+
 @nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
 def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
-                blinn, background):  # fmt: skip
+                blinn, background, geometry, starts, pix, cols):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
 
     planes: the float32 table of ``triangle_planes``, (t, 23), or (t, 14)
@@ -253,6 +272,17 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
     covered column range per row (the rest is background).
     ray: (5,) float32 ``pixel_rays`` in perspective-correct perspective, where a
     pixel's view position follows from its ray and its 1/w alone; zeros otherwise.
+
+    ``geometry`` says what happens to the per-pixel P and N of pass 1, which a
+    light, material or shading change leaves as they are:
+
+    * INTERPOLATE: computed from the table and used (``starts``, ``pix``,
+      ``cols`` are not read);
+    * KEEP: also stored, packed row after row from ``starts`` (``row_starts``),
+      P and N in ``pix`` (6, n) float32 and each pixel's column in ``cols``;
+    * REUSE: read back from them instead of interpolated (``planes`` and
+      ``tri_buf`` are not read). The same float32 values as interpolating
+      them again, so the image is the same, bit for bit.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
@@ -269,12 +299,29 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
         ar, ag, ab = work[11], work[12], work[13]
         for r in range(band * BAND, min(band * BAND + BAND, h)):
             lo, hi = row_span(img, r, extent, background)
-            cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
-                              px, py, pz, nx, ny, nz, s)  # fmt: skip
-            spec[band] += _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int,
+            if geometry == REUSE:
+                # the background first, the covered pixels over it
+                fill_background(img, r, lo, hi + 1, background)
+                a, b = starts[r], starts[r + 1]
+                cnt = b - a
+                qx, qy, qz = pix[0, a:b], pix[1, a:b], pix[2, a:b]
+                mx, my, mz = pix[3, a:b], pix[4, a:b], pix[5, a:b]
+                at, first = cols, a
+            else:
+                cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img,
+                                  col, px, py, pz, nx, ny, nz, s)  # fmt: skip
+                if geometry == KEEP:
+                    a = starts[r]
+                    for k in range(cnt):
+                        cols[a + k] = col[k]
+                        pix[0, a + k], pix[1, a + k], pix[2, a + k] = px[k], py[k], pz[k]
+                        pix[3, a + k], pix[4, a + k], pix[5, a + k] = nx[k], ny[k], nz[k]
+                qx, qy, qz, mx, my, mz = px, py, pz, nx, ny, nz
+                at, first = col, 0
+            spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, lc, mat, n_int,
                                      bits, blinn, vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
             for k in range(cnt):
-                c = col[k]
+                c = at[first + k]
                 img[r, c, 0] = _byte(ar[k])
                 img[r, c, 1] = _byte(ag[k])
                 img[r, c, 2] = _byte(ab[k])

@@ -35,7 +35,7 @@ from .clip import Clipped, clip_triangles, extend
 from .illumination import POINT, ViewLights, view_lights
 from .memo import by_value, readonly
 from .memory import keep_freed_buffers
-from .phong import pixel_rays, shade_phong, triangle_planes
+from .phong import INTERPOLATE, KEEP, REUSE, pixel_rays, row_starts, shade_phong, triangle_planes
 from .raster import GBuffer, marks, max_abs, rasterize_clip
 from .shading import (
     FLAT,
@@ -103,6 +103,15 @@ def check_frame_memory(width: int, height: int) -> None:
 
 keep_freed_buffers()  # frame buffers are reused pages, not fresh ones (see memory.py)
 
+# Phong keeps each pixel's P and N (28 bytes) for the next light move up to this many
+# covered pixels (112 MB); beyond, every light move interpolates them again
+MAX_KEPT_PIXELS = 4_000_000
+# what shade_phong is handed when it neither keeps nor reuses them (never read)
+_NO_STARTS = np.zeros(1, np.int64)
+_NO_PIX = np.zeros((6, 0), np.float32)
+_NO_COLS = np.zeros(0, np.int32)
+GEOMETRY_NAMES = {INTERPOLATE: "interpolated", KEEP: "interpolated, kept", REUSE: "reused"}
+
 
 @by_value()
 def _background_bytes(background: tuple[float, float, float]) -> np.ndarray:
@@ -138,6 +147,8 @@ class Raster:
         self.unit = self.extent if 0.0 < self.extent < np.inf else 1.0
         self._planes: dict[tuple[bool, bool], np.ndarray] = {}
         self._points: dict[Any, tuple] = {}
+        self._phong_shaded: set[Any] = set()
+        self._phong_kept: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
     # What flat and Gouraud shading light depends on the G-buffer only, not on the
     # lights: worked out once per G-buffer, so a light drag only evaluates the equation
@@ -161,6 +172,35 @@ class Raster:
             ids = np.flatnonzero(marks(self.clipped.triangles[sel].ravel(), k))
             self._points[facing] = (ids, self.P[ids], self.N[ids], np.full(ids.size, not facing))
         return self._points[facing]
+
+    def phong_geometry(self, key) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+        """What the Phong kernel does with each pixel's P and N this time, and the arrays.
+
+        A light, material or shading change keeps the G-buffer, and with it the
+        P and N that the kernel interpolates at every pixel. The first Phong
+        shade of a G-buffer interpolates them (a camera move is drawn once);
+        the second, usually the first frame of a light drag, also keeps them
+        (``KEEP``, see ``keep_phong_geometry``); the later ones read them
+        back (``REUSE``): on the sphere at 512 x 512, a light move then skips
+        about half of the kernel's work. ``key`` names what else the values
+        depend on (perspective correction).
+        """
+        kept = self._phong_kept.get(key)
+        if kept is not None:
+            return (REUSE, *kept)
+        if key in self._phong_shaded and 0 < self.gbuffer.covered <= MAX_KEPT_PIXELS:
+            starts = row_starts(self.gbuffer.tri, self.gbuffer.extent)
+            n = int(starts[-1])
+            return KEEP, starts, np.empty((6, n), np.float32), np.empty(n, np.int32)
+        self._phong_shaded.add(key)
+        return INTERPOLATE, _NO_STARTS, _NO_PIX, _NO_COLS
+
+    def keep_phong_geometry(self, key, starts, pix, cols) -> None:
+        """Remember the arrays a ``KEEP`` shade filled, for the next shades.
+
+        They stay writable (the kernel is compiled for writable arrays) and private.
+        """
+        self._phong_kept[key] = (starts, pix, cols)
 
     def planes(self, perspective_correct: bool, positions: bool = True) -> np.ndarray:
         """The per-triangle interpolation table of the Phong kernel, built once per G-buffer.
@@ -197,8 +237,9 @@ class Renderer:
     ``render()`` returns the (H, W, 3) uint8 image, row 0 at the top, and
     re-runs only the stages whose inputs changed since the last call.
     ``stats`` describes the last call: ``stages_run``, ``stages_skipped``,
-    ``ms`` per stage and in total, triangle counts, covered pixels, and
-    which illumination terms were evaluated.
+    ``ms`` per stage and in total, triangle counts, covered pixels,
+    which illumination terms were evaluated, and (``phong_geometry``) whether
+    Phong interpolated each pixel's P and N, also kept them, or reused them.
     """
 
     #: skip the faces of a closed solid that its own front faces must hide (see
@@ -398,9 +439,14 @@ class Renderer:
                 if not np.isfinite(ray).all() or ray[0] == 0.0:
                     ray = np.zeros(5, np.float32)  # out of float32's range: interpolate P
             planes = ras.planes(persp, positions=bool(ray[0] == 0.0))
+            key = (persp, r.renormalize)
+            geometry, *kept = ras.phong_geometry(key)
             img, n = shade_phong(
                 gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lv, *args[2:], bg,
+                geometry, *kept,
             )  # fmt: skip
+            if geometry == KEEP:
+                ras.keep_phong_geometry(key, *kept)
         else:
             colors = np.zeros((0, 14))
             if mode == GOURAUD:
@@ -415,6 +461,7 @@ class Renderer:
         self._shade_counts = {
             "specular_evaluations": int(n_spec + n),
             "points_lit": int(n_lit) if mode != PHONG else gb.covered,
+            "phong_geometry": GEOMETRY_NAMES[geometry] if mode == PHONG else None,
         }
         self._last_shading = shading.value
 
