@@ -165,7 +165,7 @@ def _divide(cnt, den, x, y, z):
 
 
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
-def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
+def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, unit, lc, mat, n_int, bits, blinn,
                vx, vy, vz, s, pw, ar, ag, ab):  # fmt: skip
     """Accumulate I for ``cnt`` packed pixels; returns the specular evaluations."""
     f32 = np.float32
@@ -184,6 +184,8 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, bits, blinn,
         fr, fg, fb = kd * cr * ir, kd * cg * ig, kd * cb * ib
         point = lk[j] != 0
         qx, qy, qz = f32(lv[j, 0]), f32(lv[j, 1]), f32(lv[j, 2])
+        if point:  # positions in the kernel's units (directions are unit vectors)
+            qx, qy, qz = f32(lv[j, 0] / unit), f32(lv[j, 1] / unit), f32(lv[j, 2] / unit)
         lit = 0
         spec = ks > zero  # ks = 0: no R (or H), no s, no power
         # one pass: L, N.L, the diffuse term and the specular base s (0 where N.L <= 0)
@@ -263,7 +265,7 @@ def row_starts(tri_buf, extent):
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
-def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
+def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_int,
                 blinn, background, geometry, starts, pix, cols):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
 
@@ -272,6 +274,8 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
     covered column range per row (the rest is background).
     ray: (5,) float32 ``pixel_rays`` in perspective-correct perspective, where a
     pixel's view position follows from its ray and its 1/w alone; zeros otherwise.
+    lk, lv, lc: the lights' kinds, vectors and colours (``ViewLights``); point
+    light positions are divided by ``unit``, the table's unit of length.
 
     ``geometry`` says what happens to the per-pixel P and N of pass 1, which a
     light, material or shading change leaves as they are:
@@ -318,8 +322,8 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, lc, mat, n_int,
                         pix[3, a + k], pix[4, a + k], pix[5, a + k] = nx[k], ny[k], nz[k]
                 qx, qy, qz, mx, my, mz = px, py, pz, nx, ny, nz
                 at, first = col, 0
-            spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, lc, mat, n_int,
-                                     bits, blinn, vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
+            spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat,
+                                     n_int, bits, blinn, vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
             for k in range(cnt):
                 c = at[first + k]
                 img[r, c, 0] = _byte(ar[k])

@@ -32,7 +32,7 @@ from ..scene.mesh import Mesh, NormalMesh
 from ..scene.schema import Illumination, SceneError, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend
-from .illumination import POINT, ViewLights, view_lights
+from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly
 from .memory import keep_freed_buffers
 from .phong import INTERPOLATE, KEEP, REUSE, pixel_rays, row_starts, shade_phong, triangle_planes
@@ -40,7 +40,6 @@ from .raster import GBuffer, marks, max_abs, rasterize_clip
 from .shading import (
     FLAT,
     GOURAUD,
-    PHONG,
     color_planes,
     material_vector,
     shade_colors,
@@ -110,7 +109,16 @@ MAX_KEPT_PIXELS = 4_000_000
 _NO_STARTS = np.zeros(1, np.int64)
 _NO_PIX = np.zeros((6, 0), np.float32)
 _NO_COLS = np.zeros(0, np.int32)
+_NO_RAYS = np.zeros(5, np.float32)  # the kernel interpolates P instead of following rays
 GEOMETRY_NAMES = {INTERPOLATE: "interpolated", KEEP: "interpolated, kept", REUSE: "reused"}
+# what shade_colors is handed for the model it does not draw (never read)
+_NO_PLANES = np.zeros((0, 14))
+_NO_COLORS = np.zeros((0, 3), np.float32)
+
+
+def _point_counts(n_spec: int, n_lit: int) -> dict:
+    """The shade stats of flat and Gouraud: they light points outside the pixel loop."""
+    return {"specular_evaluations": int(n_spec), "points_lit": int(n_lit), "phong_geometry": None}
 
 
 @by_value()
@@ -147,6 +155,7 @@ class Raster:
         self.unit = self.extent if 0.0 < self.extent < np.inf else 1.0
         self._planes: dict[tuple[bool, bool], np.ndarray] = {}
         self._points: dict[Any, tuple] = {}
+        self._rays: dict[bool, np.ndarray] = {}
         self._phong_shaded: set[Any] = set()
         self._phong_kept: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
@@ -201,6 +210,21 @@ class Raster:
         They stay writable (the kernel is compiled for writable arrays) and private.
         """
         self._phong_kept[key] = (starts, pix, cols)
+
+    def rays(self, perspective_correct: bool, proj: np.ndarray, size) -> np.ndarray:
+        """The Phong kernel's ``pixel_rays`` for this G-buffer (zeros: interpolate P).
+
+        Only in perspective-correct perspective, and only when the scale of
+        the scene leaves them in float32's range.
+        """
+        if perspective_correct not in self._rays:
+            ray = _NO_RAYS
+            if perspective_correct and self.inv_w_top > 0.0:
+                ray = pixel_rays(proj[0, 0], proj[1, 1], self.unit, self.inv_w_top, *size)
+                if not np.isfinite(ray).all() or ray[0] == 0.0:
+                    ray = _NO_RAYS  # out of float32's range: interpolate P
+            self._rays[perspective_correct] = ray
+        return self._rays[perspective_correct]
 
     def planes(self, perspective_correct: bool, positions: bool = True) -> np.ndarray:
         """The per-triangle interpolation table of the Phong kernel, built once per G-buffer.
@@ -388,82 +412,82 @@ class Renderer:
         c = self.scene.config
         r = c.render
         shading = shading or r.shading
-        v, ras = self.frame.view, self.frame.raster
+        ras = self.frame.raster
         lights = view_lights(c.lights, c.camera, extent=ras.extent)
         mat, n_int = material_vector(c.material)
         blinn = r.illumination is Illumination.BLINN_PHONG
-        args = (lights.kind, lights.vec, lights.color, mat, n_int, blinn)
-        tris = ras.clipped.triangles
-        t = tris.shape[0]
-        empty3 = np.zeros((0, 3), np.float32)
-        tri_color, vc_front, vc_back = empty3, empty3, empty3
-        self.frame.vertex_colors = self.frame.tri_colors = None
-        n_spec = n_lit = 0  # specular powers evaluated; points lit outside the pixel loop
-        if shading is Shading.FLAT:
-            # one evaluation per visible original triangle: centroid and face normal
-            src = ras.clipped.source
-            orig, centroids, normals, flip = ras.flat_points(v)
-            colors = np.zeros((v.front.shape[0], 3), np.float32)
-            if orig.size:
-                colors[orig], n = shade_points(centroids, normals, flip, *args)
-                n_spec += n
-                n_lit += orig.size
-            tri_color = colors[src] if t else empty3
-            self.frame.tri_colors = tri_color
-            mode = FLAT
-        elif shading is Shading.GOURAUD:
-            # light only the vertices of visible triangles, once per facing they are seen with
-            k = ras.P.shape[0]
-            vc_front = np.zeros((k, 3), np.float32)
-            vc_back = np.zeros((k, 3), np.float32)
-            for facing, out in ((True, vc_front), (False, vc_back)):
-                ids, P, N, flip = ras.gouraud_points(facing)
-                if ids.size:
-                    out[ids], n = shade_points(P, N, flip, *args)
-                    n_spec += n
-                    n_lit += ids.size
-            self.frame.vertex_colors = (vc_front, vc_back)
-            mode = GOURAUD
-        else:
-            mode = PHONG
         bg = _background_bytes(tuple(r.background))
-        gb = ras.gbuffer
-        persp = r.perspective_correct and not v.parallel
-        if mode == PHONG:
-            # point lights in the kernel's units, ``ras.unit`` (directional: unit vectors)
-            point = (lights.kind == POINT)[:, None]
-            lv = np.where(point, lights.vec / ras.unit, lights.vec)
-            ray = np.zeros(5, np.float32)
-            if persp and ras.inv_w_top > 0.0:
-                ray = pixel_rays(v.proj[0, 0], v.proj[1, 1], ras.unit, ras.inv_w_top, *r.size)
-                if not np.isfinite(ray).all() or ray[0] == 0.0:
-                    ray = np.zeros(5, np.float32)  # out of float32's range: interpolate P
-            planes = ras.planes(persp, positions=bool(ray[0] == 0.0))
-            key = (persp, r.renormalize)
-            geometry, *kept = ras.phong_geometry(key)
-            img, n = shade_phong(
-                gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lv, *args[2:], bg,
-                geometry, *kept,
-            )  # fmt: skip
-            if geometry == KEEP:
-                ras.keep_phong_geometry(key, *kept)
+        persp = r.perspective_correct and not self.frame.view.parallel
+        self.frame.vertex_colors = self.frame.tri_colors = None
+        args = (lights.kind, lights.vec, lights.color, mat, n_int, blinn)
+        if shading is Shading.PHONG:
+            img, counts = self._shade_phong(lights, mat, n_int, blinn, bg, persp)
+        elif shading is Shading.FLAT:
+            img, counts = self._shade_flat(args, bg)
         else:
-            colors = np.zeros((0, 14))
-            if mode == GOURAUD:
-                colors = color_planes(
-                    tris, gb.planes, ras.inv_w, ras.inv_w_top, persp, ras.front,
-                    vc_front, vc_back,
-                )  # fmt: skip
-            img = shade_colors(gb.tri, gb.extent, mode, tri_color, colors, bg)
-            n = 0
+            img, counts = self._shade_gouraud(args, bg, persp)
         self.frame.lights = lights
         self.frame.image = img
-        self._shade_counts = {
-            "specular_evaluations": int(n_spec + n),
-            "points_lit": int(n_lit) if mode != PHONG else gb.covered,
-            "phong_geometry": GEOMETRY_NAMES[geometry] if mode == PHONG else None,
-        }
+        self._shade_counts = counts
         self._last_shading = shading.value
+
+    def _shade_phong(self, lights: ViewLights, mat, n_int, blinn, bg, persp):
+        # the per-pixel kernel: P and N interpolated (or reused) at every covered pixel
+        r = self.scene.config.render
+        ras = self.frame.raster
+        gb = ras.gbuffer
+        ray = ras.rays(persp, self.frame.view.proj, r.size)
+        planes = ras.planes(persp, positions=bool(ray[0] == 0.0))
+        key = (persp, r.renormalize)
+        geometry, *kept = ras.phong_geometry(key)
+        img, n = shade_phong(
+            gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
+            lights.color, mat, n_int, blinn, bg, geometry, *kept,
+        )  # fmt: skip
+        if geometry == KEEP:
+            ras.keep_phong_geometry(key, *kept)
+        counts = {
+            "specular_evaluations": int(n),
+            "points_lit": gb.covered,
+            "phong_geometry": GEOMETRY_NAMES[geometry],
+        }
+        return img, counts
+
+    def _shade_flat(self, args, bg):
+        # one evaluation per visible original triangle: centroid and face normal
+        v, ras = self.frame.view, self.frame.raster
+        src = ras.clipped.source
+        orig, centroids, normals, flip = ras.flat_points(v)
+        colors = np.zeros((v.front.shape[0], 3), np.float32)
+        n = 0
+        if orig.size:
+            colors[orig], n = shade_points(centroids, normals, flip, *args)
+        tri_color = colors[src] if src.size else np.zeros((0, 3), np.float32)
+        self.frame.tri_colors = tri_color
+        img = shade_colors(ras.gbuffer.tri, ras.gbuffer.extent, FLAT, tri_color, _NO_PLANES, bg)
+        return img, _point_counts(n, orig.size)
+
+    def _shade_gouraud(self, args, bg, persp):
+        # light only the vertices of visible triangles, once per facing they are seen with
+        ras = self.frame.raster
+        gb = ras.gbuffer
+        k = ras.P.shape[0]
+        vc_front = np.zeros((k, 3), np.float32)
+        vc_back = np.zeros((k, 3), np.float32)
+        n_spec = n_lit = 0
+        for facing, out in ((True, vc_front), (False, vc_back)):
+            ids, P, N, flip = ras.gouraud_points(facing)
+            if ids.size:
+                out[ids], n = shade_points(P, N, flip, *args)
+                n_spec += n
+                n_lit += ids.size
+        self.frame.vertex_colors = (vc_front, vc_back)
+        colors = color_planes(
+            ras.clipped.triangles, gb.planes, ras.inv_w, ras.inv_w_top, persp, ras.front,
+            vc_front, vc_back,
+        )  # fmt: skip
+        img = shade_colors(gb.tri, gb.extent, GOURAUD, _NO_COLORS, colors, bg)
+        return img, _point_counts(n_spec, n_lit)
 
     # ----------------------------------------------------------- stats
     def _update_stats(self, run: list[str], ms: dict[str, float]) -> None:
