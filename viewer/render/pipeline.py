@@ -46,7 +46,7 @@ from .shading import (
     shade_points,
 )
 from .transform import normalize
-from .vertex import ViewGeometry, face_data, transform_vertices
+from .vertex import ViewGeometry, face_data, object_face_planes, transform_vertices
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
 
@@ -280,6 +280,7 @@ class Renderer:
         self._memory_checked: tuple[int, int] | None = None
         self._shade_counts: dict[str, int] = {}
         self._n_hidden = 0
+        self._face_planes: np.ndarray | None = None
 
     # ------------------------------------------------------------ keys
     def _stage_keys(self, shading: Shading | None = None) -> dict[str, Any]:
@@ -330,7 +331,10 @@ class Renderer:
         self.frame.mesh = geo.geometry(self.scene.config.mesh, self.scene.base_dir)
 
     def _run_normals(self, _shading) -> None:
-        self.frame.normal_mesh = geo.normals(self.frame.mesh, self.scene.config.mesh)
+        nm = geo.normals(self.frame.mesh, self.scene.config.mesh)
+        self.frame.normal_mesh = nm
+        # once per mesh, so that a camera move tells each triangle's facing in one product
+        self._face_planes = object_face_planes(nm.positions, nm.triangles)
 
     def _run_transform(self, _shading) -> None:
         c = self.scene.config
@@ -338,7 +342,7 @@ class Renderer:
         w, h = c.render.size
         self.frame.view = transform_vertices(
             nm.positions, nm.normals, nm.triangles, c.transform, c.camera, w / h,
-            c.render.normal_matrix, c.render.renormalize,
+            c.render.normal_matrix, c.render.renormalize, self._face_planes,
         )  # fmt: skip
 
     def _run_raster(self, _shading) -> None:

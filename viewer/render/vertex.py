@@ -27,8 +27,47 @@ from .transform import camera_basis, model_matrix, normal_matrix, projection_mat
 
 
 @nb.njit(cache=True, parallel=True)
-def _view_space(positions, normals, triangles, rot, eye, linear, translate, g, proj, renorm,
-                parallel):  # fmt: skip
+def object_face_planes(positions, triangles):
+    """(m, 4) float64: each triangle's plane in object space, n and n . p0.
+
+    n is the triangle's (p1 - p0) x (p2 - p0) scaled to its largest component
+    (``_scaled_normal``; zero for a zero-area triangle). Computed once per
+    mesh: it tells, per camera, which side of each triangle the eye is on.
+    """
+    m = triangles.shape[0]
+    out = np.empty((m, 4))
+    for t in nb.prange(m):
+        a = triangles[t, 0]
+        nx, ny, nz = _scaled_normal(positions, a, triangles[t, 1], triangles[t, 2])
+        out[t, 0], out[t, 1], out[t, 2] = nx, ny, nz
+        out[t, 3] = nx * positions[a, 0] + ny * positions[a, 1] + nz * positions[a, 2]
+    return out
+
+
+@nb.njit(cache=True)
+def _inverse3(m):
+    """(inverse, determinant) of a 3 x 3 matrix by cofactors (inverse unset if det is 0)."""
+    inv = np.empty((3, 3))
+    c00 = m[1, 1] * m[2, 2] - m[1, 2] * m[2, 1]
+    c01 = m[1, 2] * m[2, 0] - m[1, 0] * m[2, 2]
+    c02 = m[1, 0] * m[2, 1] - m[1, 1] * m[2, 0]
+    det = m[0, 0] * c00 + m[0, 1] * c01 + m[0, 2] * c02
+    if det != 0.0:
+        inv[0, 0] = c00 / det
+        inv[1, 0] = c01 / det
+        inv[2, 0] = c02 / det
+        inv[0, 1] = (m[0, 2] * m[2, 1] - m[0, 1] * m[2, 2]) / det
+        inv[1, 1] = (m[0, 0] * m[2, 2] - m[0, 2] * m[2, 0]) / det
+        inv[2, 1] = (m[0, 1] * m[2, 0] - m[0, 0] * m[2, 1]) / det
+        inv[0, 2] = (m[0, 1] * m[1, 2] - m[0, 2] * m[1, 1]) / det
+        inv[1, 2] = (m[0, 2] * m[1, 0] - m[0, 0] * m[1, 2]) / det
+        inv[2, 2] = (m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]) / det
+    return inv, det
+
+
+@nb.njit(cache=True, parallel=True)
+def _view_space(positions, normals, triangles, planes, rot, eye, linear, translate, g, proj,
+                renorm, parallel):  # fmt: skip
     """P, N, clip (k, 3 / 3 / 4), front (m,) and two summaries of the view, in one call.
 
     The summaries are the L-inf extent of P (NaN skipped) and the least distance
@@ -90,16 +129,38 @@ def _view_space(positions, normals, triangles, rot, eye, linear, translate, g, p
             if not (d >= near):
                 near = d if d == d else -np.inf  # NaN counts as -inf
         tops[j], nears[j] = top, near
+    # Facing: the eye on the positive side of the triangle's plane. Under the model's
+    # affine map the side is the same in object space, times the sign of its determinant
+    # (a mirror turns the winding), so it is one dot product with the plane of
+    # ``object_face_planes`` and the eye taken back to object space; in parallel
+    # projection the eye is at infinity along view +z, so with that direction instead.
     m = triangles.shape[0]
     front = np.empty(m, np.bool_)
-    for t in nb.prange(m):
-        a0 = triangles[t, 0]
-        nx, ny, nz = _scaled_normal(P, a0, triangles[t, 1], triangles[t, 2])
-        if parallel:
-            facing = nz  # the eye is at +infinity along view z
-        else:  # the eye (the origin) on the positive side of the triangle's plane
-            facing = -(nx * P[a0, 0] + ny * P[a0, 1] + nz * P[a0, 2])
-        front[t] = facing >= 0.0
+    inv, det = _inverse3(linear)
+    if det != 0.0 and math.isfinite(det) and planes.shape[0] == m:
+        sign = 1.0 if det > 0.0 else -1.0
+        w = np.empty(3)  # the eye (or its direction) in world space, relative to the model
+        for c in range(3):
+            w[c] = rot[2, c] if parallel else eye[c] - translate[c]
+        ox, oy, oz = (
+            inv[0, 0] * w[0] + inv[0, 1] * w[1] + inv[0, 2] * w[2],
+            inv[1, 0] * w[0] + inv[1, 1] * w[1] + inv[1, 2] * w[2],
+            inv[2, 0] * w[0] + inv[2, 1] * w[1] + inv[2, 2] * w[2],
+        )
+        for t in nb.prange(m):
+            side = planes[t, 0] * ox + planes[t, 1] * oy + planes[t, 2] * oz
+            if not parallel:  # a point, not a direction: measured from the plane
+                side -= planes[t, 3]
+            front[t] = sign * side >= 0.0
+    else:  # a singular model matrix: from the view positions themselves
+        for t in nb.prange(m):
+            a0 = triangles[t, 0]
+            nx, ny, nz = _scaled_normal(P, a0, triangles[t, 1], triangles[t, 2])
+            if parallel:
+                facing = nz  # the eye is at +infinity along view z
+            else:  # the eye (the origin) on the positive side of the triangle's plane
+                facing = -(nx * P[a0, 0] + ny * P[a0, 1] + nz * P[a0, 2])
+            front[t] = facing >= 0.0
     return P, N, clip, front, tops.max(), nears.min()
 
 
@@ -158,21 +219,26 @@ def transform_vertices(
     aspect: float,
     mode: NormalMatrix = NormalMatrix.INVERSE_TRANSPOSE,
     renormalize: bool = True,
+    planes: np.ndarray | None = None,
 ) -> ViewGeometry:
     """View positions, normals, clip coordinates (per vertex) and facing (per triangle).
 
-    Face normals and centroids, which only flat shading and the overlays
-    read, are computed on first use (``ViewGeometry.face_normals``).
+    ``planes``: the mesh's ``object_face_planes``, which a renderer computes
+    once per mesh (computed here when not given). Face normals and centroids,
+    which only flat shading and the overlays read, are computed on first use
+    (``ViewGeometry.face_normals``).
     """
     linear, translate, g = _object_matrices(transform, mode)
     rot, eye = camera_basis(camera)
     proj = projection_matrix(camera, aspect)
     parallel = camera.projection is Projection.PARALLEL
     tris = np.ascontiguousarray(triangles, dtype=np.int32)
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    if planes is None:
+        planes = object_face_planes(positions, tris)
     P, N, clip, front, extent, near = _view_space(
-        np.ascontiguousarray(positions, dtype=np.float64),
-        np.ascontiguousarray(normals, dtype=np.float64),
-        tris, rot, eye, linear, translate, g, proj, bool(renormalize), parallel,
+        positions, np.ascontiguousarray(normals, dtype=np.float64), tris, planes, rot, eye,
+        linear, translate, g, proj, bool(renormalize), parallel,
     )  # fmt: skip
     readonly(P, N, clip, front)
     return ViewGeometry(P, N, clip, front, parallel, tris, proj, float(extent), float(near))
