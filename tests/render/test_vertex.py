@@ -1,10 +1,13 @@
-"""The vertex stage: facing from the object-space planes agrees with view space."""
+"""The vertex stage: facing from the object-space planes agrees with view space, and the
+per-vertex outcodes are the clip stage's."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.conftest import make_scene
+from viewer.render.clip import guard_factor, outcodes
 from viewer.render.pipeline import Renderer
 from viewer.render.vertex import object_face_planes, transform_vertices
 
@@ -72,3 +75,19 @@ def test_planes_given_or_computed_give_the_same_view():
     computed = transform_vertices(*args)
     assert np.array_equal(given_planes.front, computed.front)
     assert np.array_equal(given_planes.P, computed.P)
+
+
+@pytest.mark.parametrize("size", [(64, 48), (300, 40)])
+def test_the_vertex_outcodes_are_the_clip_stages(size):
+    # the camera inside the torus's ring: vertices behind, beside and in front of it
+    s = make_scene(
+        mesh={"source": "torus", "resolution": 16},
+        camera={"position": [0.0, 0.1, 0.9], "clipping_range": [0.05, 50.0]},
+        render={"size": list(size)},
+    )
+    r = Renderer(s)
+    r.render()
+    v = r.frame.view
+    codes = outcodes(v.clip, guard_factor(*size))
+    assert np.array_equal(v.codes, codes)
+    assert len(np.unique(codes)) > 3  # not one trivial code for every vertex

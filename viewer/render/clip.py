@@ -79,39 +79,45 @@ def _plane_distance(p: int, x: float, y: float, z: float, w: float, g: float) ->
     return g * w + y
 
 
+@nb.njit(cache=True, inline="always")
+def outcode(x, y, z, w, g):
+    """Which planes the clip-space point (x, y, z, w) is outside: bits 0-5 for culling
+    (x <= w, -x <= w, y <= w, -y <= w, near, far; NaN counts as outside), bits 8-13 for
+    clipping (the near, far and guard planes of ``_plane_distance``, strictly outside).
+    The vertex stage computes it for every vertex (``ViewGeometry.codes``)."""
+    code = 0
+    for p in range(6):
+        if p == 0:
+            d = w - x
+        elif p == 1:
+            d = w + x
+        elif p == 2:
+            d = w - y
+        elif p == 3:
+            d = w + y
+        elif p == 4:
+            d = z + w
+        else:
+            d = w - z
+        if not (d >= 0.0):
+            code |= 1 << p
+        if _plane_distance(p, x, y, z, w, g) < 0.0:
+            code |= 1 << (8 + p)
+    return code
+
+
 @nb.njit(cache=True, parallel=True)
-def _outcodes(clip, g):
-    """Per vertex, which planes it is outside: bits 0-5 for culling (x <= w, -x <= w,
-    y <= w, -y <= w, near, far; NaN counts as outside), bits 8-13 for clipping (the
-    near, far and guard planes of ``_plane_distance``, strictly outside)."""
+def outcodes(clip, g):
+    """(k,) int32 ``outcode`` of each row of clip coordinates (k, 4)."""
     k = clip.shape[0]
     out = np.empty(k, np.int32)
     for i in nb.prange(k):
-        x, y, z, w = clip[i, 0], clip[i, 1], clip[i, 2], clip[i, 3]
-        code = 0
-        for p in range(6):
-            if p == 0:
-                d = w - x
-            elif p == 1:
-                d = w + x
-            elif p == 2:
-                d = w - y
-            elif p == 3:
-                d = w + y
-            elif p == 4:
-                d = z + w
-            else:
-                d = w - z
-            if not (d >= 0.0):
-                code |= 1 << p
-            if _plane_distance(p, x, y, z, w, g) < 0.0:
-                code |= 1 << (8 + p)
-        out[i] = code
+        out[i] = outcode(clip[i, 0], clip[i, 1], clip[i, 2], clip[i, 3], g)
     return out
 
 
 @nb.njit(cache=True, parallel=True)
-def _sort(clip, triangles, front, facing, g):
+def _sort(codes, triangles, front, facing):
     """Cull by facing and frustum, and sort the rest into inside and to-be-clipped.
 
     ``facing``: 1 keeps the triangles that face the viewer, -1 those that face
@@ -123,7 +129,6 @@ def _sort(clip, triangles, front, facing, g):
     placed in order in one serial pass (placing in parallel runs measured
     slower at 20k triangles).
     """
-    codes = _outcodes(clip, g)
     m = triangles.shape[0]
     cls = np.empty(m, np.int8)  # 0: dropped, 1: inside, 2: to clip, 3: kept then culled
     for t in nb.prange(m):
@@ -239,6 +244,7 @@ def _clip_polygons(clip, triangles, todo, g, n_vertices):
 
 def clip_triangles(
     clip: np.ndarray,
+    codes: np.ndarray,
     triangles: np.ndarray,
     front: np.ndarray,
     facing: int,
@@ -250,6 +256,8 @@ def clip_triangles(
     Parameters
     ----------
     clip : (n, 4) float64 clip coordinates of the vertices
+    codes : (n,) int32 their ``outcode`` with this viewport's guard band
+        (``outcodes(clip, guard_factor(width, height))``)
     triangles : (m, 3) int32
     front : (m,) bool, the triangle faces the viewer
     facing : 1 draws only the triangles facing the viewer, -1 only those facing
@@ -257,7 +265,7 @@ def clip_triangles(
     """
     g = guard_factor(width, height)
     inside, inside_tris, inside_front, todo, n_kept, n_culled = _sort(
-        clip, triangles, front, int(facing), g
+        codes, triangles, front, int(facing)
     )
     if todo.size == 0:
         return Clipped(

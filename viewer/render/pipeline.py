@@ -31,7 +31,7 @@ import numpy as np
 from ..scene.mesh import Mesh, NormalMesh
 from ..scene.schema import Illumination, SceneError, Shading
 from . import geometry as geo
-from .clip import Clipped, clip_triangles, extend
+from .clip import Clipped, clip_triangles, extend, guard_factor
 from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly
 from .memory import keep_freed_buffers
@@ -342,7 +342,7 @@ class Renderer:
         w, h = c.render.size
         self.frame.view = transform_vertices(
             nm.positions, nm.normals, nm.triangles, c.transform, c.camera, w / h,
-            c.render.normal_matrix, c.render.renormalize, self._face_planes,
+            c.render.normal_matrix, c.render.renormalize, self._face_planes, guard_factor(w, h),
         )  # fmt: skip
 
     def _run_raster(self, _shading) -> None:
@@ -358,7 +358,7 @@ class Renderer:
             facing = 1 if hidden is False else -1  # draw the side that can be seen
         else:
             facing = 1 if c.render.cull_backfaces else 0
-        cl = clip_triangles(v.clip, tri, v.front, facing, w, h)
+        cl = clip_triangles(v.clip, v.codes, tri, v.front, facing, w, h)
         self._n_hidden = int(tri.shape[0] - cl.n_kept) if hidden is not None else 0
         clip = np.concatenate([v.clip, cl.new_clip]) if cl.new_clip.size else v.clip
         P = extend(v.P, tri, cl)

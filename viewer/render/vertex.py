@@ -22,6 +22,7 @@ import numba as nb
 import numpy as np
 
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
+from .clip import outcode
 from .memo import by_value, readonly
 from .transform import camera_basis, model_matrix, normal_matrix, projection_matrix
 
@@ -67,14 +68,21 @@ def _inverse3(m):
 
 @nb.njit(cache=True, parallel=True)
 def _view_space(positions, normals, triangles, planes, rot, eye, linear, translate, g, proj,
-                renorm, parallel):  # fmt: skip
-    """P, N, clip (k, 3 / 3 / 4), front (m,) and two summaries of the view, in one call.
+                renorm, parallel, guard):  # fmt: skip
+    """P, N, clip (k, 3 / 3 / 4), outcodes (k,), front (m,) and two summaries of the
+    view, in one call.
 
-    The summaries are the L-inf extent of P (NaN skipped) and the least distance
-    z + w of a vertex inside the near plane (``clip.min_near_distance``). One
-    kernel instead of numpy's 3 x 3 products and three kernel calls: right after
-    another program's frame (VTK's, in the benchmark), each Python-level step of
-    a frame costs several times what it costs back to back.
+    The outcodes are ``clip.outcode`` with the guard band ``guard``; the summaries
+    are the L-inf extent of P (NaN skipped) and the least distance z + w of a vertex
+    inside the near plane (``clip.min_near_distance``). One kernel instead of numpy's
+    3 x 3 products and three kernel calls: right after another program's frame
+    (VTK's, in the benchmark), each Python-level step of a frame costs several times
+    what it costs back to back.
+
+    The facing test needs only the object-space planes and the eye, not the view
+    positions, so it runs as one more job beside the vertex runs of the same
+    parallel loop, on the calling thread: after an idle spell the other threads
+    take some 0.1 ms to wake, and the test is done in that time.
     """
     # A = R M3, b = R (t - e), G = R (normal matrix): the translation before the rotation
     A = np.empty((3, 3))
@@ -93,15 +101,40 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
     P = np.empty((k, 3))
     N = np.empty((k, 3))
     clip = np.empty((k, 4))
-    # the vertices in runs shared out among the threads, each run keeping its own extent and
-    # near distance (how many runs changes nothing but the sharing)
+    codes = np.empty(k, np.int32)
+    m = triangles.shape[0]
+    front = np.empty(m, np.bool_)
+    # Facing: the eye on the positive side of the triangle's plane. Under the model's
+    # affine map the side is the same in object space, times the sign of its determinant
+    # (a mirror turns the winding), so it is one dot product with the plane of
+    # ``object_face_planes`` and the eye taken back to object space; in parallel
+    # projection the eye is at infinity along view +z, so with that direction instead.
+    inv, det = _inverse3(linear)
+    by_planes = det != 0.0 and math.isfinite(det) and planes.shape[0] == m
+    sign = 1.0 if det > 0.0 else -1.0
+    w = np.empty(3)  # the eye (or its direction) in world space, relative to the model
+    for c in range(3):
+        w[c] = rot[2, c] if parallel else eye[c] - translate[c]
+    ox = inv[0, 0] * w[0] + inv[0, 1] * w[1] + inv[0, 2] * w[2]
+    oy = inv[1, 0] * w[0] + inv[1, 1] * w[1] + inv[1, 2] * w[2]
+    oz = inv[2, 0] * w[0] + inv[2, 1] * w[1] + inv[2, 2] * w[2]
+    # job 0 tests facing, jobs 1..runs transform runs of vertices, each run keeping its own
+    # extent and near distance (how many runs changes nothing but the sharing)
     runs = 16
     size = (k + runs - 1) // runs
-    tops = np.zeros(runs)
-    nears = np.full(runs, np.inf)
-    for j in nb.prange(runs):
+    tops = np.zeros(runs + 1)
+    nears = np.full(runs + 1, np.inf)
+    for job in nb.prange(runs + 1):
+        if job == 0:
+            if by_planes:
+                for t in range(m):
+                    side = planes[t, 0] * ox + planes[t, 1] * oy + planes[t, 2] * oz
+                    if not parallel:  # a point, not a direction: measured from the plane
+                        side -= planes[t, 3]
+                    front[t] = sign * side >= 0.0
+            continue
         top, near = 0.0, np.inf
-        for i in range(j * size, min(k, (j + 1) * size)):
+        for i in range((job - 1) * size, min(k, job * size)):
             for r in range(3):
                 P[i, r] = (
                     A[r, 0] * positions[i, 0]
@@ -125,34 +158,12 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
                     proj[r, 0] * P[i, 0] + proj[r, 1] * P[i, 1] + proj[r, 2] * P[i, 2]
                     + proj[r, 3]
                 )  # fmt: skip
+            codes[i] = outcode(clip[i, 0], clip[i, 1], clip[i, 2], clip[i, 3], guard)
             d = clip[i, 2] + clip[i, 3]
             if not (d >= near):
                 near = d if d == d else -np.inf  # NaN counts as -inf
-        tops[j], nears[j] = top, near
-    # Facing: the eye on the positive side of the triangle's plane. Under the model's
-    # affine map the side is the same in object space, times the sign of its determinant
-    # (a mirror turns the winding), so it is one dot product with the plane of
-    # ``object_face_planes`` and the eye taken back to object space; in parallel
-    # projection the eye is at infinity along view +z, so with that direction instead.
-    m = triangles.shape[0]
-    front = np.empty(m, np.bool_)
-    inv, det = _inverse3(linear)
-    if det != 0.0 and math.isfinite(det) and planes.shape[0] == m:
-        sign = 1.0 if det > 0.0 else -1.0
-        w = np.empty(3)  # the eye (or its direction) in world space, relative to the model
-        for c in range(3):
-            w[c] = rot[2, c] if parallel else eye[c] - translate[c]
-        ox, oy, oz = (
-            inv[0, 0] * w[0] + inv[0, 1] * w[1] + inv[0, 2] * w[2],
-            inv[1, 0] * w[0] + inv[1, 1] * w[1] + inv[1, 2] * w[2],
-            inv[2, 0] * w[0] + inv[2, 1] * w[1] + inv[2, 2] * w[2],
-        )
-        for t in nb.prange(m):
-            side = planes[t, 0] * ox + planes[t, 1] * oy + planes[t, 2] * oz
-            if not parallel:  # a point, not a direction: measured from the plane
-                side -= planes[t, 3]
-            front[t] = sign * side >= 0.0
-    else:  # a singular model matrix: from the view positions themselves
+        tops[job], nears[job] = top, near
+    if not by_planes:  # a singular model matrix: from the view positions themselves
         for t in nb.prange(m):
             a0 = triangles[t, 0]
             nx, ny, nz = _scaled_normal(P, a0, triangles[t, 1], triangles[t, 2])
@@ -161,7 +172,7 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
             else:  # the eye (the origin) on the positive side of the triangle's plane
                 facing = -(nx * P[a0, 0] + ny * P[a0, 1] + nz * P[a0, 2])
             front[t] = facing >= 0.0
-    return P, N, clip, front, tops.max(), nears.min()
+    return P, N, clip, codes, front, tops.max(), nears.min()
 
 
 @nb.njit(cache=True, parallel=True)
@@ -220,13 +231,15 @@ def transform_vertices(
     mode: NormalMatrix = NormalMatrix.INVERSE_TRANSPOSE,
     renormalize: bool = True,
     planes: np.ndarray | None = None,
+    guard: float = 1.0,
 ) -> ViewGeometry:
     """View positions, normals, clip coordinates (per vertex) and facing (per triangle).
 
     ``planes``: the mesh's ``object_face_planes``, which a renderer computes
-    once per mesh (computed here when not given). Face normals and centroids,
-    which only flat shading and the overlays read, are computed on first use
-    (``ViewGeometry.face_normals``).
+    once per mesh (computed here when not given). ``guard``: the guard band of
+    the vertices' outcodes (``clip.guard_factor``; 1 clips at the frustum).
+    Face normals and centroids, which only flat shading and the overlays read,
+    are computed on first use (``ViewGeometry.face_normals``).
     """
     linear, translate, g = _object_matrices(transform, mode)
     rot, eye = camera_basis(camera)
@@ -236,12 +249,12 @@ def transform_vertices(
     positions = np.ascontiguousarray(positions, dtype=np.float64)
     if planes is None:
         planes = object_face_planes(positions, tris)
-    P, N, clip, front, extent, near = _view_space(
+    P, N, clip, codes, front, extent, near = _view_space(
         positions, np.ascontiguousarray(normals, dtype=np.float64), tris, planes, rot, eye,
-        linear, translate, g, proj, bool(renormalize), parallel,
+        linear, translate, g, proj, bool(renormalize), parallel, float(guard),
     )  # fmt: skip
-    readonly(P, N, clip, front)
-    return ViewGeometry(P, N, clip, front, parallel, tris, proj, float(extent), float(near))
+    readonly(P, N, clip, codes, front)
+    return ViewGeometry(P, N, clip, codes, front, parallel, tris, proj, float(extent), float(near))
 
 
 @dataclass
@@ -251,6 +264,7 @@ class ViewGeometry:
     P: np.ndarray  # (k, 3) float64 view-space positions
     N: np.ndarray  # (k, 3) float64 view-space vertex normals
     clip: np.ndarray  # (k, 4) float64 clip coordinates
+    codes: np.ndarray  # (k,) int32 their clip.outcode (the guard band of the transform)
     front: np.ndarray  # (m,) bool: faces the viewer
     parallel: bool
     triangles: np.ndarray  # (m, 3) int32, the normal mesh's
