@@ -221,7 +221,8 @@ class Raster:
             ray = _NO_RAYS
             if perspective_correct and self.inv_w_top > 0.0:
                 ray = pixel_rays(proj[0, 0], proj[1, 1], self.unit, self.inv_w_top, *size)
-                if not np.isfinite(ray).all() or ray[0] == 0.0:
+                values = ray.tolist()  # (math on five floats: numpy's isfinite costs more)
+                if not all(map(math.isfinite, values)) or values[0] == 0.0:
                     ray = _NO_RAYS  # out of float32's range: interpolate P
             self._rays[perspective_correct] = ray
         return self._rays[perspective_correct]

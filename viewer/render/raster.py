@@ -49,6 +49,7 @@ SUBPIXEL_BITS = 8
 SUBPIXEL = 1 << SUBPIXEL_BITS
 HALF = SUBPIXEL // 2
 BAND_ROWS = 16
+BIN_RUNS = 16  # the triangle list is binned in this many runs, in parallel
 
 
 @dataclass(frozen=True)
@@ -267,27 +268,35 @@ def _bin(area, ints, n_bands, chunks):
 
 
 @nb.njit(cache=True)
-def _band_order(n_bands, threads):
-    """The bands in the order the parallel loop takes them: every T-th band first.
+def _band_order(n_bands):
+    """The bands in the order the parallel loop takes them: bit-reversed (0, 16, 8, 24...).
 
     A prange hands each of its T threads one contiguous run of iterations. In
     image order that would give one thread the top of the picture and another
     the bottom, and a scene drawn mostly in one half keeps one thread busy
     while the other waits (the sphere's frame: raster kernel 3-5% slower).
-    Taking every T-th band gives each thread bands spread down the image.
+    In bit-reversed order every contiguous run of the sequence is spread down
+    the image: its first half holds the even bands, its first quarter every
+    fourth band, and so on, so the work is shared out evenly whatever the
+    number of threads (and the loop need not ask numba for it).
     """
-    t = max(1, threads)
+    bits = 0
+    while (1 << bits) < n_bands:
+        bits += 1
     order = np.empty(n_bands, np.int64)
     k = 0
-    for first in range(t):
-        for band in range(first, n_bands, t):
+    for i in range(1 << bits):
+        band = 0
+        for b in range(bits):
+            band |= ((i >> b) & 1) << (bits - 1 - b)
+        if band < n_bands:
             order[k] = band
             k += 1
     return order
 
 
 @nb.njit(cache=True, parallel=True)
-def _raster(X, Y, key, tris, width, height, count_writes, threads):
+def _raster(X, Y, key, tris, width, height, count_writes):
     area, ints, flts, planes = _setup(X, Y, key, tris, width, height)
     # cleared band by band in the parallel loop
     tri_buf = np.empty((height, width), np.int32)
@@ -297,10 +306,10 @@ def _raster(X, Y, key, tris, width, height, count_writes, threads):
     extent = np.empty((height, 2), np.int32)
     n_bands = (height + BAND_ROWS - 1) // BAND_ROWS
     covered = np.zeros(n_bands, np.int64)
-    start, ids = _bin(area, ints, n_bands, threads)
+    start, ids = _bin(area, ints, n_bands, BIN_RUNS)
     # Everything is indexed as array[i, k] and array[r, c]: a row view (ints[i],
     # depth[r]) is a new array object whose reference count the loop would update
-    order = _band_order(n_bands, threads)
+    order = _band_order(n_bands)
     for k in nb.prange(n_bands):
         band = order[k]
         br0 = band * BAND_ROWS
@@ -362,7 +371,7 @@ def _raster(X, Y, key, tris, width, height, count_writes, threads):
 
 
 @nb.njit(cache=True, parallel=True)
-def _draw(clip, P, tris, parallel, width, height, count_writes, threads):
+def _draw(clip, P, tris, parallel, width, height, count_writes):
     """The raster stage from clip coordinates on, in one call (see ``rasterize_clip``)."""
     inv_w, screen = project(clip, width, height)
     inv_w_top = max_abs_over(inv_w, tris)
@@ -379,7 +388,7 @@ def _draw(clip, P, tris, parallel, width, height, count_writes, threads):
         for i in nb.prange(k):
             key[i] = key[i] / top
     X, Y = _snap(screen)
-    out = _raster(X, Y, key, tris, width, height, count_writes, threads)
+    out = _raster(X, Y, key, tris, width, height, count_writes)
     return inv_w, screen, inv_w_top, out
 
 
@@ -494,7 +503,7 @@ def rasterize(
     tris = np.ascontiguousarray(triangles, dtype=np.int32)
     out = _raster(
         X, Y, np.ascontiguousarray(key, dtype=np.float64), tris, int(width), int(height),
-        bool(count_writes), nb.get_num_threads(),
+        bool(count_writes),
     )  # fmt: skip
     return _gbuffer(out, count_writes)
 
@@ -528,6 +537,6 @@ def rasterize_clip(
     inv_w, screen, inv_w_top, out = _draw(
         np.ascontiguousarray(clip, dtype=np.float64), np.ascontiguousarray(P, dtype=np.float64),
         np.ascontiguousarray(triangles, dtype=np.int32), bool(parallel), int(width),
-        int(height), bool(count_writes), nb.get_num_threads(),
+        int(height), bool(count_writes),
     )  # fmt: skip
     return _gbuffer(out, count_writes), inv_w, screen, float(inv_w_top)
