@@ -93,9 +93,9 @@ def view_lights(
     ex, ey, ez = eye.tolist()
     kind, vec, color = [], [], []
     for light in lights:
-        px, py, pz = (float(c) for c in light.position)
+        px, py, pz = map(float, light.position)
         if light.kind is LightKind.DIRECTIONAL:
-            fx, fy, fz = (float(c) for c in light.focal_point)
+            fx, fy, fz = map(float, light.focal_point)
             d = (px - fx, py - fy, pz - fz)
             if not light.follow_camera:
                 d = _rotate(rot, *d)
@@ -110,7 +110,8 @@ def view_lights(
                 kind.append(POINT)
                 vec.append(p)
         k = float(light.intensity)
-        color.append(tuple(float(c) * k for c in light.color))
+        cr, cg, cb = map(float, light.color)
+        color.append((cr * k, cg * k, cb * k))
     return ViewLights(
         np.array(kind, dtype=np.int32),
         np.array(vec, dtype=np.float64).reshape(-1, 3),
