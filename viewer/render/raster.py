@@ -152,7 +152,7 @@ FLOAT_FIELDS = 3
 
 
 @nb.njit(cache=True, parallel=True)
-def _setup(X, Y, key, tris, width, height):
+def _setup(X, Y, key, key_top, tris, width, height):
     """Per-triangle constants, one contiguous record each (see INT_FIELDS, FLOAT_FIELDS).
 
     Returns area (t,) int64, twice the snapped area in 1/256^2 pixel units (0: draws
@@ -216,7 +216,7 @@ def _setup(X, Y, key, tris, width, height):
             rec[E_ + e] = true_e + (0 if owns else -1)
             # corner e's weight at (c0, r0) and its steps: the edge function / a2
             we, wc, wr = true_e * inv_area, -dy * SUBPIXEL * inv_area, dx * SUBPIXEL * inv_area
-            k = key[idx[e]]
+            k = key[idx[e]] / key_top
             z += we * k
             dz += wc * k
             rz += wr * k
@@ -296,8 +296,8 @@ def _band_order(n_bands):
 
 
 @nb.njit(cache=True, parallel=True)
-def _raster(X, Y, key, tris, width, height, count_writes):
-    area, ints, flts, planes = _setup(X, Y, key, tris, width, height)
+def _raster(X, Y, key, key_top, tris, width, height, count_writes):
+    area, ints, flts, planes = _setup(X, Y, key, key_top, tris, width, height)
     # cleared band by band in the parallel loop
     tri_buf = np.empty((height, width), np.int32)
     depth = np.empty((height, width), np.float32)
@@ -373,26 +373,34 @@ def _raster(X, Y, key, tris, width, height, count_writes):
 @nb.njit(cache=True, parallel=True)
 def _draw(clip, P, tris, parallel, width, height, count_writes):
     """The raster stage from clip coordinates on, in one call (see ``rasterize_clip``)."""
-    inv_w, screen = project(clip, width, height)
-    inv_w_top = max_abs_over(inv_w, tris)
-    k = inv_w.shape[0]
+    k = clip.shape[0]
+    inv_w = np.empty(k)
+    screen = np.empty((k, 2))
+    X = np.empty(k, np.int64)
+    Y = np.empty(k, np.int64)
     key = np.empty(k)
-    top = inv_w_top
-    if parallel:  # the depth key: view z in parallel projection, 1/w in perspective
-        for i in range(k):
-            key[i] = P[i, 2]
-        top = max_abs_over(key, tris)
-    else:
-        key[:] = inv_w
-    if top > 0.0:
-        for i in nb.prange(k):
-            key[i] = key[i] / top
-    X, Y = _snap(screen)
-    out = _raster(X, Y, key, tris, width, height, count_writes)
+    hx, hy = 0.5 * width, 0.5 * height
+    for i in nb.prange(k):  # project, snap and pick the depth key in one pass
+        iw, x, y = _project(clip, i, hx, hy)
+        inv_w[i], screen[i, 0], screen[i, 1] = iw, x, y
+        X[i], Y[i] = _snap_point(x, y)
+        # the depth key: view z in parallel projection, 1/w in perspective
+        key[i] = P[i, 2] if parallel else iw
+    inv_w_top = max_abs_over(inv_w, tris)
+    top = max_abs_over(key, tris) if parallel else inv_w_top
+    out = _raster(X, Y, key, top if top > 0.0 else 1.0, tris, width, height, count_writes)
     return inv_w, screen, inv_w_top, out
 
 
 _BIG = float(np.finfo(np.float64).max)
+
+
+@nb.njit(cache=True, inline="always")
+def _project(clip, i, hx, hy):
+    """1/w and screen x, y of row i of the clip coordinates (hx, hy: half the viewport)."""
+    w = clip[i, 3]
+    iw = min(1.0 / w, _BIG) if w > 0.0 else 0.0
+    return iw, (clip[i, 0] * iw + 1.0) * hx, (1.0 - clip[i, 1] * iw) * hy
 
 
 @nb.njit(cache=True, parallel=True)
@@ -407,15 +415,21 @@ def project(clip, width, height):
     k = clip.shape[0]
     inv_w = np.empty(k)
     screen = np.empty((k, 2))
-    big = _BIG
     hx, hy = 0.5 * width, 0.5 * height
     for i in nb.prange(k):
-        w = clip[i, 3]
-        iw = min(1.0 / w, big) if w > 0.0 else 0.0
-        inv_w[i] = iw
-        screen[i, 0] = (clip[i, 0] * iw + 1.0) * hx
-        screen[i, 1] = (1.0 - clip[i, 1] * iw) * hy
+        inv_w[i], screen[i, 0], screen[i, 1] = _project(clip, i, hx, hy)
     return inv_w, screen
+
+
+@nb.njit(cache=True, inline="always")
+def _snap_point(x, y):
+    """(x, y) to 1/256-pixel integers, rounding halves up (see ``_snap``)."""
+    lim = 2.0**40
+    x = x * SUBPIXEL
+    y = y * SUBPIXEL
+    x = min(max(x, -lim), lim) if x == x else lim
+    y = min(max(y, -lim), lim) if y == y else lim
+    return np.int64(math.floor(x + 0.5)), np.int64(math.floor(y + 0.5))
 
 
 @nb.njit(cache=True, parallel=True)
@@ -429,14 +443,8 @@ def _snap(xy):
     n = xy.shape[0]
     X = np.empty(n, np.int64)
     Y = np.empty(n, np.int64)
-    lim = 2.0**40
     for i in nb.prange(n):
-        x = xy[i, 0] * SUBPIXEL
-        y = xy[i, 1] * SUBPIXEL
-        x = min(max(x, -lim), lim) if x == x else lim
-        y = min(max(y, -lim), lim) if y == y else lim
-        X[i] = np.int64(math.floor(x + 0.5))
-        Y[i] = np.int64(math.floor(y + 0.5))
+        X[i], Y[i] = _snap_point(xy[i, 0], xy[i, 1])
     return X, Y
 
 
@@ -502,7 +510,7 @@ def rasterize(
     X, Y = _snap(np.ascontiguousarray(screen_xy, dtype=np.float64))
     tris = np.ascontiguousarray(triangles, dtype=np.int32)
     out = _raster(
-        X, Y, np.ascontiguousarray(key, dtype=np.float64), tris, int(width), int(height),
+        X, Y, np.ascontiguousarray(key, dtype=np.float64), 1.0, tris, int(width), int(height),
         bool(count_writes),
     )  # fmt: skip
     return _gbuffer(out, count_writes)
