@@ -15,7 +15,8 @@ passes over flat float32 work arrays instead:
    ``if``); the specular power is built by repeated squaring with the
    *same* bit pattern for every pixel, one simple loop per bit, so every
    inner loop is a straight SIMD loop;
-3. **write**: clamp, round and store the bytes.
+3. **write**: clamp and round to bytes in a SIMD loop, then store them at
+   their pixels.
 
 The arithmetic is float32 (as a GPU's), with the accumulation order of the
 float64 reference; the result agrees with it within one 8-bit level.
@@ -298,6 +299,8 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
     for band in nb.prange(n_bands):
         col = np.empty(w, np.int32)
         work = np.empty((14, w), np.float32)
+        rgb = np.empty((3, w), np.uint8)
+        br, bg, bb = rgb[0], rgb[1], rgb[2]
         px, py, pz, nx, ny, nz = work[0], work[1], work[2], work[3], work[4], work[5]
         vx, vy, vz, s, pw = work[6], work[7], work[8], work[9], work[10]
         ar, ag, ab = work[11], work[12], work[13]
@@ -324,9 +327,13 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
                 at, first = col, 0
             spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat,
                                      n_int, bits, blinn, vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
+            for k in range(cnt):  # pass 3: the bytes in a SIMD loop, then stored in place
+                br[k] = _byte(ar[k])
+                bg[k] = _byte(ag[k])
+                bb[k] = _byte(ab[k])
             for k in range(cnt):
                 c = at[first + k]
-                img[r, c, 0] = _byte(ar[k])
-                img[r, c, 1] = _byte(ag[k])
-                img[r, c, 2] = _byte(ab[k])
+                img[r, c, 0] = br[k]
+                img[r, c, 1] = bg[k]
+                img[r, c, 2] = bb[k]
     return img, spec.sum()
