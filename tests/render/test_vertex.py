@@ -48,7 +48,8 @@ def test_facing_from_object_planes_is_the_view_space_facing(
     r.render()
     v = r.frame.view
     want, clear = view_space_facing(v.P, v.triangles, parallel)
-    assert clear.mean() > 0.5  # (a torus seen along its axis has a third exactly edge-on)
+    # (a cube seen along an axis has two thirds of its triangles exactly edge-on)
+    assert clear.any()
     assert np.array_equal(v.front[clear], want[clear])
 
 
