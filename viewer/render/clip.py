@@ -45,20 +45,6 @@ class Clipped:
     n_clipped: int  # original triangles that were split by a plane
 
 
-@nb.njit(cache=True)
-def min_near_distance(clip):
-    """min over the vertices of z + w, their distance inside the near plane (inf if none).
-
-    Positive when the whole mesh lies beyond the near plane; NaN counts as -inf.
-    """
-    out = np.inf
-    for i in range(clip.shape[0]):
-        d = clip[i, 2] + clip[i, 3]
-        if not (d >= out):
-            out = d if d == d else -np.inf
-    return out
-
-
 def guard_factor(width: int, height: int) -> float:
     """NDC half-extent of the guard band, so that |screen| < GUARD_PIXELS."""
     return GUARD_PIXELS / max(width, height)

@@ -397,28 +397,17 @@ _BIG = float(np.finfo(np.float64).max)
 
 @nb.njit(cache=True, inline="always")
 def _project(clip, i, hx, hy):
-    """1/w and screen x, y of row i of the clip coordinates (hx, hy: half the viewport)."""
-    w = clip[i, 3]
-    iw = min(1.0 / w, _BIG) if w > 0.0 else 0.0
-    return iw, (clip[i, 0] * iw + 1.0) * hx, (1.0 - clip[i, 1] * iw) * hy
-
-
-@nb.njit(cache=True, parallel=True)
-def project(clip, width, height):
-    """1/w (k,) and screen x, y (k, 2) in pixels, y down, of clip coordinates (k, 4).
+    """1/w and screen x, y (pixels, y down) of row i of the clip coordinates (hx, hy:
+    half the viewport).
 
     Vertices with w <= 0 (at or behind the eye) belong only to clipped or culled
     triangles, which never read them; they get 1/w = 0 and stay finite anyway.
     So do vertices in front of the eye but (all but) in its plane: their 1/w is
-    capped at the largest float and ``_snap`` clamps their screen position.
+    capped at the largest float and ``_snap_point`` clamps their screen position.
     """
-    k = clip.shape[0]
-    inv_w = np.empty(k)
-    screen = np.empty((k, 2))
-    hx, hy = 0.5 * width, 0.5 * height
-    for i in nb.prange(k):
-        inv_w[i], screen[i, 0], screen[i, 1] = _project(clip, i, hx, hy)
-    return inv_w, screen
+    w = clip[i, 3]
+    iw = min(1.0 / w, _BIG) if w > 0.0 else 0.0
+    return iw, (clip[i, 0] * iw + 1.0) * hx, (1.0 - clip[i, 1] * iw) * hy
 
 
 @nb.njit(cache=True, inline="always")

@@ -74,15 +74,16 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
 
     The outcodes are ``clip.outcode`` with the guard band ``guard``; the summaries
     are the L-inf extent of P (NaN skipped) and the least distance z + w of a vertex
-    inside the near plane (``clip.min_near_distance``). One kernel instead of numpy's
-    3 x 3 products and three kernel calls: right after another program's frame
-    (VTK's, in the benchmark), each Python-level step of a frame costs several times
-    what it costs back to back.
+    inside the near plane (positive when the whole mesh lies beyond it; NaN counts
+    as -inf). One kernel instead of numpy's 3 x 3 products and three kernel calls:
+    right after another program's frame (VTK's, in the benchmark), each
+    Python-level step of a frame costs several times what it costs back to back.
 
     The facing test needs only the object-space planes and the eye, not the view
     positions, so it runs as one more job beside the vertex runs of the same
-    parallel loop, on the calling thread: after an idle spell the other threads
-    take some 0.1 ms to wake, and the test is done in that time.
+    parallel loop, on the calling thread (numba's static schedule gives it job
+    0): after an idle spell the other threads take some 0.05-0.1 ms to wake, and
+    the test is done in that time.
     """
     # A = R M3, b = R (t - e), G = R (normal matrix): the translation before the rotation
     A = np.empty((3, 3))
@@ -270,7 +271,7 @@ class ViewGeometry:
     triangles: np.ndarray  # (m, 3) int32, the normal mesh's
     proj: np.ndarray  # (4, 4) float64 the projection matrix (view -> clip)
     extent: float  # max |P| over the vertices (L-inf, view space; NaN skipped)
-    near: float  # min over the vertices of z + w (``clip.min_near_distance``)
+    near: float  # min over the vertices of z + w, the distance inside the near plane
 
     @functools.cached_property
     def _face_data(self) -> tuple[np.ndarray, np.ndarray]:
