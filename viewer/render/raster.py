@@ -158,7 +158,8 @@ def _setup(X, Y, key, key_top, tris, width, height):
     Returns area (t,) int64, twice the snapped area in 1/256^2 pixel units (0: draws
     nothing), the integer and float records, and the G-buffer's barycentric planes
     (``GBuffer.planes``). Each triangle is oriented clockwise on screen (y down) here;
-    the planes are of its *own* corners 1 and 2 all the same.
+    the planes are of its *own* corners 1 and 2 all the same. The depth plane is of
+    ``key / key_top``: the key in units of its largest drawn value (1: as given).
     """
     t = tris.shape[0]
     area = np.zeros(t, np.int64)
