@@ -143,6 +143,34 @@ def test_depth_test_keeps_the_nearest_and_barycentrics_reconstruct_positions():
     np.testing.assert_allclose(y, r + 0.5, atol=1e-5)
 
 
+def test_depth_is_the_nearer_of_two_crossing_planes_and_is_built_only_when_asked():
+    # two triangles over the same square, one nearer on the left, the other on the right:
+    # each pixel keeps the larger key, and ``depth`` is that key at the pixel's centre
+    P = np.array([[0, 0], [16, 0], [0, 16], [16, 16]], float)
+    tris = np.array([[0, 1, 2], [1, 3, 2]], np.int32)  # the square's two halves
+    twice = np.concatenate([tris, tris + 4])
+    P2 = np.concatenate([P, P])
+    key = np.array([1.0, 2.0, 1.0, 2.0, 2.5, 0.5, 2.5, 0.5])  # first rises with x, then falls
+    g = rasterize(P2, key, twice, 16, 16)
+    assert "depth" not in g.__dict__  # the depth test ran without a frame-sized buffer
+    r, c = np.mgrid[0:16, 0:16]
+    x = c + 0.5
+    rising, falling = 1.0 + x / 16.0, 2.5 - 2.0 * x / 16.0
+    want = np.maximum(rising, falling)
+    np.testing.assert_allclose(g.depth, want, rtol=1e-6)
+    clear = np.abs(rising - falling) > 1e-3
+    assert np.array_equal((g.tri >= 2)[clear], (falling > rising)[clear])
+    assert (g.tri[:, :5] >= 2).all() and (g.tri[:, -5:] < 2).all()  # both win somewhere
+
+
+def test_depth_is_minus_infinity_where_nothing_is_drawn():
+    P = np.array([[2, 2], [10, 2], [2, 10]], float)
+    g = rasterize(P, np.array([0.5, 0.25, 0.75]), np.array([[0, 1, 2]], np.int32), 12, 12)
+    assert g.mask.any() and (~g.mask).any()
+    assert np.isneginf(g.depth[~g.mask]).all() and np.isfinite(g.depth[g.mask]).all()
+    assert g.depth.dtype == np.float32 and not g.depth.flags.writeable
+
+
 def test_coplanar_tie_goes_to_the_later_triangle():
     P = np.array([[0, 0], [4, 0], [0, 4]], float)
     tris = np.array([[0, 1, 2], [0, 2, 1]], np.int32)

@@ -17,10 +17,11 @@ Coverage follows the GPU rules, so it can match VTK pixel for pixel:
   measured faster, even for the 3-8 pixel boxes of a fine mesh, than
   stepping the edge functions across the box.
 
-The G-buffer stores, per pixel, the triangle id (-1 for background) and a
-depth key, and per triangle the planes of its *screen-space* barycentrics
-(b1, b2; b0 = 1 - b1 - b2), from which any pixel's weights follow: two
-stores per fragment instead of four. Shading turns these into
+The G-buffer stores, per pixel, the triangle id (-1 for background), and
+per triangle the planes of its depth key and of its *screen-space*
+barycentrics (b1, b2; b0 = 1 - b1 - b2), from which any pixel's depth and
+weights follow: one frame-sized store per fragment instead of four (the
+depth test itself runs in a band-sized buffer that stays in cache). Shading turns these into
 perspective-correct weights when asked, so one G-buffer serves flat,
 Gouraud and Phong, with or without perspective correction, and a light
 drag never re-rasterizes.
@@ -56,8 +57,9 @@ BIN_RUNS = 16  # the triangle list is binned in this many runs, in parallel
 class GBuffer:
     """Per-pixel visibility: which triangle, where in it, how deep.
 
-    The rasterizer writes only the triangle id and the depth of each pixel.
-    Where in its triangle a pixel lies follows from the triangle alone: the
+    The rasterizer writes only the triangle id of each pixel; its depth and
+    where in its triangle it lies follow from the triangle (``depth``, ``b1``,
+    ``b2``, built on first use). Where in its triangle a pixel lies follows from the triangle alone: the
     screen-space weights of its corners are affine over the screen, so
     ``planes`` holds, per triangle, the weights of corners 1 and 2 at one
     pixel and their steps per column and per row, and ``b1`` / ``b2`` are
@@ -65,7 +67,9 @@ class GBuffer:
     """
 
     tri: np.ndarray  # (H, W) int32, -1 where nothing is drawn
-    depth: np.ndarray  # (H, W) float32 depth key (1/w or view z), larger is closer
+    # (t, 3) float64 per triangle: its depth key at the centre of pixel (c0, r0) of
+    # ``planes`` and the key's steps per column and per row (see ``depth``)
+    depth_planes: np.ndarray
     # (t, 8) float64 per triangle: c0, r0, then b1 at the centre of pixel (c0, r0), its
     # step per column and per row, then the same for b2 (see ``weights_at``)
     planes: np.ndarray
@@ -80,6 +84,21 @@ class GBuffer:
     @property
     def mask(self) -> np.ndarray:
         return self.tri >= 0
+
+    @functools.cached_property
+    def depth(self) -> np.ndarray:
+        """(H, W) float32 depth key (1/w or view z, larger is closer), -inf where nothing is drawn.
+
+        The depth test runs in a band-sized scratch buffer (see ``_raster``), so no
+        frame-sized depth buffer is written on every camera move; only the pixel
+        inspector and the overlays read depth, and this evaluates, on first use,
+        each covered pixel's triangle's depth plane at the pixel's centre: the
+        plane the depth test stepped along the rows, so the two agree to float64
+        rounding before the cast to float32.
+        """
+        out = _depth_image(self.tri, self.planes, self.depth_planes)
+        readonly(out)
+        return out
 
     @functools.cached_property
     def _weights(self) -> tuple[np.ndarray, np.ndarray]:
@@ -106,6 +125,22 @@ def weights_at(planes, t, r, c):
     b1 = planes[t, 2] + planes[t, 3] * dc + planes[t, 4] * dr
     b2 = planes[t, 5] + planes[t, 6] * dc + planes[t, 7] * dr
     return b1, b2
+
+
+@nb.njit(cache=True, parallel=True)
+def _depth_image(tri_buf, planes, depth_planes):
+    h, w = tri_buf.shape
+    out = np.full((h, w), -np.inf, np.float32)
+    for r in nb.prange(h):
+        for c in range(w):
+            t = tri_buf[r, c]
+            if t >= 0:
+                dc = c - planes[t, 0]
+                dr = r - planes[t, 1]
+                out[r, c] = (
+                    depth_planes[t, Z] + depth_planes[t, DZ] * dc + depth_planes[t, RZ] * dr
+                )
+    return out
 
 
 @nb.njit(cache=True, parallel=True)
@@ -299,9 +334,7 @@ def _band_order(n_bands):
 @nb.njit(cache=True, parallel=True)
 def _raster(X, Y, key, key_top, tris, width, height, count_writes):
     area, ints, flts, planes = _setup(X, Y, key, key_top, tris, width, height)
-    # cleared band by band in the parallel loop
-    tri_buf = np.empty((height, width), np.int32)
-    depth = np.empty((height, width), np.float32)
+    tri_buf = np.empty((height, width), np.int32)  # cleared band by band in the loop
     writes = np.zeros((height if count_writes else 1, width if count_writes else 1), np.int32)
     visible = np.zeros(tris.shape[0], np.bool_)
     extent = np.empty((height, 2), np.int32)
@@ -316,7 +349,17 @@ def _raster(X, Y, key, key_top, tris, width, height, count_writes):
         br0 = band * BAND_ROWS
         br1 = min(br0 + BAND_ROWS, height) - 1
         tri_buf[br0 : br1 + 1] = -1
-        depth[br0 : br1 + 1] = -np.inf
+        # The depth test needs depth only within this band, and only between the
+        # leftmost and rightmost columns its triangles reach: a band-sized buffer
+        # that stays in the core's cache, not a frame-sized one that every camera
+        # move would clear and write (4 bytes a pixel, 3.7 MB at 1280 x 720).
+        # ``GBuffer.depth`` rebuilds the frame's depth from the planes when asked.
+        bc0, bc1 = width, -1
+        for j in range(start[band], start[band + 1]):
+            bc0 = min(bc0, ints[ids[j], C0])
+            bc1 = max(bc1, ints[ids[j], C1])
+        depth = np.empty((BAND_ROWS, width), np.float32)
+        depth[:, bc0 : bc1 + 1] = -np.inf  # empty when no triangle reaches the band
         extent[br0 : br1 + 1, 0] = width
         extent[br0 : br1 + 1, 1] = -1
         for j in range(start[band], start[band + 1]):
@@ -347,8 +390,8 @@ def _raster(X, Y, key, key_top, tris, width, height, count_writes):
                     for c in range(lo, hi + 1):
                         if count_writes:
                             writes[r, c] += 1
-                        if z >= depth[r, c]:
-                            depth[r, c] = z
+                        if z >= depth[r - br0, c]:
+                            depth[r - br0, c] = z
                             tri_buf[r, c] = i
                         z += dz
                 e0_ += s0
@@ -368,7 +411,7 @@ def _raster(X, Y, key, key_top, tris, width, height, count_writes):
     n_visible = 0
     for i in range(visible.shape[0]):
         n_visible += visible[i]
-    return tri_buf, depth, planes, writes, visible, covered.sum(), extent, n_visible
+    return tri_buf, flts, planes, writes, visible, covered.sum(), extent, n_visible
 
 
 @nb.njit(cache=True, parallel=True)
@@ -507,9 +550,9 @@ def rasterize(
 
 
 def _gbuffer(out: tuple, count_writes: bool) -> GBuffer:
-    tri, depth, planes, writes, visible, covered, extent, n_visible = out
+    tri, depth_planes, planes, writes, visible, covered, extent, n_visible = out
     return GBuffer(
-        tri, depth, planes, writes if count_writes else None, visible, int(covered), extent,
+        tri, depth_planes, planes, writes if count_writes else None, visible, int(covered), extent,
         int(n_visible),
     )  # fmt: skip
 
@@ -527,7 +570,7 @@ def rasterize_clip(
 
     The depth key is 1/w in perspective and view z (``P[:, 2]``) in parallel
     projection, divided by its largest value over the drawn corners so that the
-    float32 depth buffer holds it at any scene scale (1/w of a scene 1e-40
+    float32 depth test holds it at any scene scale (1/w of a scene 1e-40
     across, or the view z of one 1e40 wide, would leave float32's range and tie
     every pixel). Returns the G-buffer, 1/w (k,), the screen coordinates (k, 2)
     before snapping and the largest |1/w| over the drawn corners (0: none).
