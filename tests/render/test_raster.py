@@ -153,9 +153,8 @@ def test_depth_is_the_nearer_of_two_crossing_planes_and_is_built_only_when_asked
     key = np.array([1.0, 2.0, 1.0, 2.0, 2.5, 0.5, 2.5, 0.5])  # first rises with x, then falls
     g = rasterize(P2, key, twice, 16, 16)
     assert "depth" not in g.__dict__  # the depth test ran without a frame-sized buffer
-    r, c = np.mgrid[0:16, 0:16]
-    x = c + 0.5
-    rising, falling = 1.0 + x / 16.0, 2.5 - 2.0 * x / 16.0
+    x = np.arange(16) + 0.5  # pixel centres; the keys vary along x only
+    rising, falling = [np.broadcast_to(k, (16, 16)) for k in (1 + x / 16, 2.5 - x / 8)]
     want = np.maximum(rising, falling)
     np.testing.assert_allclose(g.depth, want, rtol=1e-6)
     clear = np.abs(rising - falling) > 1e-3

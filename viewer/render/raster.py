@@ -57,10 +57,11 @@ BIN_RUNS = 16  # the triangle list is binned in this many runs, in parallel
 class GBuffer:
     """Per-pixel visibility: which triangle, where in it, how deep.
 
-    The rasterizer writes only the triangle id of each pixel; its depth and
-    where in its triangle it lies follow from the triangle (``depth``, ``b1``,
-    ``b2``, built on first use). Where in its triangle a pixel lies follows from the triangle alone: the
-    screen-space weights of its corners are affine over the screen, so
+    The rasterizer writes only the triangle id of each pixel; how deep the
+    pixel is and where in its triangle it lies follow from the triangle alone.
+    Its depth key and the screen-space weights of its corners are affine over
+    the screen, so ``depth_planes`` holds each triangle's key at one pixel and
+    its steps per column and per row (``depth`` is evaluated from them), and
     ``planes`` holds, per triangle, the weights of corners 1 and 2 at one
     pixel and their steps per column and per row, and ``b1`` / ``b2`` are
     evaluated from them (on first use: the shading kernels read ``planes``).
@@ -137,9 +138,7 @@ def _depth_image(tri_buf, planes, depth_planes):
             if t >= 0:
                 dc = c - planes[t, 0]
                 dr = r - planes[t, 1]
-                out[r, c] = (
-                    depth_planes[t, Z] + depth_planes[t, DZ] * dc + depth_planes[t, RZ] * dr
-                )
+                out[r, c] = depth_planes[t, Z] + depth_planes[t, DZ] * dc + depth_planes[t, RZ] * dr
     return out
 
 
