@@ -170,6 +170,14 @@ def test_depth_is_minus_infinity_where_nothing_is_drawn():
     assert g.depth.dtype == np.float32 and not g.depth.flags.writeable
 
 
+def test_triangles_that_draw_nothing_have_zero_planes():
+    P = np.array([[2, 2], [10, 2], [2, 10], [4, 4], [6, 6], [40, 40], [44, 40], [40, 44]], float)
+    tris = np.array([[0, 1, 2], [3, 4, 3], [5, 6, 7]], np.int32)  # drawn, degenerate, off screen
+    g = rasterize(P, np.ones(8), tris, 12, 12)
+    assert np.isfinite(g.depth_planes[0]).all() and g.depth_planes[0, 0] == 1.0
+    assert (g.depth_planes[1:] == 0.0).all() and (g.planes[1:] == 0.0).all()
+
+
 def test_coplanar_tie_goes_to_the_later_triangle():
     P = np.array([[0, 0], [4, 0], [0, 4]], float)
     tris = np.array([[0, 1, 2], [0, 2, 1]], np.int32)

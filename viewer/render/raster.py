@@ -21,10 +21,10 @@ The G-buffer stores, per pixel, the triangle id (-1 for background), and
 per triangle the planes of its depth key and of its *screen-space*
 barycentrics (b1, b2; b0 = 1 - b1 - b2), from which any pixel's depth and
 weights follow: one frame-sized store per fragment instead of four (the
-depth test itself runs in a band-sized buffer that stays in cache). Shading turns these into
-perspective-correct weights when asked, so one G-buffer serves flat,
-Gouraud and Phong, with or without perspective correction, and a light
-drag never re-rasterizes.
+depth test itself runs in a band-sized buffer that stays in cache).
+Shading turns these into perspective-correct weights when asked, so one
+G-buffer serves flat, Gouraud and Phong, with or without perspective
+correction, and a light drag never re-rasterizes.
 
 The depth key is larger-is-closer: 1/w in perspective (affine in screen
 space, and its float precision is relative, so near/far ratios of 1e9
@@ -198,8 +198,8 @@ def _setup(X, Y, key, key_top, tris, width, height):
     t = tris.shape[0]
     area = np.zeros(t, np.int64)
     ints = np.empty((t, INT_FIELDS), np.int64)
-    flts = np.empty((t, FLOAT_FIELDS), np.float64)
-    planes = np.empty((t, 8), np.float64)  # rows of triangles that draw nothing: zeros
+    flts = np.empty((t, FLOAT_FIELDS), np.float64)  # (these two: zeros for triangles
+    planes = np.empty((t, 8), np.float64)  # that draw nothing; the G-buffer keeps both)
     for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
@@ -209,6 +209,7 @@ def _setup(X, Y, key, key_top, tris, width, height):
             a2 = -a2
         if a2 == 0:
             planes[i, :] = 0.0
+            flts[i, :] = 0.0
             continue  # degenerate after snapping: covers no pixel centre
         xmin = min(X[v0], min(X[v1], X[v2]))
         xmax = max(X[v0], max(X[v1], X[v2]))
@@ -221,6 +222,7 @@ def _setup(X, Y, key, key_top, tris, width, height):
         r1 = min((ymax - HALF) // SUBPIXEL, height - 1)
         if c0 > c1 or r0 > r1:
             planes[i, :] = 0.0
+            flts[i, :] = 0.0
             continue
         area[i] = a2
         rec = ints[i]
