@@ -36,3 +36,55 @@ def test_quick_benchmark_writes_json_plot_and_table(tmp_path, monkeypatch, capsy
     assert plot.stat().st_size > 10_000
     out = capsys.readouterr().out
     assert "renderer" in out and "machine:" in out and "paired, phong sphere 96x96" in out
+    # a 96x96 run without extras measures none of the targets, and says so
+    assert [t["met"] for t in report["targets"]] == [None] * len(bench.TARGETS)
+    assert "targets" in out and "not measured in this run" in out
+
+
+def _report(full_512=(0.19, 0.18), relight=(0.07, 0.06), full_1280=(0.20, 0.17), big=32.0):
+    """A bench.json-shaped report: paired ratios for sphere and torus, sweep ratios, extras."""
+    paired, sweep = {}, {}
+    for size, full, rel in (("512x512", full_512, relight), ("1280x720", full_1280, relight)):
+        for src, f, r in zip(("sphere", "torus"), full, rel, strict=True):
+            paired[f"{src} {size}"] = {"full": {"ratio": f}, "relight": {"ratio": r}}
+            sweep[f"{src} 20000 tris {size}"] = {"full_ratio": f - 0.02, "relight_ratio": r - 0.01}
+    return {
+        "paired_phong_20k": paired,
+        "ratios_phong_20k": sweep,
+        "big_mesh": {"full_ms": big},
+        "second_launch": {"warm_wall_s": 0.8, "app_first_frame_s": [1.2, 1.1]},
+    }
+
+
+def test_targets_judge_the_worse_source_by_the_paired_ratio():
+    rows = {t["target"]: t for t in bench.targets(_report(full_512=(0.21, 0.18)))}
+    assert len(rows) == len(bench.TARGETS)
+    full = rows["full frame, Phong ~20k triangles, 512x512"]
+    # the sphere's 0.21 decides, not the torus's 0.18, and the sweep's 0.19 is only shown
+    assert full["measured"] == 0.21 and full["sweep"] == 0.19 and full["met"] is False
+    assert rows["relight, Phong ~20k triangles, 512x512"]["met"] is True
+    assert rows["full frame, Phong ~20k triangles, 1280x720"]["measured"] == 0.20
+    assert rows["full frame, 1M triangles, 1280x720"]["met"] is True
+    # the slower of headless (0.8 s) and the app's best run (1.1 s)
+    launch = rows["second launch to first frame"]
+    assert launch["measured"] == 1.1 and launch["met"] is True
+    table = bench.targets_table(bench.targets(_report(full_512=(0.21, 0.18))))
+    assert "0.210 (sweep 0.190)" in table and "MISSED" in table
+
+
+def test_a_value_at_its_limit_meets_it_and_one_past_it_does_not():
+    at = {t["target"]: t["met"] for t in bench.targets(_report(full_512=(0.2, 0.2), big=150.0))}
+    assert at["full frame, Phong ~20k triangles, 512x512"] is True
+    assert at["full frame, 1M triangles, 1280x720"] is True
+    past = bench.targets(_report(full_512=(0.2004, 0.1), big=150.5))
+    assert [t["met"] for t in past][:4] == [False, True, True, False]
+    # a missed 0.2004 is not printed as 0.200
+    assert "0.2004 (sweep 0.1804)" in bench.targets_table(past)
+
+
+def test_targets_a_run_did_not_measure_are_not_judged():
+    rows = bench.targets({"ratios_phong_20k": {}})
+    assert all(t["measured"] is None and t["met"] is None for t in rows)
+    table = bench.targets_table(rows)
+    assert table.count("not measured in this run") == len(bench.TARGETS)
+    assert "met" not in table.replace("measured", "")

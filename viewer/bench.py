@@ -22,7 +22,9 @@ ratios with its quartiles, so that both see the same machine.
 Output: a table on stdout, ``bench.json`` (with the machine described) and
 a log-log plot of time against error (``screenshots/cost_of_appearance.png``
 by default), plus the cheapest configuration of each model that reaches an
-RMSE of 1 level. ``--quick`` runs a small subset in well under a minute.
+RMSE of 1 level, and the issue's targets, each with what this run measured
+and whether it is met (``targets``). ``--quick`` runs a small subset in
+well under a minute.
 """
 
 from __future__ import annotations
@@ -446,6 +448,80 @@ def plot(points: list[Point], path: Path) -> None:
     plt.close(fig)
 
 
+# the issue's targets, each an upper limit: (what, limit, unit)
+TARGETS = (
+    ("full frame, Phong ~20k triangles, 512x512", 0.2, "x VTK"),
+    ("relight, Phong ~20k triangles, 512x512", 0.1, "x VTK"),
+    ("full frame, Phong ~20k triangles, 1280x720", 0.25, "x VTK"),
+    ("full frame, 1M triangles, 1280x720", 150.0, "ms"),
+    ("second launch to first frame", 1.5, "s"),
+)
+
+
+def targets(report: dict) -> list[dict]:
+    """Each target with the value this run measured and whether it is met.
+
+    The ratios are judged by the paired measure (each of our frames right
+    after a VTK frame, the harder order for us), the worse of sphere and
+    torus; ``sweep`` gives the same ratio from the sweep's separate medians
+    beside it. The launch is the slower of headless and the app. A target
+    this run did not measure (``--quick``, ``--no-vtk``, ``--no-extras``)
+    has ``measured`` and ``met`` None.
+    """
+    paired = report.get("paired_phong_20k", {})
+    sweep = report.get("ratios_phong_20k", {})
+
+    def worst(values) -> float | None:
+        values = [v for v in values if v is not None]
+        return max(values) if values else None
+
+    def ratio(kind: str, size: str) -> tuple[float | None, float | None]:
+        sweep_key = "full_ratio" if kind == "full" else "relight_ratio"
+        by_pair = worst(r[kind]["ratio"] for key, r in paired.items() if key.endswith(size))
+        by_sweep = worst(r[sweep_key] for key, r in sweep.items() if key.endswith(size))
+        return by_pair, by_sweep
+
+    launch = report.get("second_launch", {})
+    app = min(launch.get("app_first_frame_s", []), default=None)
+    measured = [
+        ratio("full", "512x512"),
+        ratio("relight", "512x512"),
+        ratio("full", "1280x720"),
+        (report.get("big_mesh", {}).get("full_ms"), None),
+        (worst([launch.get("warm_wall_s"), app]), None),
+    ]
+    out = []
+    for (what, limit, unit), (value, by_sweep) in zip(TARGETS, measured, strict=True):
+        met = None if value is None else bool(value <= limit)
+        out.append(
+            {"target": what, "limit": limit, "unit": unit, "measured": value, "sweep": by_sweep,
+             "met": met}
+        )  # fmt: skip
+    return out
+
+
+def targets_table(rows: list[dict]) -> str:
+    lines = ["targets (ratios: paired, worse of sphere and torus; the sweep's beside them):"]
+    for t in rows:
+        limit = f"<= {t['limit']:g} {t['unit']}"
+        places = 3 if t["unit"].startswith("x") else 2
+        if t["measured"] is None:
+            got, verdict = "not measured in this run", ""
+        else:
+            # more places where a missed value would otherwise print as its limit
+            while (
+                not t["met"] and places < 6 and float(f"{t['measured']:.{places}f}") == t["limit"]
+            ):
+                places += 1
+            got = f"{t['measured']:.{places}f}"
+            if t["sweep"] is not None:
+                got += f" (sweep {t['sweep']:.{places}f})"
+            verdict = "met" if t["met"] else "MISSED"
+        lines.append(f"  {t['target']:<44} {limit:<14} {got:<26} {verdict}".rstrip())
+    lines.append("  (the app's drag and orbit rates: python -m viewer --bench-drag)")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m viewer.bench", description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="a small subset, under a minute")
@@ -497,6 +573,7 @@ def main(argv: list[str] | None = None) -> int:
         _progress(1, 2, "second launch")
         report["second_launch"] = second_launch_first_frame()
         _progress(2, 2, "done")
+    report["targets"] = targets(report)
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -540,6 +617,8 @@ def main(argv: list[str] | None = None) -> int:
             f"second launch to first frame: headless {s['warm_wall_s']:.2f} s (wall, warm "
             f"numba cache); the app {min(s['app_first_frame_s'], default=float('nan')):.2f} s"
         )
+    print()
+    print(targets_table(report["targets"]))
     print(f"wrote {out / 'bench.json'} and {plot_path}")
     return 0
 
