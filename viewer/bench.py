@@ -448,14 +448,43 @@ def plot(points: list[Point], path: Path) -> None:
     plt.close(fig)
 
 
-# the issue's targets, each an upper limit: (what, limit, unit)
+def _worst(values) -> float | None:
+    values = [v for v in values if v is not None]
+    return max(values) if values else None
+
+
+def _ratio(report: dict, kind: str, size: str) -> tuple[float | None, float | None]:
+    """A Phong ratio at one viewport: the paired one and the sweep's, each the worse of
+    the sources measured."""
+    sweep_key = "full_ratio" if kind == "full" else "relight_ratio"
+    paired = report.get("paired_phong_20k", {}).items()
+    sweep = report.get("ratios_phong_20k", {}).items()
+    return (
+        _worst(r[kind]["ratio"] for key, r in paired if key.endswith(size)),
+        _worst(r[sweep_key] for key, r in sweep if key.endswith(size)),
+    )
+
+
+def _launch(report: dict) -> tuple[float | None, None]:
+    """The slower of the headless second launch and the app's best one."""
+    launch = report.get("second_launch", {})
+    app = min(launch.get("app_first_frame_s", []), default=None)
+    return _worst([launch.get("warm_wall_s"), app]), None
+
+
+# the issue's targets, each an upper limit: what, the limit, its unit, and how a report
+# measures it (the value, and the sweep's ratio beside a paired one)
 TARGETS = (
-    ("full frame, Phong ~20k triangles, 512x512", 0.2, "x VTK"),
-    ("relight, Phong ~20k triangles, 512x512", 0.1, "x VTK"),
-    ("full frame, Phong ~20k triangles, 1280x720", 0.25, "x VTK"),
-    ("full frame, 1M triangles, 1280x720", 150.0, "ms"),
-    ("second launch to first frame", 1.5, "s"),
-)
+    ("full frame, Phong ~20k triangles, 512x512", 0.2, "x VTK",
+     lambda rep: _ratio(rep, "full", "512x512")),
+    ("relight, Phong ~20k triangles, 512x512", 0.1, "x VTK",
+     lambda rep: _ratio(rep, "relight", "512x512")),
+    ("full frame, Phong ~20k triangles, 1280x720", 0.25, "x VTK",
+     lambda rep: _ratio(rep, "full", "1280x720")),
+    ("full frame, 1M triangles, 1280x720", 150.0, "ms",
+     lambda rep: (rep.get("big_mesh", {}).get("full_ms"), None)),
+    ("second launch to first frame", 1.5, "s", _launch),
+)  # fmt: skip
 
 
 def targets(report: dict) -> list[dict]:
@@ -468,30 +497,9 @@ def targets(report: dict) -> list[dict]:
     this run did not measure (``--quick``, ``--no-vtk``, ``--no-extras``)
     has ``measured`` and ``met`` None.
     """
-    paired = report.get("paired_phong_20k", {})
-    sweep = report.get("ratios_phong_20k", {})
-
-    def worst(values) -> float | None:
-        values = [v for v in values if v is not None]
-        return max(values) if values else None
-
-    def ratio(kind: str, size: str) -> tuple[float | None, float | None]:
-        sweep_key = "full_ratio" if kind == "full" else "relight_ratio"
-        by_pair = worst(r[kind]["ratio"] for key, r in paired.items() if key.endswith(size))
-        by_sweep = worst(r[sweep_key] for key, r in sweep.items() if key.endswith(size))
-        return by_pair, by_sweep
-
-    launch = report.get("second_launch", {})
-    app = min(launch.get("app_first_frame_s", []), default=None)
-    measured = [
-        ratio("full", "512x512"),
-        ratio("relight", "512x512"),
-        ratio("full", "1280x720"),
-        (report.get("big_mesh", {}).get("full_ms"), None),
-        (worst([launch.get("warm_wall_s"), app]), None),
-    ]
     out = []
-    for (what, limit, unit), (value, by_sweep) in zip(TARGETS, measured, strict=True):
+    for what, limit, unit, measure in TARGETS:
+        value, by_sweep = measure(report)
         met = None if value is None else bool(value <= limit)
         out.append(
             {"target": what, "limit": limit, "unit": unit, "measured": value, "sweep": by_sweep,
