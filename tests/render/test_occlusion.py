@@ -10,10 +10,18 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy import ndimage
 
 from tests.conftest import make_scene
 from viewer.render.pipeline import Renderer
+
+
+def erode(mask: np.ndarray, iterations: int) -> np.ndarray:
+    """Binary erosion by the 4-neighbour cross, outside the image counted as empty."""
+    m = mask.copy()
+    for _ in range(iterations):
+        p = np.pad(m, 1, constant_values=False)
+        m = m & p[:-2, 1:-1] & p[2:, 1:-1] & p[1:-1, :-2] & p[1:-1, 2:]
+    return m
 
 
 def both(scene):
@@ -33,7 +41,7 @@ def assert_same_picture(a, img_a, b, img_b):
     differ = (img_a != img_b).any(axis=2)
     if differ.any():
         # only a depth tie where a front and a back face meet, at the silhouette
-        edge = mask_b & ~ndimage.binary_erosion(mask_b, iterations=2)
+        edge = mask_b & ~erode(mask_b, iterations=2)
         assert not (differ & ~edge).any()
         tri_b = b.frame.raster.gbuffer.tri[differ]
         hidden = a.hidden_side()  # the side a skipped (b skips none)
