@@ -207,6 +207,44 @@ def render_checked(scene: Scene, shadings=SHADINGS) -> dict[str, np.ndarray]:
     return images
 
 
+def light_ties(renderer: Renderer, tol: float = 1e-5) -> bool:
+    """Whether some vertex or face of the last frame has N.L within ``tol`` of 0.
+
+    The equation switches the specular term off where N.L <= 0, and at
+    N.L = 0 exactly the term it switches is (-L.V)^n, not 0 (with n = 0 it
+    is 1): a knife edge, where the rounding of another unit or another
+    place decides between two colours. A cube face lit exactly edge-on, or
+    a cylinder's side under a light along its axis, puts a whole face on
+    it; invariance tests keep their scenes off it.
+    """
+    f = renderer.frame
+    P, N, tris = f.view.P, f.view.N, f.view.triangles
+    if tris.shape[0] == 0:
+        return False
+    face = np.cross(P[tris[:, 1]] - P[tris[:, 0]], P[tris[:, 2]] - P[tris[:, 0]])
+    length = np.linalg.norm(face, axis=1, keepdims=True)
+    face = np.divide(face, length, out=np.zeros_like(face), where=length > 0)
+    centroids = P[tris].mean(axis=1)
+    unit_n = N / np.maximum(np.linalg.norm(N, axis=1, keepdims=True), 1e-300)
+    for kind, vec in zip(f.lights.kind, f.lights.vec, strict=True):
+        for normals, points in ((unit_n, P), (face, centroids)):
+            if kind == 0:
+                L = np.broadcast_to(vec, points.shape)
+            else:
+                d = vec - points
+                L = d / np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-300)
+            if (np.abs(np.sum(normals * L, axis=1)) < tol).any():
+                return True
+    return False
+
+
+def coverage(scene: Scene) -> np.ndarray:
+    """(H, W) bool: the pixels the mesh covers (the G-buffer's mask)."""
+    r = Renderer(scene)
+    r.render()
+    return r.frame.raster.gbuffer.mask.copy()
+
+
 def assert_same_image(a: np.ndarray, b: np.ndarray, what: str = "") -> None:
     """Within one 8-bit level on >= 99.9% of the pixels (the issue's tolerance)."""
     fraction = close_fraction(a, b)

@@ -13,11 +13,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from tests.stress._support import (
     assert_same_image,
+    coverage,
+    light_ties,
     lights,
     look_at,
     materials,
@@ -28,6 +30,7 @@ from tests.stress._support import (
     translated_scene,
     unit_vectors,
 )
+from viewer.render.pipeline import Renderer
 from viewer.scene import Scene
 
 RADIUS = {"sphere": 1.0, "torus": 1.4, "cube": math.sqrt(3.0), "teapot": 1.25, "cylinder": 1.5}
@@ -68,13 +71,30 @@ def _same_images(a: dict, b: dict, what: str) -> None:
         assert_same_image(a[shading], b[shading], f"{shading}, {what}")
 
 
+def _render_pair(scene: dict, other: dict, what: str) -> None:
+    """Both scenes' images agree, and so do their coverages, which are not empty.
+
+    Scenes on a knife edge of the equation (:func:`light_ties`) are set
+    aside: there the rounding of another unit decides the colour of a
+    whole face, and no renderer could agree with itself. Coverage is
+    compared as well as colour, and must not be empty, so two blank images
+    (a mesh out of view, every light off) cannot pass.
+    """
+    probe = Renderer(Scene(scene))
+    probe.render()
+    assume(not light_ties(probe))
+    mask_a, mask_b = coverage(Scene(scene)), coverage(Scene(other))
+    assert mask_a.any(), "the mesh covers no pixel: nothing would be compared"
+    assert np.mean(mask_a == mask_b) >= 0.999, f"coverage differs, {what}"
+    _same_images(render_checked(Scene(scene)), render_checked(Scene(other)), what)
+
+
 @stress(200)
 @given(scene=scenes(), exponent=st.one_of(st.sampled_from([-4.0, 4.0]), st.floats(-4.0, 4.0)))
 def test_scaling_the_whole_scene_changes_nothing(scene, exponent):
     """Every length times 1e-4 .. 1e4."""
     s = 10.0**exponent
-    base = render_checked(Scene(scene))
-    _same_images(base, render_checked(Scene(scaled_scene(scene, s))), f"scale {s:.3g}")
+    _render_pair(scene, scaled_scene(scene, s), f"scale {s:.3g}")
 
 
 @stress(200)
@@ -87,9 +107,7 @@ def test_scaling_the_whole_scene_changes_nothing(scene, exponent):
 )
 def test_moving_the_whole_scene_changes_nothing(scene, offset):
     """Mesh, camera and lights moved by up to 1e6 along each axis."""
-    base = render_checked(Scene(scene))
-    moved = render_checked(Scene(translated_scene(scene, offset)))
-    _same_images(base, moved, f"moved by {offset}")
+    _render_pair(scene, translated_scene(scene, offset), f"moved by {offset}")
 
 
 @stress(100)
@@ -101,5 +119,29 @@ def test_scaling_far_beyond_any_sensible_unit_changes_nothing(scene, exponent):
     and the schema rejects such cameras; that is left alone.
     """
     s = 10.0**exponent
-    base = render_checked(Scene(scene))
-    _same_images(base, render_checked(Scene(scaled_scene(scene, s))), f"scale {s:.3g}")
+    _render_pair(scene, scaled_scene(scene, s), f"scale {s:.3g}")
+
+
+def test_a_face_lit_exactly_edge_on_is_set_aside():
+    """The tie the invariance tests skip: a cube face whose N.L is exactly 0.
+
+    The cube seen along +z under a light travelling along -x: the front
+    face's N.L is 0 (its specular term, (-L.V)^n, hangs on the rounding);
+    a light from (1, 1, 1) has no such face.
+    """
+
+    def ties(light_position) -> bool:
+        scene = Scene(
+            {
+                "mesh": {"source": "cube"},
+                "lights": [{"kind": "directional", "position": light_position}],
+                "material": {"shininess": 0.0},
+                "render": {"size": [32, 32]},
+            }
+        )
+        r = Renderer(scene)
+        r.render()
+        return light_ties(r)
+
+    assert ties([1.0, 0.0, 0.0])
+    assert not ties([1.0, 1.0, 1.0])
