@@ -37,7 +37,8 @@ Surfaces (object space):
 * ``torus``: axis y, ring radius R, tube radius r,
   :math:`(|p|^2 + R^2 - r^2)^2 - 4 R^2 (x^2 + z^2) = 0`;
 * ``plane``: the square :math:`|x|, |y| \le 1` at :math:`z = 0`;
-* ``cylinder``: :math:`x^2 + z^2 = 1`, :math:`|y| \le 1`, closed by two caps.
+* ``cylinder`` (and ``prism``, the faceted cylinder): :math:`x^2 + z^2 = 1`,
+  :math:`|y| \le 1`, closed by two caps.
 """
 
 from __future__ import annotations
@@ -54,7 +55,14 @@ from .illumination import shade, to_8bit, view_lights
 from .transform import camera_basis, model_matrix, normalize, to_view
 
 SPHERE, TORUS, PLANE, CYLINDER = 0, 1, 2, 3
-SOURCES = {"sphere": SPHERE, "torus": TORUS, "plane": PLANE, "cylinder": CYLINDER}
+# the prism's ideal surface is the cylinder it approximates
+SOURCES = {
+    "sphere": SPHERE,
+    "torus": TORUS,
+    "plane": PLANE,
+    "cylinder": CYLINDER,
+    "prism": CYLINDER,
+}
 
 # cylinder faces, so the normal knows which part was hit
 _SIDE, _TOP, _BOTTOM = 0, 1, 2

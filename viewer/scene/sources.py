@@ -45,6 +45,7 @@ BUILTINS: tuple[str, ...] = (
     "sphere",
     "icosphere",
     "cylinder",
+    "prism",
     "cone",
     "torus",
     "cube",
@@ -59,6 +60,7 @@ PARAMETRIC: tuple[str, ...] = (
     "sphere",
     "icosphere",
     "cylinder",
+    "prism",
     "cone",
     "torus",
     "plane",
@@ -69,6 +71,7 @@ ANALYTIC: tuple[str, ...] = (
     "sphere",
     "icosphere",
     "cylinder",
+    "prism",
     "cone",
     "torus",
     "cube",
@@ -87,6 +90,7 @@ MAX_RESOLUTION = {
     "teapot": 128,
     "icosphere": 4096,  # its level is clamped to ICOSPHERE_MAX_LEVEL instead
     "cylinder": 4096,
+    "prism": 4096,
     "cone": 4096,
 }
 ICOSPHERE_MAX_LEVEL = 8  # 20 * 4**8 = 1.3M triangles
@@ -269,6 +273,48 @@ def cylinder(resolution: int = 16) -> Mesh:
     up = np.broadcast_to([0.0, 1.0, 0.0], (ns, 3, 3))
     corner = np.concatenate([radial[side], up, -up])
     return Mesh(positions, triangles, corner_normals=corner, name="cylinder", closed=True)
+
+
+def prism(resolution: int = 16) -> Mesh:
+    r"""Faceted cylinder: a capped prism of radius 1, axis y, y from -1 to 1.
+
+    The lecture's Mach-band demonstration (lesson 04): ``resolution`` flat
+    side facets (rounded up to an even number), each a quad between bottom
+    and top vertices at the same azimuth :math:`2\pi j / n`, so every
+    facet edge is vertical and is a triangle edge. The quads are split
+    along alternating diagonals: every rim vertex then touches the same
+    number of side triangles on either side, its averaged side normal is
+    radial with any weighting, and the top and bottom vertex of a column
+    carry the same normal, so Gouraud's colours vary across the facets
+    only, and the diagonals leave no trace (a quad split along one diagonal
+    everywhere would lean the top and bottom normals opposite ways, by a
+    sixth of a segment). The rims are shared with the caps (a centre vertex
+    each); the crease angle decides as for :func:`cylinder`. Analytic
+    normals are the ideal cylinder's: radial at each corner's azimuth on
+    the side, +-y on the caps.
+    """
+    ns = max(4, _clamp("prism", resolution))
+    ns += ns % 2
+    bottom, top = _ring(ns, -1.0), _ring(ns, 1.0)
+    positions = np.vstack([bottom, top, [[0.0, 1.0, 0.0], [0.0, -1.0, 0.0]]])
+    ct, cb = 2 * ns, 2 * ns + 1
+    j = np.arange(ns)
+    j1 = (j + 1) % ns
+    b, t = j, ns + j  # bottom and top vertex of column j
+    even = j % 2 == 0
+    side = np.vstack(  # quad j: b[j], b[j1], t[j1], t[j], diagonal b[j]-t[j1] or b[j1]-t[j]
+        [
+            np.where(even[:, None], np.stack([b, b[j1], t[j1]], -1), np.stack([b, b[j1], t], -1)),
+            np.where(even[:, None], np.stack([b, t[j1], t], -1), np.stack([b[j1], t[j1], t], -1)),
+        ]
+    )
+    top_cap = np.stack([np.full(ns, ct), t, t[j1]], -1)
+    bottom_cap = np.stack([b, np.full(ns, cb), b[j1]], -1)
+    triangles = np.vstack([side, top_cap, bottom_cap])
+    radial = positions * np.array([1.0, 0.0, 1.0])
+    up = np.broadcast_to([0.0, 1.0, 0.0], (ns, 3, 3))
+    corner = np.concatenate([radial[side], up, -up])
+    return Mesh(positions, triangles, corner_normals=corner, name="prism", closed=True)
 
 
 def cone(resolution: int = 16) -> Mesh:
@@ -979,6 +1025,7 @@ _GENERATORS: dict[str, Callable[..., Mesh]] = {
     "sphere": sphere,
     "icosphere": icosphere,
     "cylinder": cylinder,
+    "prism": prism,
     "cone": cone,
     "torus": torus,
     "plane": plane,
