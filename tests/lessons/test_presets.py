@@ -19,11 +19,13 @@ import pytest
 
 import viewer
 from viewer.analysis.metrics import compare
+from viewer.analysis.profile import profile_from_config
 from viewer.assets import SCENES
 from viewer.render.analytic import ray_cast
 from viewer.render.illumination import shade, view_lights
 from viewer.render.transform import camera_basis, model_matrix, normalize
-from viewer.scene.schema import OVERLAYS
+from viewer.scene.navigation import set_projection
+from viewer.scene.schema import OVERLAYS, Shading
 from viewer.scene.sources import TORUS_R, TORUS_r
 
 SIZE = (160, 120)
@@ -175,10 +177,10 @@ def test_04_mach_bands_slope_breaks_at_the_edges():
     """Gouraud's profile is continuous and piecewise linear, bending only at the edges.
 
     Per triangle run the residual from a straight line is rounding (<= 1
-    level); the slope changes from run to run by >= 0.25 level/px (measured
-    0.28 .. 1.12). Flat steps instead (>= 10 levels, measured up to 44); Phong
-    curves *within* the triangles (residual > 2 levels, measured 4.2), so
-    its bending is spread out rather than concentrated at the edges.
+    level); where the slope breaks is the next test. Flat steps instead
+    (>= 10 levels); Phong curves *within* the triangles (residual > 2
+    levels), so its bending is spread out rather than concentrated at the
+    edges.
     """
     scene = load("04_mach_bands.toml", (320, 240))
     assert scene.config.view.profile, "the profile tool opens already placed"
@@ -191,8 +193,6 @@ def test_04_mach_bands_slope_breaks_at_the_edges():
         a, b = np.polyfit(run, values[run], 1)
         assert np.abs(values[run] - (a * run + b)).max() <= 1.0
         slopes.append(a)
-    lit = [abs(b - a) for a, b in itertools.pairwise(slopes)][1:]  # past the terminator
-    assert min(lit) >= 0.25
     jumps = np.abs(np.diff(values[np.concatenate(runs)]))
     assert jumps.max() <= max(abs(s) for s in slopes) + 8  # no steps: continuous up to a run gap
 
@@ -206,6 +206,78 @@ def test_04_mach_bands_slope_breaks_at_the_edges():
         np.abs(values_p[c] - np.polyval(np.polyfit(c, values_p[c], 1), c)).max() for c in runs_p
     )
     assert residual > 2.0
+
+
+def band(profile, curve, index: int, reach: int = 6) -> tuple[float, float]:
+    """The perceived curve's largest departure above and below the luminance near a crossing.
+
+    (max of P - L, min of P - L) over the ``reach`` samples on either side
+    of the crossing at sample ``index``.
+    """
+    d = curve.perceived - curve.luminance
+    lo, hi = max(index - reach, 0), min(index + reach, profile.n)
+    return float(d[lo:hi].max()), float(d[lo:hi].min())
+
+
+def test_04_the_facets_edges_are_vertical_and_each_shows_a_mach_band():
+    """The lesson's picture: flat's staircase with strong bands, Gouraud's weaker ones.
+
+    Along the preset's profile line (480 x 360, as the app opens it) every
+    facet edge of the prism is vertical, so the line crosses each one, and
+    the quads' diagonals leave no trace. At each facet edge the
+    lateral-inhibition model (the profile's perceived curve, the app's
+    defaults) shows a Mach band on both sides: under flat shading a bright
+    band on the bright side and a dark one on the dark side, each at least
+    a fifth of the step (measured 0.33 of steps of 61, 76 and 39 levels);
+    under Gouraud the profile is continuous, the slope breaks at the edge
+    (measured 0.58 .. 1.55 level/px) and the band, bright where the slope
+    falls and dark where it rises, is at least 1 level (measured 1.3 ..
+    2.9): the strongest is a ninth of flat's strongest (25 levels), but more
+    than twice anything at a diagonal away from the outline (<= 0.4; the
+    outline is a band of its own): "Gouraud reduces Mach bands,
+    but not entirely". (The last facet is a little darker than the one
+    before it: its step, 8 levels, gives a flat band of 2.6.)
+    """
+    scene = load("04_mach_bands.toml", (480, 360))
+    cfg = scene.config
+    assert cfg.mesh.source == "prism" and cfg.render.shading.value == "flat"
+    assert cfg.view.profile[1] == cfg.view.profile[3], "a horizontal line across the facets"
+    r = viewer.Renderer(scene)
+    pr = profile_from_config(r, shading="flat", overlays=("gouraud",))
+    flat, gouraud = pr.curves[Shading.FLAT], pr.curves[Shading.GOURAUD]
+    inner = pr.edges.kind == "edge"
+    facet = inner & (np.abs(np.nan_to_num(flat.edge_value_jump)) > 2.0)  # flat steps there
+    diagonal = inner & ~facet
+    assert facet.sum() >= 4 and diagonal.sum() >= 3
+    # a facet edge is vertical: the mesh edge it crosses joins a top and a bottom vertex
+    for k in np.flatnonzero(facet):
+        a, b = pr.edges.before_source[k], pr.edges.after_source[k]
+        tris = r.frame.normal_mesh.triangles
+        shared = set(tris[a].tolist()) & set(tris[b].tolist())
+        p = r.frame.normal_mesh.positions[sorted(shared)]
+        assert len(shared) == 2 and np.allclose(p[0, [0, 2]], p[1, [0, 2]])
+    assert np.abs(np.nan_to_num(gouraud.edge_slope_break[diagonal])).max() < 0.05
+    strongest_flat = strongest_gouraud = 0.0
+    for k in np.flatnonzero(facet):
+        i, jump = int(pr.edges.index[k]), float(flat.edge_value_jump[k])
+        up, down = band(pr, flat, i)
+        assert min(up, -down) >= 0.2 * abs(jump), (i, jump, up, down)
+        assert abs(gouraud.edge_value_jump[k]) <= 1.5  # continuous
+        brk = float(gouraud.edge_slope_break[k])
+        assert abs(brk) >= 0.25, (i, brk)
+        up_g, down_g = band(pr, gouraud, i)
+        seen = up_g if brk < 0 else -down_g  # slope falls: bright band; rises: dark band
+        assert seen >= 1.0, (i, brk, up_g, down_g)
+        strongest_flat = max(strongest_flat, min(up, -down))
+        strongest_gouraud = max(strongest_gouraud, seen)
+    outline = pr.edges.index[pr.edges.kind == "silhouette"]
+    away = [k for k in np.flatnonzero(diagonal) if np.abs(outline - pr.edges.index[k]).min() > 12]
+    assert len(away) >= 3
+    at_diagonals = max(
+        max(abs(v) for v in band(pr, gouraud, int(pr.edges.index[k]), 3)) for k in away
+    )
+    assert strongest_gouraud > 2 * at_diagonals
+    assert strongest_flat > 5 * strongest_gouraud  # flat's bands are much the stronger
 
 
 def test_05_flat_is_exact_for_a_faceted_object_under_a_directional_light():
@@ -222,6 +294,15 @@ def test_05_flat_is_exact_for_a_faceted_object_under_a_directional_light():
     r = viewer.Renderer(scene)
     flat, phong = r.render("flat").astype(int), r.render("phong").astype(int)
     assert np.abs(flat - phong).max() <= 1
+    covered = r.frame.raster.gbuffer.mask.sum()
+    # perspective (the lesson's switch, framing kept): still equal, since ks = 0;
+    # the icosahedron keeps its size on screen (measured: 8% more pixels, its front
+    # half is nearer than the focal plane)
+    scene.update(set_projection(cfg.camera, "perspective"))
+    flat, phong = r.render("flat").astype(int), r.render("phong").astype(int)
+    assert np.abs(flat - phong).max() <= 1
+    assert 1.0 < r.frame.raster.gbuffer.mask.sum() / covered < 1.15
+    scene.update(set_projection(scene.config.camera, "parallel"))
     scene.update({"lights": [{"kind": "point", "position": [0.3, 0.5, 1.3]}]})
     flat, phong = r.render("flat").astype(int), r.render("phong").astype(int)
     tri = r.frame.raster.gbuffer.tri
@@ -407,6 +488,24 @@ def test_10_model_matrix_gives_wrong_normals_under_non_uniform_scale():
     assert wrong_img > 20 and right_img < 2 and wrong_img > 10 * right_img
 
 
+def test_10_the_reference_shows_the_right_normals_beside_the_wrong_ones():
+    """The two panels of the lesson: software with M, VTK with (M^-1)^T; then both agree.
+
+    Measured at 160x120: with M the interior differs by up to 139 levels,
+    by more than 1 level on 90% of its pixels; after the switch by at most 1
+    level (rounding) on 0.75% of them.
+    """
+    scene = load("10_normal_matrix.toml")
+    bg = scene.config.render.background
+    wrong = compare(viewer.render(scene), viewer.render_reference(scene), background=bg)
+    assert wrong.interior.any()
+    assert np.abs(wrong.signed[wrong.interior]).max() > 60
+    assert (np.abs(wrong.signed[wrong.interior]) > 1).mean() > 0.3
+    scene.update({"render": {"normal_matrix": "inverse-transpose"}})
+    right = compare(viewer.render(scene), viewer.render_reference(scene), background=bg)
+    assert np.abs(right.signed[right.interior]).max() <= 1
+
+
 def test_11_the_silhouette_stays_a_polygon():
     """Coverage against the ideal disc: the inscribed polygon misses a rim that shrinks ~ 1/n^2.
 
@@ -432,53 +531,62 @@ def test_11_the_silhouette_stays_a_polygon():
     assert missing[0] / missing[1] > 2.5 and missing[1] / missing[2] > 2.5
 
 
-def best_blinn_exponent(scene, r, phong, base, exponents):
-    """The exponent whose Blinn-Phong image is closest to ``phong`` over either highlight.
+def best_blinn_factor(scene, r, phong, base, factors):
+    """The ``material.blinn_factor`` whose Blinn-Phong image is closest to ``phong``.
 
-    A pixel is in the highlight when the specular term adds more than 2
-    levels to ``base`` (the same scene rendered with ks = 0), in the Phong
-    image or in the candidate's: the union, so a too-wide highlight is
-    charged for all of its extent.
+    The RMSE is taken over either highlight: a pixel is in the highlight
+    when the specular term adds more than 2 levels to ``base`` (the same
+    scene rendered with ks = 0), in the Phong image or in the candidate's:
+    the union, so a too-wide highlight is charged for all of its extent.
     """
     phong_region = (phong - base).max(axis=-1) > 2.0
     errors = {}
-    for n in exponents:
-        scene.update({"material": {"shininess": float(n)}})
+    for k in factors:
+        scene.update({"material": {"blinn_factor": float(k)}})
         b = r.render().astype(float)
         region = phong_region | ((b - base).max(axis=-1) > 2.0)
-        errors[n] = float(np.sqrt(np.mean((b - phong)[region] ** 2)))
+        errors[float(k)] = float(np.sqrt(np.mean((b - phong)[region] ** 2)))
     best = min(errors, key=errors.get)
     return best, errors
 
 
 def test_12_blinn_exponent_about_four_times_phong_matches_the_highlight():
-    """Search the Blinn-Phong exponent whose highlight best matches Phong's n = 32.
+    """Raise *Blinn ×* (Blinn-Phong's exponent / Phong's) until the highlights match.
 
-    RMSE over the union of the two highlights (:func:`best_blinn_exponent`),
-    coarse search in steps of 16, then every integer around the best.
-    Measured: best n = 121 (3.8 x 32) with RMSE 1.9 levels, against 36 at
-    n = 32 and 2.8 at exactly 128. Tolerance: RMSE <= 3 levels; the shapes
-    cannot match exactly, since off the plane of L and V the angle between N
-    and H is not half the angle between R and V.
+    The software panel (Blinn-Phong, n = 32 x factor) against the reference
+    panel (VTK Phong, n = 32): the factor only moves the Blinn-Phong
+    exponent, so Phong's highlight stays where it is. RMSE over the union
+    of the two highlights (:func:`best_blinn_factor`), coarse search in
+    steps of 0.5, then steps of 0.05 around the best. Measured: best factor
+    3.8 with RMSE 1.9 levels against 36 at factor 1; against the VTK
+    reference itself 1.9 too. The shapes cannot match exactly: off the
+    plane of L and V the angle between N and H is not half the angle
+    between R and V.
     """
     scene = load("12_phong_vs_blinn.toml")
     cfg = scene.config
     assert cfg.render.illumination.value == "blinn-phong" and cfg.material.shininess == 32.0
-    assert cfg.view.reference_model.value == "phong"
+    assert cfg.material.blinn_factor == 1.0  # the lesson starts at the same exponent
+    assert cfg.view.reference_model.value == "phong" and cfg.view.mode.value == "side-by-side"
     r = viewer.Renderer(scene)
     scene.update({"render": {"illumination": "phong"}})
     phong = r.render().astype(float)
     scene.update({"material": {"specular": 0.0}})
     base = r.render().astype(float)
-    scene.update({"material": {"specular": cfg.material.specular}})
+    scene.update({"material": {"specular": cfg.material.specular, "blinn_factor": 4.0}})
+    assert np.array_equal(r.render(), phong)  # the factor leaves Phong alone
     assert ((phong - base).max(axis=-1) > 2.0).sum() > 200  # a highlight of some size
     scene.update({"render": {"illumination": "blinn-phong"}})
-    coarse, errors = best_blinn_exponent(scene, r, phong, base, range(32, 257, 16))
-    best, fine = best_blinn_exponent(scene, r, phong, base, range(coarse - 15, coarse + 16))
+    coarse, errors = best_blinn_factor(scene, r, phong, base, np.arange(1.0, 8.01, 0.5))
+    best, fine = best_blinn_factor(scene, r, phong, base, np.arange(-0.5, 0.51, 0.05) + coarse)
     errors.update(fine)
-    assert 3.0 <= best / 32 <= 4.5, best
-    assert errors[best] <= 3.0
-    assert errors[32] > 10 * errors[best]
+    assert 3.0 <= best <= 4.5, best
+    assert errors[best] < 2.0 and errors[1.0] > 10 * errors[best], (best, errors[best])
+    # and in the app's two panels: the software image against the VTK Phong reference
+    scene.update({"material": {"blinn_factor": best}})
+    ref = viewer.render_reference(scene, "phong").astype(float)
+    region = ((ref - base).max(axis=-1) > 2.0) | ((r.render() - base).max(axis=-1) > 2.0)
+    assert np.sqrt(np.mean((r.render().astype(float) - ref)[region] ** 2)) < 2.0
 
 
 def test_13_white_highlight_adds_blue_a_coloured_one_does_not():
@@ -644,6 +752,16 @@ def test_17_unrenormalised_normals_dim_the_shading():
 
     ratio, _, _ = diffuse_ratio()
     assert 0.44 <= ratio.min() and ratio.max() <= 0.52
+    # the lesson's two panels: the software sphere dull beside VTK's unit normals
+    # (measured: a median of 42 levels darker),
+    # then the same picture once renormalise is ticked (within 1 level, interior)
+    bg = cfg.render.background
+    dull = compare(r.render(), viewer.render_reference(scene), background=bg)
+    assert np.median(dull.signed[dull.interior]) < -20
+    scene.update({"render": {"renormalize": True}})
+    same = compare(r.render(), viewer.render_reference(scene), background=bg)
+    assert np.abs(same.signed[same.interior]).max() <= 1
+    scene.update({"render": {"renormalize": False}})
     scene.update({"transform": {"scale": [1.0, 1.0, 1.0]}, "camera": {"position": [0.0, 0.0, 5.0]}})
     ratio, off, on = diffuse_ratio()
     assert (off <= on + 1).all()

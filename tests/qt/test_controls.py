@@ -6,7 +6,15 @@ from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QApplication, QColorDialog
 
 from tests.qt.helpers import settle, software
-from viewer.scene.schema import Illumination, LightKind, NormalsMode, NormalWeighting, Shading
+from viewer.scene.schema import (
+    Illumination,
+    LightKind,
+    NormalMatrix,
+    NormalsMode,
+    NormalWeighting,
+    Projection,
+    Shading,
+)
 
 BLUE = QColor(0, 128, 255)
 
@@ -61,6 +69,9 @@ CONTROLS = [
      lambda c: c.material.specular == pytest.approx(0.9), True),
     ("shininess", lambda w: slide(shading(w).sliders["shininess"], 5.0),
      lambda c: c.material.shininess == pytest.approx(5.0), True),
+    ("blinn-factor", lambda w: (choose(shading(w).illumination, "blinn-phong"),
+                                slide(shading(w).sliders["blinn_factor"], 4.0)),
+     lambda c: c.material.blinn_factor == pytest.approx(4.0), True),
     ("colour", lambda w: shading(w).color.click(), lambda c: c.material.color == blue, True),
     ("specular-colour", lambda w: shading(w).specular_color.click(),
      lambda c: c.material.specular_color == blue, True),
@@ -69,6 +80,10 @@ CONTROLS = [
     ("screen-space", lambda w: shading(w).perspective.click(),
      lambda c: not c.render.perspective_correct, True),
     ("culling", lambda w: shading(w).cull.click(), lambda c: c.render.cull_backfaces, False),
+    ("parallel", lambda w: choose(shading(w).projection, "parallel"),
+     lambda c: c.camera.projection is Projection.PARALLEL, True),
+    ("parallel-key", lambda w: w.actions_["parallel"].trigger(),
+     lambda c: c.camera.projection is Projection.PARALLEL, True),
     ("source", lambda w: choose(geometry(w).source, "torus"),
      lambda c: c.mesh.source == "torus", True),
     ("resolution", lambda w: slide(geometry(w).resolution, 9),
@@ -79,6 +94,11 @@ CONTROLS = [
      lambda c: c.mesh.normal_weighting is NormalWeighting.AREA, True),
     ("normals", lambda w: choose(geometry(w).mode, "analytic"),
      lambda c: c.mesh.normals is NormalsMode.ANALYTIC, True),
+    # under a uniform scale M and its inverse transpose give the same directions
+    ("normal-matrix", lambda w: choose(geometry(w).normal_matrix, "model"),
+     lambda c: c.render.normal_matrix is NormalMatrix.MODEL, False),
+    ("renormalise-off", lambda w: geometry(w).renormalize.click(),
+     lambda c: not c.render.renormalize, True),
     ("scale", lambda w: geometry(w).scale.spins[0].setValue(1.6),
      lambda c: c.transform.scale == (1.6, 1.0, 1.0), True),
     ("rotate", lambda w: geometry(w).rotate.spins[1].setValue(30.0),
@@ -187,3 +207,16 @@ def test_the_model_echoes_into_the_controls(make_window):
     assert g.source.currentData() == "cylinder" and g.crease.value() == pytest.approx(45.0)
     assert li.intensity.value() == pytest.approx(0.7)
     assert w.actions_["gouraud"].isChecked() and w.actions_["blinn"].isChecked()
+    assert s.sliders["blinn_factor"].isEnabled()
+    w.controller.apply(
+        {
+            "render": {"normal_matrix": "model", "renormalize": False},
+            "material": {"blinn_factor": 3.5},
+            "camera": {"projection": "parallel"},
+        }
+    )
+    settle(w)
+    assert g.normal_matrix.currentData() == "model" and not g.renormalize.isChecked()
+    assert s.sliders["blinn_factor"].value() == pytest.approx(3.5)
+    assert "3.5 × 100 = 350" in s.exponents.text()
+    assert s.projection.currentData() == "parallel" and w.actions_["parallel"].isChecked()

@@ -7,7 +7,14 @@ import pytest
 
 from viewer.render.transform import camera_basis
 from viewer.scene import navigation as nav
-from viewer.scene.schema import CameraConfig, LightConfig, LightKind, SceneConfig, parse_scene
+from viewer.scene.schema import (
+    CameraConfig,
+    LightConfig,
+    LightKind,
+    Projection,
+    SceneConfig,
+    parse_scene,
+)
 
 SIZE = (800, 600)
 CAM = CameraConfig(position=(1.0, 2.0, 6.0), focal_point=(0.2, -0.1, 0.3), view_up=(0.1, 1.0, 0.0))
@@ -212,3 +219,45 @@ def test_follow_camera_lights_stay_in_view_coordinates():
     np.testing.assert_allclose(
         nav.light_direction(new, CAM), nav.light_direction(moved, CAM), atol=1e-12
     )
+
+
+def _apply(cam: CameraConfig, partial: dict) -> CameraConfig:
+    return parse_scene(partial, base=SceneConfig(camera=cam)).camera
+
+
+@pytest.mark.parametrize("view_angle", [10.0, 30.0, 90.0])
+def test_switching_projection_keeps_the_focal_planes_framing(view_angle):
+    """Points of the focal plane stay on the same pixels; a round trip gives the camera back."""
+    cam = CameraConfig(
+        position=(1.0, 2.0, 6.0), focal_point=(0.5, 0.0, 0.0), view_angle=view_angle,
+        clipping_range=(0.5, 40.0),
+    )  # fmt: skip
+    par = _apply(cam, nav.set_projection(cam, "parallel"))
+    assert par.projection.value == "parallel" and par.position == cam.position
+    focal = np.asarray(cam.focal_point)
+    rot, _ = camera_basis(cam)
+    for offset in (0.3 * rot[0] + 0.2 * rot[1], -0.5 * rot[1]):
+        a, _ = nav.project(cam, (160, 120), (focal + offset)[None])
+        b, _ = nav.project(par, (160, 120), (focal + offset)[None])
+        assert np.abs(a - b).max() < 1e-9  # the focal plane: same pixels exactly
+    back = _apply(par, nav.set_projection(par, "perspective"))
+    assert back.projection.value == "perspective"
+    assert np.allclose(back.position, cam.position, atol=1e-12)
+    assert np.allclose(back.clipping_range, cam.clipping_range, atol=1e-12)
+    assert nav.set_projection(back, "perspective") == {}  # already there: nothing changes
+
+
+def test_to_perspective_moves_the_eye_to_the_scales_distance():
+    """From parallel with scale s the eye goes to s / tan(theta / 2), clipping range along."""
+    cam = CameraConfig(
+        position=(0.0, 0.0, 5.0), projection=Projection.PARALLEL, parallel_scale=1.25,
+        clipping_range=(4.5, 20.0),
+    )  # fmt: skip
+    persp = _apply(cam, nav.set_projection(cam, "perspective"))
+    d = 1.25 / math.tan(math.radians(15.0))
+    assert persp.position == pytest.approx((0.0, 0.0, d))
+    assert persp.clipping_range == pytest.approx((4.5 + d - 5.0, 20.0 + d - 5.0))
+    assert nav.world_per_pixel(persp, 100) == pytest.approx(nav.world_per_pixel(cam, 100))
+    close = _apply(cam, {"camera": {"clipping_range": [0.1, 20.0], "parallel_scale": 0.01}})
+    near = _apply(close, nav.set_projection(close, "perspective")).clipping_range[0]
+    assert 0.0 < near < persp.position[2]  # a near plane shifted past the eye is scaled instead

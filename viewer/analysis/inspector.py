@@ -303,7 +303,7 @@ class GouraudEval:
 
 def _point(P, N, lights, material: MaterialConfig, illumination) -> PointEval:
     t: Terms = terms(P, N, lights, material, illumination)
-    n = material.shininess
+    n = material.exponent(illumination)
     items = []
     for j in range(lights.kind.shape[0]):
         nl, sd = float(t.NdotL[j]), float(t.spec_dot[j])

@@ -71,6 +71,15 @@ ACTIONS: tuple[ActionSpec, ...] = (
         True,
         "Full screen with larger type",
     ),
+    ActionSpec(
+        "parallel",
+        "P&arallel projection",
+        "O",
+        "toggle_parallel",
+        "View",
+        True,
+        "Orthographic: parallel rays, no foreshortening; off: perspective (the framing stays)",
+    ),
     ActionSpec("wireframe", "&Wireframe overlay", "W", "toggle_wireframe", "View", True),
     ActionSpec("silhouette", "Sil&houette edges", "E", "toggle_silhouette", "View", True),
     ActionSpec("vertex_normals", "Vertex &normals", "N", "toggle_vertex_normals", "View", True),
@@ -177,7 +186,7 @@ def build_menus(window) -> dict[str, QAction]:
         modes.addAction(a)
         window.addAction(a)
         actions[f"mode:{mode.name}"] = a
-    for key in ("reset", "presentation"):
+    for key in ("reset", "parallel", "presentation"):
         menu.addAction(actions[key])
     menu.addSeparator()
     for key in ("wireframe", "silhouette", "vertex_normals", "light_handles", "slope_breaks"):

@@ -187,6 +187,12 @@ class SceneController(QObject):
         m = self.display.reference_model
         return None if m == "auto" else m
 
+    def set_projection(self, projection: str) -> bool:
+        """Perspective or parallel projection, keeping the framing (lesson 05)."""
+        from ..scene.navigation import set_projection
+
+        return self.apply(set_projection(self.scene.config.camera, projection))
+
     def reset_camera(self) -> bool:
         from ..scene.navigation import reset
 

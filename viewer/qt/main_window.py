@@ -18,7 +18,7 @@ from PySide6.QtWidgets import QApplication, QFileDialog, QMainWindow, QMessageBo
 
 from ..assets import ASSETS
 from ..imageio import ExportError, write_png
-from ..scene.schema import Illumination, SceneError, Shading
+from ..scene.schema import Illumination, Projection, SceneError, Shading
 from ..scene.schema import ViewMode as SchemaViewMode
 from . import theme
 from .actions import build_menus
@@ -172,7 +172,7 @@ class MainWindow(QMainWindow):
             self._show_mode(self.controller.scene.config.view.mode.value)
         if any(not k.startswith("view.") for k in changed):
             self.scheduler.request()  # view.* alone changes no rendered pixel
-        if any(k.startswith("render.") or k == "title" for k in changed):
+        if any(k.startswith("render.") or k in ("title", "camera.projection") for k in changed):
             self._sync_actions()
             self._update_title()
 
@@ -196,6 +196,7 @@ class MainWindow(QMainWindow):
             "gouraud": cfg.render.shading is Shading.GOURAUD,
             "phong": cfg.render.shading is Shading.PHONG,
             "blinn": cfg.render.illumination is Illumination.BLINN_PHONG,
+            "parallel": cfg.camera.projection is Projection.PARALLEL,
             "wireframe": d.wireframe,
             "silhouette": d.silhouette,
             "vertex_normals": d.vertex_normals,
@@ -226,6 +227,9 @@ class MainWindow(QMainWindow):
 
     def toggle_blinn(self, on: bool) -> None:
         self.controller.apply({"render": {"illumination": "blinn-phong" if on else "phong"}})
+
+    def toggle_parallel(self, on: bool) -> None:
+        self.controller.set_projection("parallel" if on else "perspective")
 
     def toggle_wireframe(self, on: bool) -> None:
         self.controller.set_display(wireframe=on)

@@ -36,7 +36,15 @@ import numpy as np
 
 from ..render.illumination import shade, to_8bit, view_lights
 from ..render.transform import camera_basis, to_view
-from ..scene.schema import Choice, Illumination, LightKind, Projection, SceneConfig, Shading
+from ..scene.schema import (
+    Choice,
+    Illumination,
+    LightKind,
+    NormalMatrix,
+    Projection,
+    SceneConfig,
+    Shading,
+)
 
 #: VTK clamps ``vtkProperty::SpecularPower`` to [0, 128] (vtkSetClampMacro).
 VTK_MAX_SPECULAR_POWER = 128.0
@@ -121,8 +129,9 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
     With a scene (or its config) the line also names the caveats that apply
     to it: Blinn-Phong illumination (VTK has none, so a lit reference shows
     Phong's R.V), a shininess above VTK's limit of 128, VTK flat with a
-    point light or specular (lit per fragment), and the lecture switches VTK
-    does not have (no renormalisation, screen-space interpolation).
+    point light or specular (lit per fragment), and the lecture switches the
+    reference does not follow (the model matrix as normal matrix, no
+    renormalisation, screen-space interpolation).
     """
     m = RefModel.parse("model", model)
     setup = MAPPING[m]
@@ -137,8 +146,10 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
         point = any(light.kind is LightKind.POINT for light in cfg.lights)
         if m is RefModel.FLAT and (specular or point):
             parts.append("not comparable here: VTK's L and V vary across each face")
-        if setup.lit and not cfg.render.renormalize:
-            parts.append("VTK always renormalises the interpolated normal")
+        if cfg.render.normal_matrix is not NormalMatrix.INVERSE_TRANSPOSE:
+            parts.append("normals mapped by the inverse transpose here: the right ones")
+        if not cfg.render.renormalize:
+            parts.append("unit normals here, renormalised after interpolation")
         perspective = cfg.camera.projection is Projection.PERSPECTIVE
         if perspective and not cfg.render.perspective_correct:
             parts.append("VTK always interpolates perspective-correct")

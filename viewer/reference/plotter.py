@@ -2,7 +2,7 @@
 
 Everything that would make VTK's picture differ from ours for reasons that
 have nothing to do with shading is switched off or set explicitly (see
-``shared/design/VTK_REFERENCE.md``):
+``docs/VTK_REFERENCE.md``):
 
 - ``lighting='none'`` and exactly the scene's lights as *scene lights*
   (a point light is positional with a cone of 180 degrees, which disables
@@ -11,7 +11,10 @@ have nothing to do with shading is switched off or set explicitly (see
 - anti-aliasing off (MSAA, FXAA, SSAA), the scene's background;
 - the same world-space triangles and vertex normals as the software
   renderer (:func:`viewer.render.geometry.world_mesh`), the normals passed
-  as active point normals so VTK never recomputes them;
+  as active point normals so VTK never recomputes them; the normals are
+  always mapped by the inverse transpose to unit length, as a real
+  pipeline does, so the lessons that switch the software panel to a wrong
+  normal matrix or to unnormalised normals see the right answer beside it;
 - the material set on the vtkProperty with the *specular colour after the
   colour* (``SetColor`` also overwrites the specular colour);
 - the camera set field by field with the clipping range *last* (setting
@@ -54,13 +57,13 @@ def _world_mesh(scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     # imported late: the software geometry stage pulls in the mesh sources
     from ..render.geometry import world_mesh
 
-    return world_mesh(scene)
+    return world_mesh(scene, true_normals=True)  # VTK maps normals by the inverse transpose
 
 
 def _geometry_key(scene) -> tuple:
     """Everything :func:`world_mesh` reads: a change of any of it rebuilds the mesh."""
     c = scene.config
-    return (c.mesh, c.transform, c.render.normal_matrix, c.render.renormalize, str(scene.base_dir))
+    return (c.mesh, c.transform, str(scene.base_dir))
 
 
 def _light_world(light: LightConfig, config: SceneConfig) -> tuple[np.ndarray, np.ndarray]:

@@ -42,14 +42,21 @@ def to_world(
     return positions, normalize(n) if renormalize else n
 
 
-def world_mesh(scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def world_mesh(scene, true_normals: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The triangles the software renderer draws, in world space.
 
-    Returns positions (k, 3) float64, triangles (m, 3) int32 and unit
-    normals (k, 3) float64: what the VTK reference is given, so both
-    renderers shade identical normals.
+    Returns positions (k, 3) float64, triangles (m, 3) int32 and normals
+    (k, 3) float64: what the VTK reference is given, so both renderers
+    shade identical normals. ``true_normals`` ignores the lecture's wrong
+    settings (``render.normal_matrix = "model"``, ``render.renormalize =
+    false``) and maps the normals as a real pipeline does, by the inverse
+    transpose to unit length: the reference shows the right answer beside
+    the software panel's mistake (lessons 10 and 17).
     """
     cfg = scene.config
     nm = normals(geometry(cfg.mesh, scene.base_dir), cfg.mesh)
-    p, n = to_world(nm, cfg.transform, cfg.render.normal_matrix, cfg.render.renormalize)
+    if true_normals:
+        p, n = to_world(nm, cfg.transform)
+    else:
+        p, n = to_world(nm, cfg.transform, cfg.render.normal_matrix, cfg.render.renormalize)
     return p, nm.triangles, n

@@ -155,7 +155,7 @@ def terms(
     V = view_vectors(P)
     C = np.asarray(material.color)
     Cs = np.asarray(material.specular_color)
-    n = material.shininess
+    n = material.exponent(illumination)
     Ls, NLs, RHs, SDs, Ds, Ss = [], [], [], [], [], []
     for kind, vec, Il in zip(lights.kind, lights.vec, lights.color, strict=True):
         L = np.broadcast_to(vec, P.shape) if kind == DIRECTIONAL else normalize(vec - P)

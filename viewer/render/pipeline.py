@@ -419,7 +419,7 @@ class Renderer:
         shading = shading or r.shading
         ras = self.frame.raster
         lights = view_lights(c.lights, c.camera, extent=ras.extent)
-        mat, n_int = material_vector(c.material)
+        mat, n_int = material_vector(c.material, r.illumination)
         blinn = r.illumination is Illumination.BLINN_PHONG
         bg = _background_bytes(tuple(r.background))
         persp = r.perspective_correct and not self.frame.view.parallel

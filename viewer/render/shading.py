@@ -29,6 +29,7 @@ import math
 import numba as nb
 import numpy as np
 
+from ..scene.schema import Illumination
 from .memo import by_value, readonly
 
 FLAT, GOURAUD, PHONG = 0, 1, 2
@@ -249,15 +250,18 @@ def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
 
 
 @by_value()
-def material_vector(material, terms_on=(True, True, True)) -> tuple[np.ndarray, int]:
+def material_vector(
+    material, illumination=Illumination.PHONG, terms_on=(True, True, True)
+) -> tuple[np.ndarray, int]:
     """Pack the material for the kernels; ``n_int`` >= 0 when the exponent is whole.
 
+    The exponent is the one ``illumination`` uses (``MaterialConfig.exponent``).
     Cached per material (a read-only array): the shade stage asks on every frame.
     """
     ka = material.ambient if terms_on[0] else 0.0
     kd = material.diffuse if terms_on[1] else 0.0
     ks = material.specular if terms_on[2] else 0.0
-    n = float(material.shininess)
+    n = float(material.exponent(illumination))
     mat = np.array([*material.color, *material.specular_color, ka, kd, ks, n], dtype=np.float64)
     n_int = int(n) if n.is_integer() and n < 2**31 else -1
     readonly(mat)

@@ -17,7 +17,9 @@ Camera
     as VTK's ``vtkInteractorStyleTrackballCamera``). :func:`pan` translates
     eye and focal point together so the focal plane follows the cursor.
     :func:`dolly` moves the eye towards the focal point (or shrinks the
-    parallel scale). :func:`reset` goes back to a stored camera.
+    parallel scale). :func:`set_projection` switches perspective and
+    parallel projection with the same framing. :func:`reset` goes back to a
+    stored camera.
 
 Lights
     A directional light travels from ``position`` to ``focal_point``; the
@@ -169,6 +171,40 @@ def dolly(camera: CameraConfig, factor: float) -> dict:
 def dolly_steps(camera: CameraConfig, steps: float) -> dict:
     """:func:`dolly` for ``steps`` wheel notches (positive = towards the scene)."""
     return dolly(camera, DOLLY_PER_STEP**steps)
+
+
+def set_projection(camera: CameraConfig, projection: Projection | str) -> dict:
+    """Switch perspective / parallel, keeping the framing of the focal plane.
+
+    The focal plane's half-height is :math:`d \tan(\theta / 2)` in
+    perspective (d the eye's distance to the focal point, theta the view
+    angle) and ``parallel_scale`` in parallel projection. To parallel: the
+    scale becomes that half-height, the eye stays (it is the local viewer of
+    the illumination model). To perspective: the view angle stays, and the
+    eye moves along the view axis to the distance whose half-height is the
+    scale; the clipping range moves with it. A round trip returns the same
+    camera up to rounding.
+    """
+    projection = Projection.parse("camera.projection", projection)
+    if projection is camera.projection:
+        return {}
+    tan_half = math.tan(math.radians(camera.view_angle) / 2.0)
+    d = distance(camera)
+    if projection is Projection.PARALLEL:
+        return {"camera": {"projection": projection.value, "parallel_scale": d * tan_half}}
+    d_new = camera.parallel_scale / tan_half
+    focal, eye = _v(camera.focal_point), _v(camera.position)
+    near, far = camera.clipping_range
+    shift = d_new - d
+    near_new = near + shift if near + shift > 0.0 else near * d_new / d
+    far_new = max(far + shift, near_new * 1.001)
+    return {
+        "camera": {
+            "projection": projection.value,
+            "position": _list(focal + (eye - focal) * (d_new / d)),
+            "clipping_range": [near_new, far_new],
+        }
+    }
 
 
 def reset(home: CameraConfig) -> dict:

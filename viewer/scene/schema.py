@@ -162,6 +162,15 @@ class MaterialConfig:
     specular: float = 0.5
     shininess: float = 32.0
     specular_color: Vec3 = (1.0, 1.0, 1.0)
+    #: Blinn-Phong's exponent is ``blinn_factor * shininess`` (lesson 12: about 4
+    #: makes its highlight match Phong's at ``shininess``); Phong's is ``shininess``.
+    blinn_factor: float = 1.0
+
+    def exponent(self, illumination: Illumination) -> float:
+        """The specular exponent n the illumination model uses."""
+        if Illumination(illumination) is Illumination.BLINN_PHONG:
+            return self.shininess * self.blinn_factor
+        return self.shininess
 
 
 @dataclass(frozen=True)
@@ -407,6 +416,7 @@ def _check_section(section: str, obj: Any) -> None:
     elif isinstance(obj, MaterialConfig):
         for name in ("ambient", "diffuse", "specular", "shininess"):
             _nonneg(f"{section}.{name}", getattr(obj, name))
+        _require(obj.blinn_factor > 0.0, f"{section}.blinn_factor", obj.blinn_factor, "must be > 0")
 
 
 # ------------------------------------------------------------ whole scene

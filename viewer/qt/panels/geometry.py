@@ -15,7 +15,7 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
-from ...scene.schema import NormalsMode, NormalWeighting
+from ...scene.schema import NormalMatrix, NormalsMode, NormalWeighting
 from ..widgets import LabeledSlider, Vec3Edit
 from .base import Panel, register_panel
 
@@ -25,6 +25,10 @@ WEIGHTING_TEXT = {
     NormalWeighting.UNIFORM: "Uniform (as VTK)",
     NormalWeighting.AREA: "Area-weighted",
     NormalWeighting.ANGLE: "Angle-weighted",
+}
+NORMAL_MATRIX_TEXT = {
+    NormalMatrix.INVERSE_TRANSPOSE: "Inverse-transpose (M⁻¹)ᵀ",
+    NormalMatrix.MODEL: "Model matrix M (wrong)",
 }
 NORMALS_TEXT = {
     NormalsMode.COMPUTED: "Computed from faces",
@@ -37,7 +41,7 @@ NORMALS_TEXT = {
 class GeometryPanel(Panel):
     title = "Geometry and normals"
     order = 20
-    watches = ("mesh", "transform")
+    watches = ("mesh", "transform", "render.normal_matrix", "render.renormalize")
 
     def __init__(self, ctx):
         super().__init__(ctx)
@@ -96,6 +100,25 @@ class GeometryPanel(Panel):
             lambda i: c.apply({"mesh": {"normals": self.mode.itemData(i)}}, "Normals unavailable")
         )
         nform.addRow("Normals", self.mode)
+        self.normal_matrix = QComboBox()
+        self.normal_matrix.setToolTip(
+            "How normals follow the model transform M: the inverse transpose (M⁻¹)ᵀ keeps them "
+            "perpendicular to the surface; M itself tilts them wrongly under non-uniform "
+            "scale (lesson 10)"
+        )
+        for nmx, text in NORMAL_MATRIX_TEXT.items():
+            self.normal_matrix.addItem(text, nmx.value)
+        self.normal_matrix.activated.connect(
+            lambda i: c.apply({"render": {"normal_matrix": self.normal_matrix.itemData(i)}})
+        )
+        nform.addRow("Normal matrix", self.normal_matrix)
+        self.renormalize = QCheckBox("Renormalise")
+        self.renormalize.setToolTip(
+            "Divide every normal by its length after the transform and after interpolation; "
+            "off, the shading scales with the normals' lengths (lesson 17)"
+        )
+        self.renormalize.toggled.connect(lambda on: c.apply({"render": {"renormalize": on}}))
+        nform.addRow("Unit length", self.renormalize)
         show = QVBoxLayout()
         self.vertex_normals = QCheckBox("Vertex normals  [N]")
         self.vertex_normals.toggled.connect(lambda on: c.set_display(vertex_normals=on))
@@ -167,6 +190,11 @@ class GeometryPanel(Panel):
         self.crease.set_value(m.crease_angle)
         self.weighting.setCurrentIndex(self.weighting.findData(m.normal_weighting.value))
         self.mode.setCurrentIndex(self.mode.findData(m.normals.value))
+        r = cfg.render
+        self.normal_matrix.setCurrentIndex(self.normal_matrix.findData(r.normal_matrix.value))
+        self.renormalize.blockSignals(True)
+        self.renormalize.setChecked(r.renormalize)
+        self.renormalize.blockSignals(False)
         self.scale.set_value(cfg.transform.scale)
         self.rotate.set_value(cfg.transform.rotate)
         self.translate.set_value(cfg.transform.translate)

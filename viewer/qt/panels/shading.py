@@ -15,11 +15,12 @@ from PySide6.QtWidgets import (
     QFormLayout,
     QGroupBox,
     QHBoxLayout,
+    QLabel,
     QRadioButton,
     QVBoxLayout,
 )
 
-from ...scene.schema import Illumination, MaterialConfig, Shading
+from ...scene.schema import Illumination, MaterialConfig, Projection, Shading
 from ..widgets import ColorButton, LabeledSlider
 from .base import Panel, register_panel
 
@@ -37,7 +38,7 @@ REFERENCE_MODELS = (
 class ShadingPanel(Panel):
     title = "Shading"
     order = 10
-    watches = ("render", "material")
+    watches = ("render", "material", "camera.projection")
 
     def __init__(self, ctx):
         super().__init__(ctx)
@@ -102,6 +103,22 @@ class ShadingPanel(Panel):
         self.drag_hooks(n)
         self.sliders["shininess"] = n
         form.addWidget(n)
+        k = LabeledSlider(
+            "Blinn ×",
+            0.25,
+            8.0,
+            2,
+            label_width=28,
+            tip="Blinn-Phong's exponent is this factor times n (Phong's exponent): about 4 "
+            "makes the two highlights match (lesson 12)",
+        )
+        k.valueChanged.connect(lambda v: c.apply({"material": {"blinn_factor": v}}))
+        self.drag_hooks(k)
+        self.sliders["blinn_factor"] = k
+        form.addWidget(k)
+        self.exponents = QLabel()
+        self.exponents.setWordWrap(True)
+        form.addWidget(self.exponents)
         self.body.addWidget(illum)
 
         mat = QGroupBox("Colours")
@@ -123,6 +140,15 @@ class ShadingPanel(Panel):
 
         opts = QGroupBox("Rasterization and overlays")
         col = QVBoxLayout(opts)
+        self.projection = QComboBox()
+        self.projection.setToolTip(
+            "Perspective: rays from the eye. Parallel (orthographic): parallel rays, no "
+            "foreshortening; the framing of the focal plane is kept when switching  [O]"
+        )
+        self.projection.addItem("Perspective projection", Projection.PERSPECTIVE.value)
+        self.projection.addItem("Parallel projection", Projection.PARALLEL.value)
+        self.projection.activated.connect(lambda i: c.set_projection(self.projection.itemData(i)))
+        col.addWidget(self.projection)
         self.perspective = QCheckBox("Perspective-correct")
         self.perspective.setToolTip("Off: interpolate in screen space, as the scanline algorithm")
         self.perspective.toggled.connect(
@@ -182,9 +208,17 @@ class ShadingPanel(Panel):
             self.sliders[name].setEnabled(v > 0)
         self.sliders["shininess"].set_value(m.shininess)
         self.sliders["shininess"].setEnabled(m.specular > 0)
+        blinn = r.illumination is Illumination.BLINN_PHONG
+        self.sliders["blinn_factor"].set_value(m.blinn_factor)
+        self.sliders["blinn_factor"].setEnabled(m.specular > 0 and blinn)
+        self.exponents.setText(
+            f"Exponent: Blinn-Phong {m.blinn_factor:g} × {m.shininess:g} = "
+            f"{m.exponent(Illumination.BLINN_PHONG):.4g}; Phong {m.shininess:g}"
+        )
         self.color.set_rgb(m.color)
         self.specular_color.set_rgb(m.specular_color)
         self.background.set_rgb(r.background)
+        self.projection.setCurrentIndex(self.projection.findData(cfg.camera.projection.value))
         self._set_checked(self.perspective, r.perspective_correct)
         self._set_checked(self.cull, r.cull_backfaces)
         self._set_checked(self.wireframe, d.wireframe)
