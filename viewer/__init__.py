@@ -3,7 +3,7 @@
 The public API (see ARCHITECTURE.md, "Contract: Python API")::
 
     import viewer
-    scene = viewer.load_scene("assets/scenes/gouraud_highlight.toml")
+    scene = viewer.load_scene("assets/scenes/02_gouraud_misses_highlight.toml")
     img = viewer.render(scene)            # (H, W, 3) uint8, row 0 at the top
     ref = viewer.render_reference(scene)  # pyvista off screen, same conventions
     r = viewer.Renderer(scene); r.render(); r.stats

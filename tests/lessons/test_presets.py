@@ -766,3 +766,9 @@ def test_17_unrenormalised_normals_dim_the_shading():
     ratio, off, on = diffuse_ratio()
     assert (off <= on + 1).all()
     assert ratio.min() < 0.97
+
+
+def test_one_preset_per_title():
+    """The Lesson panel lists presets by title: no lesson may appear twice."""
+    titles = [viewer.load_scene(p).config.title for p in ALL_PRESETS]
+    assert len(set(titles)) == len(titles), sorted(titles)
