@@ -134,7 +134,7 @@ class ShadingPanel(Panel):
             lambda rgb: c.apply({"render": {"background": list(rgb)}})
         )
         colors.addRow("Material", self.color)
-        colors.addRow("Specular", self.specular_color)
+        colors.addRow("Specular colour", self.specular_color)
         colors.addRow("Background", self.background)
         self.body.addWidget(mat)
 
