@@ -129,6 +129,13 @@ def test_02_gouraud_misses_the_highlight_and_recovers_with_resolution():
     r = viewer.Renderer(scene)
     gouraud, phong = r.render("gouraud"), r.render("phong")
     assert gouraud[..., 0].max() < 0.3 * phong[..., 0].max()
+    # at the same pixels: Phong's highlight (red > 128, 43 px here) is at least 80
+    # levels above Gouraud everywhere (measured 91), 190 at its peak (measured 203)
+    highlight = phong[..., 0] > 128
+    assert highlight.sum() >= 20
+    gap = phong[..., 0].astype(int) - gouraud[..., 0].astype(int)
+    assert gap[highlight].min() >= 80
+    assert gap.flat[np.argmax(phong[..., 0])] >= 190
     errors = []
     for res in (8, 16, 32, 64):
         scene.update({"mesh": {"resolution": res}})
