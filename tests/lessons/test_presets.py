@@ -779,3 +779,23 @@ def test_one_preset_per_title():
     """The Lesson panel lists presets by title: no lesson may appear twice."""
     titles = [viewer.load_scene(p).config.title for p in ALL_PRESETS]
     assert len(set(titles)) == len(titles), sorted(titles)
+
+
+#: Lessons whose object runs out of the picture on purpose, and why.
+CUT_ON_PURPOSE = {
+    "09_perspective_interpolation": "a floor receding to the horizon, wider than the view",
+}
+
+
+@pytest.mark.parametrize("path", LECTURE, ids=lambda p: p.stem)
+def test_the_whole_object_is_in_view_in_the_narrowest_panel(path):
+    """The app's viewports are at most square (a triptych's three panels are):
+    at 1:1 no covered pixel touches the image border, so nothing is cut off."""
+    if path.stem in CUT_ON_PURPOSE:
+        pytest.skip(CUT_ON_PURPOSE[path.stem])
+    scene = load(path.name, (120, 120))
+    r = viewer.Renderer(scene)
+    r.render()
+    m = r.frame.raster.gbuffer.mask
+    assert m.any()
+    assert not (m[0].any() or m[-1].any() or m[:, 0].any() or m[:, -1].any())
