@@ -1,11 +1,12 @@
 """Shading Viewer: flat, Gouraud and Phong shading, a software renderer beside VTK.
 
-The public API (see ARCHITECTURE.md, "Contract: Python API")::
+The public API (see docs/ARCHITECTURE.md, "Contract: Python API")::
 
     import viewer
     scene = viewer.load_scene("assets/scenes/02_gouraud_misses_highlight.toml")
     img = viewer.render(scene)            # (H, W, 3) uint8, row 0 at the top
     ref = viewer.render_reference(scene)  # pyvista off screen, same conventions
+    ideal, mask = viewer.render_analytic(scene)  # the ideal surface, ray-cast
     r = viewer.Renderer(scene); r.render(); r.stats
 
 Heavy modules (numba kernels, pyvista) load on first use, so

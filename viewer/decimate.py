@@ -21,7 +21,7 @@ belong to vertices that decimation removed or moved, so only
 pyvista (VTK) is imported only when a function here is called. The module
 sits beside the scene package rather than in it because ``viewer.scene`` and
 ``viewer.render`` import no VTK (mesh *loading* in ``sources.py`` is the one
-exception the architecture allows).
+exception: ``docs/ARCHITECTURE.md``, "Layers and the rule between them").
 """
 
 from __future__ import annotations

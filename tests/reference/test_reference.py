@@ -329,7 +329,8 @@ def test_vtk_parallel_projection_keeps_a_local_viewer():
 
     Moving a parallel camera back (same parallel scale: the same picture
     geometrically) changes VTK's highlight, because V points at the camera
-    position. The software renderer follows it (ARCHITECTURE.md's local viewer).
+    position. The software renderer follows it (docs/ARCHITECTURE.md, "Contract:
+    illumination semantics": a local viewer).
     """
     par = {"projection": "parallel", "parallel_scale": 0.8}
     near = scene(camera={**par, "position": [0, 0, 2.5]}, material={"shininess": 10.0})

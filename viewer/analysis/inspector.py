@@ -28,8 +28,9 @@ renderer's G-buffer, exactly as the shading kernels resolve it:
    Each is clamped to [0, 1] and written as round(255 I).
 
 This module computes in float64 (the readable reference); the kernels
-compute the same in float32 and agree within one 8-bit level, which the
-tests check pixel by pixel. The vectorised half (:func:`pixels`,
+agree with it within one 8-bit level, which the tests check pixel by pixel
+(flat and Gouraud light in float64 and keep float32 colours, per-pixel
+Phong computes in float32). The vectorised half (:func:`pixels`,
 :func:`model_colors`, :func:`exact_image`) serves the profile and the
 slope-break map too: it gives the colour *before* rounding to 8 bits.
 

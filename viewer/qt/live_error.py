@@ -1,6 +1,6 @@
 """The live error against the ideal surface, for the sources that have one.
 
-For a sphere, torus, plane or cylinder scene, the images on show are
+For a sphere, torus, plane, cylinder or prism scene, the images on show are
 compared with the exact surface, ray-cast at the same size
 (:func:`viewer.render.analytic.render_analytic`): the RMSE in 8-bit levels
 over the *interior* (object in both, away from either silhouette,

@@ -4,8 +4,12 @@
 software renderer's conventions (row 0 at the top). ``model`` is one of
 :class:`RefModel` (``phong``, ``flat``, ``vtk-gouraud``, ``true-gouraud``);
 :func:`describe` gives the one-line label that says what each computes and
-when it equals ours. This is the only package (with mesh file loading) that
-imports pyvista.
+when it equals ours. This is the package pyvista lives in: importing it
+loads pyvista (through :mod:`.plotter`). Elsewhere pyvista is imported only
+inside functions: by ``viewer/scene/sources.py`` to read mesh files and
+pyvista's bundled example meshes, by ``viewer/decimate.py`` for VTK's
+decimation and by ``viewer/bench.py`` to time VTK. See
+``docs/VTK_REFERENCE.md`` for what VTK computes.
 """
 
 from .mapping import (

@@ -24,8 +24,10 @@ true-gouraud   our vertex colours   always for our gouraud: the colours are ours
 true-gouraud, phong -> phong. VTK has no Blinn-Phong: a lit model always
 shows VTK's Phong (R.V) illumination, and :func:`describe` says so.
 
-This module imports neither VTK nor Qt: the GUI uses :func:`describe` for
-its panel labels.
+This module itself imports neither VTK nor Qt (the GUI uses
+:func:`describe` for its panel labels), though importing it through the
+package runs ``viewer/reference/__init__.py``, which loads pyvista. The
+measurements behind the table: ``docs/VTK_REFERENCE.md``.
 """
 
 from __future__ import annotations

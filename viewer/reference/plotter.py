@@ -2,7 +2,7 @@
 
 Everything that would make VTK's picture differ from ours for reasons that
 have nothing to do with shading is switched off or set explicitly (see
-``docs/VTK_REFERENCE.md``):
+``docs/VTK_REFERENCE.md``, "Settings that break a pixel comparison"):
 
 - ``lighting='none'`` and exactly the scene's lights as *scene lights*
   (a point light is positional with a cone of 180 degrees, which disables
@@ -22,10 +22,11 @@ have nothing to do with shading is switched off or set explicitly (see
 
 The mapping from our shading models to VTK's lives in :mod:`.mapping`.
 
-The app calls :func:`render_reference` on every camera move, so the
-renderer keeps its Plotter, actors and lights and only updates what
-changed; it rebuilds the mesh only when the geometry changed, and returns
-the previous image (no render at all) when nothing changed.
+The app asks for the reference image after every change VTK can see
+(deferred until a drag settles), so the renderer keeps its Plotter, actors
+and lights and only updates what changed; it rebuilds the mesh only when
+the geometry changed, and returns the previous image (no render at all)
+when nothing changed.
 ``ReferenceRenderer.stats`` counts both, for the tests.
 """
 

@@ -438,8 +438,9 @@ def render_analytic(scene) -> tuple[np.ndarray, np.ndarray]:
     ----------
     scene : viewer.scene.Scene or SceneConfig
         Supported ``mesh.source``: "sphere" (radius 1), "torus" (axis y,
-        R = TORUS_R, r = TORUS_r), "plane" (side 2 in x-y at z = 0) and
-        "cylinder" (radius 1, y in [-1, 1], capped).
+        R = TORUS_R, r = TORUS_r), "plane" (side 2 in x-y at z = 0),
+        "cylinder" (radius 1, y in [-1, 1], capped) and "prism", whose
+        ideal surface is that cylinder.
 
     Returns
     -------

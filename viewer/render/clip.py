@@ -13,7 +13,8 @@ rasterizer's fixed-point coordinates in range), are clipped with
 Sutherland-Hodgman. Every new vertex is stored as barycentric weights over
 its *original* triangle's three vertices: clip space is a linear image of
 view space, so the same weights give its view-space position, and its
-normal is the renormalised weighted normal. The lecture's "recalculate
+normal is the weighted normal, renormalised unless ``render.renormalize``
+is off (the raster stage does it). The lecture's "recalculate
 after clipping": attributes are recomputed from the weights, never copied
 from a neighbour, and Gouraud lights the new vertex itself.
 """

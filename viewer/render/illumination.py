@@ -1,5 +1,7 @@
 r"""The Phong illumination model, term by term (the contract's semantics).
 
+The contract: ``docs/ARCHITECTURE.md``, "Contract: illumination semantics".
+
 All vectors are unit length and in view space (eye at the origin, looking
 down -z). With :math:`I_l` = light colour x intensity, per colour channel
 
@@ -20,8 +22,11 @@ at the camera position, in parallel projection too (VTK's shader does the
 same; measured). ``N`` is flipped on back faces by the caller (two-sided
 lighting).
 
-This module is the readable float64 reference: the numba kernels in
-``shading.py`` compute the same thing in float32 and are tested against it.
+This module is the readable float64 reference, and the kernels are
+tested against it: flat's and Gouraud's (``shading.py``) light in float64
+scalars, as here, and keep the colours as float32; per-pixel Phong
+(``phong.py``) computes in float32, as a GPU does, and agrees within one
+8-bit level.
 """
 
 from __future__ import annotations

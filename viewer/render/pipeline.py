@@ -3,11 +3,12 @@
 =============  ==========================================  ==============================
 stage          inputs (its cache key)                      output
 =============  ==========================================  ==============================
-geometry       mesh source, resolution                     object-space Mesh
+geometry       mesh source, resolution, scene folder       object-space Mesh
 normals        geometry + crease angle, weighting, mode    NormalMesh (split at creases)
 transform      normals + transform, camera, size,          view-space positions/normals,
-               normal matrix, renormalise                  clip coordinates, face normals
-raster         transform + culling                         clipped triangles, G-buffer
+               normal matrix, renormalise                  clip coordinates, facing
+raster         transform + culling (back faces, the        clipped triangles, G-buffer
+               hidden side of closed solids)               (per pixel: triangle id)
 shade          raster + lights, material, shading,         the image
                illumination, perspective correction
 =============  ==========================================  ==============================
@@ -50,9 +51,10 @@ from .vertex import ViewGeometry, face_data, object_face_planes, transform_verti
 
 STAGES = ("geometry", "normals", "transform", "raster", "shade")
 
-# Bytes a frame of W x H pixels needs at its peak, per pixel: the G-buffer (triangle id,
-# two barycentrics, depth: 4 + 4 + 4 + 4), the image (3) and the copy an export makes on
-# its way to a PNG (3), rounded up (measured: 19.4 at 16384 x 16384, 5.2 GB)
+# Bytes a frame of W x H pixels may need at its peak, per pixel: the G-buffer's triangle
+# id (4; depth and barycentrics are per-triangle planes), the depth and the two weights
+# the inspector and the overlays evaluate from them on first use (4 + 4 + 4), the image
+# (3) and the copy an export makes on its way to a PNG (3), rounded up
 FRAME_BYTES_PER_PIXEL = 24
 
 

@@ -17,9 +17,12 @@ vertex's clip w and renormalises,
 *view* space; screen-space interpolation (the lecture's scanline
 algorithm) uses :math:`b_i` directly.
 
-The kernels compute in float64 scalars (numba does not vectorise this
-branchy loop, so float32 would gain nothing) and skip what the material
-does not need: no diffuse work when kd = 0, no specular power when ks = 0.
+This module's kernels (flat's and Gouraud's lighting, and resolving
+their colours into the image) compute in float64 scalars (numba does not
+vectorise this branchy loop, so float32 would gain nothing) and keep the
+lit colours as float32; only per-pixel Phong, in :mod:`viewer.render.phong`,
+computes in float32. They skip what the material does not need: no
+diffuse work when kd = 0, no specular power when ks = 0.
 """
 
 from __future__ import annotations

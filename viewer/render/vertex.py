@@ -7,9 +7,18 @@ back) and the eye e, a vertex p and its normal n go to view space as
 
 The translation t - e is formed in float64 *before* anything is rotated, so
 a scene a million units from the origin keeps its digits near the camera.
-Clip coordinates are ``proj @ [P, 1]``. Face normals come from the view
-positions themselves (they are right under any transform), and a triangle
-faces the viewer when the eye lies on the positive side of its plane.
+Clip coordinates are ``proj @ [P, 1]``.
+
+A triangle faces the viewer when the eye lies on the positive side of its
+plane. The planes are taken once per mesh, in object space
+(``object_face_planes``); per camera the eye (in parallel projection, the
+direction towards it) is taken back to object space by the inverse of M3,
+and the side is multiplied by the sign of M3's determinant (a mirror turns
+the winding), so facing costs one dot product per triangle and no view
+position. Where M3 is singular in floating point (its determinant rounds
+to 0 or overflows) facing falls back to the planes of the view positions.
+The view-space face normals and centroids that flat shading and the
+overlays read come from the view positions (``face_data``), on first use.
 """
 
 from __future__ import annotations

@@ -1,9 +1,11 @@
 """The scene schema: defaults, enums and validation.
 
 A scene is a nested dict (or a TOML file) with the sections ``mesh``,
-``transform``, ``camera``, ``lights`` (a list), ``material`` and ``render``
-plus an optional ``title`` and ``description``. Every key is optional; the
-defaults are the ones written in ``ARCHITECTURE.md``.
+``transform``, ``camera``, ``lights`` (a list), ``material``, ``render`` and
+``view`` (the app's presentation, which the renderers ignore), plus an
+optional ``title`` and ``description``. Every key is optional; the defaults
+are the ones written in ``docs/ARCHITECTURE.md``, "Contract: the scene
+schema".
 
 Validation turns the dict into frozen dataclasses (hashable, so the
 renderer can key its stage caches on them). Every rejection raises

@@ -10,8 +10,9 @@ exact normals of their ideal surface per triangle corner
 Any other ``mesh.source`` is a path (relative to the scene file's folder
 unless absolute) to a file that ``pyvista.read`` opens: OBJ, PLY, STL, VTK,
 VTP, ... Its polygons are fan-triangulated and it is *not* rescaled.
-pyvista is imported only when a file is read, so ``import viewer.scene``
-stays free of VTK.
+pyvista is imported only when a file, or one of pyvista's bundled example
+meshes (airplane, ant, nut), is read, so ``import viewer.scene`` and the
+other built-ins stay free of VTK.
 
 ``load_mesh`` caches by (source, resolution) for built-ins and by (resolved
 path, modification time, size) for files, so an edited file is re-read.

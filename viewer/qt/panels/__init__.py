@@ -1,4 +1,4 @@
-"""Dock panels: a registry (:func:`register_panel`) and the four built-in panels.
+"""Dock panels: a registry (:func:`register_panel`) and the built-in panels.
 
 Importing this package registers Shading, Geometry and normals, Lights and
 Lesson, in that order, then the pixel inspector (right) and the intensity
