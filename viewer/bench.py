@@ -219,9 +219,9 @@ def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 4
     next. Here each camera move (then each light move) is drawn by both
     renderers back to back, so both see the same conditions; the ratio is
     the median of the per-pair ratios, with its spread. Ours is drawn
-    first, so each of our frames follows a 10-15 ms VTK frame (our second
-    thread asleep, our data out of cache) and each VTK frame follows a
-    2-3 ms one of ours: the harder order for us.
+    first, so each of our frames follows a VTK frame several times longer
+    (our second thread asleep, our data out of cache) and each VTK frame
+    follows a short one of ours: the harder order for us.
     """
     from .reference import reference_renderer
 

@@ -1,9 +1,8 @@
 """Decimating large meshes: what the app offers above a size, with progress, no Qt.
 
-A mesh above :data:`LARGE_MESH_TRIANGLES` triangles still renders (2M
-triangles fit in about 1.2 GB), but every camera move re-rasterizes all
-of it (a quarter of a second at 2M), so the app warns and offers to
-decimate. :func:`decimate` runs VTK's quadric decimation, the filter
+A mesh above :data:`LARGE_MESH_TRIANGLES` triangles still renders, but
+every camera move re-rasterizes all of it, far slower than a drag needs,
+so the app warns and offers to decimate. :func:`decimate` runs VTK's quadric decimation, the filter
 behind ``pyvista.PolyData.decimate`` with pyvista's default settings (no
 volume preservation, no attribute error metric), driven directly so that
 its progress events reach a callback. The callback gets the fraction done
@@ -38,7 +37,8 @@ from .scene.schema import SceneError
 # The app warns and offers decimation above this many triangles. Change it here,
 # or pass ``threshold=`` to needs_decimation (the app may keep its own setting).
 LARGE_MESH_TRIANGLES = 1_000_000
-# What the app offers to decimate to: interactive (about 60 ms a camera move)
+# What the app offers to decimate to: few enough triangles that a camera move stays
+# interactive
 DEFAULT_TARGET_TRIANGLES = 250_000
 
 Progress = Callable[[float], bool | None]

@@ -2,13 +2,13 @@
 
 numba runs the parallel kernels on OpenMP here (its "omp" threading layer,
 GNU libgomp). When a parallel loop ends, libgomp's worker threads busy-wait
-for the next one before they sleep: 300,000 rounds by default, a few
-milliseconds in which each of them holds a core. Within a frame that keeps
-the next kernel's start quick; after the frame it takes a core from whatever
-runs next. Measured on this project's 2-core machine, the VTK reference
-frame drawn right after one of ours took 13.6-15.7 ms instead of 10.2-12.4.
+for the next one before they sleep: 300,000 rounds by default, during which
+each of them holds a core. Within a frame that keeps the next kernel's start
+quick; after the frame it takes a core from whatever runs next, and on a
+2-core machine the VTK reference frame drawn right after one of ours is
+measurably slower (the benchmark's paired runs draw the two back to back).
 20,000 rounds still span the gaps between the kernels of one frame (our
-frame time did not change) and give the core back soon after the frame.
+frame time does not change) and give the core back soon after the frame.
 """
 
 from __future__ import annotations

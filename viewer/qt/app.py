@@ -34,9 +34,9 @@ def leave_a_core_for_the_display() -> int:
     The renderer's parallel kernels wait for their slowest thread. In the
     app, the display server and the GUI thread need a core at the same
     moments, so a kernel spread over every core keeps losing one thread to
-    them: on this project's 2-core machine a light drag's shade stage went
-    from 1.8 ms to 20+ ms in bursts, and the drag from 60 to 35-50 fps. On
-    all cores but one it is steady (3.6 ms, 60 fps). ``NUMBA_NUM_THREADS``
+    them: on a 2-core machine a light drag's shade stage then takes many times
+    as long in bursts, and the drag drops frames. On all cores but one it is
+    steady (``python -m viewer --bench-drag`` measures it). ``NUMBA_NUM_THREADS``
     set by the user wins.
     """
     from ..threads import release_cores_after_frames
@@ -56,8 +56,8 @@ def freeze_startup_objects(window) -> None:
 
     Python's collector walks every container object it tracks in a full
     (generation 2) pass, and the app holds hundreds of thousands after start
-    (Qt, VTK, numba). One such pass took 50-100 ms in the middle of a light
-    drag: four frames lost at once (58.9 fps for 60). Frozen, they are
+    (Qt, VTK, numba). One such pass in the middle of a light drag loses
+    several frames at once. Frozen, they are
     skipped, and what the app creates later is still collected as before.
     The collection just before each freeze (run from the event loop, once
     the frame is on screen) leaves no garbage among the frozen objects; a

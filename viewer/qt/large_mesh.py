@@ -24,9 +24,9 @@ controller touches the scene:
 A file that fails to load is handed to the controller anyway, which
 reports it the usual way (one dialog, one line) and keeps the scene.
 
-Why a thread: a 2M-triangle PLY takes about 1.7 s to read and 18 s to
-decimate on this project's 2-core machine, and VTK releases the GIL in
-both, so the GUI keeps painting the dialog and hears Cancel. Only the
+Why a thread: a PLY of a few million triangles takes seconds to read and
+far longer to decimate, and VTK releases the GIL in both, so the GUI keeps
+painting the dialog and hears Cancel. Only the
 reading and the decimation run there; the scene, the renderers and every
 widget are touched on the GUI thread alone.
 """
@@ -62,7 +62,7 @@ from ..scene.schema import NormalsMode, SceneError
 THRESHOLD_KEY = "mesh/large_triangles"
 TARGET_KEY = "mesh/decimate_target"
 #: Mesh files larger than this load on a worker thread behind a busy dialog
-#: (a 4 MB binary PLY is about 150k triangles: read in a tenth of a second).
+#: (a 4 MB binary PLY is about 150k triangles, read too quickly to need one).
 BACKGROUND_BYTES = 4_000_000
 #: Decimated files kept in the cache folder (the oldest beyond it are removed).
 MAX_CACHED = 8
@@ -346,9 +346,9 @@ class MeshOpener:
     def _decimate(self, source: Path, mesh, target: int) -> Path | None:
         """The decimated copy of ``source`` in the cache folder; None if cancelled or failed.
 
-        ``mesh`` is the one already loaded: a second copy of a 2M-triangle
-        mesh would take the peak past 2 GB (measured: 2.4 GB with
-        ``decimate_file``, which reads the file again).
+        ``mesh`` is the one already loaded: ``decimate_file`` would read the
+        file again, and a second copy of a mesh this large would raise the
+        peak memory by as much again.
         """
         n = mesh.n_triangles
         title = f"Cannot decimate {source.name}"

@@ -8,7 +8,7 @@ over the *interior* (object in both, away from either silhouette,
 quote. The triptych shows one figure per model; the other views the one
 model they draw.
 
-It is slow work (the ray cast is about 150 ms at 700 x 700), so it is
+It is slow work (the ray cast takes several frames' time at a window's size), so it is
 deferred like the VTK reference: it runs :data:`DELAY_MS` after the last
 frame, never while a drag is held (a resolution slider, an orbit), and the
 figures on show turn grey while they are out of date. The ideal image is

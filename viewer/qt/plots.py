@@ -7,7 +7,7 @@ text), thick lines, type at the app's size, the app's dark chrome; and
 renamed into place by :func:`viewer.imageio.atomic_write`).
 
 pyqtgraph is imported on first use (:func:`load_pyqtgraph`), not with this
-module: it takes 0.2-0.3 s, and the window's first frame needs no plot
+module: it is slow to import, and the window's first frame needs no plot
 (the profile dock starts hidden, the Mach-band view is a later mode).
 """
 

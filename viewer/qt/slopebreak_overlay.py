@@ -9,8 +9,8 @@ at a glance: Gouraud lights up along every edge, Phong barely, and flat
 has no slopes to break, only *steps*, which ``kind="value"`` (and
 ``"auto"`` for flat) shows instead.
 
-The exact map costs tens of milliseconds for Gouraud and Phong at
-640x480, more than a frame, so it is computed after the frame settles (no
+The exact map costs more than a frame for Gouraud and Phong at a
+window's size, so it is computed after the frame settles (no
 frame for :data:`viewer.qt.tools.SETTLE_MS` and the hand at rest), never
 during a drag. While a light moves the old map stays on show: the edges
 have not moved, only the sizes of the breaks lag. While the camera moves

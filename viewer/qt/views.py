@@ -280,7 +280,7 @@ def _register_builtin_modes() -> None:
         ),
     ):
         register_view_mode(mode)
-    # the Mach-band view plots with pyqtgraph (0.2-0.3 s to import): its module is
+    # the Mach-band view plots with pyqtgraph (slow to import): its module is
     # imported when the mode is first chosen, not when the window opens
     register_view_mode(
         ViewMode(

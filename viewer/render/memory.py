@@ -3,9 +3,9 @@
 Every frame allocates its G-buffer and image afresh (a few MB). glibc
 serves blocks that large with ``mmap`` and returns them with ``munmap``,
 so each new frame's buffers are fresh pages, and first-touching them
-(page faults and zero-filling) cost more than rasterizing into them:
-measured at 512x512, 2.4 ms of a 2.9 ms raster pass. Raising glibc's mmap
-and trim thresholds keeps those pages mapped and reused across frames.
+(page faults and zero-filling) cost more than rasterizing into them.
+Raising glibc's mmap and trim thresholds keeps those pages mapped and
+reused across frames.
 The price is that the process keeps its peak heap; elsewhere than glibc
 this does nothing.
 """

@@ -192,9 +192,10 @@ class Raster:
         shade of a G-buffer interpolates them (a camera move is drawn once);
         the second, usually the first frame of a light drag, also keeps them
         (``KEEP``, see ``keep_phong_geometry``); the later ones read them
-        back (``REUSE``): on the sphere at 512 x 512, a light move then skips
-        about half of the kernel's work. ``key`` names what else the values
-        depend on (perspective correction).
+        back (``REUSE``): a light move then skips the gather pass, which
+        interpolates and renormalises P and N, a large share of the kernel's
+        work. ``key`` names what else the values depend on (perspective
+        correction, renormalisation).
         """
         kept = self._phong_kept.get(key)
         if kept is not None:

@@ -311,7 +311,7 @@ def _band_order(n_bands):
     A prange hands each of its T threads one contiguous run of iterations. In
     image order that would give one thread the top of the picture and another
     the bottom, and a scene drawn mostly in one half keeps one thread busy
-    while the other waits (the sphere's frame: raster kernel 3-5% slower).
+    while the other waits.
     In bit-reversed order every contiguous run of the sequence is spread down
     the image: its first half holds the even bands, its first quarter every
     fourth band, and so on, so the work is shared out evenly whatever the

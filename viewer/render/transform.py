@@ -60,7 +60,8 @@ def camera_basis(cam: CameraConfig) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    # np.cross of two 3-vectors, without its axis handling (which costs 50 us a call)
+    # np.cross of two 3-vectors, without its axis handling (which costs far more than
+    # the six products on a 3-vector)
     return np.array(
         [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
     )

@@ -91,8 +91,8 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
     The facing test needs only the object-space planes and the eye, not the view
     positions, so it runs as one more job beside the vertex runs of the same
     parallel loop, on the calling thread (numba's static schedule gives it job
-    0): after an idle spell the other threads take some 0.05-0.1 ms to wake, and
-    the test is done in that time.
+    0): after an idle spell the other threads are slow to wake, and the test is
+    done while they do.
     """
     # A = R M3, b = R (t - e), G = R (normal matrix): the translation before the rotation
     A = np.empty((3, 3))

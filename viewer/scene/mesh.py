@@ -1,8 +1,8 @@
 r"""Meshes and the normals stage: face normals, vertex normals, crease splitting.
 
 numpy only (no VTK, no Qt). Everything is vectorised: per-corner work is
-summed per vertex with ``np.bincount`` and edges are matched by sorting, so a
-200k-triangle mesh is split at its creases in a fraction of a second.
+summed per vertex with ``np.bincount`` and edges are matched by sorting, so
+crease splitting stays quick on meshes of hundreds of thousands of triangles.
 
 Face normal of triangle :math:`(p_0, p_1, p_2)`, counter-clockwise = front:
 

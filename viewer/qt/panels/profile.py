@@ -249,8 +249,8 @@ class ProfilePanel(Panel):
     def _ensure_plots(self) -> None:
         """Build the pyqtgraph plots, once: when the dock is first shown or read.
 
-        The dock starts hidden, and pyqtgraph takes 0.2-0.3 s to import, so
-        the window's first frame does not wait for it.
+        The dock starts hidden, and pyqtgraph is slow to import, so the
+        window's first frame does not wait for it.
         """
         if self._plots_built:
             return
@@ -553,7 +553,7 @@ class ProfilePanel(Panel):
 
     def _set_heading(self, html: str) -> None:
         size = f"{0.95 * QApplication.font().pointSizeF():.1f}pt"
-        if (html, size) != self._heading_shown:  # a new text layout costs a millisecond
+        if (html, size) != self._heading_shown:  # a new text layout is not free
             self._heading_shown = (html, size)
             self.heading.setText(html, size=size)
 

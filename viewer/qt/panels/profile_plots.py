@@ -1,7 +1,7 @@
 """The profile dock's pyqtgraph plots, built when the dock is first shown.
 
 Kept apart from :mod:`.profile` so that opening the window does not import
-pyqtgraph (0.2-0.3 s); :meth:`.profile.ProfilePanel._ensure_plots` calls
+pyqtgraph (slow to import); :meth:`.profile.ProfilePanel._ensure_plots` calls
 :func:`build_plot_area` once.
 """
 
