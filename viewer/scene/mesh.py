@@ -69,6 +69,11 @@ class Mesh:
         the front face wherever the surface is closed and orientable.
     file_normals : (n, 3) float64 or None
         Per-vertex normals stored in the file, if any.
+    file_corner_normals : (m, 3, 3) float64 or None
+        Normals stored in the file per triangle corner, where one vertex
+        carries several (an OBJ's ``vn``, or copies of a position that
+        welding merged; see :mod:`viewer.scene.weld`). At most one of the
+        two ``file_*`` attributes is set.
     corner_normals : (m, 3, 3) float64 or None
         The exact normal of the ideal surface at each corner of each
         triangle, for built-in parametric surfaces; corners of one vertex
@@ -86,6 +91,7 @@ class Mesh:
     corner_normals: np.ndarray | None = None
     name: str = ""
     closed: bool = False
+    file_corner_normals: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         p = _as_array("positions", self.positions, np.float64, (-1, 3))
@@ -100,6 +106,12 @@ class Mesh:
         if self.corner_normals is not None:
             cn = _as_array("corner_normals", self.corner_normals, np.float64, (len(t), 3, 3))
             object.__setattr__(self, "corner_normals", cn)
+        if self.file_corner_normals is not None:
+            if self.file_normals is not None:
+                raise ValueError("file_normals and file_corner_normals: give one or neither")
+            fc = _as_array("file_corner_normals", self.file_corner_normals, np.float64,
+                           (len(t), 3, 3))  # fmt: skip
+            object.__setattr__(self, "file_corner_normals", fc)
         object.__setattr__(self, "closed", bool(self.closed))
 
     @property
@@ -110,10 +122,15 @@ class Mesh:
     def n_triangles(self) -> int:
         return len(self.triangles)
 
+    @property
+    def has_file_normals(self) -> bool:
+        """The file stored normals (per vertex or per corner): ``mesh.normals = "file"`` works."""
+        return self.file_normals is not None or self.file_corner_normals is not None
+
     def __repr__(self) -> str:
         extra = "".join(
             [
-                ", file normals" if self.file_normals is not None else "",
+                ", file normals" if self.has_file_normals else "",
                 ", analytic normals" if self.corner_normals is not None else "",
                 ", closed" if self.closed else "",
             ]
@@ -401,7 +418,8 @@ def build_normals(
     weighting : "uniform" | "area" | "angle"
         ``mode="computed"`` only; see the module docstring.
     mode : "computed" | "file" | "analytic"
-        "file": ``mesh.file_normals``, normalised, no splitting.
+        "file": ``mesh.file_normals``, normalised, no splitting; or
+        ``mesh.file_corner_normals``, split as for "analytic".
         "analytic": ``mesh.corner_normals``; the corners of one vertex with
         the same normal share one vertex, different normals split it
         (cylinder rim: cap and side; cone apex: one per side face).
@@ -433,12 +451,14 @@ def build_normals(
 
 
 def _file_normals(mesh: Mesh) -> NormalMesh:
-    if mesh.file_normals is None:
+    if not mesh.has_file_normals:
         raise SceneError(
             f"mesh.normals = 'file': {mesh.name or 'the mesh'} has no normals stored in the "
             "file; allowed: 'computed'"
             + (", 'analytic'" if mesh.corner_normals is not None else "")
         )
+    if mesh.file_corner_normals is not None:
+        return _split_by_corner_normals(mesh, mesh.file_corner_normals)
     fn = np.where(np.isfinite(mesh.file_normals), mesh.file_normals, 0.0)
     n = mesh.n_vertices
     return NormalMesh(mesh.positions, mesh.triangles, _normalize_rows(fn), np.arange(n))
@@ -449,10 +469,19 @@ def _analytic_normals(mesh: Mesh) -> NormalMesh:
         raise SceneError(
             f"mesh.normals = 'analytic': {mesh.name or 'the mesh'} has no analytic normals "
             "(only built-in parametric surfaces do); allowed: 'computed'"
-            + (", 'file'" if mesh.file_normals is not None else "")
+            + (", 'file'" if mesh.has_file_normals else "")
         )
+    return _split_by_corner_normals(mesh, mesh.corner_normals)
+
+
+def _split_by_corner_normals(mesh: Mesh, corner_normals: np.ndarray) -> NormalMesh:
+    """One vertex per (mesh vertex, distinct corner normal): given normals, split where they differ.
+
+    Non-finite normals count as zero (undefined), never NaN.
+    """
     t = mesh.triangles
-    cn = _normalize_rows(mesh.corner_normals.reshape(-1, 3))  # (3m, 3)
+    cn = np.where(np.isfinite(corner_normals), corner_normals, 0.0)
+    cn = _normalize_rows(cn.reshape(-1, 3))  # (3m, 3)
     v = t.ravel()
     # corners weld when vertex and (quantised) normal agree: sort on both
     q = np.round(cn / _WELD).astype(np.int64)

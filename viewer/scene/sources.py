@@ -8,10 +8,13 @@ exact normals of their ideal surface per triangle corner
 (``Mesh.corner_normals``), for ``mesh.normals = "analytic"``.
 
 Any other ``mesh.source`` is a path (relative to the scene file's folder
-unless absolute) to a file that ``pyvista.read`` opens: OBJ, PLY, STL, VTK,
-VTP, ... Its polygons are fan-triangulated and it is *not* rescaled.
-pyvista is imported only when a file is read, so ``import viewer.scene``
-stays free of VTK.
+unless absolute) to a mesh file: OBJ (our own reader,
+:mod:`viewer.scene.objfile`), or anything ``pyvista.read`` opens (PLY, with
+its triangle strips read by :mod:`viewer.scene.plyfile`; STL, VTK, VTP,
+glTF, ...). Its polygons are fan-triangulated, vertices at the same position
+are welded into one (:mod:`viewer.scene.weld`: a UV seam must not crease
+the surface) and it is *not* rescaled. pyvista is imported only when a
+non-OBJ file is read, so ``import viewer.scene`` stays free of VTK.
 
 ``load_mesh`` caches by (source, resolution) for built-ins and by (resolved
 path, modification time, size) for files, so an edited file is re-read.
@@ -33,8 +36,11 @@ from pathlib import Path
 
 import numpy as np
 
+from . import plyfile
 from .mesh import Mesh, is_closed
+from .objfile import ObjError, fan, read_obj
 from .schema import MeshConfig, NormalsMode, SceneError
+from .weld import weld
 
 TORUS_R = 1.0  # ring (major) radius: the y axis to the centre of the tube
 TORUS_r = 0.4  # tube (minor) radius
@@ -617,122 +623,13 @@ def teapot(resolution: int = 16) -> Mesh:
 
 # ============================================================ mesh files
 _MESH_KEY = "mesh.source"
-_ALLOWED_FILES = "a mesh file pyvista.read opens (OBJ, PLY, STL, VTK, VTP, ...)"
+_ALLOWED_FILES = "a mesh file (OBJ, PLY, STL, VTK, VTP, or another format pyvista.read opens)"
+_ALLOWED_SURFACE = "a surface mesh with triangles or polygons"
 
 
 def _fail(label: str, problem: str, allowed: str = _ALLOWED_FILES) -> SceneError:
     problem = " ".join(str(problem).split())  # one line
     return SceneError(f"{_MESH_KEY} = {label!r}: {problem}; allowed: {allowed}")
-
-
-_PLY_SIZES = {
-    **dict.fromkeys(("char", "uchar", "int8", "uint8"), 1),
-    **dict.fromkeys(("short", "ushort", "int16", "uint16"), 2),
-    **dict.fromkeys(("int", "uint", "int32", "uint32", "float", "float32"), 4),
-    **dict.fromkeys(("double", "float64"), 8),
-}
-_PLY_INTS = {
-    "char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1",
-    "short": "i2", "int16": "i2", "ushort": "u2", "uint16": "u2",
-    "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
-}  # fmt: skip
-
-
-def _check_ply(path: Path) -> str | None:
-    """Why a PLY file is malformed or truncated, or None if its data are complete.
-
-    VTK's PLY reader crashes the process on a truncated binary file and
-    silently returns zeros for a truncated ASCII one, so the header is
-    checked against the file size first.
-    """
-    data = path.read_bytes()
-    end = data.find(b"end_header")
-    if not data.startswith(b"ply") or end < 0:
-        return "not a PLY file (no 'ply' ... 'end_header' header)"
-    body = data.index(b"\n", end) + 1 if b"\n" in data[end:] else len(data)
-    fmt, elements = None, []  # elements: [name, count, [props]]
-    try:
-        for line in data[:end].decode("ascii", "replace").splitlines()[1:]:
-            words = line.split()
-            if not words or words[0] in ("comment", "obj_info"):
-                continue
-            if words[0] == "format":
-                fmt = words[1]
-            elif words[0] == "element":
-                elements.append([words[1], int(words[2]), []])
-            elif words[0] == "property":
-                if words[1] == "list":
-                    elements[-1][2].append((words[2], words[3]))
-                else:
-                    elements[-1][2].append((words[1], None))
-    except (IndexError, ValueError):
-        return "malformed PLY header"
-    if fmt not in ("ascii", "binary_little_endian", "binary_big_endian"):
-        return f"unknown PLY format {fmt!r}"
-    for _, count, props in elements:
-        if count < 0:
-            return "negative PLY element count"
-        for kind, item in props:
-            for t in (kind, item):
-                if t is not None and t not in _PLY_SIZES:
-                    return f"unknown PLY property type {t!r}"
-
-    if fmt == "ascii":
-        lines = data[body:].split(b"\n")
-        lines = [x for x in lines if x.strip()]
-        need = sum(c for _, c, _ in elements)
-        if len(lines) < need:
-            return f"truncated: the header announces {need} data lines, the file has {len(lines)}"
-        if need and elements and elements[-1][1] and elements[-1][2]:
-            last = lines[need - 1].split()
-            props = elements[-1][2]
-            want = len(props)
-            if props[0][1] is not None and last:
-                want = len(props) + int(float(last[0]))
-            if len(last) < want:
-                return "truncated: the last data line is incomplete"
-        return None
-
-    order = "<" if fmt == "binary_little_endian" else ">"
-    offset = body
-    for name, count, props in elements:
-        lists = [i for i, (_, item) in enumerate(props) if item is not None]
-        if not lists:
-            offset += count * sum(_PLY_SIZES[k] for k, _ in props)
-        elif len(lists) == 1:
-            # one list per record (faces): assume every list has the first one's
-            # length, then check that assumption over the whole element
-            li = lists[0]
-            pre = sum(_PLY_SIZES[k] for k, _ in props[:li])
-            post = sum(_PLY_SIZES[k] for k, _ in props[li + 1 :])
-            kind, item = props[li]
-            csize = _PLY_SIZES[kind]
-            ctype = np.dtype(order + _PLY_INTS.get(kind, "i4"))
-            if count and offset + pre + csize > len(data):
-                return f"truncated in element {name!r}"
-            n0 = int(np.frombuffer(data, ctype, 1, offset + pre)[0]) if count else 0
-            stride = pre + csize + n0 * _PLY_SIZES[item] + post
-            total = offset + count * stride
-            uniform = n0 >= 0 and total <= len(data)
-            if uniform and count:
-                view = np.frombuffer(data, np.uint8, count * stride, offset).reshape(count, stride)
-                counts = view[:, pre : pre + csize].copy().view(ctype).ravel()
-                uniform = bool(np.all(counts == n0))
-            if uniform:
-                offset = total
-            else:  # mixed list lengths: walk the records
-                for _ in range(count):
-                    if offset + pre + csize > len(data):
-                        return f"truncated in element {name!r}"
-                    k = int(np.frombuffer(data, ctype, 1, offset + pre)[0])
-                    if k < 0:
-                        return f"negative list length in element {name!r}"
-                    offset += pre + csize + k * _PLY_SIZES[item] + post
-        else:
-            return f"PLY element {name!r} has several list properties (not supported)"
-        if offset > len(data):
-            return f"truncated: element {name!r} needs {offset} bytes, the file has {len(data)}"
-    return None
 
 
 @contextlib.contextmanager
@@ -799,7 +696,7 @@ def _read_dataset(path: Path, label: str):
     """pyvista.read with VTK's console output silenced and its errors turned into SceneError."""
     import pyvista as pv
 
-    check = {".ply": _check_ply, ".stl": _check_stl}.get(path.suffix.lower())
+    check = {".ply": plyfile.check, ".stl": _check_stl}.get(path.suffix.lower())
     if check is not None:
         try:
             problem = check(path)
@@ -849,8 +746,12 @@ def _cell_index_range(ds) -> tuple[int, int] | None:
     return min(int(a.min()) for a in arrays), max(int(a.max()) for a in arrays)
 
 
-def _dataset_to_mesh(data, label: str, name: str) -> Mesh:
-    """Check a pyvista dataset and turn its surface polygons into a Mesh."""
+def _dataset_to_mesh(data, label: str, name: str, strips: np.ndarray | None = None) -> Mesh:
+    """Check a pyvista dataset and turn its surface polygons into a (welded) Mesh.
+
+    ``strips``: more triangles, indexing the dataset's points (a PLY's
+    ``tristrips``, which VTK does not read).
+    """
     import pyvista as pv
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
@@ -873,20 +774,17 @@ def _dataset_to_mesh(data, label: str, name: str) -> Mesh:
     polys = surface.GetPolys()
     offsets = vtk_to_numpy(polys.GetOffsetsArray()).astype(np.int64)
     conn = vtk_to_numpy(polys.GetConnectivityArray()).astype(np.int64)
-    sizes = np.diff(offsets)
-    if not np.any(sizes >= 3):
+    triangles = fan(np.diff(offsets), conn)
+    if strips is not None and len(strips):
+        _check_indices(strips, surface.n_points, label)
+        triangles = np.vstack([triangles, strips])
+    if not len(triangles):
         lines = surface.n_lines
         raise _fail(
             label,
             f"{name} has no faces ({surface.n_points} points, {lines} lines, no polygons)",
-            "a surface mesh with triangles or polygons",
+            _ALLOWED_SURFACE,
         )
-    # fan-triangulate: polygon (c0, c1, ..., ck) -> (c0, ci, ci+1) for i = 1 .. k-1
-    fan = np.maximum(sizes - 2, 0)
-    poly = np.repeat(np.arange(len(sizes)), fan)
-    i = np.arange(fan.sum()) - np.repeat(np.cumsum(fan) - fan, fan) + 1
-    start = offsets[:-1][poly]
-    triangles = np.stack([conn[start], conn[start + i], conn[start + i + 1]], -1)
 
     points = np.asarray(surface.points, dtype=np.float64)
     normals = surface.point_data.get("Normals")
@@ -895,13 +793,35 @@ def _dataset_to_mesh(data, label: str, name: str) -> Mesh:
     file_normals = None
     if normals is not None and np.shape(normals) == (len(points), 3):
         file_normals = np.asarray(normals, dtype=np.float64)
-    return Mesh(points, triangles, file_normals, name=name, closed=is_closed(triangles))
+    return _welded_mesh(points, triangles, name, normals=file_normals)
 
 
-def _check_dataset(ds, label: str) -> None:
-    if ds.n_points == 0:
+def _welded_mesh(points, triangles, name: str, normals=None, corner_normals=None) -> Mesh:
+    """A Mesh of a file's arrays, coincident vertices welded (:mod:`viewer.scene.weld`)."""
+    w = weld(points, triangles, normals, corner_normals)
+    return Mesh(
+        w.positions,
+        w.triangles,
+        w.normals,
+        name=name,
+        closed=is_closed(w.triangles),
+        file_corner_normals=w.corner_normals,
+    )
+
+
+def _check_indices(triangles: np.ndarray, n_points: int, label: str) -> None:
+    lo, hi = int(triangles.min()), int(triangles.max())
+    if lo < 0 or hi >= n_points:
+        raise _fail(
+            label,
+            f"a face uses point index {lo if lo < 0 else hi}, but the file has {n_points} points",
+            f"indices 0 .. {n_points - 1}",
+        )
+
+
+def _check_points(points: np.ndarray, label: str) -> None:
+    if len(points) == 0:
         raise _fail(label, "the file holds no points (empty, or not a mesh)")
-    points = np.asarray(ds.points)
     bad = ~np.isfinite(points)
     if bad.any():
         raise _fail(
@@ -910,6 +830,27 @@ def _check_dataset(ds, label: str) -> None:
             "coordinates",
             "finite coordinates",
         )
+
+
+def _load_obj(path: Path, label: str) -> Mesh:
+    """An OBJ file by its own position indices (:mod:`viewer.scene.objfile`), welded."""
+    try:
+        obj = read_obj(path)
+    except ObjError as e:
+        raise _fail(label, f"{path.name}, {e}", e.allowed) from None
+    _check_points(obj.positions, label)
+    if not len(obj.triangles):
+        raise _fail(
+            label,
+            f"{path.name} has no faces ({len(obj.positions)} points, {obj.n_lines} lines, "
+            "no polygons)",
+            _ALLOWED_SURFACE,
+        )
+    return _welded_mesh(obj.positions, obj.triangles, path.name, corner_normals=obj.corner_normals)
+
+
+def _check_dataset(ds, label: str) -> None:
+    _check_points(np.asarray(ds.points) if ds.n_points else np.zeros((0, 3)), label)
     span = _cell_index_range(ds)
     if span is not None and (span[0] < 0 or span[1] >= ds.n_points):
         bad_index = span[0] if span[0] < 0 else span[1]
@@ -921,22 +862,28 @@ def _check_dataset(ds, label: str) -> None:
 
 
 def load_file(path, label: str | None = None) -> Mesh:
-    """Read a mesh file with pyvista: polygons fan-triangulated, not rescaled.
+    """Read a mesh file: polygons fan-triangulated, coincident vertices welded, not rescaled.
 
     Parameters
     ----------
     path : str or Path
-        Any file ``pyvista.read`` opens (OBJ, PLY, STL, VTK, VTP, ...).
-        Volumes are reduced to their outer surface; triangle strips are
-        triangulated; lines and vertices are ignored.
+        An OBJ file (read by :mod:`viewer.scene.objfile`, by its own vertex
+        indices), or any file ``pyvista.read`` opens (PLY, STL, VTK, VTP,
+        glTF, ...); a PLY's ``tristrips`` are read by
+        :mod:`viewer.scene.plyfile`. Volumes are reduced to their outer
+        surface; triangle strips are triangulated; lines and vertices are
+        ignored.
     label : str, optional
         The ``mesh.source`` value to quote in errors (default: the path).
 
     Returns
     -------
     Mesh
-        ``file_normals`` from the point data "Normals" (or the active
-        normals) when present.
+        One vertex per distinct position (:mod:`viewer.scene.weld`), so
+        computed normals are smooth across UV and normal seams. The file's
+        normals, if any: ``file_normals`` (per vertex: the point data
+        "Normals", or the active normals) or ``file_corner_normals`` (an
+        OBJ's ``vn``, or per-vertex normals that differ between welded copies).
 
     Raises
     ------
@@ -950,8 +897,19 @@ def load_file(path, label: str | None = None) -> Mesh:
         raise _fail(label, f"no such file ({path})")
     if path.is_dir():
         raise _fail(label, f"{path} is a directory")
+    if path.suffix.lower() == ".obj":
+        try:
+            return _load_obj(path, label)
+        except OSError as e:
+            raise _fail(label, f"cannot read {path} ({e.strerror or e})") from None
     data = _read_dataset(path, label)
-    return _dataset_to_mesh(data, label, path.name)
+    strips = None
+    if path.suffix.lower() == ".ply" and plyfile.has_strips(path):
+        try:
+            strips = plyfile.strip_triangles(plyfile.read_strips(path))
+        except plyfile.PlyError as e:
+            raise _fail(label, f"{path.name}: {e}") from None
+    return _dataset_to_mesh(data, label, path.name, strips)
 
 
 def _example(name: str) -> Mesh:
@@ -971,7 +929,14 @@ def _example(name: str) -> Mesh:
     mesh = _dataset_to_mesh(loader(), name, name)
     p = mesh.positions - 0.5 * (mesh.positions.min(0) + mesh.positions.max(0))
     p /= np.linalg.norm(p, axis=1).max()
-    return Mesh(p, mesh.triangles, mesh.file_normals, name=name, closed=mesh.closed)
+    return Mesh(
+        p,
+        mesh.triangles,
+        mesh.file_normals,
+        name=name,
+        closed=mesh.closed,
+        file_corner_normals=mesh.file_corner_normals,
+    )
 
 
 # ================================================================ load_mesh
@@ -1046,11 +1011,11 @@ def load_mesh(config: MeshConfig, base_dir: Path | str = ".") -> Mesh:
 def _check_normals_mode(config: MeshConfig, mesh: Mesh) -> None:
     mode = NormalsMode.parse("mesh.normals", config.normals)
     allowed = ["'computed'"]
-    if mesh.file_normals is not None:
+    if mesh.has_file_normals:
         allowed.append("'file'")
     if mesh.corner_normals is not None:
         allowed.append("'analytic'")
-    if mode is NormalsMode.FILE and mesh.file_normals is None:
+    if mode is NormalsMode.FILE and not mesh.has_file_normals:
         raise SceneError(
             f"mesh.normals = 'file': {mesh.name} has no normals stored in the file; "
             f"allowed: {', '.join(allowed)}"
