@@ -268,3 +268,17 @@ def canonical(triangles) -> np.ndarray:
     k = np.argmin(t, axis=1)
     rolled = np.stack([t[np.arange(len(t)), (k + i) % 3] for i in range(3)], axis=1)
     return rolled[np.lexsort(rolled.T[::-1])]
+
+
+def sphere_strips(ns: int = 16, nb: int = 8):
+    """The UV sphere as strip records: one record, a strip per band between rings
+    (a_0 b_0 a_1 b_1 ... closing on a_0 b_0) joined by -1 restarts, and each pole
+    triangle as a record of its own. Positions as :func:`uv_sphere`."""
+    pos, corners, _, _ = uv_sphere(ns, nb)
+    bands = []
+    for i in range(1, nb - 1):
+        a = [1 + (i - 1) * ns + j % ns for j in range(ns + 1)]
+        b = [1 + i * ns + j % ns for j in range(ns + 1)]
+        bands += [x for pair in zip(a, b, strict=True) for x in pair] + [-1]
+    caps = [f for f in corners if len(f) == 3]
+    return pos, [bands[:-1], *caps]
