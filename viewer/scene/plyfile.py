@@ -225,7 +225,7 @@ def read_strips(path: str | Path) -> np.ndarray:
         raise PlyError(f"no {STRIPS!r} element with an index list")
     li = e.list_index()
     records: list[np.ndarray] = []
-    kind, item, _ = e.props[li]
+    item = e.props[li][1]
     if header.format == "ascii":
         largest = 2 ** (8 * SIZES[item]) - 1 if item.startswith("u") else None
         first = 0
