@@ -62,7 +62,7 @@ def scene_from_argument(arg: str | None):
         raise SceneError(f"{arg!r}: no such scene or mesh file")
     scene = Scene({"mesh": {"source": str(path.resolve())}})
     mesh = load_mesh(scene.config.mesh, scene.base_dir)
-    scene.update({"camera": frame_camera(mesh.positions)})
+    scene.update({"camera": frame_camera(mesh.positions, scene.config.camera, mesh.triangles)})
     return scene
 
 

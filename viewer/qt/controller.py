@@ -30,6 +30,7 @@ Render size
 
 from __future__ import annotations
 
+import tomllib
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
@@ -37,9 +38,10 @@ from PySide6.QtCore import QObject, Signal
 
 from ..imageio import ExportError, write_text
 from ..render.pipeline import Renderer
+from ..render.transform import model_matrix
 from ..scene import Scene, SceneError, load_scene
 from ..scene.camera import frame_camera
-from ..scene.schema import CameraConfig, NormalsMode, parse_scene
+from ..scene.schema import CameraConfig, NormalsMode, TransformConfig, parse_scene
 
 SCENE_SUFFIXES = (".toml",)
 #: Display attributes stored as names in ``view.overlays``.
@@ -72,6 +74,13 @@ class Display:
 
     def to_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def _framed(mesh, transform: TransformConfig, camera: CameraConfig) -> dict:
+    """The camera section that frames ``mesh`` as ``transform`` places it in the world."""
+    m = model_matrix(transform)
+    world = mesh.positions @ m[:3, :3].T + m[:3, 3]
+    return frame_camera(world, camera, mesh.triangles)
 
 
 class SceneController(QObject):
@@ -241,38 +250,76 @@ class SceneController(QObject):
         normals = cfg.mesh.normals
         mesh_cfg = replace(cfg.mesh, source=source, normals=NormalsMode.COMPUTED)
         mesh = load_mesh(mesh_cfg, self.scene.base_dir)
-        if normals is NormalsMode.FILE and mesh.file_normals is not None:
+        if normals is NormalsMode.FILE and mesh.has_file_normals:
             mesh_cfg = replace(mesh_cfg, normals=normals)
+        identity = TransformConfig()
         partial = {
             "mesh": {"source": source, "normals": mesh_cfg.normals.value},
             "transform": {"scale": [1.0] * 3, "rotate": [0.0] * 3, "translate": [0.0] * 3},
-            "camera": frame_camera(mesh.positions, cfg.camera),
+            "camera": _framed(mesh, identity, cfg.camera),
         }
         new = parse_scene(partial, base=cfg)
-        self._swap(new, self.scene.base_dir)
+        self._swap(new, self.scene.base_dir)  # the framed camera is home: R comes back to it
         self.path = None
 
     def restore(self, data: dict, base_dir, path=None) -> bool:
-        """Reopen a scene saved by the last session (a dict); False, silently, if it fails."""
+        """Reopen a scene saved by the last session (a dict); False, silently, if it fails.
+
+        The scene comes back with the camera as it was left; home (where R
+        goes) is where the scene started: its file's camera, or, for a mesh
+        file opened on its own, the mesh framed.
+        """
         try:
             probe = Scene(parse_scene(data), base_dir)  # validates, mesh included
         except SceneError:
             return False
         self._swap(probe.config, probe.base_dir)
         self.path = Path(path) if path and Path(path).exists() else None
+        self.home = self._restored_home()
         self.replaced.emit()
         return True
 
-    def open_source(self, name: str) -> bool:
-        """Switch to a built-in source, keeping every other setting (normals mode if possible)."""
-        from ..scene.sources import ANALYTIC
+    def _restored_home(self) -> CameraConfig:
+        from ..scene.sources import BUILTINS, load_mesh
 
+        cfg = self.scene.config
+        if self.path is not None and self.path.suffix.lower() in SCENE_SUFFIXES:
+            try:
+                return parse_scene(tomllib.loads(self.path.read_text(encoding="utf-8"))).camera
+            except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, SceneError):
+                return cfg.camera  # the file changed since: the camera as it was left
+        if cfg.mesh.source in BUILTINS:
+            return cfg.camera
+        try:
+            mesh = load_mesh(cfg.mesh, self.scene.base_dir)  # a cache hit: the probe loaded it
+        except SceneError:
+            return cfg.camera
+        return parse_scene({"camera": _framed(mesh, cfg.transform, cfg.camera)}, base=cfg).camera
+
+    def open_source(self, name: str) -> bool:
+        """Switch to a built-in source, keeping every other setting (normals mode if possible).
+
+        Leaving a mesh file, the camera is framed on the built-in (the file's
+        framing may look at a point far away, at another scale) and becomes home.
+        """
+        from ..scene.sources import ANALYTIC, BUILTINS, load_mesh
+
+        cfg = self.scene.config
         mesh = {"source": name}
-        if self.scene.config.mesh.normals is NormalsMode.ANALYTIC and name not in ANALYTIC:
+        if cfg.mesh.normals is NormalsMode.ANALYTIC and name not in ANALYTIC:
             mesh["normals"] = "computed"
-        if self.scene.config.mesh.normals is NormalsMode.FILE:
+        if cfg.mesh.normals is NormalsMode.FILE:
             mesh["normals"] = "computed"
-        return self.apply({"mesh": mesh}, title=f"Cannot use {name}")
+        partial: dict = {"mesh": mesh}
+        leaving_file = cfg.mesh.source not in BUILTINS and name in BUILTINS
+        if leaving_file:
+            builtin = load_mesh(replace(cfg.mesh, source=name, normals=NormalsMode.COMPUTED))
+            partial["camera"] = _framed(builtin, cfg.transform, cfg.camera)
+        if not self.apply(partial, title=f"Cannot use {name}"):
+            return False
+        if leaving_file:
+            self.home = self.scene.config.camera
+        return True
 
     def scene_toml(self, folder: Path | None = None) -> str:
         """The scene as TOML; a mesh file inside ``folder`` is written relative to it."""
