@@ -200,9 +200,25 @@ def test_a_file_may_mix_corner_forms(tmp_path):
     assert not mesh.has_file_normals  # the first two faces name none
 
 
+def test_the_text_may_be_written_loosely(tmp_path):
+    # CRLF, tabs, runs of blanks, leading and trailing blanks, comments at the end of a
+    # line, a w and r g b colours after the coordinates, vn written as "vn\tx y z"
+    path = tmp_path / "loose.obj"
+    path.write_bytes(
+        b"# exported by hand\r\n  v 0 0 0 1\r\nv\t1  0 0   # the second\r\n"
+        b"v 0 1 0 0.5 0.5 0.5\r\nvn\t0 0 1\r\n\r\nf  1//1   2//1 3//1  \r\n"
+    )
+    mesh = load_file(path)
+    np.testing.assert_array_equal(mesh.positions, [[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    np.testing.assert_array_equal(mesh.triangles, [[0, 1, 2]])
+    np.testing.assert_array_equal(mesh.file_corner_normals, np.tile([0.0, 0, 1], (1, 3, 1)))
+
+
 @pytest.mark.parametrize(
     ("text", "needle"),
     [
+        ("v 0 0 0\nv 1 0 0\nv\nf 1 2 3\n", "line 3: a vertex needs three numbers, got 'v'"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "line 4: a face needs at least 3 corners"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", "line 4: vertex index -4 counts back past"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n", "line 4: vertex index 0"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n", "normal index 1 (2 in"),

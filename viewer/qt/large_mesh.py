@@ -26,9 +26,14 @@ reports it the usual way (one dialog, one line) and keeps the scene.
 
 Why a thread: a 2M-triangle PLY takes about 1.7 s to read and 18 s to
 decimate on this project's 2-core machine, and VTK releases the GIL in
-both, so the GUI keeps painting the dialog and hears Cancel. Only the
+both, so the GUI keeps painting the dialog and hears Cancel. (An OBJ is
+read by :mod:`viewer.scene.objfile` in a few numpy and regular-expression
+passes over the whole file, each holding the GIL for well under a second
+at a million triangles: the dialog repaints between them.) Only the
 reading and the decimation run there; the scene, the renderers and every
-widget are touched on the GUI thread alone.
+widget are touched on the GUI thread alone. Whatever path opens a mesh
+file, the controller frames it (:func:`viewer.scene.camera.frame_camera`),
+the decimated copy too.
 """
 
 from __future__ import annotations

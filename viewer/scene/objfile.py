@@ -24,13 +24,18 @@ Indices are 1-based; a negative index counts back from the latest ``v``
 :math:`(c_0, c_i, c_{i+1})`, :math:`i = 1 \dots k-1`, which keeps its winding
 (exact for convex polygons, the usual case).
 
-Parsing is vectorised per statement kind (one ``numpy`` conversion for all
-the numbers of all the faces when the file uses one corner form
-throughout, as exporters do), so a million-face file reads in seconds.
+Parsing works on the file's bytes, never line by line in Python: the text
+is normalised (single spaces, one statement per line), each kind of
+statement is gathered with one regular expression, and all its numbers are
+converted by one ``numpy.fromstring`` call; per-line word and slash counts
+come from the positions of the spaces and slashes. Only a file that mixes
+corner forms, or a malformed one (to name the line), takes a slower path.
+A million-triangle file reads in about twice the time of VTK's C++ reader.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -65,7 +70,8 @@ class ObjData:
         The ``vn`` of each triangle corner, when every corner of every face
         names one; None otherwise.
     n_lines, n_points : int
-        How many ``l`` and ``p`` statements the file has.
+        How many ``l`` and ``p`` statements a file without faces has (for
+        its error message; not counted when there are faces).
     """
 
     positions: np.ndarray
@@ -75,73 +81,135 @@ class ObjData:
     n_points: int
 
 
-def _statements(text: str) -> list[str]:
-    """The file's lines, continuations joined, tabs as spaces, leading blanks removed."""
-    text = text.replace("\\\r\n", " ").replace("\\\n", " ").replace("\t", " ")
-    return [line.lstrip() for line in text.splitlines()]
+def _clean(raw: bytes) -> bytes:
+    """The text with one statement per line, words separated by single spaces.
+
+    Line continuations are joined, comments dropped, tabs and CR turned to
+    spaces, runs of blanks collapsed and lines trimmed; the result starts
+    with a newline, so every statement follows one. Each pass runs only if
+    the file needs it (a plain exporter's file needs none).
+    """
+    data = b"\n" + raw
+    if b"\\\n" in data or b"\\\r\n" in data:
+        data = data.replace(b"\\\r\n", b" ").replace(b"\\\n", b" ")
+    if b"#" in data:
+        data = re.sub(rb"#[^\n]*", b"", data)
+    if any(c in data for c in (b"\t", b"\r", b"\f", b"\v", b"  ")):
+        data = re.sub(rb"[ \t\r\f\v]+", b" ", data)
+    if b" \n" in data or b"\n " in data or data.endswith(b" "):
+        data = re.sub(rb" ?\n ?", b"\n", data).rstrip(b" ")
+    return data
 
 
-def _floats(lines: list[str], at: list[int], what: str) -> np.ndarray:
-    """(len(at), 3) float64: the three numbers after the keyword of each line."""
-    rows = [lines[i].split()[1:4] for i in at]
+def _payloads(data: bytes, keyword: bytes) -> list[bytes]:
+    """What follows ``keyword`` on each of its lines, in file order (b"" for a bare keyword)."""
+    return re.findall(rb"\n" + keyword + rb"(?: ([^\n]*))?(?=\n|$)", data)
+
+
+def _line_of(data: bytes, keyword: bytes, ordinal: int) -> int:
+    """The 1-based line number of the ``ordinal``-th ``keyword`` statement (for messages)."""
+    for k, m in enumerate(re.finditer(rb"\n" + keyword + rb"(?= |\n|$)", data)):
+        if k == ordinal:
+            return data.count(b"\n", 0, m.start() + 1)
+    return 0
+
+
+class _Lines:
+    """Newline-joined statement payloads, counted per line without a Python loop."""
+
+    def __init__(self, payloads: list[bytes]):
+        self.n = len(payloads)
+        self.joined = b"\n".join(payloads)
+        self.bytes = np.frombuffer(self.joined, dtype=np.uint8)
+        self.newlines = np.flatnonzero(self.bytes == 10)
+
+    def per_line(self, positions: np.ndarray) -> np.ndarray:
+        """(n,) how many of the byte ``positions`` fall on each line."""
+        return np.bincount(np.searchsorted(self.newlines, positions), minlength=self.n)
+
+    def words(self) -> np.ndarray:
+        """(n,) words per line: single spaces separate them (see :func:`_clean`)."""
+        length = np.diff(np.r_[-1, self.newlines, len(self.bytes)]) - 1
+        return self.per_line(np.flatnonzero(self.bytes == 32)) + (length > 0)
+
+    def count(self, byte: int) -> np.ndarray:
+        return self.per_line(np.flatnonzero(self.bytes == byte))
+
+
+def _floats(data: bytes, payloads: list[bytes], keyword: bytes, what: str) -> np.ndarray:
+    """(len(payloads), 3) float64: the first three numbers of each line."""
+    n = len(payloads)
+    if not n:
+        return np.zeros((0, 3))
+    lines = _Lines(payloads)
     try:
-        return np.array(rows, dtype=np.float64).reshape(len(at), 3)
+        numbers = np.fromstring(lines.joined, dtype=np.float64, sep=" ")
     except ValueError:
-        pass
-    for i, row in zip(at, rows, strict=True):  # find the culprit, to name it
+        numbers = None
+    if numbers is not None:
+        per_line = lines.words()
+        if numbers.size == per_line.sum() and per_line.min() >= 3:
+            if numbers.size == 3 * n:  # the usual case: x y z on every line
+                return numbers.reshape(n, 3)
+            first = np.cumsum(per_line) - per_line  # some lines add a w, or r g b colours
+            return numbers[first[:, None] + np.arange(3)]
+    for k, payload in enumerate(payloads):  # find the culprit, to name its line
+        words = payload.split()
         try:
-            if len(row) == 3:
-                [float(x) for x in row]
+            if len(words) >= 3:
+                [float(x) for x in words[:3]]
                 continue
         except ValueError:
             pass
-        raise ObjError(f"line {i + 1}: {what} needs three numbers, got {_quote(lines[i])}")
-    raise ObjError(f"cannot read the {what} lines")  # not reached: some row failed above
+        line = _line_of(data, keyword, k)
+        raise ObjError(f"line {line}: {what} needs three numbers, got {_quote(keyword, payload)}")
+    raise ObjError(f"cannot read the {what} lines")  # not reached: some line failed above
 
 
-def _quote(line: str) -> str:
-    line = " ".join(line.split())
+def _quote(keyword: bytes, payload: bytes) -> str:
+    line = (keyword + b" " + payload).decode("latin-1").strip()
     return repr(line if len(line) <= 60 else line[:57] + "...")
 
 
-def _corners(lines: list[str], at: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The corners of the faces at ``at``: (counts (f,), v (c,), vn (c,)), raw file indices.
+def _corners(data: bytes, payloads: list[bytes]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The corners of the faces: (counts (f,), v (c,), vn (c,)), raw file indices.
 
     ``vn`` is 0 where a corner names no normal (0 is no valid OBJ index).
     """
-    words = [lines[i].split()[1:] for i in at]
-    counts = np.fromiter((len(w) for w in words), dtype=np.int64, count=len(words))
+    lines = _Lines(payloads)
+    counts = lines.words()
     short = np.flatnonzero(counts < 3)
     if short.size:
-        i = at[short[0]]
-        raise ObjError(f"line {i + 1}: a face needs at least 3 corners, got {_quote(lines[i])}")
+        k = int(short[0])
+        line = _line_of(data, b"f", k)
+        raise ObjError(
+            f"line {line}: a face needs at least 3 corners, got {_quote(b'f', payloads[k])}"
+        )
     # one corner form for the whole file (what exporters write): parse all at once
-    slashes = np.fromiter((lines[i].count("/") for i in at), dtype=np.int64, count=len(at))
-    doubles = np.fromiter((lines[i].count("//") for i in at), dtype=np.int64, count=len(at))
-    k = words[0][0].count("/") if words else 0
-    double = k == 2 and "//" in words[0][0]
-    uniform = (
-        k <= 2
-        and np.array_equal(slashes, k * counts)
-        and np.array_equal(doubles, counts if double else np.zeros_like(counts))
-    )
-    if uniform:
-        text = " ".join(" ".join(w) for w in words)
-        if double:
-            text = text.replace("//", "/0/")
-        try:
-            parts = np.array(text.replace("/", " ").split(), dtype=np.int64)
-        except ValueError:
-            parts = None
-        if parts is not None and parts.size == (k + 1) * counts.sum():
-            parts = parts.reshape(-1, k + 1)
-            vn = parts[:, 2] if k == 2 else np.zeros(len(parts), dtype=np.int64)
-            return counts, parts[:, 0], vn
+    first = payloads[0].split(b" ", 1)[0]
+    k = first.count(b"/")
+    double = k == 2 and b"//" in first
+    if k <= 2:
+        at = np.flatnonzero(lines.bytes == 47)  # "/"
+        slashes = lines.per_line(at)
+        doubles = lines.per_line(at[:-1][np.diff(at) == 1])  # "//"
+        if np.array_equal(slashes, k * counts) and np.array_equal(
+            doubles, counts if double else np.zeros_like(counts)
+        ):
+            text = lines.joined.replace(b"//", b"/0/") if double else lines.joined
+            try:
+                parts = np.fromstring(text.replace(b"/", b" "), dtype=np.int64, sep=" ")
+            except ValueError:
+                parts = None
+            if parts is not None and parts.size == (k + 1) * counts.sum():
+                parts = parts.reshape(-1, k + 1)
+                vn = parts[:, 2] if k == 2 else np.zeros(len(parts), dtype=np.int64)
+                return counts, parts[:, 0], vn
     # mixed forms, or something unreadable: corner by corner, to name the line
     v, vn = [], []
-    for i, corner_words in zip(at, words, strict=True):
-        for word in corner_words:
-            fields = word.split("/")
+    for f, payload in enumerate(payloads):
+        for word in payload.split():
+            fields = word.split(b"/")
             try:
                 if len(fields) > 3:
                     raise ValueError
@@ -149,8 +217,8 @@ def _corners(lines: list[str], at: list[int]) -> tuple[np.ndarray, np.ndarray, n
                 vn.append(int(fields[2]) if len(fields) == 3 and fields[2] else 0)
             except ValueError:
                 raise ObjError(
-                    f"line {i + 1}: cannot read the face corner {word!r} (v, v/vt, v//vn "
-                    "or v/vt/vn, whole numbers)"
+                    f"line {_line_of(data, b'f', f)}: cannot read the face corner "
+                    f"{word.decode('latin-1')!r} (v, v/vt, v//vn or v/vt/vn, whole numbers)"
                 ) from None
     return counts, np.array(v, dtype=np.int64), np.array(vn, dtype=np.int64)
 
@@ -158,18 +226,34 @@ def _corners(lines: list[str], at: list[int]) -> tuple[np.ndarray, np.ndarray, n
 _PLURAL = {"vertex": "vertices", "normal": "normals"}
 
 
-def _resolve(
-    raw: np.ndarray, defined: np.ndarray, total: int, what: str, line: np.ndarray
-) -> np.ndarray:
-    """0-based indices from 1-based or negative (relative) ones; ObjError when impossible.
+def _defined_before(data: bytes, keyword: bytes, n_faces: int) -> np.ndarray:
+    """(n_faces,) how many ``keyword`` statements precede each face: what -1 counts back from.
 
-    ``defined`` is, per corner, how many ``v`` (``vn``) lines came before its face.
+    Only files with negative indices need it, so it may cost a pass over the statements.
     """
+    kinds = np.array(re.findall(rb"\n(" + keyword + rb"|f) ", data))
+    if not kinds.size:
+        return np.zeros(n_faces, dtype=np.int64)
+    return np.cumsum(kinds == keyword)[kinds == b"f"]
+
+
+def _resolve(
+    raw: np.ndarray, data: bytes, keyword: bytes, counts: np.ndarray, total: int, what: str
+) -> np.ndarray:
+    """0-based indices from 1-based or negative (relative) ones; ObjError when impossible."""
+    face = None
+    if np.any(raw < 0):
+        face = np.repeat(np.arange(len(counts)), counts)
+        defined = _defined_before(data, keyword, len(counts))[face]
+    else:
+        defined = np.full(raw.shape, total, dtype=np.int64)
     index = np.where(raw > 0, raw - 1, defined + raw)
     bad = np.flatnonzero((raw == 0) | (index < 0) | (index >= total))
     if bad.size:
         j = bad[0]
-        where = f"line {line[j] + 1}: "
+        if face is None:
+            face = np.repeat(np.arange(len(counts)), counts)
+        where = f"line {_line_of(data, b'f', int(face[j]))}: "
         allowed = f"{what} indices 1 .. {total}, or -1 .. -{defined[j]} counting back"
         if raw[j] == 0:
             raise ObjError(f"{where}{what} index 0 (OBJ indices start at 1)", allowed)
@@ -204,30 +288,20 @@ def fan(counts: np.ndarray, corners: np.ndarray) -> np.ndarray:
 
 def read_obj(path: str | Path) -> ObjData:
     """Read an OBJ file (module docstring); raises ObjError (one line) or OSError."""
-    lines = _statements(Path(path).read_bytes().decode("latin-1"))
-    v_at = [i for i, s in enumerate(lines) if s.startswith("v ")]
-    vn_at = [i for i, s in enumerate(lines) if s.startswith("vn ")]
-    f_at = [i for i, s in enumerate(lines) if s.startswith("f ")]
-    n_lines = sum(1 for s in lines if s.startswith("l "))
-    n_points = sum(1 for s in lines if s.startswith("p "))
-
-    positions = _floats(lines, v_at, "a vertex") if v_at else np.zeros((0, 3))
-    normals = _floats(lines, vn_at, "a normal") if vn_at else np.zeros((0, 3))
-    if not f_at or not v_at:
+    data = _clean(Path(path).read_bytes())
+    positions = _floats(data, _payloads(data, b"v"), b"v", "a vertex")
+    vn_lines = _payloads(data, b"vn")
+    normals = _floats(data, vn_lines, b"vn", "a normal")
+    faces = _payloads(data, b"f")
+    if not faces or not len(positions):
         empty = np.zeros((0, 3), dtype=np.int64)
-        return ObjData(positions, empty, None, n_lines, n_points)
+        return ObjData(positions, empty, None, data.count(b"\nl "), data.count(b"\np "))
 
-    counts, v_raw, vn_raw = _corners(lines, f_at)
-    face_line = np.asarray(f_at, dtype=np.int64)
-    corner_line = np.repeat(face_line, counts)
-    # how many v (vn) lines precede each face: what a negative index counts back from
-    v_before = np.repeat(np.searchsorted(np.asarray(v_at), face_line), counts)
-    v_index = _resolve(v_raw, v_before, len(v_at), "vertex", corner_line)
+    counts, v_raw, vn_raw = _corners(data, faces)
+    v_index = _resolve(v_raw, data, b"v", counts, len(positions), "vertex")
     triangles = fan(counts, v_index)
-
     corner_normals = None
-    if vn_at and np.all(vn_raw != 0):
-        vn_before = np.repeat(np.searchsorted(np.asarray(vn_at), face_line), counts)
-        vn_index = _resolve(vn_raw, vn_before, len(vn_at), "normal", corner_line)
+    if len(normals) and np.all(vn_raw != 0):
+        vn_index = _resolve(vn_raw, data, b"vn", counts, len(normals), "normal")
         corner_normals = normals[fan(counts, vn_index)]
-    return ObjData(positions, triangles, corner_normals, n_lines, n_points)
+    return ObjData(positions, triangles, corner_normals, 0, 0)
