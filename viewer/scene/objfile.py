@@ -132,9 +132,6 @@ class _Lines:
         length = np.diff(np.r_[-1, self.newlines, len(self.bytes)]) - 1
         return self.per_line(np.flatnonzero(self.bytes == 32)) + (length > 0)
 
-    def count(self, byte: int) -> np.ndarray:
-        return self.per_line(np.flatnonzero(self.bytes == byte))
-
 
 def _floats(data: bytes, payloads: list[bytes], keyword: bytes, what: str) -> np.ndarray:
     """(len(payloads), 3) float64: the first three numbers of each line."""
