@@ -89,15 +89,17 @@ def light_drag_checks(w):
 def test_ctrl_drag_moves_the_light_and_runs_the_shade_stage_only(make_window):
     w = make_window({"mesh": {"resolution": 142}})  # ~20k triangles
     rr = reference_renderer(w.controller.scene)
-    renders = rr.stats["renders"]
+    renders, previews, full = rr.stats["renders"], w.scheduler.previews, w.scheduler.deferred_runs
     light0 = w.controller.scene.config.lights[0]
     before = images(w)
     vp = w.page.viewports()[0]
     c = vp.rect().center()
     run, each = light_drag_checks(w)
     drag(vp, c, c + QPoint(-80, 30), steps=8, modifiers=Qt.ControlModifier, each=each)
-    # the reference waited for the drag: not one VTK frame while the mouse moved
-    assert rr.stats["renders"] == renders
+    # while the mouse moved the reference drew previews only, never a full frame
+    assert rr.stats["renders"] - renders == w.scheduler.previews - previews
+    assert w.scheduler.deferred_runs == full
+    renders = rr.stats["renders"]
     settle(w)
     light = w.controller.scene.config.lights[0]
     assert light.position != light0.position

@@ -293,6 +293,11 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also drag with the 60 Hz cadence lifted (1000 events/s): the frames/s it sustains",
     )
+    p.add_argument(
+        "--no-preview",
+        action="store_true",
+        help="draw no VTK preview during the drags (the reference waits, marked stale)",
+    )
     p.add_argument("--first-frame", action="store_true", help="only time launch to the first frame")
     args = p.parse_args(argv)
     if args.first_frame:
@@ -318,6 +323,7 @@ def main(argv: list[str] | None = None) -> int:
     tmp = tempfile.NamedTemporaryFile(suffix=".ini", delete=False)
     window = make_window(scene, args.scene, Settings(tmp.name))  # do not touch the user's
     window.set_view_mode(args.mode)
+    window.scheduler.preview.enabled = not args.no_preview
     w, h = (int(v) for v in args.size.split("x"))
     freeze_startup_objects(window)  # as run_app does
     window.show()

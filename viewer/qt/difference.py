@@ -6,11 +6,15 @@ the channel that differs most, diverging map: red where ours is
 brighter, blue where VTK is), pixels that are background in both drawn
 dark grey, the colour bar, and the figures over the interior (pixels
 away from either silhouette) and the coverage disagreement. The heat map
-is computed with the reference, so it lags a drag and catches up when
-the hand rests; it always compares two images of the same frame.
+is computed with the reference: during a drag from its preview (see
+:mod:`.preview`), at the preview's resolution, with the figures marked
+preliminary, and in full when the hand rests; it always compares two
+images of the same frame.
 """
 
 from __future__ import annotations
+
+import time
 
 import numpy as np
 from PySide6.QtCore import QRectF, Qt
@@ -18,9 +22,11 @@ from PySide6.QtGui import QColor, QFont, QPainter
 from PySide6.QtWidgets import QLabel, QSizePolicy, QSplitter, QVBoxLayout, QWidget
 
 from . import theme
+from .preview import preview_note, resample
 from .viewport import ImageViewport, qimage
 from .views import ViewPage
 
+HEAT_LABEL = "Difference · software − VTK"
 #: The colour scale never ends below this many levels, so that the one-level
 #: rounding differences of two correct renderers look faint, not alarming.
 MIN_VMAX = 4.0
@@ -97,10 +103,11 @@ class DifferencePage(ViewPage):
         col = QVBoxLayout(right)
         col.setContentsMargins(0, 0, 0, 0)
         col.setSpacing(0)
-        self.heat = ImageViewport("Difference · software − VTK")
+        self.heat = ImageViewport(HEAT_LABEL)
         self.heat.placeholder = "Waiting for the VTK reference..."
         self.heat.backdrop = QColor(40, 40, 40)  # the heat map's own "background in both" grey
         self.heat.add_mouse_handler(ctx.navigation)
+        self.heat.add_overlay("preview", self._draw_preview_mark, z=40)
         self._viewports.append(self.heat)
         col.addWidget(self.heat, 1)
         self.legend = LegendBar()
@@ -115,31 +122,48 @@ class DifferencePage(ViewPage):
         split.setSizes([1, 1])
         lay.addWidget(split)
         self.comparison = None
+        self.preliminary = False  # the comparison on show is of a preview (during a drag)
         self._ref = None
 
     def render_frame(self):
-        return [self._render_software(self._viewports[0])], True
+        stats = self._render_software(self._viewports[0])
+        self._mark_reference(self.heat, HEAT_LABEL)
+        return [stats], True
 
     def render_deferred(self):
-        from ..reference import reference_renderer
-
         c = self.controller
-        if not self.reference_stale() and self.heat.image_array() is not None:
+        factor = self.preview_factor()
+        shown = self._shown_version == c.reference_version and self.heat.image_array() is not None
+        if shown and (factor > 1 or self.preview_size is None):
             return
-        self._ref_version = c.reference_version
-        rr = reference_renderer(c.scene)
-        ref = rr.render(c.reference_model())
-        c.reference_stats = dict(rr.stats)
+        t0 = time.perf_counter()
+        ref, rendered = self._reference_image(factor)
         sw = c.renderer.frame.image
-        if sw is None or sw.shape != ref.shape:
+        if sw is None:
             return
         mask = c.renderer.frame.raster.gbuffer.mask
+        if factor > 1:  # a preview: compare at its resolution, ours sampled to it
+            size = (ref.shape[1], ref.shape[0])
+            sw, mask = resample(sw, size), resample(mask, size)
+        if sw.shape != ref.shape:
+            return
         heat, cmp, leg = difference_image(sw, ref, mask, c.scene.config.render.background)
         self.comparison = cmp
-        self._ref = ref
-        self.heat.set_image(heat)
+        self.preliminary = factor > 1
         self.legend.set_legend(leg)
-        self.figures.setText(figures_text(cmp))
+        if factor > 1:
+            self.heat.set_image(resample(heat, tuple(c.scene.config.render.size)))
+            self.heat.set_label(f"{HEAT_LABEL} · {preview_note(factor)}")
+            self.figures.setText(
+                f"<b>Preliminary</b> (while dragging: {preview_note(factor)})<br>"
+                + figures_text(cmp)
+            )
+        else:
+            self._ref = ref
+            self.heat.set_image(heat)
+            self.heat.set_label(HEAT_LABEL)
+            self.figures.setText(figures_text(cmp))
+        self._note_drawn(factor, ref, rendered, t0)
 
     def images(self):
         return {"software": self._viewports[0].image_array(), "difference": self.heat.image_array()}

@@ -13,14 +13,22 @@ keeps the cadence; a later one (after idle, or a slow frame) starts a new
 one.
 
 The slow part of a frame (the VTK reference, the difference heat map) is
-*deferred*: it runs from its own timer after the fast frame has been
-painted. While the user interacts (a mouse drag, a slider held down, a
-burst of wheel events) it waits until :data:`SETTLE_MS` after the last
-change, so it never blocks a drag and catches up as soon as the hand
-rests; otherwise it runs right after the software frame.
+*deferred*: it runs after the fast frame. While the user interacts (a
+mouse drag, a slider held down, a burst of wheel events) it is drawn as a
+*preview* (:mod:`.preview`: VTK at reduced resolution) in the same tick
+as the software frame, before either is painted, so both panels show the
+same camera and lights on screen together. A preview goes with every
+software frame when the time left before the next frame's slot covers its
+expected cost, else with every other frame (when the reference is a whole
+interval behind), so the reference keeps at least half the software
+panel's rate and the software panel loses as little as the machine
+allows. The full-resolution work waits until :data:`SETTLE_MS` after the
+last change (the hand rests, or lets go); without an interaction it runs
+right after the software frame.
 
 Both render functions run on the GUI thread: VTK's OpenGL context belongs
-to the thread that made it.
+to the thread that made it. The deferred function learns whether it is
+drawing a preview from :attr:`FrameScheduler.previewing`.
 """
 
 from __future__ import annotations
@@ -31,8 +39,12 @@ from collections.abc import Callable
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 
+from .preview import PreviewPolicy
+
 FRAME_MS = 1000.0 / 60.0
 SETTLE_MS = 100
+#: Time kept free for painting both panels when deciding whether a preview fits a frame.
+PAINT_MS = 4.0
 
 
 class FrameScheduler(QObject):
@@ -44,10 +56,20 @@ class FrameScheduler(QObject):
         Renders and shows the fast part; returns True when slow (deferred)
         work is now due.
     render_deferred
-        Renders the slow part.
+        Renders the slow part: a preview of it while :attr:`previewing`.
+
+    Signals
+    -------
+    frame_done
+        A software frame was rendered.
+    preview_done
+        A preview of the slow part was drawn (during an interaction).
+    deferred_done
+        The slow part was drawn in full.
     """
 
     frame_done = Signal()
+    preview_done = Signal()
     deferred_done = Signal()
 
     def __init__(
@@ -70,14 +92,20 @@ class FrameScheduler(QObject):
         self._drags = 0
         self._deferred_due = False
         self._touched = False
+        self._behind_since: float | None = None  # first change the reference has not drawn
+        self.preview = PreviewPolicy()
+        self.previewing = False  # True while render_deferred draws a preview
         self.frames = 0  # software frames rendered
-        self.deferred_runs = 0  # deferred renders
+        self.deferred_runs = 0  # deferred renders in full
+        self.previews = 0  # previews drawn
         self.frame_times: deque[float] = deque(maxlen=120)
 
     # ---------------------------------------------------------------- API
     def request(self) -> None:
         """Something changed: render the next frame (once, however many calls)."""
         self._last_change = time.perf_counter()
+        if self._behind_since is None:
+            self._behind_since = self._last_change
         if self._in_tick:
             return  # the frame being rendered already sees this change
         if not self._timer.isActive():
@@ -85,7 +113,9 @@ class FrameScheduler(QObject):
             self._timer.start(max(0, int(wait)))  # whole ms, rounded down: never a frame late
 
     def begin_interaction(self) -> None:
-        """A drag started: hold the deferred work back until it settles."""
+        """A drag started: the deferred work is previewed until it settles."""
+        if not self.interacting:
+            self.preview.choose()  # once per drag: the factor stays while it lasts
         self._drags += 1
 
     def end_interaction(self) -> None:
@@ -96,6 +126,8 @@ class FrameScheduler(QObject):
 
     def touch(self) -> None:
         """A discrete interaction event (a wheel notch): defer the slow work like a drag."""
+        if not self.interacting:
+            self.preview.choose()
         self._last_change = time.perf_counter()
         self._touched = True
 
@@ -161,20 +193,52 @@ class FrameScheduler(QObject):
         self.frame_done.emit()
         if due or self._deferred_due:
             self._deferred_due = True
-            self._deferred.start(int(self._settle_left_ms()))
+            if self._settle_left_ms() > 0.0 and self._preview_now():
+                self._run_preview()  # before either panel is painted: they show one state
+            self._arm_deferred()
+
+    def _preview_now(self) -> bool:
+        """Whether the preview should be drawn with the frame just rendered."""
+        if not self.preview.previews or self._behind_since is None:
+            return False
+        now = time.perf_counter()
+        behind_ms = 1e3 * (now - self._behind_since)
+        slack_ms = self.frame_ms - 1e3 * (now - self._slot)  # until the next frame's slot
+        return behind_ms >= self.frame_ms or slack_ms >= self.preview.predicted_ms() + PAINT_MS
+
+    def _arm_deferred(self) -> None:
+        wait = self._settle_left_ms()
+        if wait > 0.0 and self.preview.previews and self._behind_since is not None:
+            # no preview went with this frame: if no frame follows within an interval
+            # (the hand paused, still down), the timer draws it alone
+            wait = min(wait, self.frame_ms)
+        self._deferred.start(max(0, int(wait + 0.5)) if wait > 0.0 else 0)
 
     def _tick_deferred(self) -> None:
         if self._timer.isActive():  # a newer frame is coming; it re-arms the slow work
             return
         wait = self._settle_left_ms()
         if wait > 0.0:
+            if self.preview.previews and self._behind_since is not None:
+                self._run_preview()
             self._deferred.start(max(1, int(wait + 0.5)))
             return
         self._run_deferred()
 
+    def _run_preview(self) -> None:
+        self._behind_since = None
+        self.previewing = True
+        try:
+            self._render_deferred()
+        finally:
+            self.previewing = False
+        self.previews += 1
+        self.preview_done.emit()
+
     def _run_deferred(self) -> None:
         self._deferred_due = False
         self._touched = False
+        self._behind_since = None
         self._render_deferred()
         self.deferred_runs += 1
         self.deferred_done.emit()

@@ -11,22 +11,28 @@ that the frame scheduler calls:
     returns the software ``Renderer.stats`` of this frame and whether slow
     work is now due;
 ``render_deferred()``
-    the slow part (the VTK reference, the difference heat map), held back
-    while a drag is in progress.
+    the slow part (the VTK reference, the difference heat map); while a
+    drag is in progress the scheduler asks for a *preview* of it
+    (``scheduler.previewing``): VTK at reduced resolution, scaled up and
+    marked in the panel's label (:mod:`.preview`), drawn in full once the
+    hand rests.
 
 The page's :meth:`~ViewPage.primary` viewport drives ``render.size``.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from PySide6.QtCore import Qt
-from PySide6.QtGui import QColor
+from PySide6.QtCore import QRectF, Qt
+from PySide6.QtGui import QColor, QPen
 from PySide6.QtWidgets import QHBoxLayout, QSplitter, QVBoxLayout, QWidget
 
 from ..scene.schema import Illumination, Projection, Shading
+from . import theme
+from .preview import STALE_NOTE, preview_note, preview_size, resample
 from .viewport import ImageViewport
 
 
@@ -96,11 +102,24 @@ class ViewPage(QWidget):
         self.ctx = ctx
         self.controller = ctx.controller
         self._viewports: list[ImageViewport] = []
-        self._ref_version = -1  # the controller's reference_version last drawn here
+        self._ref_version = -1  # the controller's reference_version last drawn here in full
+        self._shown_version = -1  # ... last drawn here, in full or as a preview
+        #: the size VTK drew the reference on show at, while it is a preview (else None)
+        self.preview_size: tuple[int, int] | None = None
+        self.marked_stale = False  # the reference on show is marked stale (no preview)
 
     def reference_stale(self) -> bool:
-        """Whether anything the VTK reference sees changed since this page drew it."""
+        """Whether the VTK reference on show is not the current scene in full resolution."""
         return self._ref_version != self.controller.reference_version
+
+    @property
+    def previewing(self) -> bool:
+        """Whether the scheduler asks :meth:`render_deferred` for a preview."""
+        return bool(getattr(self.ctx.scheduler, "previewing", False))
+
+    def preview_factor(self) -> int:
+        """The factor a preview is drawn at now; 1 when the full reference is asked for."""
+        return self.ctx.scheduler.preview.factor if self.previewing else 1
 
     def viewports(self) -> list[ImageViewport]:
         return self._viewports
@@ -140,10 +159,46 @@ class ViewPage(QWidget):
         vp.role = "reference"
         vp.add_mouse_handler(self.ctx.navigation)
         vp.add_overlay("normals", self.ctx.overlays.draw_normals, z=20)
+        vp.add_overlay("preview", self._draw_preview_mark, z=40)
         if self.ctx.lessons is not None:
             vp.add_overlay("lesson", self.ctx.lessons.draw_reference, z=15)
         self._viewports.append(vp)
         return vp
+
+    def _draw_preview_mark(self, p, vp: ImageViewport) -> None:
+        """A dashed frame round a preview; a veil over a reference marked stale."""
+        size = vp.image_size()
+        if size is None or not (self.preview_size or self.marked_stale):
+            return
+        rect = QRectF(0.5, 0.5, size[0] - 1.0, size[1] - 1.0)
+        if self.marked_stale:
+            p.fillRect(rect, QColor(0, 0, 0, 110))
+        pen = QPen(theme.ACCENT, 3.0, Qt.DashLine)
+        pen.setCosmetic(True)
+        p.setPen(pen)
+        p.setBrush(Qt.NoBrush)
+        p.drawRect(rect)
+
+    def _mark_reference(self, vp: ImageViewport, label: str | None = None) -> None:
+        """During a drag that draws no preview, say the reference on show is stale.
+
+        ``label``: the panel's own label (None: the reference's).
+        """
+        sch = self.ctx.scheduler
+        stale = (
+            sch.interacting
+            and not sch.preview.previews
+            and self._shown_version != self.controller.reference_version
+            and vp.image_array() is not None
+        )
+        if stale != self.marked_stale:
+            self.marked_stale = stale
+            caption = None
+            if label is None:
+                cfg, model = self.controller.scene.config, self.controller.reference_model()
+                label, caption = reference_label(cfg, model)
+            vp.set_label(f"{label} · {STALE_NOTE}" if stale else label, caption)
+            vp.update()
 
     def _render_software(self, vp: ImageViewport) -> dict:
         r = self.controller.renderer
@@ -153,20 +208,63 @@ class ViewPage(QWidget):
         return dict(r.stats)
 
     def _render_reference(self, vp: ImageViewport):
+        """Draw the reference into ``vp``: in full, or as a preview when one is asked for."""
+        c = self.controller
+        factor = self.preview_factor()
+        shown = self._shown_version == c.reference_version and vp.image_array() is not None
+        if shown and (factor > 1 or self.preview_size is None):
+            return vp.image_array()  # a view.* change or a repaint: nothing to draw
+        t0 = time.perf_counter()
+        img, rendered = self._reference_image(factor)
+        size = tuple(c.scene.config.render.size)
+        label, caption = reference_label(c.scene.config, c.reference_model())
+        vp.backdrop = QColor.fromRgbF(*c.scene.config.render.background)
+        if factor > 1:
+            vp.set_image(resample(img, size))
+            vp.set_label(f"{label} · {preview_note(factor)}", caption)
+        else:
+            vp.set_image(img)
+            vp.set_label(label, caption)
+        self._note_drawn(factor, img, rendered, t0)
+        return vp.image_array()
+
+    def _reference_image(self, factor: int):
+        """(VTK's image at 1/factor of the render size, whether it was drawn as in a drag).
+
+        The second is False for an image VTK had already, and for one it drew
+        after building the mesh.
+        """
         from ..reference import reference_renderer
 
         c = self.controller
-        if not self.reference_stale() and vp.image_array() is not None:
-            return vp.image_array()  # a view.* change or a repaint: nothing to draw
-        self._ref_version = c.reference_version
         rr = reference_renderer(c.scene)
-        img = rr.render(c.reference_model())
-        label, caption = reference_label(c.scene.config, c.reference_model())
-        vp.backdrop = QColor.fromRgbF(*c.scene.config.render.background)
-        vp.set_image(img)
-        vp.set_label(label, caption)
+        before = rr.stats["renders"], rr.stats["rebuilds"]
+        size = None if factor == 1 else preview_size(tuple(c.scene.config.render.size), factor)
+        img = rr.render(c.reference_model(), size=size)
         c.reference_stats = dict(rr.stats)
-        return img
+        # a frame that built the mesh says nothing about what a drag's frames cost
+        drawn = rr.stats["renders"] > before[0] and rr.stats["rebuilds"] == before[1]
+        return img, drawn
+
+    def _note_drawn(self, factor: int, img, rendered: bool, t0: float) -> None:
+        """Book-keeping after the reference was drawn: versions, preview size, its cost."""
+        version = self.controller.reference_version
+        self._shown_version = version
+        if factor == 1:
+            self._ref_version = version  # a full image, even when drawn for a preview
+        self.preview_size = (img.shape[1], img.shape[0]) if factor > 1 else None
+        self.marked_stale = False
+        if rendered:  # its cost is what a preview at this factor costs
+            ms = 1e3 * (time.perf_counter() - t0)
+            self.ctx.scheduler.preview.record(factor, ms, self._cost_key())
+
+    def _cost_key(self) -> tuple:
+        """What a reference frame's cost depends on: size, mesh, model, and this page's work."""
+        c = self.controller
+        view = c.renderer.frame.view
+        vertices = None if view is None else len(view.P)
+        size = tuple(c.scene.config.render.size)
+        return size, vertices, c.reference_model(), type(self).__name__
 
 
 class SoftwarePage(ViewPage):
@@ -196,6 +294,7 @@ class ReferencePage(ViewPage):
         if d.vertex_normals or d.face_normals:  # the overlay needs the view geometry
             self.controller.renderer.render()
             stats.append(dict(self.controller.renderer.stats))
+        self._mark_reference(self.primary())
         self.primary().update()
         return stats, True
 
@@ -220,6 +319,7 @@ class SideBySidePage(ViewPage):
 
     def render_frame(self):
         stats = self._render_software(self._viewports[0])
+        self._mark_reference(self._viewports[1])
         self._viewports[1].update()  # its normals overlay follows the new frame
         return [stats], True
 

@@ -137,24 +137,33 @@ class ReferenceRenderer:
             raise RuntimeError("the scene of this ReferenceRenderer no longer exists")
         return s
 
-    def render(self, model: str | RefModel | None = None) -> np.ndarray:
+    def render(
+        self, model: str | RefModel | None = None, size: tuple[int, int] | None = None
+    ) -> np.ndarray:
         """The reference image, (H, W, 3) uint8, row 0 at the top (read-only).
 
         ``model``: None follows ``scene.render.shading`` (gouraud ->
         ``true-gouraud``), or one of ``phong``, ``flat``, ``vtk-gouraud``,
-        ``true-gouraud`` (see :mod:`viewer.reference.mapping`). The image of
-        the previous call is returned as is when neither the scene nor the
-        model changed.
+        ``true-gouraud`` (see :mod:`viewer.reference.mapping`). ``size``
+        (W, H) draws the same view at another resolution instead of
+        ``render.size``: the app's preview during a drag draws at half the
+        size or less, which costs VTK a half to a third of a full frame
+        (the render window is resized, a cheap reallocation, and read back
+        smaller). The image of the previous call is returned as is when
+        neither the scene, the model nor the size changed.
         """
         t0 = time.perf_counter()
         scene = self.scene
         cfg = scene.config
         m = resolve_model(cfg, model)
+        size = tuple(cfg.render.size) if size is None else (int(size[0]), int(size[1]))
+        if size[0] < 1 or size[1] < 1:
+            raise ValueError(f"reference size must be positive, got {size}")
         # what the picture depends on: not the title, the description or the app's
         # [view] settings, so toggling an overlay never makes VTK draw again
         key = (
             cfg.mesh, cfg.transform, cfg.camera, cfg.lights, cfg.material, cfg.render,
-            str(scene.base_dir), m,
+            str(scene.base_dir), m, size,
         )  # fmt: skip
         if self._image is not None and key == self._image_key:
             self.stats["cache_hits"] += 1
@@ -164,7 +173,7 @@ class ReferenceRenderer:
         self._sync_model(cfg, m)
         self._sync_lights(cfg)
         self._sync_camera(cfg)
-        self._sync_window(cfg)
+        self._sync_window(cfg, size)
         image = self._draw()
         self._image, self._image_key = image, key
         self.stats["ms"] = 1e3 * (time.perf_counter() - t0)
@@ -286,8 +295,10 @@ class ReferenceRenderer:
         cam.parallel_scale = c.parallel_scale
         cam.clipping_range = c.clipping_range  # last: the setters above reset it
 
-    def _sync_window(self, cfg: SceneConfig) -> None:
-        w, h = cfg.render.size
+    def _sync_window(self, cfg: SceneConfig, size: tuple[int, int]) -> None:
+        # the camera's view angle is vertical, so any size shows the same view; a size
+        # of another aspect ratio than render.size would show more or less at the sides
+        w, h = size
         rw = self.plotter.render_window
         if tuple(rw.GetSize()) != (w, h):
             rw.SetSize(w, h)
