@@ -110,21 +110,34 @@ def test_ctrl_drag_moves_the_light_and_runs_the_shade_stage_only(make_window):
     assert rr.stats["renders"] == renders + 1  # it caught up once, after the drag
 
 
-def test_grabbing_a_handle_puts_the_light_under_the_cursor(make_window):
-    w = make_window({"lights": [{"position": [0.6, 0.6, 1.0]}, {"position": [-1.0, 0.0, 1.0]}]})
+def test_dragging_a_handle_moves_its_light_as_ctrl_drag_does(make_window):
+    lights = {"lights": [{"position": [0.6, 0.6, 1.0]}, {"position": [-1.0, 0.0, 1.0]}]}
+    w = make_window(lights)
     vp = w.page.viewports()[0]
-    handles = {h[0]: h for h in w.view_context.handles.handles()}
-    _, x, y, front, _fx, _fy, clamped = handles[1]
-    assert front and not clamped
-    target = (x + 40.0, y - 30.0)
+    handles = {h.index: h for h in w.view_context.handles.handles()}
+    h1 = handles[1]
+    assert h1.front and not h1.crowded
+    assert h1.x < handles[0].x  # the light from the left has its handle on the left
+    start = point(vp, h1.x, h1.y)
+    end = start + QPoint(40, -30)
     run, each = light_drag_checks(w)
-    drag(vp, point(vp, x, y), point(vp, *target), each=each)
+    drag(vp, start, end, each=each)
     settle(w)
     assert w.controller.selected_light == 1
     assert run and all(r == ["shade"] for r in run)
-    moved = {h[0]: h for h in w.view_context.handles.handles()}
-    assert moved[1][1:3] == pytest.approx(target, abs=1.5)
-    assert moved[0][1:3] == pytest.approx(handles[0][1:3])  # the other light stayed
+    moved = {h.index: h for h in w.view_context.handles.handles()}
+    assert (moved[0].x, moved[0].y) == pytest.approx((handles[0].x, handles[0].y))  # stayed
+    assert w.controller.scene.config.lights[0].position == (0.6, 0.6, 1.0)
+    # the same path with Ctrl held, light 2 selected, turns light 2 the same way
+    w2 = make_window(lights)
+    w2.controller.select_light(1)
+    vp2 = w2.page.viewports()[0]
+    drag(vp2, start, end, modifiers=Qt.ControlModifier)
+    settle(w2)
+    assert w.controller.scene.config.lights[1].position == pytest.approx(
+        w2.controller.scene.config.lights[1].position
+    )
+    assert w.controller.scene.config.lights[1].position != (-1.0, 0.0, 1.0)
     # the Lights panel follows the selection and the new position
     panel = w.panel("LightsPanel")
     assert panel.list.currentRow() == 1
@@ -158,12 +171,20 @@ def test_point_light_moves_in_the_view_plane_and_ctrl_wheel_moves_it_in_depth(ma
     assert w.controller.renderer.stats["stages_run"] == ["shade"]
 
 
-def test_an_offscreen_light_is_shown_at_the_edge_and_can_be_grabbed(make_window):
+def test_a_light_outside_the_view_has_its_handle_in_it_and_can_be_grabbed(make_window):
     w = make_window({"lights": [{"kind": "point", "position": [-9.0, 0.0, 0.0]}]})
     vp = w.page.viewports()[0]
     (h,) = w.view_context.handles.handles()
-    assert h.clamped and h.x < 30  # pulled to the left edge
-    drag(vp, point(vp, h.x, h.y), point(vp, 200, 150))
+    w_img, h_img = w.controller.scene.config.render.size
+    assert 0 < h.x < 0.5 * w_img and 0 < h.y < h_img and not h.crowded  # on the left, in view
+    cfg = w.controller.scene.config
+    s0, z0 = nav.project(cfg.camera, cfg.render.size, [cfg.lights[0].position])
+    start = point(vp, h.x, h.y)
+    drag(vp, start, start + QPoint(30, -20))
     settle(w)
-    (h2,) = w.view_context.handles.handles()
-    assert not h2.clamped and (h2.x, h2.y) == pytest.approx((200, 150), abs=1.5)
+    cfg = w.controller.scene.config
+    s1, z1 = nav.project(cfg.camera, cfg.render.size, [cfg.lights[0].position])
+    # a point light's handle slides it in the view plane, as Ctrl+drag does
+    scale = w.view_context.handles._scale(vp)
+    assert s1[0] == pytest.approx(s0[0] + scale * np.array([30, -20]), abs=1.0)
+    assert z1[0] == pytest.approx(z0[0])

@@ -13,7 +13,9 @@ double-click, R                        reset the camera to the scene's own
 Ctrl+left drag (anywhere)              move the selected light (directional:
                                        turn it on a sphere; point: view plane)
 Ctrl+wheel                             selected point light nearer / farther
-left drag on a light handle            grab that light (software views)
+left drag on a light handle            the same for that light (software
+                                       views); handles sit off the object,
+                                       see :mod:`.handle_layout`
 =====================================  ==========================================
 
 Deltas are measured in *image* pixels (the renderer's screen space), so a
@@ -33,11 +35,10 @@ from PySide6.QtGui import QBrush, QColor, QFont, QPainter, QPen
 
 from ..scene import navigation as nav
 from ..scene.schema import LightKind
+from . import handle_layout as layout
 from . import theme
 
 HANDLE_RADIUS_PX = 11.0
-#: The directional handles sit on a sphere this much larger than the mesh's bounds.
-HANDLE_SPHERE = 1.25
 
 
 class NavigationHandler:
@@ -119,71 +120,97 @@ class Handle(NamedTuple):
     index: int
     x: float
     y: float
-    front: bool  # on the near side of the light's focal point
-    fx: float  # the light's focal point, projected
-    fy: float
-    clamped: bool  # outside the image: drawn at its edge
+    front: bool  # the light is on the eye's side of the object (less than 90 degrees off)
+    ax: float  # where its arrow ends: just short of the object, towards its centre
+    ay: float
+    crowded: bool  # the object leaves no room along its ray: at the border, drawn faint
 
 
 class LightHandles:
     """The lights drawn as handles over a software view, and grabbed with the mouse.
 
-    A directional light's handle sits where its direction meets a sphere
-    about its focal point (:data:`HANDLE_SPHERE` times the mesh's bounding
-    radius), with a line showing the direction the light travels; filled
-    when the handle is on the near side, hollow behind the focal point.
-    A point light is drawn as a small sun at its position.
+    A handle never covers the object: it sits just outside the object's
+    outline on screen, in the direction the light comes from as seen, with
+    an arrow pointing at the object as long as the light's direction looks
+    (see :mod:`.handle_layout`): filled when the light is on the eye's
+    side, hollow behind the object. A point light is drawn as a small sun,
+    placed by its direction from the object's centre. Dragging a handle
+    moves its light as Ctrl+drag does (a directional light turns with the
+    mouse, a point light slides in the view plane); the handle follows,
+    staying off the object.
     """
 
     def __init__(self, controller, scheduler, overlays):
         self.controller = controller
         self.scheduler = scheduler
-        self.overlays = overlays  # FrameOverlays: for the mesh's bounding radius
-        self._grab: tuple[int, bool] | None = None
+        self.overlays = overlays  # FrameOverlays (kept for the tools that reach the handles)
+        self._grab: int | None = None  # the light being dragged
+        self._last = (0.0, 0.0)  # the cursor at the last move, image pixels
+        self._centre_key: tuple | None = None
+        self._centre = (0.0, 0.0)
 
-    def sphere_radius(self) -> float:
-        """The handle sphere: just outside the mesh, but inside the view so it can be grabbed."""
-        f = self.controller.renderer.frame
-        if f.view is None:
-            return 1.0
-        cfg = self.controller.scene.config
-        w, h = cfg.render.size
-        half = 0.5 * min(w, h) * nav.world_per_pixel(cfg.camera, h)  # at the focal point's depth
-        return min(HANDLE_SPHERE * self.overlays.bounding_radius(), 0.85 * half)
+    def _coverage(self) -> tuple[np.ndarray | None, tuple[int, int]]:
+        """The G-buffer's covered pixels and the image size they are in."""
+        ras = self.controller.renderer.frame.raster
+        if ras is None:
+            return None, tuple(self.controller.scene.config.render.size)
+        mask = ras.gbuffer.mask
+        return mask, (mask.shape[1], mask.shape[0])
 
-    def handles(self) -> list[Handle]:
+    def _object_centre(self, mask, size) -> tuple[float, float]:
+        key = (id(self.controller.renderer.frame.raster), size)
+        if key != self._centre_key:
+            self._centre = layout.object_centre(mask, size)
+            self._centre_key = key
+        return self._centre
+
+    def _anchor(self, light, cam) -> np.ndarray:
+        """The world point a light's direction is taken from.
+
+        A directional light's focal point; for a point light, the object's centre.
+        """
+        foc = nav.light_world(light, cam)[1]
+        view = self.controller.renderer.frame.view
+        if light.kind is LightKind.DIRECTIONAL or view is None or not len(view.P):
+            return foc
+        rot, eye = nav.basis(cam)
+        centre = 0.5 * (np.nanmin(view.P, axis=0) + np.nanmax(view.P, axis=0))
+        return eye + rot.T @ centre
+
+    def handles(self, scale: float = 1.0) -> list[Handle]:
         """Where each light's handle is drawn, in image pixels.
 
-        A handle outside the image is pulled to its edge (``clamped``) and
-        drawn as a hollow marker, so an off-screen point light can still be
-        seen and grabbed; one behind the eye is not drawn.
+        ``scale``: image pixels per widget pixel of the viewport drawn in (a
+        handle keeps its size on screen, so a scaled-down panel needs more
+        room in image pixels).
         """
         cfg = self.controller.scene.config
-        cam, size = cfg.camera, tuple(cfg.render.size)
-        radius = self.sphere_radius()
-        margin = HANDLE_RADIUS_PX * 1.7
+        cam = cfg.camera
+        mask, size = self._coverage()
+        centre = self._object_centre(mask, size)
+        rot, _ = nav.basis(cam)
+        radius = HANDLE_RADIUS_PX * scale
         out = []
         for i, light in enumerate(cfg.lights):
-            h = nav.handle_position(light, cam, radius)
-            foc = nav.light_world(light, cam)[1]
-            (sh, sf), depth = nav.project(cam, size, [h, foc])
-            if not np.all(np.isfinite(sh)) or depth[0] <= 0.0:
-                continue
-            front = depth[0] <= depth[1] if light.kind is LightKind.DIRECTIONAL else True
-            fx, fy = (sf if np.all(np.isfinite(sf)) else sh).tolist()
-            x = min(max(float(sh[0]), margin), size[0] - margin)
-            y = min(max(float(sh[1]), margin), size[1] - margin)
-            clamped = (x, y) != (float(sh[0]), float(sh[1]))
-            out.append(Handle(i, x, y, bool(front), fx, fy, clamped))
+            pos = nav.light_world(light, cam)[0]
+            d = pos - self._anchor(light, cam)
+            n = float(np.linalg.norm(d))
+            d_view = rot @ (d / n) if n > 1e-12 else np.array([0.0, 0.0, 1.0])
+            theta = math.acos(min(1.0, max(-1.0, float(d_view[2]))))
+            r = layout.ray(mask, size, centre, layout.screen_direction(d_view), radius)
+            x, y = layout.place(r, theta, layout.REACH_PX * scale)
+            ax, ay = layout.arrow_end(r, radius)
+            out.append(Handle(i, x, y, theta < 0.5 * math.pi, ax, ay, r.crowded))
         return out
 
-    def hit(self, x: float, y: float, scale: float = 1.0) -> tuple[int, bool] | None:
+    def hit(self, x: float, y: float, scale: float = 1.0) -> int | None:
+        """The light whose handle is under image point (x, y), if any."""
         best = None
-        for i, hx, hy, front, _fx, _fy, _clamped in self.handles():
-            d = math.hypot(hx - x, hy - y)
+        for h in self.handles(scale):
+            d = math.hypot(h.x - x, h.y - y)
             if d <= HANDLE_RADIUS_PX * 1.4 * scale and (best is None or d < best[0]):
-                best = (d, i, front)
-        return None if best is None else (best[1], best[2])
+                best = (d, h.index)
+        return None if best is None else best[1]
 
     # ----------------------------------------------------------- mouse
     def press(self, vp, event) -> bool:
@@ -195,8 +222,8 @@ class LightHandles:
         hit = self.hit(x, y, self._scale(vp))
         if hit is None:
             return False
-        self._grab = hit
-        self.controller.select_light(hit[0])
+        self._grab, self._last = hit, (x, y)
+        self.controller.select_light(hit)
         self.scheduler.begin_interaction()
         vp.setCursor(Qt.ClosedHandCursor)
         return True
@@ -204,12 +231,15 @@ class LightHandles:
     def move(self, vp, event) -> bool:
         if self._grab is None:
             return False
-        i, front = self._grab
         x, y = vp.to_image(event.position())
+        dx, dy = x - self._last[0], y - self._last[1]
+        self._last = (x, y)
+        if dx == 0.0 and dy == 0.0:
+            return True
         cfg = self.controller.scene.config
-        light, size = cfg.lights[i], tuple(cfg.render.size)
-        partial = nav.aim_light(i, light, cfg.camera, size, x, y, self.sphere_radius(), front)
-        self.controller.apply(partial)
+        i = self._grab
+        size = tuple(cfg.render.size)
+        self.controller.apply(nav.rotate_light(i, cfg.lights[i], cfg.camera, dx, dy, size))
         return True
 
     def release(self, vp, _event) -> bool:
@@ -249,23 +279,23 @@ class LightHandles:
         font.setPointSizeF(font.pointSizeF() * 0.95)
         font.setWeight(QFont.Bold)
         p.setFont(font)
-        for i, x, y, front, fx, fy, clamped in self.handles():
+        for i, x, y, front, ax, ay, crowded in self.handles(s):
             light = cfg.lights[i]
-            if clamped:
-                self._draw_offscreen(p, x, y, r, i, light, vp)
-                continue
+            # crowded (the object fills the view along its ray): faint, so it hides little
+            p.setOpacity(0.45 if crowded else 1.0)
             c = QColor.fromRgbF(*[min(1.0, max(0.0, v)) for v in light.color])
             selected = i == self.controller.selected_light
             ring = QPen(theme.ACCENT if selected else QColor(20, 20, 20), 2.5 if selected else 1.5)
             ring.setCosmetic(True)
-            if light.kind is LightKind.DIRECTIONAL:
+            if not crowded and math.hypot(ax - x, ay - y) > 1.6 * r:
+                # the light travels from the handle towards the object
                 ray = QPen(QColor(255, 255, 255, 200 if front else 110), 1.6, Qt.DashLine)
                 ray.setCosmetic(True)
                 p.setPen(ray)
-                # the light travels from the handle towards its focal point
-                ex, ey = x + 0.55 * (fx - x), y + 0.55 * (fy - y)
-                p.drawLine(QPointF(x, y), QPointF(ex, ey))
-                self._arrow_head(p, x, y, ex, ey, 9.0 * s, front)
+                a = math.atan2(ay - y, ax - x)
+                p.drawLine(QPointF(x + r * math.cos(a), y + r * math.sin(a)), QPointF(ax, ay))
+                self._arrow_head(p, x, y, ax, ay, 7.0 * s, front)
+            if light.kind is LightKind.DIRECTIONAL:
                 p.setPen(ring)
                 p.setBrush(QBrush(c) if front else Qt.NoBrush)
                 if not front:
@@ -280,33 +310,16 @@ class LightHandles:
                 for k in range(8):
                     a = k * math.pi / 4.0
                     p.drawLine(
-                        QPointF(x + 1.15 * r * math.cos(a), y + 1.15 * r * math.sin(a)),
-                        QPointF(x + 1.6 * r * math.cos(a), y + 1.6 * r * math.sin(a)),
+                        QPointF(x + 0.85 * r * math.cos(a), y + 0.85 * r * math.sin(a)),
+                        QPointF(x + 1.0 * r * math.cos(a), y + 1.0 * r * math.sin(a)),
                     )
                 p.setPen(ring)
                 p.setBrush(QBrush(c))
-                p.drawEllipse(QPointF(x, y), 0.8 * r, 0.8 * r)
-            p.setPen(QColor(15, 15, 15) if front else QColor(235, 235, 235))
+                p.drawEllipse(QPointF(x, y), 0.7 * r, 0.7 * r)
+            dark = front or light.kind is LightKind.POINT
+            p.setPen(QColor(15, 15, 15) if dark else QColor(235, 235, 235))
             p.drawText(QRectF(x - r, y - r, 2 * r, 2 * r), Qt.AlignCenter, str(i + 1))
-
-    @staticmethod
-    def _draw_offscreen(p, x, y, r, i, light, vp) -> None:
-        """A light outside the image: a dashed ring at the edge, pointing outwards."""
-        c = QColor.fromRgbF(*[min(1.0, max(0.0, v)) for v in light.color])
-        pen = QPen(c, 2.0, Qt.DashLine)
-        pen.setCosmetic(True)
-        p.setPen(pen)
-        p.setBrush(QColor(0, 0, 0, 150))
-        p.drawEllipse(QPointF(x, y), r, r)
-        size = vp.image_size() or (1, 1)
-        # outwards: away from the image centre
-        a = math.atan2(y - size[1] / 2.0, x - size[0] / 2.0)
-        tip = QPointF(x + 1.9 * r * math.cos(a), y + 1.9 * r * math.sin(a))
-        for da in (2.5, -2.5):
-            p.drawLine(tip, QPointF(tip.x() + 0.8 * r * math.cos(a + da),
-                                    tip.y() + 0.8 * r * math.sin(a + da)))  # fmt: skip
-        p.setPen(QColor(235, 235, 235))
-        p.drawText(QRectF(x - r, y - r, 2 * r, 2 * r), Qt.AlignCenter, str(i + 1))
+        p.setOpacity(1.0)
 
     @staticmethod
     def _arrow_head(p, x0, y0, x1, y1, size, front) -> None:
