@@ -143,13 +143,17 @@ def test_keyboard_shortcuts(make_window, qtbot):
 
 
 def test_wireframe_and_silhouette_are_drawn_from_the_gbuffer(make_window):
-    from viewer.qt.overlays import edge_masks
+    from viewer.qt.overlays import wire_mask
 
     w = make_window({"mesh": {"source": "torus", "resolution": 16}})
-    wire, sil = edge_masks(w.controller.renderer.frame)
+    wire = wire_mask(w.controller.renderer.frame)
     cov = w.controller.renderer.frame.raster.gbuffer.mask
     assert wire[cov].mean() > 0.02  # many edges
-    assert sil.sum() > 0 and not sil[~cov].any()  # the outline lies on the object
+    segs = w.overlays.silhouette()  # mesh edges between a front and a back face, as lines
+    x, y = np.floor(segs[:, 0]).astype(int), np.floor(segs[:, 1]).astype(int)
+    h, wd = cov.shape
+    ok = (x >= 0) & (x < wd) & (y >= 0) & (y < h)
+    assert len(segs) > 50 and cov[y[ok], x[ok]].mean() > 0.3  # along the object's edge
     vp = w.page.viewports()[0]
     plain = painted(vp)
     w.controller.set_display(silhouette=True)
