@@ -236,3 +236,38 @@ def test_degenerate_and_bad_input():
         ScanConversion(np.array(TRIANGLES[0]), "gouraud", (0, 16), shades=np.eye(3))
     with pytest.raises(ValueError, match="screen"):
         ScanConversion(np.zeros((2, 2)), "gouraud", GRID, shades=np.eye(3))
+
+
+def test_the_default_triangle_shows_a_gradient_and_a_highlight():
+    """The stepper's opening triangle under the default scene's light and material.
+
+    Its vertex shades must differ enough for the interpolation to show: at
+    least half the 8-bit range in the strongest channel. That is most of
+    what the material allows: the diffuse term runs from ka C (turned away
+    from the light) to (ka + kd) C (facing it), a span of kd max(C) = 0.7 x
+    0.8 = 56% of 255 in red for the default material (60% would need the
+    specular term at a vertex, i.e. the highlight there, which Gouraud
+    would then find); the assertion asks for 90% of that too. And the
+    highlight stays inside, away from the vertices: Phong's brightest pixel
+    is at least 3 pixels from each, and brighter than anything Gouraud draws.
+    """
+    from viewer.qt.stepper_view import START, highlight_normals, stepper_lighting
+
+    scene = viewer.Scene()
+    lighting = stepper_lighting(scene)
+    normals = highlight_normals(START, lighting)
+    gouraud = ScanConversion(START, "gouraud", GRID, normals=normals, lighting=lighting)
+    shades = gouraud.shades * 255.0  # (3, 3) the vertex shades, 8-bit levels
+    span = np.ptp(shades, axis=0).max()
+    m = scene.config.material
+    diffuse_reach = m.diffuse * max(m.color) * 255.0
+    assert span >= 0.5 * 255 and span >= 0.9 * diffuse_reach
+    c = int(np.argmax(np.ptp(shades, axis=0)))  # the strongest channel
+    assert shades[:, c].max() > 140 and shades[:, c].min() < 30  # one vertex lit, one not
+    phong = ScanConversion(START, "phong", GRID, normals=normals, lighting=lighting)
+    img = phong.to_bytes().astype(int).sum(axis=-1)
+    img[~phong.mask] = -1
+    peak = np.array(np.unravel_index(np.argmax(img), img.shape))[::-1] + 0.5  # (x, y)
+    assert np.linalg.norm(START - peak, axis=1).min() >= 3.0
+    g = gouraud.to_bytes().astype(int).sum(axis=-1)[gouraud.mask]
+    assert img.max() > g.max() + 60

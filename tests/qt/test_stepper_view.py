@@ -129,7 +129,6 @@ def test_phong_finds_the_highlight_gouraud_misses(make_window, tmp_path):
     gouraud = page.canvas.cell_colors()
     QTest.keyClick(page.canvas, Qt.Key_G)
     settle(w)
-    assert w.controller.scene.config.render.shading.value == "phong"
     assert page.conv.shading.value == "phong"
     assert page.k == len(page.conv.steps) - 1  # still at the end
     phong = page.canvas.cell_colors()
@@ -222,3 +221,29 @@ def test_a_point_light_shines_from_where_it_stands(make_window):
     expected = np.array([4.0, 3.0, 2.0]) - focal
     assert np.allclose(lights.vec[1], expected / np.linalg.norm(expected))
     assert np.allclose(lights.vec[0], np.array([0.3, 0.5, 1.0]) / np.linalg.norm([0.3, 0.5, 1.0]))
+
+
+def test_g_switches_the_stepper_alone(make_window):
+    """G in the stepper steps the other model; the main window's shading model stays."""
+    w, page = stepper_window(make_window, "gouraud")
+    scene_model = w.controller.scene.config.render.shading
+    changed = []
+    w.controller.changed.connect(changed.append)
+    for expected in ("phong", "gouraud", "phong"):
+        QTest.keyClick(page.canvas, Qt.Key_G)
+        settle(w)
+        assert page.conv.shading.value == expected
+        assert page.model_button.text().startswith(expected.capitalize())
+        assert w.controller.scene.config.render.shading is scene_model
+    assert w.actions_["gouraud"].isChecked()  # the menus still show the scene's model
+    assert changed == []  # the scene was not touched at all
+    # choosing a model for the scene (the Shading panel, keys 1-3) is followed again
+    w.controller.apply({"render": {"shading": "gouraud"}})  # no change: G's choice stays
+    settle(w)
+    assert page.conv.shading.value == "phong"
+    w.controller.apply({"render": {"shading": "flat"}})
+    settle(w)
+    assert page.conv.shading.value == "gouraud"  # flat is stepped as Gouraud
+    w.controller.apply({"render": {"shading": "phong"}})
+    settle(w)
+    assert page.conv.shading.value == "phong"

@@ -19,7 +19,8 @@ camera (a point light from where it stands relative to the focal point:
 :func:`stepper_lighting`), with the scene's material: the Shading and
 Lights panels act on it.
 The model is the scene's (Gouraud, or Phong; flat has nothing to
-interpolate and is stepped as Gouraud).
+interpolate and is stepped as Gouraud) until G switches the stepper
+alone between Gouraud and Phong; the main window's model stays.
 
 Keys: Right / Left one step, Down / Up the next / previous scanline,
 Home / End, Space play and pause, + / - speed, G switches Gouraud and Phong.
@@ -59,9 +60,10 @@ from .views import ViewMode, ViewPage, register_view_mode
 GRID = (16, 16)
 #: The triangle the view opens with (grid coordinates), and its sphere patch.
 START = np.array([[2.6, 1.7], [14.2, 6.1], [5.4, 14.6]])
-SPHERE_RADIUS = 14.0  # grid cells, at least: the sphere the triangle's normals come from
-MAX_TILT = 0.6  # the highlight normal's image-plane part, at most
-INSIDE = 0.85  # every vertex within this fraction of the sphere's radius from its centre
+SPHERE_RADIUS = 14.0  # grid cells: the sphere of a triangle lit from behind
+HIGHLIGHT_INSET = 1.5  # grid cells from the highlight to the triangle's edges, at least
+HIGHLIGHT_CLEAR = 3.0  # ... and to its vertices
+NEARLY_BEST = 0.9  # a vertex-shade span this close to the best will do, on a flatter sphere
 SPEEDS = (1, 2, 4, 8, 16, 32, 64)  # steps per second when playing
 DEFAULT_SPEED = 3  # index into SPEEDS: 8 steps per second
 MONO_FAMILY = "DejaVu Sans Mono"
@@ -132,16 +134,30 @@ def sphere_normals(screen, centre, radius: float = SPHERE_RADIUS) -> np.ndarray:
 
 
 def highlight_normals(screen, lighting: SceneLighting, grid=GRID) -> np.ndarray:
-    """Vertex normals of a sphere patch placed so that the highlight falls inside the triangle.
+    """Vertex normals of a sphere patch that puts a gradient and a highlight in the triangle.
 
-    The normal at the centroid is the halfway vector H = (L + V) / |L + V| of
-    the brightest light: there R = V (and N.H = 1), the peak of the
-    specular term, far from every vertex, which is where Gouraud misses it
-    and Phong finds it (lesson 2). H's tilt is capped at :data:`MAX_TILT`
-    and the sphere made large enough that every vertex lies well inside its
-    outline (|p - centre| <= :data:`INSIDE` R), so no vertex normal lies in
-    the image plane, unlit. A light behind the triangle (H facing away)
-    gets the sphere centred on the grid instead.
+    The patch is a sphere facing the viewer (:func:`sphere_normals`) whose
+    centre and radius are searched on a grid (centres every grid cell,
+    the vertices at 60-95% of the radius from the centre) for two things:
+
+    - the **highlight**, where the normal is the halfway vector H = (L + V)
+      / |L + V| of the brightest light (R = V: the peak of the specular
+      term), lies inside the triangle, at least :data:`HIGHLIGHT_INSET`
+      cells from its edges and :data:`HIGHLIGHT_CLEAR` from its vertices:
+      Gouraud, lighting only the vertices, misses it; Phong finds it
+      (lesson 2);
+    - among those, the **vertex shades** differ the most (the largest
+      range of one colour channel over the three vertices): one vertex
+      turned towards the light, one away from it, so the interpolation
+      the stepper teaches has a gradient to show. The shades can span at
+      most what the diffuse term allows, kd times the material's colour.
+      Of the placements within :data:`NEARLY_BEST` of the largest span,
+      the flattest sphere is taken: its highlight is wider than a pixel.
+
+    Every vertex stays within 95% of the radius from the centre, so no
+    vertex normal lies in the image plane. When no placement has the
+    highlight inside (a light behind the triangle), the sphere is centred
+    on the grid.
     """
     screen = np.asarray(screen, dtype=np.float64)
     centroid = screen.mean(axis=0)
@@ -152,15 +168,44 @@ def highlight_normals(screen, lighting: SceneLighting, grid=GRID) -> np.ndarray:
     to_light = lights.vec[i] if lights.kind[i] == DIRECTIONAL else lights.vec[i] - p
     h = to_light / max(np.linalg.norm(to_light), 1e-12) + v
     h = h / max(np.linalg.norm(h), 1e-12)
-    tilt = np.array([h[0], -h[1]])  # towards the highlight, in screen directions
-    if h[2] < 0.3:
-        centroid, tilt = np.array(grid, dtype=np.float64) / 2.0, np.zeros(2)
-    elif np.linalg.norm(tilt) > MAX_TILT:
-        tilt *= MAX_TILT / np.linalg.norm(tilt)
-    # |p - centre| <= |p - centroid| + R |tilt| <= INSIDE R for every vertex
-    reach = float(np.max(np.linalg.norm(screen - centroid, axis=1)))
-    radius = max(SPHERE_RADIUS, reach / (INSIDE - np.linalg.norm(tilt)))
-    return sphere_normals(screen, centroid - radius * tilt, radius)
+    w, ht = grid
+    cx, cy = np.meshgrid(np.arange(-w, 2 * w + 1.0), np.arange(-ht, 2 * ht + 1.0))
+    centres = np.column_stack([cx.ravel(), cy.ravel()])  # (c, 2)
+    reach = np.linalg.norm(screen[None] - centres[:, None], axis=2).max(axis=1)  # (c,)
+    fits = np.array([0.95, 0.9, 0.85, 0.75, 0.6])
+    centres = np.repeat(centres, len(fits), axis=0)
+    radius = (reach[:, None] / fits[None]).ravel()  # (n,): the farthest vertex at that fraction
+    highlight = centres + radius[:, None] * np.array([h[0], -h[1]])  # where N = H, screen
+    ok = (h[2] > 0.3) & (_inset(highlight, screen) >= HIGHLIGHT_INSET)
+    ok &= np.linalg.norm(highlight[:, None] - screen[None], axis=2).min(axis=1) >= HIGHLIGHT_CLEAR
+    if not ok.any():
+        return sphere_normals(screen, np.array(grid, dtype=np.float64) / 2.0, SPHERE_RADIUS)
+    centres, radius = centres[ok], radius[ok]
+    d = screen[None] - centres[:, None]  # (n, 3, 2)
+    nz = np.sqrt(np.maximum(radius[:, None] ** 2 - np.sum(d * d, axis=2), 1.0))
+    normals = np.stack([d[..., 0], -d[..., 1], nz], axis=2)
+    normals /= np.linalg.norm(normals, axis=2, keepdims=True)
+    P = np.broadcast_to(view_positions(screen, grid), normals.shape)
+    shades = lighting(P.reshape(-1, 3), normals.reshape(-1, 3)).reshape(normals.shape)
+    span = np.ptp(shades, axis=1).max(axis=1)
+    # of the placements nearly as contrasted as the best, the flattest sphere: its
+    # highlight covers more than one pixel
+    near = np.flatnonzero(span >= NEARLY_BEST * span.max())
+    return normals[near[np.argmax(radius[near])]]
+
+
+def _inset(points: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """(n,) how far inside triangle ``tri`` each point is: its distance to the nearest edge
+    line, negative outside."""
+    out = np.full(len(points), np.inf)
+    for k in range(3):
+        a, b, c = tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]
+        e = b - a
+        n = np.array([-e[1], e[0]]) / max(float(np.linalg.norm(e)), 1e-12)
+        if (c - a) @ n < 0.0:
+            n = -n  # point the edge's normal into the triangle
+        out = np.minimum(out, (points - a) @ n)
+    return out
 
 
 def same_place(old, k: int, new) -> int:
@@ -253,6 +298,8 @@ class StepperPage(ViewPage):
         self.k = 0
         self.speed = DEFAULT_SPEED
         self._key = None
+        self._scene_model = self.controller.scene.config.render.shading
+        self._own_model: Shading | None = None  # G's choice, while the scene's stays
         self._dragging = False
         self.canvas = StepperCanvas(self)
         self.canvas.vertex_pressed.connect(self._drag_started)
@@ -284,7 +331,17 @@ class StepperPage(ViewPage):
 
     # ---------------------------------------------------------- building
     def model(self) -> Shading:
+        """The model stepped: the scene's, until G picks the other one for the stepper alone.
+
+        G changes only the stepper (the other views keep the scene's model); a
+        new choice of the scene's model (the Shading panel, keys 1-3) is
+        followed again.
+        """
         s = self.controller.scene.config.render.shading
+        if s is not self._scene_model:  # the scene's model was changed meanwhile
+            self._scene_model, self._own_model = s, None
+        if self._own_model is not None:
+            return self._own_model
         return Shading.PHONG if s is Shading.PHONG else Shading.GOURAUD
 
     @property
@@ -310,9 +367,11 @@ class StepperPage(ViewPage):
         self._replace(new)
 
     def _on_replaced(self) -> None:
-        """Another scene, other lights: the normals are placed again at the next build."""
+        """Another scene, other lights: the normals are placed again at the next build,
+        and the model is the new scene's."""
         self.normals = None
         self._key = None
+        self._scene_model, self._own_model = self.controller.scene.config.render.shading, None
 
     def _replace(self, new: ScanConversion) -> None:
         k = 0 if self.conv is None else same_place(self.conv, self.k, new)
@@ -407,10 +466,9 @@ class StepperPage(ViewPage):
         self.next()
 
     def toggle_model(self) -> None:
-        """Gouraud <-> Phong: the scene's model, so every view and the menus agree."""
-        other = "gouraud" if self.model() is Shading.PHONG else "phong"
-        if self.controller.apply({"render": {"shading": other}}):
-            self.rebuild()
+        """Gouraud <-> Phong, in the stepper only: the scene's model stays as it is."""
+        self._own_model = Shading.GOURAUD if self.model() is Shading.PHONG else Shading.PHONG
+        self.rebuild()
 
     # -------------------------------------------------------------- keys
     def handles_key(self, event) -> bool:
@@ -556,6 +614,7 @@ class StepperPage(ViewPage):
     def _update_text(self) -> None:
         conv, s = self.conv, self.conv.steps[self.k]
         flat = self.controller.scene.config.render.shading is Shading.FLAT
+        flat = flat and self._own_model is None  # stepped as Gouraud for want of another
         what = "shades" if conv.shading is Shading.GOURAUD else "normals"
         note = " (flat has nothing to interpolate)" if flat else ""
         self.title.setText(
