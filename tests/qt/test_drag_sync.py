@@ -329,3 +329,22 @@ def test_costs_measured_for_another_size_or_mesh_are_forgotten():
     assert policy.choose() == 1
     policy.record(1, 30.0, key=((800, 600), 962))
     assert policy.estimate(1) == 30.0 and policy.choose() == 2
+
+
+def test_the_drag_benchmark_reports_both_panels_and_their_lag(make_window):
+    # what python -m viewer --bench-drag prints for the reference; never its timings
+    from viewer.qt.bench import drag_benchmark, report
+
+    w = make_window()
+    assert w.mode == "side-by-side"
+    drag_benchmark(w, "orbit", seconds=0.3, event_hz=240)  # the first orbit frames compile
+    settle(w)
+    result = drag_benchmark(w, "orbit", seconds=0.6, event_hz=240)
+    assert result["frames"] >= 2 and result["reference_frames"] >= 1
+    median, worst = result["lag_ms"]
+    assert 0.0 <= median <= worst
+    assert "reference" in report(result) and "lag behind the software panel" in report(result)
+    w.set_view_mode("software")  # no reference on the page: no lag to report
+    settle(w)
+    alone = drag_benchmark(w, "light", seconds=0.3, event_hz=240)
+    assert alone["lag_ms"] is None and "lag" not in report(alone)
