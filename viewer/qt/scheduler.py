@@ -212,7 +212,7 @@ class FrameScheduler(QObject):
             # no preview went with this frame: if no frame follows within an interval
             # (the hand paused, still down), the timer draws it alone
             wait = min(wait, self.frame_ms)
-        self._deferred.start(max(0, int(wait + 0.5)) if wait > 0.0 else 0)
+        self._deferred.start(int(wait + 0.5))
 
     def _tick_deferred(self) -> None:
         if self._timer.isActive():  # a newer frame is coming; it re-arms the slow work
