@@ -150,10 +150,15 @@ def test_wireframe_and_silhouette_are_drawn_from_the_gbuffer(make_window):
     cov = w.controller.renderer.frame.raster.gbuffer.mask
     assert wire[cov].mean() > 0.02  # many edges
     segs = w.overlays.silhouette()  # mesh edges between a front and a back face, as lines
-    x, y = np.floor(segs[:, 0]).astype(int), np.floor(segs[:, 1]).astype(int)
-    h, wd = cov.shape
-    ok = (x >= 0) & (x < wd) & (y >= 0) & (y < h)
-    assert len(segs) > 50 and cov[y[ok], x[ok]].mean() > 0.3  # along the object's edge
+    assert len(segs) >= 10
+    # every segment's midpoint lies within 2 px of a change of coverage (the outline)
+    edge = np.zeros_like(cov)
+    edge[:, 1:] |= cov[:, 1:] != cov[:, :-1]
+    edge[1:, :] |= cov[1:, :] != cov[:-1, :]
+    rows, cols = np.nonzero(edge)
+    mid = 0.5 * (segs[:, :2] + segs[:, 2:])
+    gap = np.hypot(mid[:, None, 0] - cols - 0.5, mid[:, None, 1] - rows - 0.5).min(axis=1)
+    assert gap.max() < 2.0
     vp = w.page.viewports()[0]
     plain = painted(vp)
     w.controller.set_display(silhouette=True)

@@ -15,6 +15,7 @@ it is cut into pieces of :data:`SILHOUETTE_STEP_PX`, and a piece is kept
 when the pixel under its midpoint, or one 0.75 px to either side, shows
 the background or a triangle that has one of the edge's ends as a corner;
 a piece hidden behind another part of the surface shows only that part.
+The seen pieces of an edge are joined again into segments.
 
 Normals are segments from each visible vertex (or triangle centroid)
 along its view-space normal, ``length`` times the mesh's bounding radius,
@@ -124,10 +125,11 @@ class EdgeTopology:
         return ((n_front > 0) & (n_front < self.count)) | (self.count == 1)
 
 
-def silhouette_segments(frame, topology: EdgeTopology, src: np.ndarray) -> np.ndarray:
+def silhouette_segments(frame, topology: EdgeTopology) -> np.ndarray:
     """(n, 4) float screen segments (x0, y0, x1, y1) of the silhouette as seen (see the module)."""
-    view = frame.view
-    h, w = src.shape
+    view, ras = frame.view, frame.raster
+    tri = ras.gbuffer.tri
+    h, w = tri.shape
     edges = np.flatnonzero(topology.silhouette(np.asarray(view.front)))
     clip = view.clip[topology.ends[edges]]  # (s, 2, 4)
     ok = np.all(clip[:, :, 3] > 0.0, axis=1)  # an end at or behind the eye: not drawn
@@ -153,14 +155,21 @@ def silhouette_segments(frame, topology: EdgeTopology, src: np.ndarray) -> np.nd
         c, r = np.floor(q[:, 0]).astype(np.int64), np.floor(q[:, 1]).astype(np.int64)
         inside = (c >= 0) & (c < w) & (r >= 0) & (r < h)
         shown = np.full(len(q), -1)
-        shown[inside] = src[r[inside], c[inside]]
+        shown[inside] = tri[r[inside], c[inside]]
+        drawn = shown >= 0
+        shown[drawn] = ras.clipped.source[shown[drawn]]  # the original triangle
         # the background beside it, or a triangle at one of its ends (not an occluder)
         corners = topology.corners[np.maximum(shown, 0)]  # (q, 3)
         near = np.any((corners == ends[:, :1]) | (corners == ends[:, 1:]), axis=1)
         seen |= inside & ((shown < 0) | near)
-    a = p0[piece] + t0[:, None] * d[piece]
-    b = p0[piece] + t1[:, None] * d[piece]
-    return np.concatenate([a, b], axis=1)[seen]
+    # runs of seen pieces along one edge become one segment (fewer lines to paint)
+    same = np.zeros(len(piece) + 1, dtype=bool)
+    same[1:-1] = (piece[1:] == piece[:-1]) & seen[1:] & seen[:-1]
+    first = np.flatnonzero(seen & ~same[:-1])
+    last = np.flatnonzero(seen & ~same[1:])
+    a = p0[piece[first]] + t0[first, None] * d[piece[first]]
+    b = p0[piece[last]] + t1[last, None] * d[piece[last]]
+    return np.concatenate([a, b], axis=1)
 
 
 def mask_rgba(mask: np.ndarray, rgba: tuple[int, int, int, int]) -> np.ndarray:
@@ -182,7 +191,7 @@ class FrameOverlays:
         self.controller = controller
         self._edges_key: tuple | None = None
         self._edges: dict[str, tuple[np.ndarray, object]] = {}
-        self._src: np.ndarray | None = None
+        self._silhouette_key: tuple | None = None
         self._silhouette: np.ndarray | None = None
         self._topology_key: tuple | None = None
         self._topology: EdgeTopology | None = None
@@ -204,10 +213,8 @@ class FrameOverlays:
         """The wireframe as an RGBA image (and its QImage), per raster output."""
         key = (id(self.frame.raster), self.frame.raster.gbuffer.tri.shape)
         if key != self._edges_key:
-            self._src = source_image(self.frame)
-            arr = mask_rgba(wire_mask(self.frame, self._src), WIRE_RGBA)
+            arr = mask_rgba(wire_mask(self.frame), WIRE_RGBA)
             self._edges = {"wire": (arr, qimage(arr))}
-            self._silhouette = None
             self._edges_key = key
         return self._edges
 
@@ -223,21 +230,21 @@ class FrameOverlays:
 
     def silhouette(self) -> np.ndarray:
         """(n, 4) the silhouette segments of the frame on show, in image pixels."""
-        self.edge_images()  # the source image of this raster
-        if self._silhouette is None:
-            self._silhouette = silhouette_segments(self.frame, self.topology(), self._src)
+        f, made_for = self.frame, self._silhouette_key
+        if made_for is None or made_for[0] is not f.raster or made_for[1] is not f.view:
+            self._silhouette = silhouette_segments(f, self.topology())
+            self._silhouette_key = (f.raster, f.view)  # held: an id could be reused
         return self._silhouette
 
     def draw_edges(self, p: QPainter, vp: ImageViewport) -> None:
         d = self.controller.display
         if not (d.wireframe or d.silhouette) or not self._ready():
             return
-        images = self.edge_images()
         size = vp.image_size()
-        if size is None or images["wire"][0].shape[:2] != (size[1], size[0]):
+        if size is None or self.frame.raster.gbuffer.tri.shape != (size[1], size[0]):
             return  # the frame and the image on show differ (a resize in flight)
         if d.wireframe:
-            p.drawImage(QRectF(0, 0, size[0], size[1]), images["wire"][1])
+            p.drawImage(QRectF(0, 0, size[0], size[1]), self.edge_images()["wire"][1])
         if d.silhouette:
             pen = QPen(QColor(*SILHOUETTE_RGBA), SILHOUETTE_WIDTH_PX, Qt.SolidLine, Qt.RoundCap)
             pen.setCosmetic(True)
