@@ -143,13 +143,22 @@ def test_keyboard_shortcuts(make_window, qtbot):
 
 
 def test_wireframe_and_silhouette_are_drawn_from_the_gbuffer(make_window):
-    from viewer.qt.overlays import edge_masks
+    from viewer.qt.overlays import wire_mask
 
     w = make_window({"mesh": {"source": "torus", "resolution": 16}})
-    wire, sil = edge_masks(w.controller.renderer.frame)
+    wire = wire_mask(w.controller.renderer.frame)
     cov = w.controller.renderer.frame.raster.gbuffer.mask
     assert wire[cov].mean() > 0.02  # many edges
-    assert sil.sum() > 0 and not sil[~cov].any()  # the outline lies on the object
+    segs = w.overlays.silhouette()  # mesh edges between a front and a back face, as lines
+    assert len(segs) >= 10
+    # every segment's midpoint lies within 2 px of a change of coverage (the outline)
+    edge = np.zeros_like(cov)
+    edge[:, 1:] |= cov[:, 1:] != cov[:, :-1]
+    edge[1:, :] |= cov[1:, :] != cov[:-1, :]
+    rows, cols = np.nonzero(edge)
+    mid = 0.5 * (segs[:, :2] + segs[:, 2:])
+    gap = np.hypot(mid[:, None, 0] - cols - 0.5, mid[:, None, 1] - rows - 0.5).min(axis=1)
+    assert gap.max() < 2.0
     vp = w.page.viewports()[0]
     plain = painted(vp)
     w.controller.set_display(silhouette=True)
