@@ -183,12 +183,16 @@ def test_the_slope_break_map_is_computed_after_the_frame_not_during_a_drag(make_
 
     def each():
         w.scheduler.flush_frame()
-        w.tools._settled()  # the settle timer firing mid-drag must wait
+        # the settle timer firing mid-drag, just after a move, must wait: touch()
+        # dates the move now, so a slow frame on a loaded machine cannot make the
+        # hand look at rest
+        w.scheduler.touch()
+        w.tools._settled()
         assert layer.last_ms == computed
 
     drag(vp, c, c + QPoint(40, 0), steps=3, modifiers=Qt.ControlModifier, each=each)
-    settle(w)
     assert layer.stale()  # the light moved: the map is out of date ...
+    settle(w)
     w.tools.flush()
     assert not layer.stale()  # ... until the hand rests
 

@@ -162,11 +162,12 @@ def test_live_error_for_preset_02_falls_as_the_resolution_rises(make_window):
     assert f"{errors[-1]:.1f}" in w.panel("LessonPanel").error.text()
 
 
-def test_live_error_waits_for_the_drag_to_end(make_window):
+def test_live_error_waits_for_the_drag_to_end(make_window, qtbot):
     w = make_window({"mesh": {"source": "sphere", "resolution": 12}, "view": {"mode": "software"}})
     live = w.live_error
-    QTest.qWait(300)
-    assert "gouraud" in live.figures or "phong" in live.figures
+    # waits are conditions with a generous timeout, never fixed sleeps: a loaded
+    # machine makes the ray cast slower, not the behaviour different
+    qtbot.waitUntil(lambda: "gouraud" in live.figures or "phong" in live.figures, timeout=20000)
     runs = live.runs
     w.scheduler.begin_interaction()  # a slider held down
     w.controller.apply({"mesh": {"resolution": 20}})
@@ -174,10 +175,9 @@ def test_live_error_waits_for_the_drag_to_end(make_window):
     QTest.qWait(400)
     assert live.runs == runs and live.stale  # not while the hand is on the control
     w.scheduler.end_interaction()
-    QTest.qWait(400)
-    assert live.runs == runs + 1 and not live.stale
+    qtbot.waitUntil(lambda: live.runs == runs + 1 and not live.stale, timeout=20000)
     # a mesh without an ideal surface shows no figure
     w.controller.open_source("teapot")
     settle(w)
-    QTest.qWait(300)
-    assert not live.label.isVisibleTo(w) and live.figures == {}
+    qtbot.waitUntil(lambda: live.figures == {}, timeout=20000)
+    assert not live.label.isVisibleTo(w)
