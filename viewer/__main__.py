@@ -12,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-PANELS = ("software", "reference", "diff", "side-by-side")
+PANELS = ("software", "reference", "diff", "side-by-side", "triptych")  # analysis.panel.PANELS
 SCENE_SUFFIXES = (".toml",)
 
 
@@ -69,40 +69,16 @@ def scene_from_argument(arg: str | None):
 def export(scene, out: str, panel: str, reference_model: str | None = None) -> None:
     """Render ``panel`` of ``scene`` and write it to ``out`` (atomically).
 
-    ``side-by-side`` labels each half with its renderer and model; ``diff``
-    is the signed difference heat map (software - VTK) with its legend and
-    figures.
+    The picture is the app's File > Export of the same panel
+    (:func:`viewer.pictures.export_picture`): ``side-by-side`` and
+    ``triptych`` label each view as the app does; ``diff`` is the signed
+    difference heat map (software - VTK) on the fixed default scale, with
+    its colour bar and figures.
     """
-    from .imageio import caption, side_by_side, write_png
-    from .render.pipeline import Renderer
+    from .imageio import write_png
+    from .pictures import export_picture
 
-    if panel == "software":
-        img = Renderer(scene).render()
-    else:
-        from .reference import describe, render_reference, resolve_model
-
-        model = resolve_model(scene, reference_model)
-        ref = render_reference(scene, model)
-        if panel == "reference":
-            img = ref
-        else:
-            sw = Renderer(scene).render()
-            if panel == "diff":
-                from .analysis.metrics import compare
-                from .analysis.panel import diff_panel
-
-                bg = scene.config.render.background
-                img = diff_panel(compare(sw, ref, background=bg), title=f"software - VTK {model}")
-            else:
-                r = scene.config.render
-                mode = "perspective-correct" if r.perspective_correct else "screen-space"
-                img = side_by_side(
-                    [
-                        caption(sw, f"Software - {r.shading.value} - {mode}"),
-                        caption(ref, f"VTK - {describe(model).split(':')[0]}"),
-                    ]
-                )
-    write_png(out, img)
+    write_png(out, export_picture(scene, panel, reference_model))
 
 
 def main(argv: list[str] | None = None) -> int:

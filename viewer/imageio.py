@@ -60,20 +60,57 @@ def write_text(path: str | Path, text: str) -> Path:
     return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8", newline=""))
 
 
+def text_font(scale: int = 1):
+    """The exports' font: Pillow's own sans at 12 px times ``scale``."""
+    from PIL import ImageFont
+
+    try:
+        return ImageFont.load_default(size=12 * scale)
+    except TypeError:  # Pillow < 10.1 has one bitmap size only
+        return ImageFont.load_default()
+
+
+def wrap_text(text: str, font, width: float) -> list[str]:
+    """``text`` broken into lines no wider than ``width`` pixels, between words.
+
+    A label's parts are joined by " · ": a line breaks at a separator
+    (which is then dropped) rather than inside a part. A single word wider than ``width`` stays
+    whole on its own line (it is never cut).
+    """
+    words = text.split(" ")
+    lines: list[str] = []
+    line = ""
+    for word in words:
+        trial = f"{line} {word}" if line else word
+        if line and font.getlength(trial) > width:
+            lines.append(line.removesuffix(" ·"))  # a separator neither ends nor starts a line
+            line = "" if word == "·" else word
+        else:
+            line = trial
+    if line:
+        lines.append(line)
+    return lines or [""]
+
+
 def caption(image: np.ndarray, text: str, scale: int = 1) -> np.ndarray:
-    """A copy of ``image`` with ``text`` in a dark band along its top edge."""
-    from PIL import Image, ImageDraw, ImageFont
+    """A copy of ``image`` with ``text`` in a dark band along its top edge.
+
+    Text wider than the image wraps between words (see :func:`wrap_text`).
+    """
+    from PIL import Image, ImageDraw
 
     pil = Image.fromarray(np.ascontiguousarray(image, dtype=np.uint8))
-    try:
-        font = ImageFont.load_default(size=12 * scale)
-    except TypeError:  # Pillow < 10.1 has one bitmap size only
-        font = ImageFont.load_default()
+    font = text_font(scale)
     draw = ImageDraw.Draw(pil, "RGBA")
-    left, top, right, bottom = draw.textbbox((0, 0), text, font=font)
     pad = 4 * scale
-    draw.rectangle((0, 0, right - left + 2 * pad, bottom - top + 2 * pad), fill=(0, 0, 0, 170))
-    draw.text((pad - left, pad - top), text, fill=(255, 255, 255, 255), font=font)
+    lines = wrap_text(text, font, pil.width - 2 * pad)
+    step = getattr(font, "size", 11) + 3 * scale
+    widest = max(font.getlength(ln) for ln in lines)
+    draw.rectangle(
+        (0, 0, widest + 2 * pad, 2 * pad + step * len(lines) - 3 * scale), fill=(0, 0, 0, 170)
+    )
+    for k, ln in enumerate(lines):
+        draw.text((pad, pad + k * step), ln, fill=(255, 255, 255, 255), font=font)
     return np.asarray(pil)
 
 

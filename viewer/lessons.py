@@ -41,7 +41,6 @@ from .imageio import write_text
 PROG = "python -m viewer.lessons"
 SECTION = "## Lessons"
 PANELS = ("software", "reference", "side-by-side", "triptych")
-TRIPTYCH = (("flat", "Flat"), ("gouraud", "Gouraud"), ("phong", "Phong"))
 
 
 class LessonsError(ValueError):
@@ -135,46 +134,36 @@ def load_presets(paths: list[Path], size: tuple[int, int] | None = None) -> list
 
 
 # ------------------------------------------------------------ rendering
-def triptych(scene):
-    """(H, W', 3) uint8: flat | Gouraud | Phong, labelled, from one G-buffer."""
-    from .imageio import caption, side_by_side
-    from .render.pipeline import Renderer
-
-    r = Renderer(scene)
-    return side_by_side([caption(r.render(s), label) for s, label in TRIPTYCH])
-
-
 def render_panels(preset: Preset, reference: bool = True) -> dict[str, object]:
-    """The preset's images by panel name (uint8 arrays), as described in the module docstring."""
-    from .imageio import caption, side_by_side
-    from .render.pipeline import Renderer
+    """The preset's images by panel name (uint8 arrays), as described in the module docstring.
+
+    Each picture is the app's File > Export of that panel (one composer,
+    :func:`viewer.analysis.panel.compose`); the images are rendered once
+    and shared by the panels that show them.
+    """
+    from .analysis.panel import compose
+    from .pictures import render_shots
 
     scene = preset.scene
     cfg = scene.config
-    out: dict[str, object] = {"software": Renderer(scene).render()}
+    panels = ["software"]
+    needs = {"software"}
+    if cfg.view.mode.value == "triptych":
+        panels.append("triptych")
+        needs.add("triptych")
+    shots = render_shots(scene, needs)
     if reference:
-        from .reference import describe, render_reference, resolve_model
-
-        choice = cfg.view.reference_model.value
-        model = resolve_model(scene, None if choice == "auto" else choice)
         try:
-            out["reference"] = render_reference(scene, model)
+            ref = render_shots(scene, {"reference"})
         except Exception as e:  # VTK without an off-screen context, a driver error, ...
             why = " ".join(str(e).split()) or type(e).__name__
             raise ReferenceRenderError(
                 f"{preset.path.name}: the VTK reference failed ({why})"
             ) from e
-        mode = "perspective-correct" if cfg.render.perspective_correct else "screen-space"
-        label = describe(model).split(":")[0]  # "VTK Phong", "true Gouraud", ...
-        out["side-by-side"] = side_by_side(
-            [
-                caption(out["software"], f"Software - {cfg.render.shading.value} - {mode}"),
-                caption(out["reference"], label if label.startswith("VTK") else f"VTK - {label}"),
-            ]
-        )
-    if cfg.view.mode.value == "triptych":
-        out["triptych"] = triptych(scene)
-    return out
+        shots.reference = ref.reference
+        shots.labels["reference"] = ref.labels["reference"]
+        panels[1:1] = ["reference", "side-by-side"]
+    return {p: compose(p, shots, cfg.render.background) for p in panels}
 
 
 # -------------------------------------------------------------- gallery

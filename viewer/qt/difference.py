@@ -4,47 +4,49 @@ Left: the live software view (drags stay fluid). Right: the heat map of
 ``software - reference`` per pixel (:func:`viewer.analysis.metrics.compare`,
 the channel that differs most, diverging map: red where ours is
 brighter, blue where VTK is), pixels that are background in both drawn
-dark grey, the colour bar, and the figures over the interior (pixels
-away from either silhouette) and the coverage disagreement. The heat map
-is computed with the reference, so it lags a drag and catches up when
-the hand rests; it always compares two images of the same frame.
+dark grey, the colour bar, and the figures of
+:func:`viewer.analysis.panel.diff_lines`: the scale, the interior's
+maximum, how many of its pixels differ and the RMSE, and the coverage.
+
+The colour scale is fixed (+-16 levels by default, chosen in the combo
+above the colour bar and used by File > Export too): a scale fitted to
+each image would draw one level of rounding noise as strong stripes.
+The heat map is computed with the reference, so it lags a drag and
+catches up when the hand rests; it always compares two images of the
+same frame.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QRectF, Qt
+from PySide6.QtCore import QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QPainter
-from PySide6.QtWidgets import QLabel, QSizePolicy, QSplitter, QVBoxLayout, QWidget
+from PySide6.QtWidgets import (
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QSizePolicy,
+    QSplitter,
+    QVBoxLayout,
+    QWidget,
+)
 
+from ..analysis.panel import DIFF_SCALE, DIFF_SCALES, DIFF_TITLE, diff_heat, diff_lines
 from . import theme
 from .viewport import ImageViewport, qimage
 from .views import ViewPage
 
-#: The colour scale never ends below this many levels, so that the one-level
-#: rounding differences of two correct renderers look faint, not alarming.
-MIN_VMAX = 4.0
 
+def figures_text(cmp, vmax: float = DIFF_SCALE) -> str:
+    """:func:`~viewer.analysis.panel.diff_lines` as rich text, the figures in bold."""
+    import html
+    import re
 
-def difference_image(sw: np.ndarray, ref: np.ndarray, sw_mask, background):
-    """(heat map (H, W, 3) uint8, Comparison, Legend) of ``sw - ref``."""
-    from ..analysis.metrics import compare, heatmap, legend
-
-    cmp = compare(sw, ref, mask_a=sw_mask, background=background)
-    vmax = max(MIN_VMAX, float(np.max(np.abs(cmp.signed))) if cmp.signed.size else 1.0)
-    heat = heatmap(cmp.signed, vmax=vmax, signed=True, mask=cmp.mask_a | cmp.mask_b)
-    return heat, cmp, legend(vmax, True)
-
-
-def figures_text(cmp) -> str:
-    i = cmp.inside
-    psnr = "∞" if np.isinf(i.psnr) else f"{i.psnr:.1f} dB"
-    return (
-        f"<b>Interior</b> ({i.pixels:,} px): max {i.max:g} · mean {i.mean:.3f} · "
-        f"RMSE {i.rmse:.3f} levels · PSNR {psnr}<br>"
-        f"<b>Coverage</b>: {cmp.coverage_mismatch:,} px differ "
-        f"({100 * cmp.coverage_fraction_of_object:.2f}% of the object)"
-    )
+    lines = [html.escape(ln) for ln in diff_lines(cmp, vmax)]
+    figure = r"(max [0-9.]+|[0-9,]+ px differ|RMSE [0-9.]+|[0-9,]+ px object)"
+    bold = [re.sub(figure, r"<b>\1</b>", ln) for ln in lines[1:]]
+    muted = theme.MUTED.name()
+    return f"<span style='color:{muted}'>{lines[0]}</span><br>" + "<br>".join(bold)
 
 
 class LegendBar(QWidget):
@@ -77,7 +79,7 @@ class LegendBar(QWidget):
         p.drawText(
             QRectF(m, 0, bar.width(), 20),
             Qt.AlignLeft | Qt.AlignVCenter,
-            "software − VTK, 8-bit levels (red: ours brighter)",
+            f"software − VTK, 8-bit levels, fixed ±{self.legend.vmax:g} (red: ours brighter)",
         )
         for t, text in self.legend.ticks:
             x = bar.left() + t * bar.width()
@@ -86,8 +88,15 @@ class LegendBar(QWidget):
 
 
 class DifferencePage(ViewPage):
+    """The software view beside the heat map; ``scale_changed`` tells the window the new scale."""
+
+    scale_changed = Signal(float)
+
     def __init__(self, ctx):
         super().__init__(ctx)
+        self.vmax = DIFF_SCALE
+        self.comparison = None
+        self._ref = None
         lay = QVBoxLayout(self)
         lay.setContentsMargins(0, 0, 0, 0)
         split = QSplitter(Qt.Horizontal)
@@ -97,12 +106,13 @@ class DifferencePage(ViewPage):
         col = QVBoxLayout(right)
         col.setContentsMargins(0, 0, 0, 0)
         col.setSpacing(0)
-        self.heat = ImageViewport("Difference · software − VTK")
+        self.heat = ImageViewport(DIFF_TITLE.replace(" - ", " − "))
         self.heat.placeholder = "Waiting for the VTK reference..."
         self.heat.backdrop = QColor(40, 40, 40)  # the heat map's own "background in both" grey
         self.heat.add_mouse_handler(ctx.navigation)
         self._viewports.append(self.heat)
         col.addWidget(self.heat, 1)
+        col.addWidget(self._scale_row())
         self.legend = LegendBar()
         col.addWidget(self.legend)
         self.figures = QLabel("")
@@ -114,8 +124,47 @@ class DifferencePage(ViewPage):
         split.addWidget(right)
         split.setSizes([1, 1])
         lay.addWidget(split)
-        self.comparison = None
-        self._ref = None
+
+    def _scale_row(self) -> QWidget:
+        row = QWidget()
+        row.setStyleSheet(f"background: {QColor(theme.WINDOW).name()};")
+        h = QHBoxLayout(row)
+        h.setContentsMargins(16, 6, 16, 0)
+        label = QLabel("Colour scale")
+        self.scale_combo = QComboBox()
+        for v in DIFF_SCALES:
+            default = " (default)" if v == DIFF_SCALE else ""
+            self.scale_combo.addItem(f"±{v:g} levels{default}", v)
+        self.scale_combo.setToolTip(
+            "The difference drawn at full red or blue (larger ones saturate). Fixed, so that "
+            "one level of rounding noise stays faint; File > Export uses the same scale."
+        )
+        self.scale_combo.setSizePolicy(QSizePolicy.Maximum, QSizePolicy.Fixed)
+        self.scale_combo.currentIndexChanged.connect(
+            lambda _i: self.set_scale(self.scale_combo.currentData())
+        )
+        label.setBuddy(self.scale_combo)
+        h.addWidget(label)
+        h.addWidget(self.scale_combo)
+        h.addStretch(1)
+        self.scale_combo.setCurrentIndex(self.scale_combo.findData(self.vmax))
+        return row
+
+    def set_scale(self, vmax: float) -> None:
+        """Draw the heat map on +-``vmax`` levels (one of :data:`DIFF_SCALES`)."""
+        vmax = float(vmax)
+        k = self.scale_combo.findData(vmax)
+        if k < 0:
+            return
+        self.scale_combo.blockSignals(True)
+        self.scale_combo.setCurrentIndex(k)
+        self.scale_combo.blockSignals(False)
+        if vmax == self.vmax:
+            return
+        self.vmax = vmax
+        if self.comparison is not None:
+            self._show(self.comparison)
+        self.scale_changed.emit(vmax)
 
     def render_frame(self):
         return [self._render_software(self._viewports[0])], True
@@ -133,13 +182,20 @@ class DifferencePage(ViewPage):
         sw = c.renderer.frame.image
         if sw is None or sw.shape != ref.shape:
             return
+        from ..analysis.metrics import compare
+
         mask = c.renderer.frame.raster.gbuffer.mask
-        heat, cmp, leg = difference_image(sw, ref, mask, c.scene.config.render.background)
-        self.comparison = cmp
+        cmp = compare(sw, ref, mask_a=mask, background=c.scene.config.render.background)
         self._ref = ref
-        self.heat.set_image(heat)
-        self.legend.set_legend(leg)
-        self.figures.setText(figures_text(cmp))
+        self._show(cmp)
+
+    def _show(self, cmp) -> None:
+        from ..analysis.metrics import legend
+
+        self.comparison = cmp
+        self.heat.set_image(diff_heat(cmp, self.vmax))
+        self.legend.set_legend(legend(self.vmax, True))
+        self.figures.setText(figures_text(cmp, self.vmax))
 
     def images(self):
         return {"software": self._viewports[0].image_array(), "difference": self.heat.image_array()}

@@ -1,11 +1,14 @@
-"""Export: the software view, the reference, both side by side, the difference, or the window.
+"""Export: a view (software, reference, side by side, difference, triptych) or the window.
 
-At 2x or 4x the scene is copied with ``render.size`` multiplied and drawn
-again by a fresh software Renderer (and, for the reference, a fresh
-off-screen Plotter): the pixels are rendered at that size, not scaled up.
-The whole window at 2x / 4x is painted into a larger image (text and
-vector overlays are sharp; the viewport images are scaled). Files are
-written by :func:`viewer.imageio.write_png`, which is atomic.
+The pictures are those of ``python -m viewer --screenshot --panel ...``
+and ``python -m viewer.lessons``: :func:`viewer.pictures.export_picture`
+renders and composes them for all three (the same labels, heat map and
+figures). At 2x or 4x the scene is drawn again at that size by a fresh
+software Renderer (and, for the reference, a fresh off-screen Plotter):
+the pixels are rendered at that size, not scaled up. The whole window at
+2x / 4x is painted into a larger image (text and vector overlays are
+sharp; the viewport images are scaled). Files are written by
+:func:`viewer.imageio.write_png`, which is atomic.
 """
 
 from __future__ import annotations
@@ -27,78 +30,34 @@ from PySide6.QtWidgets import (
     QPushButton,
 )
 
-from ..imageio import caption, side_by_side
+from ..analysis.panel import DIFF_SCALE
 from .viewport import qimage_to_array
-from .views import reference_label, software_label
 
 EXPORT_PANELS = (
     ("software", "Software view"),
     ("reference", "VTK reference"),
     ("side-by-side", "Software and reference side by side"),
-    ("diff", "Difference heat map with legend"),
+    ("triptych", "Flat · Gouraud · Phong (triptych)"),
+    ("diff", "Difference heat map with legend and figures"),
     ("window", "The whole window"),
 )
 SCALES = (1, 2, 4)
+#: the view mode -> the panel the dialog offers first
+MODE_PANELS = {m: m for m in ("diff", "reference", "software", "triptych")}
 
 
-def _scaled_scene(scene, scale: int):
-    if scale == 1:
-        return scene
-    w, h = scene.config.render.size
-    s = scene.copy()
-    s.update({"render": {"size": [w * scale, h * scale]}})
-    return s
-
-
-def _software(controller, scene, scale: int) -> np.ndarray:
-    from ..render.pipeline import Renderer
-
-    if scale == 1:
-        return controller.renderer.render()
-    return Renderer(scene).render()
-
-
-def _legend_rows(leg, width: int, scale: int) -> np.ndarray:
-    """The colour bar stretched to ``width``, with its range written under it."""
-    strip = leg.strip[:1]
-    cols = np.minimum((np.arange(width) * strip.shape[1]) // width, strip.shape[1] - 1)
-    bar = np.repeat(strip[:, cols], 14 * scale, axis=0)
-    pad = np.full((24 * scale, width, 3), 30, np.uint8)
-    text = f"{leg.vmin:+.3g} (VTK brighter)  ...  0  ...  {leg.vmax:+.3g} (ours brighter) levels"
-    return np.concatenate([bar, caption(pad, text, scale)], axis=0)
-
-
-def render_panel(controller, panel: str, scale: int = 1, window=None) -> np.ndarray:
+def render_panel(
+    controller, panel: str, scale: int = 1, window=None, diff_scale: float = DIFF_SCALE
+) -> np.ndarray:
     """The (H, W, 3) uint8 image of ``panel`` at ``scale`` times the viewport's size."""
     if panel == "window":
         return grab_window(window, scale)
-    from ..reference import render_reference
+    from ..pictures import export_picture
 
-    scene = _scaled_scene(controller.scene, scale)
-    model = controller.reference_model()
-    cfg = scene.config
-    if panel == "software":
-        return np.array(_software(controller, scene, scale))
-    ref = np.array(render_reference(scene, model))
-    if panel == "reference":
-        return ref
-    sw = _software(controller, scene, scale)
-    if panel == "side-by-side":
-        return side_by_side(
-            [
-                caption(sw, software_label(cfg), scale),
-                caption(ref, reference_label(cfg, model)[0], scale),
-            ]
-        )
-    if panel == "diff":
-        from .difference import difference_image
-
-        heat, cmp, leg = difference_image(sw, ref, None, cfg.render.background)
-        i = cmp.inside
-        text = f"software - VTK: interior RMSE {i.rmse:.3f}, max {i.max:g} levels"
-        heat = caption(heat, text, scale)
-        return np.concatenate([heat, _legend_rows(leg, heat.shape[1], scale)], axis=0)
-    raise ValueError(f"export panel {panel!r}: must be one of {[p for p, _ in EXPORT_PANELS]}")
+    renderer = controller.renderer if scale == 1 else None
+    return export_picture(
+        controller.scene, panel, controller.reference_model(), scale, renderer, diff_scale
+    )
 
 
 def grab_window(window, scale: int = 1) -> np.ndarray:
@@ -118,7 +77,8 @@ def default_name(controller, panel: str, scale: int) -> str:
     stem = controller.path.stem if controller.path else Path(cfg.mesh.source).stem
     stem = re.sub(r"[^A-Za-z0-9_.-]+", "-", stem) or "scene"
     w, h = cfg.render.size
-    return f"{stem}-{panel}-{cfg.render.shading.value}-{w * scale}x{h * scale}.png"
+    model = "" if panel in ("triptych", "window") else f"-{cfg.render.shading.value}"
+    return f"{stem}-{panel}{model}-{w * scale}x{h * scale}.png"
 
 
 class ExportDialog(QDialog):

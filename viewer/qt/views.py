@@ -26,7 +26,9 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QHBoxLayout, QSplitter, QVBoxLayout, QWidget
 
-from ..scene.schema import Illumination, Projection, Shading
+from ..analysis.panel import software_label  # the labels: one definition for the views
+from ..pictures import reference_label  # and every exported picture
+from ..scene.schema import Shading
 from .viewport import ImageViewport
 
 
@@ -58,33 +60,6 @@ def register_view_mode(mode: ViewMode) -> ViewMode:
     """Add (or replace) a view mode; it appears in View > Mode and in the settings."""
     VIEW_MODES[mode.name] = mode
     return mode
-
-
-# ------------------------------------------------------------------ labels
-def software_label(cfg, shading: Shading | None = None, prefix: str = "Software") -> str:
-    """The software panel's label: "Software · Gouraud · perspective-correct" and friends."""
-    shading = shading or cfg.render.shading
-    parts = [prefix, shading.value.capitalize()] if prefix else [shading.value.capitalize()]
-    if shading is not Shading.FLAT:
-        if cfg.camera.projection is Projection.PARALLEL:
-            parts.append("parallel")
-        else:
-            parts.append(
-                "perspective-correct" if cfg.render.perspective_correct else "screen-space"
-            )
-    if cfg.render.illumination is Illumination.BLINN_PHONG:
-        parts.append("Blinn-Phong")
-    if cfg.render.cull_backfaces:
-        parts.append("culled")
-    return " · ".join(parts)
-
-
-def reference_label(cfg, model: str | None) -> tuple[str, str]:
-    """The reference panel's label and its caption (what VTK computes, caveats)."""
-    from ..reference.mapping import MAPPING, describe, resolve_model
-
-    m = resolve_model(cfg, model)
-    return f"Reference · {MAPPING[m].label}", describe(m, cfg)
 
 
 # ------------------------------------------------------------------- pages
