@@ -42,7 +42,7 @@ HALO = QColor(0, 0, 0, 200)
 
 
 def _cosmetic(color: QColor, width: float, style=Qt.SolidLine) -> QPen:
-    pen = QPen(color, width, style, Qt.RoundCap, Qt.RoundJoin)
+    pen = QPen(color, theme.line_width(width), style, Qt.RoundCap, Qt.RoundJoin)
     pen.setCosmetic(True)
     return pen
 

@@ -256,10 +256,12 @@ class LightHandles:
                 continue
             c = QColor.fromRgbF(*[min(1.0, max(0.0, v)) for v in light.color])
             selected = i == self.controller.selected_light
-            ring = QPen(theme.ACCENT if selected else QColor(20, 20, 20), 2.5 if selected else 1.5)
+            width = theme.line_width(2.5 if selected else 1.5)  # thicker on a projector
+            ring = QPen(theme.ACCENT if selected else QColor(20, 20, 20), width)
             ring.setCosmetic(True)
             if light.kind is LightKind.DIRECTIONAL:
-                ray = QPen(QColor(255, 255, 255, 200 if front else 110), 1.6, Qt.DashLine)
+                grey = QColor(255, 255, 255, 200 if front else 110)
+                ray = QPen(grey, theme.line_width(1.6), Qt.DashLine)
                 ray.setCosmetic(True)
                 p.setPen(ray)
                 # the light travels from the handle towards its focal point
@@ -269,12 +271,12 @@ class LightHandles:
                 p.setPen(ring)
                 p.setBrush(QBrush(c) if front else Qt.NoBrush)
                 if not front:
-                    hollow = QPen(c, 2.5, Qt.DotLine)
+                    hollow = QPen(c, theme.line_width(2.5), Qt.DotLine)
                     hollow.setCosmetic(True)
                     p.setPen(hollow)
                 p.drawEllipse(QPointF(x, y), r, r)
             else:
-                rays = QPen(c, 2.0)
+                rays = QPen(c, theme.line_width(2.0))
                 rays.setCosmetic(True)
                 p.setPen(rays)
                 for k in range(8):
@@ -293,7 +295,7 @@ class LightHandles:
     def _draw_offscreen(p, x, y, r, i, light, vp) -> None:
         """A light outside the image: a dashed ring at the edge, pointing outwards."""
         c = QColor.fromRgbF(*[min(1.0, max(0.0, v)) for v in light.color])
-        pen = QPen(c, 2.0, Qt.DashLine)
+        pen = QPen(c, theme.line_width(2.0), Qt.DashLine)
         pen.setCosmetic(True)
         p.setPen(pen)
         p.setBrush(QColor(0, 0, 0, 150))
@@ -311,7 +313,7 @@ class LightHandles:
     @staticmethod
     def _arrow_head(p, x0, y0, x1, y1, size, front) -> None:
         a = math.atan2(y1 - y0, x1 - x0)
-        pen = QPen(QColor(255, 255, 255, 200 if front else 110), 1.6)
+        pen = QPen(QColor(255, 255, 255, 200 if front else 110), theme.line_width(1.6))
         pen.setCosmetic(True)
         p.setPen(pen)
         for da in (2.6, -2.6):

@@ -29,6 +29,7 @@ from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen
 
 from ..analysis.lesson_geometry import clip_vertices, halfway
+from . import theme
 
 HALFWAY = "halfway"
 CLIP_VERTICES = "clip-vertices"
@@ -40,7 +41,7 @@ CLIP_RING = QColor(255, 70, 200)  # magenta: not a colour the lessons' surfaces 
 
 
 def _pen(color: QColor, width: float, style=Qt.SolidLine) -> QPen:
-    pen = QPen(color, width, style, Qt.RoundCap)
+    pen = QPen(color, theme.line_width(width), style, Qt.RoundCap)
     pen.setCosmetic(True)  # widths in device pixels whatever the image scale
     return pen
 

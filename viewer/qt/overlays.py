@@ -22,6 +22,7 @@ from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QPainter, QPen
 
 from ..render.transform import clip_to_screen, projection_matrix
+from . import theme
 from .viewport import ImageViewport, qimage
 
 #: A depth step larger than this fraction of the object's depth range is a silhouette.
@@ -75,6 +76,15 @@ def edge_masks(frame) -> tuple[np.ndarray, np.ndarray]:
     return wire, sil
 
 
+def thicken(mask: np.ndarray, width: int) -> np.ndarray:
+    """``mask`` with each line grown to ``width`` pixels (right and down; 1: itself)."""
+    out = mask.copy()
+    for k in range(1, max(1, int(width))):
+        out[:, k:] |= mask[:, :-k]
+        out[k:, :] |= mask[:-k, :]
+    return out
+
+
 def mask_rgba(mask: np.ndarray, rgba: tuple[int, int, int, int]) -> np.ndarray:
     """(H, W, 4) uint8: ``rgba`` where ``mask``, transparent elsewhere."""
     out = np.zeros((*mask.shape, 4), dtype=np.uint8)
@@ -109,9 +119,10 @@ class FrameOverlays:
 
     # --------------------------------------------------------------- edges
     def edge_images(self) -> dict[str, tuple[np.ndarray, object]]:
-        key = (id(self.frame.raster), self.frame.raster.gbuffer.tri.shape)
+        thick = round(theme.line_scale())  # presentation mode: lines of 2 pixels
+        key = (id(self.frame.raster), self.frame.raster.gbuffer.tri.shape, thick)
         if key != self._edges_key:
-            wire, sil = edge_masks(self.frame)
+            wire, sil = (thicken(m, thick) for m in edge_masks(self.frame))
             self._edges = {}
             for name, mask, rgba in (("wire", wire, WIRE_RGBA), ("sil", sil, SILHOUETTE_RGBA)):
                 arr = mask_rgba(mask, rgba)
@@ -193,13 +204,13 @@ class FrameOverlays:
         ):
             if not on:
                 continue
-            pen = QPen(color, 1.4)
+            pen = QPen(color, theme.line_width(1.4))
             pen.setCosmetic(True)
             p.setPen(pen)
             p.drawLines([QLineF(*s) for s in self.segments(kind).tolist()])
             # a dot at each foot shows where the normal is evaluated
             if kind == "face":
-                dot = QPen(color, 3.0, Qt.SolidLine, Qt.RoundCap)
+                dot = QPen(color, theme.line_width(3.0), Qt.SolidLine, Qt.RoundCap)
                 dot.setCosmetic(True)
                 p.setPen(dot)
                 p.drawPoints([QPointF(s[0], s[1]) for s in self.segments(kind).tolist()])

@@ -176,9 +176,9 @@ class ProfileLineTool:
         s = widget_scale(vp)
         x0, y0, x1, y1 = line
         a, b = QPointF(x0, y0), QPointF(x1, y1)
-        halo = QPen(HALO, 5.0, Qt.SolidLine, Qt.RoundCap)
+        halo = QPen(HALO, theme.line_width(5.0), Qt.SolidLine, Qt.RoundCap)
         halo.setCosmetic(True)
-        main = QPen(LINE, 2.0, Qt.SolidLine, Qt.RoundCap)
+        main = QPen(LINE, theme.line_width(2.0), Qt.SolidLine, Qt.RoundCap)
         main.setCosmetic(True)
         head = self._head(x0, y0, x1, y1, 11.0 * s)
         for pen in (halo, main):
@@ -190,7 +190,7 @@ class ProfileLineTool:
         self._draw_ticks(p, s, line)
         cur = self.tools.cursor
         if cur is not None:
-            ring = QPen(theme.ACCENT, 2.5)
+            ring = QPen(theme.ACCENT, theme.line_width(2.5))
             ring.setCosmetic(True)
             for pen in (halo, ring):
                 p.setPen(pen)
@@ -226,7 +226,7 @@ class ProfileLineTool:
                 continue
             cx, cy = x0 + d * ux, y0 + d * uy
             ticks.append(QLineF(cx - nx, cy - ny, cx + nx, cy + ny))
-        pen = QPen(TICK, 2.0)
+        pen = QPen(TICK, theme.line_width(2.0))
         pen.setCosmetic(True)
         p.setPen(pen)
         p.drawLines(ticks)
