@@ -36,7 +36,13 @@ def settings_path(tmp_path):
 
 
 @pytest.fixture
-def make_window(qtbot, errors, settings_path):
+def user_folder(tmp_path):
+    """The user's own folder (Save, Export) of the windows these tests make."""
+    return tmp_path / "user"
+
+
+@pytest.fixture
+def make_window(qtbot, errors, settings_path, user_folder):
     """make_window(scene_dict=None, mode=...) -> a shown MainWindow with its first frames drawn."""
     from tests.qt.helpers import settle
     from viewer.qt.app import create_application
@@ -50,7 +56,9 @@ def make_window(qtbot, errors, settings_path):
 
     def make(scene: dict | None = None, mode: str | None = None, settings=None):
         sc = Scene(scene or {"mesh": {"resolution": 24}})
-        w = MainWindow(SceneController(sc), settings or Settings(settings_path))
+        w = MainWindow(
+            SceneController(sc), settings or Settings(settings_path, user_folder=user_folder)
+        )
         qtbot.addWidget(w)
         if settings is None:  # a restart keeps the size its settings restored
             w.resize(*SIZE)

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
@@ -25,9 +27,24 @@ def software(window) -> np.ndarray:
 
 
 def point(vp, x: float, y: float) -> QPoint:
-    """A widget point for image pixel coordinates (x, y)."""
+    """The whole widget point whose image position is nearest (x, y), in the same pixel.
+
+    A mouse event at integer widget point q reads the image at q mapped;
+    rounding the mapped pixel centre fails on a tie (an image at a
+    whole-pixel offset puts every centre at .5, and ``round`` goes to the
+    even neighbour, the next pixel every other row), so the candidates
+    around it are tried.
+    """
     p = vp.from_image(x, y)
-    return QPoint(round(p.x()), round(p.y()))
+    best, best_d = None, None
+    for qx in (math.floor(p.x()), math.floor(p.x()) + 1, math.floor(p.x()) - 1):
+        for qy in (math.floor(p.y()), math.floor(p.y()) + 1, math.floor(p.y()) - 1):
+            ix, iy = vp.to_image(QPointF(qx, qy))
+            same = math.floor(ix) == math.floor(x) and math.floor(iy) == math.floor(y)
+            d = (ix - x) ** 2 + (iy - y) ** 2 + (0.0 if same else 1e9)
+            if best_d is None or d < best_d:
+                best, best_d = QPoint(qx, qy), d
+    return best
 
 
 def drag(vp, start, end, steps=6, button=Qt.LeftButton, modifiers=Qt.NoModifier, each=None):

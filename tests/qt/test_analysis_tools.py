@@ -158,8 +158,12 @@ def test_a_click_in_the_reference_view_inspects_the_same_pixel(make_window):
     _vp, ref_vp = w.page.viewports()
     w.tools.set_tool("inspect")
     width, height = w.controller.scene.config.render.size
-    x, y = width // 2, height // 2
-    QTest.mouseClick(ref_vp, Qt.LeftButton, Qt.NoModifier, point(ref_vp, x + 0.5, y + 0.5))
+    q = point(ref_vp, width // 2 + 0.5, height // 2 + 0.5)
+    # the pixel under that point: the reference view may scale its image by a hair (one
+    # pixel narrower than the software view), so not every pixel has a whole widget point
+    x, y = ref_vp.pixel_at(QPointF(q))
+    assert abs(x - width // 2) <= 1 and abs(y - height // 2) <= 1
+    QTest.mouseClick(ref_vp, Qt.LeftButton, Qt.NoModifier, q)
     settle(w)
     w.tools.flush()
     insp = w.tools.inspection

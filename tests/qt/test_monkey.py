@@ -207,7 +207,7 @@ class Monkey:
         like, so the difference is what the interactions left behind.
         """
         w = self.w
-        if w.isFullScreen():
+        if w.presenting:
             w.set_presentation(False)
         for panel in w.panels:
             panel.setFloating(False)

@@ -32,11 +32,20 @@ ACTIONS: tuple[ActionSpec, ...] = (
     ActionSpec("open_mesh", "Open &mesh...", "Ctrl+Shift+O", "open_mesh_dialog", "File"),
     ActionSpec(
         "save",
-        "&Save scene as...",
+        "&Save scene",
         "Ctrl+S",
+        "save",
+        "File",
+        tip="Everything on screen, as TOML that reloads identically: over your own file, or "
+        "into your folder for a shipped lesson (the presets are read-only)",
+    ),
+    ActionSpec(
+        "save_as",
+        "Save scene &as...",
+        "Ctrl+Shift+S",
         "save_dialog",
         "File",
-        tip="Everything on screen, as TOML that reloads identically",
+        tip="Save a copy under another name (never into the shipped presets)",
     ),
     ActionSpec("export", "&Export screenshot...", "Ctrl+E", "export_dialog", "File"),
     ActionSpec(
@@ -70,6 +79,24 @@ ACTIONS: tuple[ActionSpec, ...] = (
         "View",
         True,
         "Full screen with larger type",
+    ),
+    ActionSpec(
+        "lesson_sheet",
+        "Lesson &text, large",
+        "L",
+        "toggle_lesson_sheet",
+        "View",
+        True,
+        "The lesson's text in large type beside the views (for the back of the room)",
+    ),
+    ActionSpec(
+        "panels",
+        "Show the control &panels",
+        "F9",
+        "toggle_panels",
+        "View",
+        True,
+        "Hide Shading, Geometry, Lights and Lesson (the views get the width), or show them",
     ),
     ActionSpec("wireframe", "&Wireframe overlay", "W", "toggle_wireframe", "View", True),
     ActionSpec("silhouette", "Sil&houette edges", "E", "toggle_silhouette", "View", True),
@@ -159,6 +186,7 @@ def build_menus(window) -> dict[str, QAction]:
     window.recent_menu = menu.addMenu("Open &recent")
     menu.addSeparator()
     menu.addAction(actions["save"])
+    menu.addAction(actions["save_as"])
     menu.addAction(actions["export"])
     for key in ("export_profile_png", "export_profile_csv", "export_inspection_csv"):
         menu.addAction(actions[key])
@@ -177,7 +205,7 @@ def build_menus(window) -> dict[str, QAction]:
         modes.addAction(a)
         window.addAction(a)
         actions[f"mode:{mode.name}"] = a
-    for key in ("reset", "presentation"):
+    for key in ("reset", "presentation", "lesson_sheet", "panels"):
         menu.addAction(actions[key])
     menu.addSeparator()
     for key in ("wireframe", "silhouette", "vertex_normals", "light_handles", "slope_breaks"):

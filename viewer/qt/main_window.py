@@ -6,6 +6,20 @@ calls back :meth:`MainWindow._render_frame` (the current page's fast
 part) and :meth:`MainWindow._render_deferred` (the reference). Errors from
 the controller arrive as a signal and are shown in a dialog; the scene is
 untouched by then.
+
+The dock layout is kept by :class:`~viewer.qt.layout.DockLayout`: a view
+mode never resizes the window, and a detour (the Mach-band page, which
+hides the profile dock, or presentation mode) puts the docks back exactly.
+Presentation mode (F11) is for a projector: full screen, larger type and
+thicker overlay lines, every dock and bar put away so the views fill the
+screen; L shows the lesson text beside them (:mod:`viewer.qt.lesson_sheet`),
+F9 the docks.
+
+Files: the shipped presets in ``assets/`` are read-only to the app. Save
+writes back only to a file of the user's own; a preset (or a new scene) is
+saved to the user's folder (Documents/Shading Viewer by default,
+remembered), and a path inside ``assets/`` is refused with a message.
+Export starts in the user's folder too.
 """
 
 from __future__ import annotations
@@ -13,23 +27,33 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
-from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QApplication, QFileDialog, QMainWindow, QMessageBox, QStackedWidget
+from PySide6.QtCore import QTimer
+from PySide6.QtWidgets import (
+    QFileDialog,
+    QHBoxLayout,
+    QMainWindow,
+    QMessageBox,
+    QStackedWidget,
+    QWidget,
+)
 
+from ..analysis.panel import DIFF_SCALE
 from ..assets import ASSETS
 from ..imageio import ExportError, write_png
 from ..scene.schema import Illumination, SceneError, Shading
 from ..scene.schema import ViewMode as SchemaViewMode
-from . import theme
 from .actions import build_menus
 from .dialogs import ShortcutsDialog, show_about
 from .export import ExportDialog, render_panel
 from .interaction import LightHandles, NavigationHandler
 from .large_mesh import MeshOpener
+from .layout import DockLayout, PageHolder
 from .lesson_overlays import LessonOverlays
+from .lesson_sheet import LessonSheet
 from .live_error import LiveError
 from .overlays import FrameOverlays
 from .panels import PANELS, PanelContext
+from .presentation import Presentation
 from .scheduler import FrameScheduler
 from .settings import Settings
 from .statusbar import StatusPanel
@@ -42,6 +66,16 @@ OPEN_FILTER = (
     "Scenes and meshes (*.toml *.obj *.ply *.stl *.vtk *.vtp *.vtu *.gltf *.glb *.off *.3ds);;"
     "Scenes (*.toml);;All files (*)"
 )
+
+
+def is_shipped(path) -> bool:
+    """Whether ``path`` lies inside the package's ``assets/`` (read-only to the app)."""
+    return Path(path).resolve().is_relative_to(ASSETS.resolve())
+
+
+def shows_scene(page) -> bool:
+    """Whether a view page shows the scene (the Mach-band page does not)."""
+    return any(getattr(vp, "role", None) in ("software", "reference") for vp in page.viewports())
 
 
 class MainWindow(QMainWindow):
@@ -61,7 +95,17 @@ class MainWindow(QMainWindow):
             controller, self.scheduler, nav, self.overlays, handles, self.lesson_overlays
         )
         self.stack = QStackedWidget()
-        self.setCentralWidget(self.stack)
+        self.lesson_sheet = LessonSheet(controller)
+        central = QWidget()
+        row = QHBoxLayout(central)
+        row.setContentsMargins(0, 0, 0, 0)
+        row.setSpacing(0)
+        row.addWidget(self.stack, 1)
+        row.addWidget(self.lesson_sheet)
+        self.setCentralWidget(central)
+        self.layout_ = DockLayout(self)
+        self._scene_layout = None  # the docks as a scene page left them (see _show_mode)
+        self.diff_scale = self.settings.get("diff/scale", DIFF_SCALE, float)
         self.pages: dict = {}
         self.page = None
         self.mode: str | None = None
@@ -80,6 +124,8 @@ class MainWindow(QMainWindow):
         controller.light_selected.connect(lambda _i: self._repaint())
         screen = self.screen().availableGeometry()
         self.resize(min(1500, int(0.96 * screen.width())), min(940, int(0.94 * screen.height())))
+        self.presentation = Presentation(self)
+        self._restored = False
         self._restore_settings()
         self._rebuild_recent()
         self._sync_actions()
@@ -102,6 +148,9 @@ class MainWindow(QMainWindow):
             self.panels.append(panel)
         for panel in first_in_area.values():
             panel.raise_()
+        for panel in self.panels:
+            if panel.on_demand:
+                panel.hide()  # until its tool or a lesson asks (restoreState may show it)
 
     def panel(self, cls_name: str):
         return next(p for p in self.panels if type(p).__name__ == cls_name)
@@ -124,16 +173,31 @@ class MainWindow(QMainWindow):
         if page is None:
             page = VIEW_MODES[name].build(self.view_context)
             self.pages[name] = page
-            self.stack.addWidget(page)
+            # in a scroll area: a large page must not widen the window for every other one
+            page.holder = PageHolder(page)
+            self.stack.addWidget(page.holder)
             self.tools.attach(page)  # the Profile and Inspect tools on its scene views
-        if self.page is not None:
-            self.page.primary().resized.disconnect(self._on_resized)
+            if hasattr(page, "scale_changed"):  # the difference view's colour scale
+                page.set_scale(self.diff_scale)
+                page.scale_changed.connect(self._on_diff_scale)
+        old = self.page
+        if old is not None:
+            old.primary().resized.disconnect(self._on_resized)
+            if shows_scene(old) and not shows_scene(page):
+                self._scene_layout = self.layout_.snapshot()  # the detour hides docks
         self.page, self.mode = page, name
-        self.stack.setCurrentWidget(page)
+        self.stack.setCurrentWidget(page.holder)
+        if self._scene_layout is not None and shows_scene(page):
+            snap, self._scene_layout = self._scene_layout, None
+            self.layout_.restore(snap, geometry=False)  # back from the detour: docks as they were
         page.primary().resized.connect(self._on_resized)
         self.controller.request_size(*page.primary().render_size())
         self.actions_[f"mode:{name}"].setChecked(True)
         self.scheduler.request()
+
+    def _on_diff_scale(self, vmax: float) -> None:
+        self.diff_scale = float(vmax)
+        self.settings.set("diff/scale", self.diff_scale)
 
     def _on_resized(self, w: int, h: int) -> None:
         self.controller.request_size(w, h)
@@ -200,7 +264,9 @@ class MainWindow(QMainWindow):
             "silhouette": d.silhouette,
             "vertex_normals": d.vertex_normals,
             "light_handles": d.light_handles,
-            "presentation": self.isFullScreen(),
+            "presentation": self.presenting,
+            "lesson_sheet": self.lesson_sheet.isVisible(),
+            "panels": self.layout_.panels_shown(),
         }
         for key, on in states.items():
             a = self.actions_[key]
@@ -242,16 +308,43 @@ class MainWindow(QMainWindow):
     def reset_camera(self) -> None:
         self.controller.reset_camera()
 
+    @property
+    def presenting(self) -> bool:
+        """Presentation mode is on (the window manager's "full screen" may lag or not exist)."""
+        return self.presentation.on
+
     def set_presentation(self, on: bool) -> None:
-        """Full screen, every font ``theme.PRESENTATION_SCALE`` times larger, docks refitted."""
-        app = QApplication.instance()
-        scale = theme.PRESENTATION_SCALE if on else 1.0
-        theme.apply_theme(app, scale)
-        self.showFullScreen() if on else self.showNormal()
-        app.processEvents()  # let the new type size reach every widget before measuring
-        docks = [p for p in self.panels if not p.isFloating()]
-        self.resizeDocks(docks, [p.fit_width() for p in docks], Qt.Horizontal)
+        """Presentation mode on or off (F11): see :mod:`viewer.qt.presentation`."""
+        if self.presentation.set(on):
+            self._repaint()
         self._sync_actions()
+
+    def toggle_lesson_sheet(self, on: bool | None = None) -> None:
+        """The lesson text in large type beside the views (L)."""
+        self.lesson_sheet.setFixedWidth(self.lesson_sheet.preferred_width(self.width()))
+        self.lesson_sheet.toggle(on)
+        self._sync_actions()
+
+    def toggle_panels(self, _on: bool = False) -> None:
+        """Hide the control panels, or show the ones hidden so (F9): the views (and the
+        profile plot, if open) get the whole width."""
+        self.layout_.toggle_panels()
+        self._sync_actions()
+
+    def raise_lesson(self) -> None:
+        """Bring the lesson's text to the front: the Lesson tab, or the sheet in presentation."""
+        if self.presenting:
+            self.toggle_lesson_sheet(True)
+            return
+        panel = self.panel("LessonPanel")
+        if self.layout_.hidden_by_user is None or panel not in self.layout_.hidden_by_user:
+            panel.show()
+        panel.raise_()
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        if self.lesson_sheet.isVisible():
+            self.lesson_sheet.setFixedWidth(self.lesson_sheet.preferred_width(self.width()))
 
     def show_shortcuts(self) -> None:
         ShortcutsDialog(self).exec()
@@ -264,9 +357,18 @@ class MainWindow(QMainWindow):
 
     # ----------------------------------------------------------------- files
     def open_path(self, path) -> bool:
+        """Open a scene or mesh file (File > Open, the presets, a drop, the command line).
+
+        A scene opens with its lesson's text in front (the Lesson tab); the
+        profile dock stays open only if the new scene places a profile line.
+        """
         if not self.opener.open(path):
             return False
         self._rebuild_recent(self.settings.add_recent(path))
+        if not self.controller.scene.config.view.profile:
+            self.panel("ProfilePanel").hide()  # a dock this scene did not ask for
+        if Path(path).suffix.lower() == ".toml":
+            self.raise_lesson()
         return True
 
     def open_dialog(self) -> None:
@@ -285,15 +387,61 @@ class MainWindow(QMainWindow):
         if path:
             self.open_path(path)
 
-    def save_dialog(self) -> None:
-        start = str(self.controller.path or Path.cwd() / "scene.toml")
-        path, _ = QFileDialog.getSaveFileName(self, "Save scene", start, "Scenes (*.toml)")
-        if path:
-            self.save_scene(path if path.lower().endswith(".toml") else path + ".toml")
+    def user_folder(self, create: bool = True) -> Path:
+        """The user's folder for scenes and exports (created on first use)."""
+        folder = self.settings.user_folder()
+        if create:
+            try:
+                folder.mkdir(parents=True, exist_ok=True)
+            except OSError:
+                return Path.home()
+        return folder
+
+    def save(self) -> bool:
+        """Save (Ctrl+S): over the user's own file; a preset or a new scene asks where."""
+        path = self.controller.path
+        if path is not None and not is_shipped(path):
+            return self.save_scene(path)
+        return self.save_dialog()
+
+    def save_target(self) -> Path:
+        """Where Save As starts: the user's own file, else its name in the user's folder."""
+        path = self.controller.path
+        if path is not None and not is_shipped(path):
+            return path
+        name = path.name if path is not None else "scene.toml"
+        return self.user_folder() / name
+
+    def save_dialog(self) -> bool:
+        """Save As (Ctrl+Shift+S); a path inside ``assets/`` is refused and asked again."""
+        start = self.save_target()
+        while True:
+            path, _ = QFileDialog.getSaveFileName(self, "Save scene", str(start), "Scenes (*.toml)")
+            if not path:
+                return False
+            path = Path(path if path.lower().endswith(".toml") else path + ".toml")
+            if not is_shipped(path):
+                return self.save_scene(path)
+            self._refuse_shipped(path)
+            start = self.user_folder() / path.name
+
+    def _refuse_shipped(self, path: Path) -> None:
+        self.show_error(
+            "The presets are read-only",
+            f"{path.name} is one of the lessons shipped in {ASSETS / 'scenes'}: the app does "
+            f"not change them. Save your version in your own folder, e.g. "
+            f"{self.user_folder(create=False) / path.name}.",
+        )
 
     def save_scene(self, path) -> bool:
+        """Write the scene to ``path``; never inside ``assets/`` (refused with a message)."""
+        path = Path(path)
+        if is_shipped(path):
+            self._refuse_shipped(path)
+            return False
         if not self.controller.save(path):
             return False
+        self.settings.set_user_folder(path.parent)
         self._rebuild_recent(self.settings.add_recent(path))
         self.statusBar().showMessage(f"Saved {path}", 4000)
         return True
@@ -307,24 +455,31 @@ class MainWindow(QMainWindow):
         self.recent_menu.setEnabled(bool(self.recent_menu.actions()))
 
     def export_folder(self) -> Path:
-        default = ASSETS.parent / "screenshots"
-        return self.settings.export_dir(default if default.is_dir() else Path.cwd())
+        """Where Export starts: the last export folder, else the user's folder."""
+        folder = self.settings.export_dir(self.settings.user_folder())
+        if folder == self.settings.user_folder():
+            folder = self.user_folder()  # made on first use
+        return folder
 
     def export_dialog(self) -> None:
-        panel = {"diff": "diff", "reference": "reference"}.get(self.mode, "software")
-        if self.mode == "side-by-side":
-            panel = "side-by-side"
+        from .export import MODE_PANELS
+
+        panel = MODE_PANELS.get(self.mode, "side-by-side")
         dlg = ExportDialog(self, self.export_folder(), panel)
         if dlg.exec():
             what, scale, path = dlg.choice()
             self.export(path, scale, what)
 
     def export(self, path, scale: int = 1, panel: str = "software") -> Path | None:
-        """Write ``panel`` at ``scale`` to ``path`` (PNG); errors go to a dialog."""
+        """Write ``panel`` at ``scale`` to ``path`` (PNG); errors go to a dialog.
+
+        The picture is ``python -m viewer --screenshot --panel`` 's (one composer);
+        the difference uses the difference view's colour scale.
+        """
         path = Path(path)
         self.scheduler.flush()  # export what the scene says, not a frame behind
         try:
-            img = render_panel(self.controller, panel, int(scale), self)
+            img = render_panel(self.controller, panel, int(scale), self, self.diff_scale)
             write_png(path, img)
         except (ExportError, SceneError, MemoryError, ValueError) as e:
             self.show_error("Export failed", str(e))
@@ -352,6 +507,7 @@ class MainWindow(QMainWindow):
             self.restoreGeometry(geometry)
         if state is not None:
             self.restoreState(state)
+        self._restored = state is not None
         self.controller.set_display(light_handles=s.get("display/light_handles", True, bool))
         self._show_mode(self.controller.scene.config.view.mode.value)
 
@@ -375,8 +531,17 @@ class MainWindow(QMainWindow):
         s.save_last_scene(c.scene.to_toml(), str(c.scene.base_dir), str(c.path or ""))
         s.sync()
 
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if not getattr(self, "_fitted_once", False):
+            self._fitted_once = True
+            if self._restored:
+                QTimer.singleShot(0, self.layout_.polish_tabs)
+            else:  # a first start: the views get what the docks' content does not need
+                QTimer.singleShot(0, self.layout_.first_fit)
+
     def closeEvent(self, event) -> None:
-        if self.isFullScreen():
+        if self.presenting:
             self.set_presentation(False)
         self.save_settings()
         super().closeEvent(event)

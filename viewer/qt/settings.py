@@ -4,10 +4,14 @@
 - the last scene: the whole configuration as TOML plus the folder its
   relative mesh paths resolve against, and the file it came from; the next
   launch without an argument reopens exactly that state;
-- the last export folder, recent files, the view mode, display options
-  and presentation mode.
+- the user's own folder, where Save puts scenes (the shipped presets in
+  ``assets/`` are read-only to the app), and the last export folder; both
+  start in :func:`default_user_folder` (Documents/Shading Viewer);
+- recent files, the view mode, display options, the difference view's
+  colour scale.
 
-Tests pass ``path`` to keep their settings in a temporary file.
+Tests pass ``path`` (and ``user_folder``) to keep their settings and files
+in a temporary folder.
 """
 
 from __future__ import annotations
@@ -15,11 +19,21 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from PySide6.QtCore import QByteArray, QSettings
+from PySide6.QtCore import QByteArray, QSettings, QStandardPaths
 
 ORGANIZATION = "shading-viewer"
 APPLICATION = "Shading Viewer"
 MAX_RECENT = 8
+
+
+def default_user_folder() -> Path:
+    """Where a user's scenes and exports go first: ``<Documents>/Shading Viewer``.
+
+    The platform's documents folder (``QStandardPaths``), else the home
+    folder; created when something is first written there.
+    """
+    docs = QStandardPaths.writableLocation(QStandardPaths.DocumentsLocation)
+    return Path(docs or Path.home()) / APPLICATION
 
 
 class Settings:
@@ -30,7 +44,9 @@ class Settings:
         path: str | Path | None = None,
         organization: str = ORGANIZATION,
         application: str = APPLICATION,
+        user_folder: str | Path | None = None,
     ):
+        self.default_folder = Path(user_folder) if user_folder else default_user_folder()
         if path is not None:
             self.qs = QSettings(str(path), QSettings.IniFormat)
         else:
@@ -76,7 +92,18 @@ class Settings:
         self.set("scene/path", path)
 
     # ------------------------------------------------------------- folders
-    def export_dir(self, default: Path) -> Path:
+    def user_folder(self) -> Path:
+        """The folder Save offers: the last one saved to, else the default user folder."""
+        d = Path(self.get("folders/user", str(self.default_folder), str))
+        return d if d.is_dir() else self.default_folder
+
+    def set_user_folder(self, folder: str | Path) -> None:
+        self.set("folders/user", str(folder))
+
+    def export_dir(self, default: Path | None = None) -> Path:
+        """The folder Export offers: the last one exported to, else ``default``
+        (the user folder)."""
+        default = self.default_folder if default is None else default
         d = Path(self.get("export/dir", str(default), str))
         return d if d.is_dir() else default
 

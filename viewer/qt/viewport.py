@@ -258,6 +258,31 @@ class ImageViewport(QWidget):
         p.end()
         self.paint_ms += 1e3 * (time.perf_counter() - t0)
 
+    def label_lines(self, fm, width: float) -> list[str]:
+        """The label broken into lines no wider than ``width`` (device-independent pixels).
+
+        Labels are phrases joined by " · " ("Software · Gouraud ·
+        perspective-correct"): a narrow view wraps between phrases, a phrase
+        still too wide after its hyphens ("perspective-" / "correct"), and
+        never cuts a word with an ellipsis.
+        """
+        phrases = []
+        for part in self.label.split(" · "):
+            if fm.horizontalAdvance(part) > width and "-" in part:
+                head, _, tail = part.partition("-")
+                phrases += [head + "-", tail]
+            else:
+                phrases.append(part)
+        lines: list[str] = []
+        for part in phrases:
+            joint = "" if lines and lines[-1].endswith("-") else " · "
+            trial = f"{lines[-1]}{joint}{part}" if lines else part
+            if lines and fm.horizontalAdvance(trial) <= width:
+                lines[-1] = trial
+            else:
+                lines.append(part)
+        return lines
+
     def _paint_label(self, p: QPainter) -> None:
         font = QFont(self.font())
         font.setPointSizeF(font.pointSizeF() * 1.1)
@@ -266,12 +291,12 @@ class ImageViewport(QWidget):
         if self.label:
             p.setFont(font)
             fm = p.fontMetrics()
-            text = fm.elidedText(self.label, Qt.ElideRight, max(40, self.width() - 16 - 2 * pad))
-            w = fm.horizontalAdvance(text) + 2 * pad
-            box = QRectF(8, 8, w, fm.height() + pad)
+            lines = self.label_lines(fm, self.width() - 16 - 2 * pad)
+            w = max(fm.horizontalAdvance(ln) for ln in lines) + 2 * pad
+            box = QRectF(8, 8, w, fm.height() * len(lines) + pad)
             p.fillRect(box, QColor(0, 0, 0, 170))
             p.setPen(QColor(245, 245, 245))
-            p.drawText(box, Qt.AlignCenter, text)
+            p.drawText(box.adjusted(pad, 0, 0, 0), Qt.AlignLeft | Qt.AlignVCenter, "\n".join(lines))
         if self.caption:
             small = QFont(self.font())
             small.setPointSizeF(small.pointSizeF() * 0.9)

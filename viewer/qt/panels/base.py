@@ -43,13 +43,20 @@ class Panel(QDockWidget):
     """A dock with a scrolling body; subclasses fill ``self.body`` and implement ``sync``."""
 
     title = "Panel"
+    #: the name on the dock's tab and title bar, if shorter than ``title`` (which becomes the
+    #: tooltip): the tabs of one dock area must fit side by side, whole
+    tab_title: str | None = None
+    #: a tool's dock (the profile plot, the inspector): closed until its tool or a lesson
+    #: asks for it, so that the views have the room
+    on_demand = False
     area = Qt.RightDockWidgetArea
     order = 100  # position among the docks (tabs) of its area
     #: keys whose change re-syncs this panel (prefixes of the dotted keys); None = any
     watches: tuple[str, ...] | None = None
 
     def __init__(self, ctx: PanelContext):
-        super().__init__(self.title)
+        super().__init__(self.tab_title or self.title)
+        self.setToolTip(self.title)
         self.ctx = ctx
         self.controller = ctx.controller
         self.setObjectName(f"panel-{type(self).__name__}")

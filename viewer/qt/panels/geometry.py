@@ -36,6 +36,7 @@ NORMALS_TEXT = {
 @register_panel
 class GeometryPanel(Panel):
     title = "Geometry and normals"
+    tab_title = "Geometry"
     order = 20
     watches = ("mesh", "transform")
 

@@ -76,6 +76,8 @@ def _icon(rgb8) -> QIcon:
 @register_panel
 class InspectorPanel(Panel):
     title = "Pixel inspector"
+    tab_title = "Inspector"
+    on_demand = True
     order = 50
     watches = ()  # it follows the tools' inspection, not scene keys
 

@@ -2,10 +2,12 @@
 
 Presets are listed in file-name order (name them ``01-...toml`` to fix the
 lecture order) by their ``title``. Double-click, or select and press
-Open, to load one; the scene's ``title`` and ``description`` (Markdown)
-show below the list, then the live error against the ideal surface (for
-the sources that have one, :mod:`viewer.qt.live_error`) and the switches
-of the lesson overlays (:mod:`viewer.qt.lesson_overlays`).
+Open, to load one (a lesson opens with this tab in front); the scene's
+``title`` and ``description`` (Markdown) show below the list (large, beside
+the views, with L: :mod:`viewer.qt.lesson_sheet`), then the live error
+against the ideal surface (for the sources that have one,
+:mod:`viewer.qt.live_error`) and the switches of the lesson overlays
+(:mod:`viewer.qt.lesson_overlays`).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from PySide6.QtWidgets import (
 )
 
 from ...assets import SCENES
+from ..lesson_sheet import lesson_markdown
 from .base import Panel, register_panel
 
 
@@ -114,10 +117,8 @@ class LessonPanel(Panel):
 
     def sync(self, _changed) -> None:
         cfg = self.controller.scene.config
-        title = cfg.title or "Untitled scene"
         path = self.controller.path
-        where = f"\n\n*{path.name}*" if path else ""
-        self.text.setMarkdown(f"## {title}\n\n{cfg.description or ''}{where}")
+        self.text.setMarkdown(lesson_markdown(cfg, path))
         for name, box in self.overlay_boxes.items():
             box.blockSignals(True)
             box.setChecked(name in cfg.view.overlays)

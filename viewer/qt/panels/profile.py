@@ -73,6 +73,7 @@ PLOT_ATTRIBUTES = frozenset(
 @register_panel
 class ProfilePanel(Panel):
     title = "Intensity profile"
+    on_demand = True
     area = Qt.BottomDockWidgetArea
     order = 60
     watches = ("view.profile", "view.overlays", "render.shading")
@@ -284,21 +285,17 @@ class ProfilePanel(Panel):
         return 480
 
     def sizeHint(self) -> QSize:
-        return QSize(900, 330)  # the first layout's height of the dock (later: as left)
+        from ..layout import bottom_height
+
+        # the height the dock opens with (later: as left): a share of the window's
+        return QSize(900, bottom_height(self.ctx.window.height()))
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
         if event.type() == QEvent.FontChange and self.__dict__.get("_plots_built"):
             self._style()  # presentation mode: the axes grow with the type
             self._style_key = ()  # the legend's type too
-            self._replot()
-            QTimer.singleShot(0, self._keep_height)
-
-    def _keep_height(self) -> None:
-        """After presentation mode grew the views, give the plot its third of the window back."""
-        win = self.ctx.window
-        if self.isVisible() and not self.isFloating():
-            win.resizeDocks([self], [int(0.45 * win.height())], Qt.Vertical)
+            self._replot()  # the dock's height is the window's (viewer.qt.layout) to keep
 
     # ---------------------------------------------------------------- model
     def sync(self, changed) -> None:
