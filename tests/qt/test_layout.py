@@ -133,6 +133,21 @@ def test_presentation_round_trip_restores_the_layout_exactly(make_window):
     assert not tabs_whole(w)
 
 
+def test_the_lesson_sheet_takes_the_panels_place_and_gives_it_back(make_window):
+    w = make_window(PROFILED)
+    fit_screen(w, (1280, 800))
+    before = layout_key(w)
+    views = w.stack.width()
+    w.toggle_lesson_sheet(True)  # L
+    settle(w)
+    assert w.lesson_sheet.isVisible() and not w.layout_.panels_shown()
+    assert w.stack.width() >= views - 2  # the views keep their width
+    assert w.actions_["lesson_sheet"].isChecked()
+    w.toggle_lesson_sheet(False)
+    settle(w)
+    assert layout_key(w) == before
+
+
 def test_f9_hides_and_shows_the_control_panels(make_window):
     w = make_window(PROFILED)
     shown = [type(p).__name__ for p in w.panels if p.isVisible()]

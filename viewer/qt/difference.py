@@ -123,6 +123,7 @@ class DifferencePage(ViewPage):
         col.addWidget(self.figures)
         split.addWidget(right)
         split.setSizes([1, 1])
+        self._split, self._split_even = split, False
         lay.addWidget(split)
 
     def _scale_row(self) -> QWidget:
@@ -165,6 +166,22 @@ class DifferencePage(ViewPage):
         if self.comparison is not None:
             self._show(self.comparison)
         self.scale_changed.emit(vmax)
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self._even_split()
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        self._even_split()
+
+    def _even_split(self) -> None:
+        """The two halves even, once, when the page first has its real width: a splitter
+        laid out at a small size first grows its columns in proportion, not evenly."""
+        if not self._split_even and self.isVisible() and self.width() > 400:
+            self._split_even = True
+            half = self._split.width() // 2
+            self._split.setSizes([half, half])
 
     def render_frame(self):
         return [self._render_software(self._viewports[0])], True

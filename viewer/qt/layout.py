@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, QTimer
 from PySide6.QtWidgets import QApplication, QFrame, QScrollArea, QTabBar, QTabWidget
 
 #: a window at least this wide keeps room for the closed right-hand docks (see first_fit)
@@ -90,6 +90,7 @@ class DockLayout:
         window.setTabPosition(Qt.LeftDockWidgetArea, QTabWidget.East)
         window.setTabPosition(Qt.BottomDockWidgetArea, QTabWidget.North)
         self.hidden_by_user: list | None = None  # the docks F9 put away, to show again
+        self._before_hiding: Snapshot | None = None
 
     # ------------------------------------------------------------- snapshots
     def snapshot(self) -> Snapshot:
@@ -126,8 +127,15 @@ class DockLayout:
                     break
         for d in snap.docks:
             d.panel.setVisible(d.visible)
+        self.resize_as(snap)
+
+    def resize_as(self, snap: Snapshot) -> None:
+        """The docks on show now get the sizes, and each tab group the front tab, they had
+        in ``snap`` (visibility is left as it is)."""
+        w = self.window
         QApplication.processEvents()  # the docks in the layout before sizing them
-        shown = [d for d in snap.docks if d.visible and not d.panel.isFloating()]
+        was = {d.panel: d for d in snap.docks if d.visible}
+        shown = [was[p] for p in w.panels if p in was and p.isVisible() and not p.isFloating()]
         placed: set = set()
         reps = []
         for d in shown:  # one size per tab group: its front tab's (the others' are stale)
@@ -143,8 +151,8 @@ class DockLayout:
             for rep in reps:
                 self._resize_dock(rep)
         for title in snap.front:
-            for d in snap.docks:
-                if d.visible and d.panel.windowTitle() == title:
+            for d in shown:
+                if d.panel.windowTitle() == title:
                     d.panel.raise_()
         self.polish_tabs()
 
@@ -229,6 +237,7 @@ class DockLayout:
         if self.hidden_by_user is None:
             shown = [p for p in self.docked_panels() if not p.on_demand]
             if shown:
+                self._before_hiding = self.snapshot()
                 self.hidden_by_user = shown
                 for p in shown:
                     p.hide()
@@ -238,6 +247,10 @@ class DockLayout:
             p.fit_width()
             p.show()
         self.hidden_by_user = None
+        snap, self._before_hiding = self._before_hiding, None
+        if snap is not None:
+            self.resize_as(snap)  # back at their widths, not wherever Qt puts them
+            QTimer.singleShot(0, lambda: self.resize_as(snap))  # and after the relayout
         self.polish_tabs()
         return True
 

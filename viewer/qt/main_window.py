@@ -125,6 +125,7 @@ class MainWindow(QMainWindow):
         screen = self.screen().availableGeometry()
         self.resize(min(1500, int(0.96 * screen.width())), min(940, int(0.94 * screen.height())))
         self.presentation = Presentation(self)
+        self._sheet_took_panels = False  # L put the control panels away (and brings them back)
         self._restored = False
         self._restore_settings()
         self._rebuild_recent()
@@ -320,9 +321,23 @@ class MainWindow(QMainWindow):
         self._sync_actions()
 
     def toggle_lesson_sheet(self, on: bool | None = None) -> None:
-        """The lesson text in large type beside the views (L)."""
+        """The lesson text in large type beside the views (L).
+
+        Outside presentation mode the sheet takes the control panels' place
+        (the Lesson dock says the same, smaller), and gives it back when it
+        closes: the views keep their width.
+        """
+        was = self.lesson_sheet.isVisible()
+        on = not was if on is None else bool(on)
+        if on and not was and not self.presenting and self.layout_.panels_shown():
+            self.layout_.toggle_panels()  # first: their sizes as they are now
+            self._sheet_took_panels = True
         self.lesson_sheet.setFixedWidth(self.lesson_sheet.preferred_width(self.width()))
-        self.lesson_sheet.toggle(on)
+        now = self.lesson_sheet.toggle(on)
+        if was and not now and self._sheet_took_panels:
+            self._sheet_took_panels = False
+            if not self.presenting and not self.layout_.panels_shown():
+                self.layout_.toggle_panels()
         self._sync_actions()
 
     def toggle_panels(self, _on: bool = False) -> None:

@@ -76,9 +76,10 @@ class Presentation:
         snap, self._before = self._before, None
         if snap is not None:
             layout.restore(snap)
-            # once more after the style sheet has re-polished the docks (which spreads
-            # the width again): then it holds
-            QTimer.singleShot(0, lambda: layout.restore(snap, geometry=False))
+            # once more after the style sheet has re-polished the docks and the window
+            # (its minimum size was still the large type's, the docks' widths spread
+            # again): then it holds
+            QTimer.singleShot(0, lambda: layout.restore(snap))
         w.toggle_lesson_sheet(self._sheet_before)
         return True
 
