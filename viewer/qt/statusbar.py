@@ -9,8 +9,9 @@ nothing renders then).
 
 Nothing is ever cut: each label is a :class:`FitLabel` with a few
 variants of its text, from the fullest to the shortest (the stages that
-ran only, then the frame's total), and shows the fullest that fits the
-width it gets; the status bar at 1024 pixels still reads whole.
+ran only, the two costliest and how many more, the frame's total), and
+shows the fullest that fits the width it gets; the status bar at 1024
+pixels still reads whole.
 
 A frame that took longer than :data:`COMPILE_MS` is, in practice, numba
 compiling the kernels it needed (the first frame after an install, or
@@ -164,13 +165,14 @@ def stages_variants(stats: dict, first: bool = False) -> list[str]:
         else:
             parts.append(f"<span style='color:{theme.MUTED.name()}'><s>{s}</s></span>")
     sum_ = f"&nbsp;=&nbsp; <b>{total:.1f} ms</b>{times}"
-    big = [t for t, s in zip(ran, ran_names, strict=True) if ms.get(s, 0.0) >= 0.5]
-    small = len(ran) - len(big)
     out = [" · ".join(parts) + " " + sum_]
     if ran and len(ran) < len(parts):
         out.append(" · ".join(ran) + " " + sum_)
-    if big and small:
-        out.append(" · ".join(big) + f" · {small} more " + sum_)
+    # the two costliest stages, in pipeline order, and how many more ran
+    top = sorted(sorted(range(len(ran)), key=lambda k: -ms.get(ran_names[k], 0.0))[:2])
+    if len(ran) > len(top):
+        more = len(ran) - len(top)
+        out.append(" · ".join(ran[k] for k in top) + f" · {more} more " + sum_)
     return [*out, f"frame <b>{total:.1f} ms</b>{times}"]
 
 
