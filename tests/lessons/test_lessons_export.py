@@ -191,3 +191,18 @@ def test_a_vtk_failure_is_one_line_and_status_1(tmp_path, capsys, monkeypatch):
         "python -m viewer.lessons: error: 01_three_models.toml: the VTK reference failed "
         "(no EGL context); --no-reference skips it"
     )
+
+
+@pytest.mark.parametrize("panel", ["side-by-side", "triptych"])
+def test_the_lessons_pictures_are_the_clis(tmp_path, panel):
+    """One composer: the lessons exporter writes what ``--screenshot --panel`` writes."""
+    from viewer.__main__ import main as cli
+    from viewer.lessons import load_presets, render_panels
+
+    path = SCENES / "01_three_models.toml"  # a triptych lesson: it has both panels
+    (preset,) = load_presets([path], (120, 90))
+    ours = render_panels(preset)[panel]
+    out = tmp_path / f"{panel}.png"
+    argv = [str(path), "--screenshot", str(out), "--panel", panel, "--size", "120x90"]
+    assert cli(argv) == 0
+    np.testing.assert_array_equal(ours, np.asarray(Image.open(out)))

@@ -13,7 +13,7 @@ hides the profile dock, or presentation mode) puts the docks back exactly.
 Presentation mode (F11) is for a projector: full screen, larger type and
 thicker overlay lines, every dock and bar put away so the views fill the
 screen; L shows the lesson text beside them (:mod:`viewer.qt.lesson_sheet`),
-F9 the docks.
+F9 the control panels.
 
 Files: the shipped presets in ``assets/`` are read-only to the app. Save
 writes back only to a file of the user's own; a preset (or a new scene) is
