@@ -162,11 +162,11 @@ def test_live_error_for_preset_02_falls_as_the_resolution_rises(make_window):
     assert f"{errors[-1]:.1f}" in w.panel("LessonPanel").error.text()
 
 
-def test_live_error_waits_for_the_drag_to_end(make_window):
+def test_live_error_waits_for_the_drag_to_end(make_window, qtbot):
     w = make_window({"mesh": {"source": "sphere", "resolution": 12}, "view": {"mode": "software"}})
     live = w.live_error
-    QTest.qWait(300)
-    assert "gouraud" in live.figures or "phong" in live.figures
+    # computed once the frame has settled: on a loaded machine that can take a while
+    qtbot.waitUntil(lambda: "gouraud" in live.figures or "phong" in live.figures, timeout=10000)
     runs = live.runs
     w.scheduler.begin_interaction()  # a slider held down
     w.controller.apply({"mesh": {"resolution": 20}})
@@ -174,8 +174,7 @@ def test_live_error_waits_for_the_drag_to_end(make_window):
     QTest.qWait(400)
     assert live.runs == runs and live.stale  # not while the hand is on the control
     w.scheduler.end_interaction()
-    QTest.qWait(400)
-    assert live.runs == runs + 1 and not live.stale
+    qtbot.waitUntil(lambda: live.runs == runs + 1 and not live.stale, timeout=10000)
     # a mesh without an ideal surface shows no figure
     w.controller.open_source("teapot")
     settle(w)
