@@ -29,6 +29,7 @@ from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QPainter, QPen
 
 from ..render.transform import clip_to_screen, projection_matrix
+from . import theme
 from .viewport import ImageViewport, qimage
 
 #: The length, in pixels, of the pieces a silhouette edge is tested for visibility in.
@@ -172,6 +173,15 @@ def silhouette_segments(frame, topology: EdgeTopology) -> np.ndarray:
     return np.concatenate([a, b], axis=1)
 
 
+def thicken(mask: np.ndarray, width: int) -> np.ndarray:
+    """``mask`` with each line grown to ``width`` pixels (right and down; 1: itself)."""
+    out = mask.copy()
+    for k in range(1, max(1, int(width))):
+        out[:, k:] |= mask[:, :-k]
+        out[k:, :] |= mask[:-k, :]
+    return out
+
+
 def mask_rgba(mask: np.ndarray, rgba: tuple[int, int, int, int]) -> np.ndarray:
     """(H, W, 4) uint8: ``rgba`` where ``mask``, transparent elsewhere."""
     out = np.zeros((*mask.shape, 4), dtype=np.uint8)
@@ -211,9 +221,10 @@ class FrameOverlays:
     # --------------------------------------------------------------- edges
     def edge_images(self) -> dict[str, tuple[np.ndarray, object]]:
         """The wireframe as an RGBA image (and its QImage), per raster output."""
-        key = (id(self.frame.raster), self.frame.raster.gbuffer.tri.shape)
+        thick = round(theme.line_scale())  # presentation mode: lines of 2 pixels
+        key = (id(self.frame.raster), self.frame.raster.gbuffer.tri.shape, thick)
         if key != self._edges_key:
-            arr = mask_rgba(wire_mask(self.frame), WIRE_RGBA)
+            arr = mask_rgba(thicken(wire_mask(self.frame), thick), WIRE_RGBA)
             self._edges = {"wire": (arr, qimage(arr))}
             self._edges_key = key
         return self._edges
@@ -246,7 +257,8 @@ class FrameOverlays:
         if d.wireframe:
             p.drawImage(QRectF(0, 0, size[0], size[1]), self.edge_images()["wire"][1])
         if d.silhouette:
-            pen = QPen(QColor(*SILHOUETTE_RGBA), SILHOUETTE_WIDTH_PX, Qt.SolidLine, Qt.RoundCap)
+            width = theme.line_width(SILHOUETTE_WIDTH_PX)  # thicker on a projector
+            pen = QPen(QColor(*SILHOUETTE_RGBA), width, Qt.SolidLine, Qt.RoundCap)
             pen.setCosmetic(True)
             p.setPen(pen)
             p.drawLines([QLineF(*seg) for seg in self.silhouette().tolist()])
@@ -311,13 +323,13 @@ class FrameOverlays:
         ):
             if not on:
                 continue
-            pen = QPen(color, 1.4)
+            pen = QPen(color, theme.line_width(1.4))
             pen.setCosmetic(True)
             p.setPen(pen)
             p.drawLines([QLineF(*s) for s in self.segments(kind).tolist()])
             # a dot at each foot shows where the normal is evaluated
             if kind == "face":
-                dot = QPen(color, 3.0, Qt.SolidLine, Qt.RoundCap)
+                dot = QPen(color, theme.line_width(3.0), Qt.SolidLine, Qt.RoundCap)
                 dot.setCosmetic(True)
                 p.setPen(dot)
                 p.drawPoints([QPointF(s[0], s[1]) for s in self.segments(kind).tolist()])
