@@ -64,8 +64,10 @@ def test_a_sphere_from_z_has_its_silhouette_on_the_outline(make_window, resoluti
     ends = segs.reshape(-1, 2)
     mids = 0.5 * (segs[:, :2] + segs[:, 2:])
     # the outline polygon's corners lie on the sphere: between cos(pi / n) of the outline
-    # radius (a corner off the limb, the chords' sag) and the outline itself
-    inner = radius * np.cos(np.pi / resolution) - 2.0
+    # radius (a corner off the limb, the chords' sag) and the outline itself; seen from
+    # 5 radii the edges that form it lie up to 1.5% of the radius further in (their
+    # rings are not all at the limb), a margin that grows with the viewport
+    inner = radius * (np.cos(np.pi / resolution) - 0.015) - 1.0
     for pts in (ends, mids):
         r = np.hypot(pts[:, 0] - cx, pts[:, 1] - cy)
         assert r.min() > inner and r.max() < radius + 1.5
