@@ -5,6 +5,7 @@ The public API (see ARCHITECTURE.md, "Contract: Python API")::
     import viewer
     scene = viewer.load_scene("assets/scenes/02_gouraud_misses_highlight.toml")
     img = viewer.render(scene)            # (H, W, 3) uint8, row 0 at the top
+    txt = viewer.render_textbook(scene)   # the same picture, plain numpy: the oracle
     ref = viewer.render_reference(scene)  # pyvista off screen, same conventions
     r = viewer.Renderer(scene); r.render(); r.stats
 
@@ -27,6 +28,7 @@ __all__ = [
     "render",
     "render_analytic",
     "render_reference",
+    "render_textbook",
 ]
 __version__ = "0.1.0"
 
@@ -44,4 +46,8 @@ def __getattr__(name: str) -> Any:
         from .reference import render_reference
 
         return render_reference
+    if name == "render_textbook":
+        from .render.textbook import render_textbook
+
+        return render_textbook
     raise AttributeError(f"module 'viewer' has no attribute {name!r}")

@@ -1,0 +1,511 @@
+r"""The textbook renderer: the lecture's pipeline in plain numpy and Python.
+
+This module is the specification of the picture. Read from top to bottom it
+is the lecture, one short function per stage:
+
+1. **model-view and projection** (:func:`model_view`, :func:`projection`,
+   :func:`vertex_stage`): object space to view space (the eye at the origin,
+   looking down -z) to clip space (x, y, z, w);
+2. **clipping** (:func:`clip_triangle`): against the near and far planes in
+   homogeneous coordinates, before the divide; a new corner is a blend of the
+   triangle's corners, and its attributes are recalculated from the blend
+   (:func:`recalculate`);
+3. **viewport and rasterizer** (:func:`viewport`, :func:`fragments`,
+   :func:`rasterize`): the divide, pixels, a bounding box, three edge
+   functions, the top-left rule, a z-buffer;
+4. **the illumination model** (:func:`illuminate`), written once;
+5. **shading** (:func:`flat`, :func:`gouraud`, :func:`phong`): where the
+   model is evaluated, and how values travel along the edges and spans of
+   the scanline algorithm (:func:`scanline`), in screen space or
+   perspective-correct (:func:`varyings`).
+
+Screen coordinates are pixels, x right and y down, pixel (c, r) centred at
+(c + 0.5, r + 0.5); row 0 of the image is the top. Everything is float64.
+
+It is slow (Python loops over triangles, scanlines and pixels) and meant to
+be read: ``viewer.render_textbook(scene)`` draws the picture of
+``viewer.render(scene)``, and ``tests/render/test_textbook.py`` holds the
+fast renderer's numba kernels to it, pixel by pixel.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import partial
+from itertools import chain
+
+import numpy as np
+
+from ..scene.schema import Illumination, LightKind, NormalMatrix, Projection, Shading
+from .geometry import geometry, normals
+from .transform import model_matrix
+
+SUBPIXEL = 256  # corners are snapped to 1/256 pixel, a GPU's 8 sub-pixel bits
+HALF = SUBPIXEL // 2  # a pixel centre, in sub-pixels from the pixel's corner
+# edge functions multiply two sub-pixel coordinates: exact in int64 within 2^20 pixels
+LIMIT = 2**20 * SUBPIXEL
+
+
+def cross(a, b) -> np.ndarray:
+    """a x b of two 3-vectors (np.cross does the same, with axis handling that is slow here)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
+def unit(v: np.ndarray) -> np.ndarray:
+    """v / |v| along the last axis; the zero vector stays zero (no normal, never NaN)."""
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, n, out=np.zeros_like(v, dtype=float), where=n > 0)
+
+
+# ------------------------------------------------------- 1. model-view and projection
+def look_at(camera) -> tuple[np.ndarray, np.ndarray]:
+    """The view axes (rows: right, up, back) in world space, and the eye.
+
+    The camera looks down its -z axis; ``view_up`` is made perpendicular to it.
+    """
+    eye = np.asarray(camera.position, dtype=float)
+    forward = unit(np.asarray(camera.focal_point, dtype=float) - eye)
+    right = unit(cross(forward, camera.view_up))
+    up = cross(right, forward)
+    return np.stack([right, up, -forward]), eye
+
+
+def model_view(transform, camera, normal_matrix) -> tuple[np.ndarray, np.ndarray]:
+    """The model-view matrix MV = V M (3, 4) and the normal matrix (3, 3).
+
+    The eye is subtracted from the model's translation *before* the rotation,
+    so a scene far from the origin keeps its digits near the camera. Normals
+    go by the inverse transpose of MV's linear part A: if n.t = 0 for a tangent
+    t, then (A^-T n).(A t) = n.t = 0. ``"model"`` takes A itself (lesson 10).
+    """
+    M = model_matrix(transform)  # scale, rotate about x, y, z, translate (the schema)
+    R, eye = look_at(camera)
+    A = R @ M[:3, :3]
+    mv = np.column_stack([A, R @ (M[:3, 3] - eye)])
+    if NormalMatrix(normal_matrix) is NormalMatrix.MODEL:
+        return mv, A
+    return mv, np.linalg.inv(A).T
+
+
+def projection(camera, aspect: float) -> np.ndarray:
+    """The projection matrix (4, 4), view to clip space, OpenGL's (depth -1 near, 1 far).
+
+    Perspective: x and y scaled by cot(fov / 2) (x also by 1 / aspect), and
+    w = -z, the distance by which the divide shrinks what is far. Parallel:
+    the box of half height ``parallel_scale`` scaled to [-1, 1], and w = 1.
+    """
+    near, far = camera.clipping_range
+    p = np.zeros((4, 4))
+    if camera.projection is Projection.PARALLEL:
+        s = camera.parallel_scale
+        p[0, 0], p[1, 1], p[3, 3] = 1.0 / (s * aspect), 1.0 / s, 1.0
+        p[2, 2], p[2, 3] = -2.0 / (far - near), -(far + near) / (far - near)
+    else:
+        cot = 1.0 / math.tan(math.radians(camera.view_angle) / 2.0)
+        p[0, 0], p[1, 1], p[3, 2] = cot / aspect, cot, -1.0
+        p[2, 2], p[2, 3] = -(far + near) / (far - near), -2.0 * far * near / (far - near)
+    return p
+
+
+def vertex_stage(mesh, mv, normal_matrix, proj, renormalize: bool):
+    """The vertex shader: view positions P, view normals N (k, 3), clip coordinates (k, 4)."""
+    P = mesh.positions @ mv[:, :3].T + mv[:, 3]
+    N = mesh.normals @ normal_matrix.T
+    if renormalize:  # a scaling model-view changes the normals' lengths; light needs unit N
+        N = unit(N)
+    clip = np.column_stack([P, np.ones(len(P))]) @ proj.T
+    return P, N, clip
+
+
+# ------------------------------------------------------------------------ 2. clipping
+# Planes as homogeneous 4-vectors: c is inside where plane . c >= 0. Clipped before the
+# divide, because after it a point behind the eye (w < 0) would land in front, mirrored.
+NEAR = np.array([0.0, 0.0, 1.0, 1.0])  # z + w >= 0
+FAR = np.array([0.0, 0.0, -1.0, 1.0])  # w - z >= 0
+
+
+def clip_polygon(polygon: list, plane: np.ndarray) -> list:
+    """Sutherland-Hodgman: the part of a convex polygon inside one plane.
+
+    A corner is a pair (clip coordinates (4,), weights (3,)), the weights
+    blending the original triangle's three corners into this one.
+    """
+    out = []
+    for a, b in zip(polygon, polygon[1:] + polygon[:1], strict=True):
+        da, db = plane @ a[0], plane @ b[0]
+        if da >= 0:
+            out.append(a)
+        if (da >= 0) != (db >= 0):
+            # the crossing, always measured from the inside end: the neighbour sharing
+            # this edge walks it the other way and must find the very same point
+            (p, dp), (q, dq) = ((a, da), (b, db)) if da >= 0 else ((b, db), (a, da))
+            s = dp / (dp - dq)  # from inside corner p towards outside corner q
+            out.append((p[0] + s * (q[0] - p[0]), p[1] + s * (q[1] - p[1])))
+    return out
+
+
+def clip_triangle(clip: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """A triangle (its corners' clip coordinates (3, 4)) clipped, as a fan of triangles.
+
+    Each piece is (clip coordinates (3, 4), weights (3, 3)): row i blends the
+    original corners into the piece's corner i (an identity row: an old corner).
+    """
+    if all(plane @ c >= 0 for plane in (NEAR, FAR) for c in clip):
+        return [(clip, np.eye(3))]  # wholly inside: nothing to cut
+    polygon = [(clip[i], np.eye(3)[i]) for i in range(3)]
+    for plane in (NEAR, FAR):
+        polygon = clip_polygon(polygon, plane)
+    fan = [(polygon[0], polygon[i], polygon[i + 1]) for i in range(1, len(polygon) - 1)]
+    return [(np.array([c for c, _ in t]), np.array([w for _, w in t])) for t in fan]
+
+
+def recalculate(weights, P, N, renormalize: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Recalculate after clipping: the corners' positions and normals (3, 3) from their weights.
+
+    Clip space is a linear image of view space, so the blend that made a new
+    corner in clip space makes it in view space too. Its normal is the same
+    blend of the corners' normals, renormalised: never copied from a neighbour.
+    """
+    N = weights @ N
+    return weights @ P, unit(N) if renormalize else N
+
+
+def faces_viewer(P: np.ndarray, parallel: bool) -> bool:
+    """The back-face test: is the eye on the front side of the triangle's plane (P: (3, 3))?
+
+    The front side is where the counter-clockwise normal (P1 - P0) x (P2 - P0)
+    points. The eye is the view-space origin, in front when N.(0 - P0) >= 0;
+    in parallel projection it is infinitely far up +z, in front when N_z >= 0.
+    """
+    n = cross(P[1] - P[0], P[2] - P[0])
+    return bool(n[2] >= 0) if parallel else bool(-n @ P[0] >= 0)
+
+
+# ---------------------------------------------------------- 3. viewport and rasterizer
+@dataclass
+class Triangle:
+    """A triangle after clipping, as the rasterizer and the shaders take it."""
+
+    source: int  # the mesh triangle it was cut from
+    front: bool  # faces the viewer; two-sided lighting flips N on the others
+    screen: np.ndarray  # (3, 2) int64 corners, in 1/256 pixel
+    depth: np.ndarray  # (3,) what the z-buffer keeps, per corner: larger is nearer
+    inv_w: np.ndarray  # (3,) 1 / w per corner, for perspective-correct interpolation
+    P: np.ndarray  # (3, 3) view positions of the corners
+    N: np.ndarray  # (3, 3) view normals of the corners
+
+
+def viewport(clip: np.ndarray, width: int, height: int) -> np.ndarray:
+    """The perspective divide and the viewport: clip (n, 4) to screen (n, 2) int64 sub-pixels."""
+    ndc = clip[:, :3] / clip[:, 3:]
+    x = (ndc[:, 0] + 1.0) * width / 2.0
+    y = (1.0 - ndc[:, 1]) * height / 2.0  # y down: row 0 is the top of the image
+    # snapped to the sub-pixel grid (halves up), so that the edge functions are exact
+    screen = np.floor(np.column_stack([x, y]) * SUBPIXEL + 0.5)
+    if not np.all(np.abs(screen) < LIMIT):
+        raise ValueError("a corner more than 2^20 pixels off screen: beyond the textbook")
+    return screen.astype(np.int64)
+
+
+def edge(a, b, p):
+    """The edge function of a -> b at p: twice the signed area of the triangle (a, b, p).
+
+    Zero on the line through a and b, positive on one side, negative on the
+    other: a point is inside a triangle where all three are positive.
+    """
+    return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+
+
+def owns_ties(a, b) -> bool:
+    """The top-left rule: does the edge a -> b own the pixel centres exactly on it?
+
+    Exactly one of two triangles sharing the edge must draw such a pixel.
+    OpenGL gives it to the one whose top or left edge it is, rows counted from
+    the bottom: on this y-down screen, a bottom or left edge. With the corners
+    in the order of positive area, a left edge runs up, a bottom edge left.
+    """
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return bool(dy < 0 or (dy == 0 and dx < 0))
+
+
+def fragments(tri: Triangle, shape) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pixels (rows, cols) a triangle covers, and its depth at each.
+
+    Every pixel of its bounding box is tested: the three edge functions at
+    its centre, in exact integers. Divided by the area they are the
+    barycentric weights, which interpolate the depth.
+    """
+    v = tri.screen
+    area = edge(v[0], v[1], v[2])
+    if area == 0:  # zero area after snapping: no pixel centre is inside
+        return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
+    corners = [0, 1, 2] if area > 0 else [0, 2, 1]  # seen from behind it winds the other way
+    (x0, y0), (x1, y1) = v.min(axis=0) // SUBPIXEL, v.max(axis=0) // SUBPIXEL  # the box
+    rows = np.arange(max(y0, 0), min(y1, shape[0] - 1) + 1)[:, None]
+    cols = np.arange(max(x0, 0), min(x1, shape[1] - 1) + 1)[None, :]
+    centre = (cols * SUBPIXEL + HALF, rows * SUBPIXEL + HALF)
+    inside, z = True, 0.0
+    for i in range(3):  # the edge opposite corner i, from corner i + 1 to corner i + 2
+        a, b = v[corners[(i + 1) % 3]], v[corners[(i + 2) % 3]]
+        e = edge(a, b, centre)
+        inside = inside & ((e > 0) | ((e == 0) & owns_ties(a, b)))
+        z = z + e / abs(area) * tri.depth[corners[i]]  # e / area: corner i's weight
+    r, c = np.nonzero(inside)
+    return rows[r, 0], cols[0, c], z[r, c]
+
+
+def rasterize(triangles: list[Triangle], shape) -> tuple[np.ndarray, np.ndarray]:
+    """The z-buffer algorithm: per pixel, the index of the nearest triangle (-1: none), its depth.
+
+    A fragment replaces what the buffer holds when it is at least as near
+    (>=, OpenGL's GL_LEQUAL): of two triangles at the same depth, the later wins.
+    """
+    ids = np.full(shape, -1, dtype=np.int64)
+    zbuffer = np.full(shape, -np.inf)
+    for k, tri in enumerate(triangles):
+        rows, cols, z = fragments(tri, shape)
+        nearer = z >= zbuffer[rows, cols]
+        zbuffer[rows[nearer], cols[nearer]] = z[nearer]
+        ids[rows[nearer], cols[nearer]] = k
+    return ids, zbuffer
+
+
+# --------------------------------------------------------- 4. the illumination model
+def lights_in_view(lights, R: np.ndarray, eye: np.ndarray) -> list:
+    """Each light in view space: (kind, L for a directional light or its position, Il)."""
+    out = []
+    for light in lights:
+        Il = np.asarray(light.color) * light.intensity  # the light's colour times intensity
+        p, f = np.asarray(light.position, dtype=float), np.asarray(light.focal_point, dtype=float)
+        if light.kind is LightKind.DIRECTIONAL:
+            # it travels from its position to its focal point; L points back, to the light
+            d = p - f
+            out.append((LightKind.DIRECTIONAL, unit(d if light.follow_camera else R @ d), Il))
+        else:  # a follow_camera light is given in view coordinates already
+            out.append((LightKind.POINT, p if light.follow_camera else R @ (p - eye), Il))
+    return out
+
+
+def illuminate(P, N, lights, material, illumination) -> np.ndarray:
+    """The illumination model at view-space point P with normal N: I (3,) in [0, 1].
+
+    N must already face the viewer (two-sided lighting flips it on back faces)::
+
+        I = ka C + sum over lights [ kd max(N.L, 0) C Il + ks S Cs Il ]
+
+    then clamped to [0, 1]. S is :func:`specular`; L points from P to the light.
+    """
+    C, Cs = np.asarray(material.color), np.asarray(material.specular_color)
+    V = unit(-P)  # towards the eye at the origin: a local viewer, per point
+    I = material.ambient * C  # ambient: light from everywhere, from no light in particular
+    for kind, vec, Il in lights:
+        L = vec if kind is LightKind.DIRECTIONAL else unit(vec - P)
+        NL = N @ L
+        if NL <= 0.0:
+            continue  # the light is behind the surface: no diffuse, and S = 0 (the contract)
+        I = I + material.diffuse * NL * C * Il  # diffuse: Lambert's cosine law
+        S = specular(N, L, V, NL, material.exponent(illumination), illumination)
+        I = I + material.specular * S * Cs * Il  # specular: the highlight, in the light's colour
+    return np.clip(I, 0.0, 1.0)
+
+
+def specular(N, L, V, NL: float, n: float, illumination) -> float:
+    """S, how much of the light the surface mirrors towards the eye.
+
+    Phong: S = max(R.V, 0)^n with R = 2 (N.L) N - L, L mirrored about N.
+    Blinn-Phong: S = max(N.H, 0)^n with H = (L + V) / |L + V|, halfway between.
+    """
+    if Illumination(illumination) is Illumination.BLINN_PHONG:
+        s = N @ unit(L + V)
+    else:
+        s = (2.0 * NL * N - L) @ V
+    # at most 1 for unit vectors; rounding can pass it, and 1.0000001^n overflows for huge n
+    return min(max(float(s), 0.0), 1.0) ** n
+
+
+def to_8bit(I: np.ndarray) -> np.ndarray:
+    """round(255 I), halves up, of I clamped to [0, 1]: no gamma."""
+    return np.floor(np.clip(I, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+
+
+# ------------------------------------------------------------------------ 5. shading
+def flat(image, ids, k, tri: Triangle, light, corners) -> None:
+    """Flat shading: the model once per polygon, at its centroid, with its face normal.
+
+    ``corners``: the view positions (3, 3) of the mesh triangle the piece was
+    cut from, so that all the pieces of a clipped triangle share its colour.
+    """
+    normal = unit(cross(corners[1] - corners[0], corners[2] - corners[0]))
+    colour = light(corners.mean(axis=0), normal if tri.front else -normal)
+    image[ids == k] = to_8bit(colour)
+
+
+def gouraud(image, ids, k, tri: Triangle, light, perspective: bool) -> None:
+    """Gouraud shading: the model at the corners, the shades interpolated.
+
+    Each corner is lit with its vertex normal and clamped (a corner made by
+    clipping too: it was recalculated, not interpolated). The shades are
+    interpolated to P and Q along the edges, then to X along the span.
+    """
+    sign = 1.0 if tri.front else -1.0
+    shades = np.array([light(tri.P[i], sign * tri.N[i]) for i in range(3)])
+    for r, c, A in scanline(tri, varyings(shades, tri, perspective), ids, k):
+        image[r, c] = to_8bit(A[:-1] / A[-1])
+
+
+def phong(image, ids, k, tri: Triangle, light, perspective: bool, renormalize: bool) -> None:
+    """Phong shading: normals interpolated as Gouraud's shades are, the model at every pixel.
+
+    The view position is interpolated beside it (V and a point light's L need
+    it). N, shorter between two unit vectors, is renormalised unless
+    ``render.renormalize`` is false (lesson 17 shows the darkening).
+    """
+    sign = 1.0 if tri.front else -1.0
+    A = varyings(np.hstack([sign * tri.N, tri.P]), tri, perspective)  # (N, P) per corner
+    for r, c, A_X in scanline(tri, A, ids, k):
+        N, P = np.split(A_X[:-1] / A_X[-1], 2)
+        image[r, c] = to_8bit(light(P, unit(N) if renormalize else N))
+
+
+def varyings(q: np.ndarray, tri: Triangle, perspective: bool) -> np.ndarray:
+    """What the scanline interpolates, per corner (3, d + 1), from the corner values q (3, d).
+
+    Screen-space (the lecture's scanline algorithm): q and 1. Perspective-
+    correct: q / w and 1 / w, which (unlike q) are linear on the screen. At
+    a pixel the value is the ratio of the two interpolants, A[:-1] / A[-1].
+    """
+    w = tri.inv_w if perspective else np.ones(3)
+    return np.column_stack([q * w[:, None], w])
+
+
+def scanline(tri: Triangle, A: np.ndarray, ids, k):
+    """Scan conversion: (r, c, A_X) at every pixel triangle k owns in the G-buffer.
+
+    The scanline y = r + 0.5 crosses two edges, at P and Q: the long edge from
+    the top corner to the bottom one, and one of the two short edges, above
+    or below the middle corner. A_P and A_Q are interpolated along them, A_X
+    along the span between, each by one addition per step.
+    """
+    x, y = tri.screen[:, 0] / SUBPIXEL, tri.screen[:, 1] / SUBPIXEL
+    top, mid, bot = np.argsort(y, kind="stable")
+    mine = ids == k
+    rows = np.flatnonzero(mine.any(axis=1))
+    rows = range(rows[0], rows[-1] + 1)
+    # the first scanline at or below the middle corner (none, if it is level with the bottom)
+    split = rows.stop if y[mid] == y[bot] else max(math.ceil(y[mid] - 0.5), rows.start)
+    upper, lower = range(rows.start, min(split, rows.stop)), range(split, rows.stop)
+    corner = [(x[i], y[i], A[i]) for i in range(3)]
+    long = edge_walk(corner[top], corner[bot], rows)
+    short = chain(
+        edge_walk(corner[top], corner[mid], upper), edge_walk(corner[mid], corner[bot], lower)
+    )
+    for r, (xa, Aa), (xb, Ab) in zip(rows, long, short, strict=True):
+        (xP, AP), (xQ, AQ) = sorted([(xa, Aa), (xb, Ab)], key=lambda e: e[0])
+        yield from span(r, xP, AP, xQ, AQ, mine[r])
+
+
+def edge_walk(a, b, rows: range):
+    """(x, A) where the scanlines of ``rows`` cross the edge from corner a to corner b.
+
+    The first is interpolated from a; each next adds the steps per scanline,
+    dx/dy and dA/dy: incremental, as the lecture computes it.
+    """
+    if not rows:
+        return
+    (xa, ya, Aa), (xb, yb, Ab) = a, b
+    dx, dA = (xb - xa) / (yb - ya), (Ab - Aa) / (yb - ya)
+    t = rows.start + 0.5 - ya  # from corner a down to the first scanline
+    x, A = xa + t * dx, Aa + t * dA
+    for _ in rows:
+        yield x, A
+        x, A = x + dx, A + dA
+
+
+def span(r: int, xP: float, AP, xQ: float, AQ, mine: np.ndarray):
+    """Along the span from P to Q: (r, c, A_X) at the pixels ``mine`` marks, A_X += dA/dx."""
+    cols = np.flatnonzero(mine)
+    if not cols.size:
+        return  # the triangle is hidden all along this scanline
+    dA = (AQ - AP) / (xQ - xP) if xQ > xP else 0.0 * AP  # a span of one point: P = Q
+    A = AP + (cols[0] + 0.5 - xP) * dA  # from P to the first pixel centre
+    for c in range(cols[0], cols[-1] + 1):
+        if mine[c]:
+            yield r, c, A
+        A = A + dA
+
+
+# ---------------------------------------------------------------------- the pipeline
+@dataclass
+class Picture:
+    """What the textbook drew: the image and its G-buffer."""
+
+    image: np.ndarray  # (H, W, 3) uint8, row 0 at the top
+    source: np.ndarray  # (H, W) int64 mesh triangle at each pixel, -1 for the background
+    ids: np.ndarray  # (H, W) int64 index into ``triangles``, -1 for the background
+    depth: np.ndarray  # (H, W) float64 the z-buffer (larger is nearer), -inf for the background
+    triangles: list[Triangle]  # the clipped triangles, in the order they were drawn
+
+
+def assemble(mesh, P, N, clip, config) -> list[Triangle]:
+    """Primitive assembly: each mesh triangle culled, clipped and put on the screen."""
+    r = config.render
+    parallel = config.camera.projection is Projection.PARALLEL
+    out = []
+    for t, corners in enumerate(mesh.triangles):
+        front = faces_viewer(P[corners], parallel)
+        if r.cull_backfaces and not front:
+            continue  # culled: the viewer is behind it
+        for clip3, weights in clip_triangle(clip[corners]):
+            P3, N3 = recalculate(weights, P[corners], N[corners], r.renormalize)
+            screen = viewport(clip3, *r.size)
+            inv_w = 1.0 / clip3[:, 3]
+            # the z-buffer's key: 1/w in perspective (the divide makes it linear on the
+            # screen, view z is not); in parallel projection (w = 1) view z itself
+            depth = P3[:, 2] if parallel else inv_w
+            out.append(Triangle(t, front, screen, depth, inv_w, P3, N3))
+    return out
+
+
+def shade(triangles, ids, P, mesh, config) -> np.ndarray:
+    """The shading pass: each triangle that won a pixel, shaded with the scene's model."""
+    c, r = config, config.render
+    width, height = r.size
+    image = np.empty((height, width, 3), np.uint8)
+    image[:] = to_8bit(np.asarray(r.background))
+    lights = lights_in_view(c.lights, *look_at(c.camera))
+    light = partial(illuminate, lights=lights, material=c.material, illumination=r.illumination)
+    perspective = r.perspective_correct
+    for k in np.unique(ids[ids >= 0]):
+        tri = triangles[k]
+        if r.shading is Shading.FLAT:
+            flat(image, ids, k, tri, light, P[mesh.triangles[tri.source]])
+        elif r.shading is Shading.GOURAUD:
+            gouraud(image, ids, k, tri, light, perspective)
+        else:
+            phong(image, ids, k, tri, light, perspective, r.renormalize)
+    return image
+
+
+def draw(scene) -> Picture:
+    """The whole pipeline, stage by stage, for a :class:`~viewer.scene.Scene`."""
+    c = scene.config
+    mesh = normals(geometry(c.mesh, scene.base_dir), c.mesh)  # object space, split at creases
+    width, height = c.render.size
+    mv, normal_matrix = model_view(c.transform, c.camera, c.render.normal_matrix)
+    P, N, clip = vertex_stage(
+        mesh, mv, normal_matrix, projection(c.camera, width / height), c.render.renormalize
+    )
+    triangles = assemble(mesh, P, N, clip, c)
+    ids, depth = rasterize(triangles, (height, width))
+    image = shade(triangles, ids, P, mesh, c)
+    # index -1 (the background) picks the -1 appended at the end
+    source = np.array([t.source for t in triangles] + [-1], dtype=np.int64)[ids]
+    return Picture(image, source, ids, depth, triangles)
+
+
+def render_textbook(scene) -> np.ndarray:
+    """The picture of ``scene``: (H, W, 3) uint8, row 0 at the top, as ``viewer.render``."""
+    return draw(scene).image
