@@ -52,6 +52,10 @@ def guard_factor(width: int, height: int) -> float:
 
 @nb.njit(cache=True)
 def _plane_distance(p: int, x: float, y: float, z: float, w: float, g: float) -> float:
+    """Textbook: :func:`viewer.render.textbook.clip_polygon`. Differs for speed: besides the near
+    and far planes (``NEAR``, ``FAR``), four guard-band planes keep the fixed-point edge
+    functions in int64; the textbook refuses such corners instead (``viewport``).
+    """
     if p == 0:
         return z + w  # near
     if p == 1:
@@ -70,7 +74,12 @@ def outcode(x, y, z, w, g):
     """Which planes the clip-space point (x, y, z, w) is outside: bits 0-5 for culling
     (x <= w, -x <= w, y <= w, -y <= w, near, far; NaN counts as outside), bits 8-13 for
     clipping (the near, far and guard planes of ``_plane_distance``, strictly outside).
-    The vertex stage computes it for every vertex (``ViewGeometry.codes``)."""
+    The vertex stage computes it for every vertex (``ViewGeometry.codes``).
+
+    Textbook: :func:`viewer.render.textbook.clip_triangle`. Differs for speed: Cohen-Sutherland
+    codes, computed once per vertex, let a triangle wholly inside skip clipping and one wholly
+    outside a frustum plane be culled; the textbook clips every triangle.
+    """
     code = 0
     for p in range(6):
         if p == 0:
@@ -94,7 +103,11 @@ def outcode(x, y, z, w, g):
 
 @nb.njit(cache=True, parallel=True)
 def outcodes(clip, g):
-    """(k,) int32 ``outcode`` of each row of clip coordinates (k, 4)."""
+    """(k,) int32 ``outcode`` of each row of clip coordinates (k, 4).
+
+    Textbook: :func:`viewer.render.textbook.clip_triangle`. Differs for speed: the outcodes of
+    all vertices in one parallel call (see ``outcode``).
+    """
     k = clip.shape[0]
     out = np.empty(k, np.int32)
     for i in nb.prange(k):
@@ -114,6 +127,10 @@ def _sort(codes, triangles, front, facing):
     clip, and how many were kept and then culled. Classified in parallel,
     placed in order in one serial pass (placing in parallel runs measured
     slower at 20k triangles).
+
+    Textbook: :func:`viewer.render.textbook.assemble`. Differs for speed: facing culling and the
+    outcode test in parallel; only the triangles that cross a plane go on to Sutherland-Hodgman,
+    and the rest keep their corners without copies.
     """
     m = triangles.shape[0]
     cls = np.empty(m, np.int8)  # 0: dropped, 1: inside, 2: to clip, 3: kept then culled
@@ -150,7 +167,13 @@ def _sort(codes, triangles, front, facing):
 
 @nb.njit(cache=True)
 def _clip_polygons(clip, triangles, todo, g, n_vertices):
-    """Sutherland-Hodgman on each triangle in ``todo``; fan-triangulate what is left."""
+    """Sutherland-Hodgman on each triangle in ``todo``; fan-triangulate what is left.
+
+    Textbook: :func:`viewer.render.textbook.clip_triangle`. Differs for speed:
+    Sutherland-Hodgman in fixed-size scratch arrays, not Python lists; each new vertex is stored
+    once, as weights, and its attributes are recalculated (``recalculate``) by ``extend`` in one
+    numpy call.
+    """
     n = todo.shape[0]
     max_poly = 9  # a triangle clipped by 6 planes has at most 3 + 6 corners
     out_tris = np.empty((n * (max_poly - 2), 3), np.int32)

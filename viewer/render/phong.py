@@ -62,6 +62,10 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
     entry fits float32 whatever the scene's scale (see ``Raster``). Without
     ``positions`` the table has no P columns, (t, 14) (``shade_phong``
     follows each pixel's ray instead).
+
+    Textbook: :func:`viewer.render.textbook.phong`. Differs for speed: the interpolated (P/w,
+    N/w, 1/w) of ``varyings`` as float32 planes over the screen, built once per G-buffer, N
+    already flipped on back faces.
     """
     t = tris.shape[0]
     out = np.empty((t, PLANE_COLUMNS if positions else PLANE_COLUMNS_NO_P), np.float32)
@@ -107,6 +111,10 @@ def pixel_rays(p00: float, p11: float, unit: float, inv_w_top: float, width: int
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
                 px, py, pz, nx, ny, nz, den):  # fmt: skip
+    """Textbook: :func:`viewer.render.textbook.scanline`. Differs for speed: each pixel evaluates
+    its triangle's planes (no edge and span stepping), the results packed densely for SIMD; in
+    perspective P follows from the pixel's ray instead of being interpolated.
+    """
     # pass 1 (scalar: it reads each pixel's triangle row): the interpolated N/w, 1/w
     # and (without rays) P/w, packed densely; the background is written here
     cnt = 0
@@ -156,7 +164,11 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
 
 @nb.njit(cache=True, inline="always", error_model="numpy", fastmath=_FAST)
 def _divide(cnt, den, x, y, z):
-    """x, y, z[:cnt] /= den[:cnt]: an interpolated q/w back to q."""
+    """x, y, z[:cnt] /= den[:cnt]: an interpolated q/w back to q.
+
+    Textbook: :func:`viewer.render.textbook.varyings`. Differs for speed: the ratio A[:-1] /
+    A[-1] for a packed row, in a SIMD loop.
+    """
     one = np.float32(1.0)
     for k in range(cnt):
         inv = one / den[k]
@@ -168,7 +180,12 @@ def _divide(cnt, den, x, y, z):
 @nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, unit, lc, mat, n_int, bits, blinn,
                vx, vy, vz, s, pw, ar, ag, ab):  # fmt: skip
-    """Accumulate I for ``cnt`` packed pixels; returns the specular evaluations."""
+    """Accumulate I for ``cnt`` packed pixels; returns the specular evaluations.
+
+    Textbook: :func:`viewer.render.textbook.illuminate`. Differs for speed: float32, branch-free
+    loops over a row's packed pixels, one light at a time; the power by squaring, bit by bit of
+    n, for all pixels at once.
+    """
     f32 = np.float32
     cr, cg, cb = f32(mat[0]), f32(mat[1]), f32(mat[2])
     sr, sg, sb = f32(mat[3]), f32(mat[4]), f32(mat[5])
@@ -241,6 +258,9 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, unit, lc, mat, n_int, bits, 
 
 @nb.njit(cache=True, inline="always")
 def _byte(x):
+    """Textbook: :func:`viewer.render.textbook.to_8bit`. Differs for speed: float32, branch-free,
+    NaN to 0.
+    """
     # clamp to [0, 1], then round(255 x), halves up
     y = min(max(x, np.float32(0.0)), np.float32(1.0))  # branch-free (and NaN -> 0)
     return np.uint8(np.int32(y * np.float32(255.0) + np.float32(0.5)))
@@ -252,7 +272,11 @@ INTERPOLATE, KEEP, REUSE = 0, 1, 2
 
 @nb.njit(cache=True, parallel=True)
 def row_starts(tri_buf, extent):
-    """(H + 1,) int64: where each row's covered pixels start in a packed per-pixel array."""
+    """(H + 1,) int64: where each row's covered pixels start in a packed per-pixel array.
+
+    Textbook: none; it serves :func:`viewer.render.textbook.phong` for speed: where each row's
+    pixels go when their P and N are kept for the next light move.
+    """
     h = tri_buf.shape[0]
     count = np.zeros(h + 1, np.int64)
     for r in nb.prange(h):
@@ -288,6 +312,10 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
     * REUSE: read back from them instead of interpolated (``planes`` and
       ``tri_buf`` are not read). The same float32 values as interpolating
       them again, so the image is the same, bit for bit.
+
+    Textbook: :func:`viewer.render.textbook.phong`. Differs for speed: bands of rows in
+    parallel, three passes per row (gather, light, write) in float32, and each pixel's P and N
+    kept and reused while only the lights or the material change.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)

@@ -120,7 +120,12 @@ class GBuffer:
 
 @nb.njit(cache=True, inline="always")
 def weights_at(planes, t, r, c):
-    """(b1, b2) float64 of triangle t at the centre of pixel (r, c)."""
+    """(b1, b2) float64 of triangle t at the centre of pixel (r, c).
+
+    Textbook: :func:`viewer.render.textbook.fragments`. Differs for speed: the weights follow
+    from per-triangle planes (a value and steps per column and row), not from edge functions
+    divided by the area at each pixel.
+    """
     dc = c - planes[t, 0]
     dr = r - planes[t, 1]
     b1 = planes[t, 2] + planes[t, 3] * dc + planes[t, 4] * dr
@@ -130,6 +135,10 @@ def weights_at(planes, t, r, c):
 
 @nb.njit(cache=True, parallel=True)
 def _depth_image(tri_buf, planes, depth_planes):
+    """Textbook: :func:`viewer.render.textbook.rasterize`. Differs for speed: the rasterizer keeps
+    depth only in a band-sized buffer; this rebuilds the frame's z-buffer from the depth planes
+    when asked.
+    """
     h, w = tri_buf.shape
     out = np.full((h, w), -np.inf, np.float32)
     for r in nb.prange(h):
@@ -144,6 +153,9 @@ def _depth_image(tri_buf, planes, depth_planes):
 
 @nb.njit(cache=True, parallel=True)
 def _weight_images(tri_buf, planes):
+    """Textbook: :func:`viewer.render.textbook.fragments`. Differs for speed: the weights of every
+    pixel from the triangles' planes, on request only.
+    """
     h, w = tri_buf.shape
     b1 = np.zeros((h, w), np.float32)
     b2 = np.zeros((h, w), np.float32)
@@ -157,13 +169,21 @@ def _weight_images(tri_buf, planes):
 
 @nb.njit(cache=True)
 def _ceil_div(a, b):
+    """Textbook: none; it serves :func:`viewer.render.textbook.fragments` for speed: integer
+    rounding for the span solver (``_clip_span``).
+    """
     # b > 0; Python floor division rounds towards -inf, so negate twice
     return -((-a) // b)
 
 
 @nb.njit(cache=True, inline="always")
 def _clip_span(e, a, c0, lo, hi):
-    """Narrow [lo, hi] to the columns c where e + a (c - c0) >= 0 (exact integers)."""
+    """Narrow [lo, hi] to the columns c where e + a (c - c0) >= 0 (exact integers).
+
+    Textbook: :func:`viewer.render.textbook.fragments`. Differs for speed: instead of testing
+    the three edge functions at every pixel of the bounding box, each edge's inequality is
+    solved for its end of the row's span, exactly, in integers.
+    """
     if a > 0:
         return max(lo, c0 + _ceil_div(-e, a)), hi
     if a < 0:
@@ -194,6 +214,10 @@ def _setup(X, Y, key, key_top, tris, width, height):
     (``GBuffer.planes``). Each triangle is oriented clockwise on screen (y down) here;
     the planes are of its *own* corners 1 and 2 all the same. The depth plane is of
     ``key / key_top``: the key in units of its largest drawn value (1: as given).
+
+    Textbook: :func:`viewer.render.textbook.fragments`. Differs for speed: the orientation,
+    bounding box, top-left bias (``owns_ties``), edge-function steps and depth plane of each
+    triangle are computed once, in parallel, before any pixel is touched.
     """
     t = tris.shape[0]
     area = np.zeros(t, np.int64)
@@ -274,6 +298,10 @@ def _bin(area, ints, n_bands, chunks):
     ``chunks`` runs, counted and placed in parallel; a band lists the
     first run's triangles, then the second's, and so on, so the order (and
     with it which of two equally near triangles wins a pixel) is kept.
+
+    Textbook: :func:`viewer.render.textbook.rasterize`. Differs for speed: the triangles are
+    sorted into bands of rows, so that each band walks only the triangles that reach it; the
+    order is kept, so depth ties still go to the later triangle.
     """
     t = area.shape[0]
     chunks = max(1, chunks)
@@ -316,6 +344,9 @@ def _band_order(n_bands):
     the image: its first half holds the even bands, its first quarter every
     fourth band, and so on, so the work is shared out evenly whatever the
     number of threads (and the loop need not ask numba for it).
+
+    Textbook: none; it serves :func:`viewer.render.textbook.rasterize` for speed: the order in
+    which the parallel loop takes the bands, to share the work between threads.
     """
     bits = 0
     while (1 << bits) < n_bands:
@@ -334,6 +365,11 @@ def _band_order(n_bands):
 
 @nb.njit(cache=True, parallel=True)
 def _raster(X, Y, key, key_top, tris, width, height, count_writes):
+    """Textbook: :func:`viewer.render.textbook.rasterize`. Differs for speed: bands of rows in
+    parallel, edge functions stepped incrementally, each row's span solved exactly
+    (``_clip_span``), and the depth test in a band-sized float32 buffer: depths closer than
+    float32 tells apart are a tie, which the later triangle wins, as in the textbook.
+    """
     area, ints, flts, planes = _setup(X, Y, key, key_top, tris, width, height)
     tri_buf = np.empty((height, width), np.int32)  # cleared band by band in the loop
     writes = np.zeros((height if count_writes else 1, width if count_writes else 1), np.int32)
@@ -417,7 +453,12 @@ def _raster(X, Y, key, key_top, tris, width, height, count_writes):
 
 @nb.njit(cache=True, parallel=True)
 def _draw(clip, P, tris, parallel, width, height, count_writes):
-    """The raster stage from clip coordinates on, in one call (see ``rasterize_clip``)."""
+    """The raster stage from clip coordinates on, in one call (see ``rasterize_clip``).
+
+    Textbook: :func:`viewer.render.textbook.viewport`. Differs for speed: the divide, the
+    viewport, the snapping and the depth key of every vertex in one parallel pass, then
+    ``_raster``.
+    """
     k = clip.shape[0]
     inv_w = np.empty(k)
     screen = np.empty((k, 2))
@@ -449,6 +490,10 @@ def _project(clip, i, hx, hy):
     triangles, which never read them; they get 1/w = 0 and stay finite anyway.
     So do vertices in front of the eye but (all but) in its plane: their 1/w is
     capped at the largest float and ``_snap_point`` clamps their screen position.
+
+    Textbook: :func:`viewer.render.textbook.viewport`. Differs for speed: multiplies by 1/w
+    (computed once, also kept for interpolation) instead of dividing, and keeps vertices at or
+    behind the eye finite.
     """
     w = clip[i, 3]
     iw = min(1.0 / w, _BIG) if w > 0.0 else 0.0
@@ -457,7 +502,11 @@ def _project(clip, i, hx, hy):
 
 @nb.njit(cache=True, inline="always")
 def _snap_point(x, y):
-    """(x, y) to 1/256-pixel integers, rounding halves up (see ``_snap``)."""
+    """(x, y) to 1/256-pixel integers, rounding halves up (see ``_snap``).
+
+    Textbook: :func:`viewer.render.textbook.viewport`. Differs for speed: clamps coordinates far
+    off screen (which only culled or clipped triangles have) instead of refusing them.
+    """
     lim = 2.0**40
     x = x * SUBPIXEL
     y = y * SUBPIXEL
@@ -473,6 +522,9 @@ def _snap(xy):
     Vertices far outside the guard band (or not finite) belong only to
     culled or clipped triangles, which never read them; they are clamped so
     the conversion stays defined.
+
+    Textbook: :func:`viewer.render.textbook.viewport`. Differs for speed: all vertices in one
+    parallel call (``_snap_point``).
     """
     n = xy.shape[0]
     X = np.empty(n, np.int64)
@@ -488,6 +540,9 @@ def max_abs_over(values, tris):
 
     The largest depth key or 1/w among the vertices actually drawn, without
     gathering an (m, 3) copy first.
+
+    Textbook: none; it serves :func:`viewer.render.textbook.rasterize` for speed: the scale that
+    keeps the float32 depth key in range.
     """
     top = 0.0
     for t in range(tris.shape[0]):
@@ -500,7 +555,11 @@ def max_abs_over(values, tris):
 
 @nb.njit(cache=True)
 def max_abs(values):
-    """max |v| over a 2-d array (0 when empty; NaN is skipped), without a temporary."""
+    """max |v| over a 2-d array (0 when empty; NaN is skipped), without a temporary.
+
+    Textbook: none; it serves :func:`viewer.render.textbook.phong` for speed: the extent that
+    keeps the float32 Phong kernel in range.
+    """
     top = 0.0
     for i in range(values.shape[0]):
         for j in range(values.shape[1]):
@@ -516,6 +575,9 @@ def marks(ids, n):
 
     The G-buffer's triangle ids say which triangles are visible, and their
     corners which vertices Gouraud must light; a linear pass, not a sort.
+
+    Textbook: none; it serves :func:`viewer.render.textbook.shade` for speed: which triangles
+    and vertices are visible, so flat and Gouraud light only those.
     """
     out = np.zeros(n, np.bool_)
     for i in ids:

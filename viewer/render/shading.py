@@ -37,7 +37,11 @@ FLAT, GOURAUD, PHONG = 0, 1, 2
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
 def _spec_pow(x, n, n_int):
-    """x ** n; by repeated squaring when n is a whole number (n_int >= 0)."""
+    """x ** n; by repeated squaring when n is a whole number (n_int >= 0).
+
+    Textbook: :func:`viewer.render.textbook.specular`. Differs for speed: a whole exponent by
+    repeated squaring, not a general power.
+    """
     if n_int < 0:
         return math.pow(x, n)
     result = 1.0
@@ -57,6 +61,9 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
 
     mat = (Cr, Cg, Cb, Csr, Csg, Csb, ka, kd, ks, n). Returns how many times
     the specular power was evaluated (for ``Renderer.stats``).
+
+    Textbook: :func:`viewer.render.textbook.illuminate`. Differs for speed: scalar arithmetic,
+    no arrays; no diffuse work when kd = 0 and no power when ks = 0.
     """
     cr, cg, cb = mat[0], mat[1], mat[2]
     ka, kd, ks, n = mat[6], mat[7], mat[8], mat[9]
@@ -112,6 +119,10 @@ def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
     and the number of specular power evaluations.
 
     ``flip`` (n,) bool negates the normal (back faces, two-sided lighting).
+
+    Textbook: :func:`viewer.render.textbook.illuminate`. Differs for speed: all the points flat
+    or Gouraud shading needs, lit in one parallel call: a Gouraud vertex once per facing it is
+    seen with, not once per triangle.
     """
     m = P.shape[0]
     out = np.empty((m, 3), np.float32)
@@ -131,7 +142,11 @@ def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
 
 @nb.njit(cache=True, inline="always")
 def fill_background(img, r, c0, c1, background):
-    """img[r, c0:c1] = background."""
+    """img[r, c0:c1] = background.
+
+    Textbook: none; it serves :func:`viewer.render.textbook.shade` for speed: writes the
+    background colour.
+    """
     for c in range(c0, c1):
         img[r, c, 0] = background[0]
         img[r, c, 1] = background[1]
@@ -141,7 +156,11 @@ def fill_background(img, r, c0, c1, background):
 @nb.njit(cache=True, inline="always")
 def relative_inv_w(iw, top, persp):
     """float32 1/w of a vertex in units of the largest drawn 1/w (capped at 1), or 1
-    without perspective correction: the weight interpolation gives each corner."""
+    without perspective correction: the weight interpolation gives each corner.
+
+    Textbook: :func:`viewer.render.textbook.varyings`. Differs for speed: 1/w in units of the
+    largest drawn 1/w, in float32 (the ratio q/w : 1/w does not change).
+    """
     if not persp:
         return np.float32(1.0)
     if top > 0.0:
@@ -157,6 +176,10 @@ def write_plane(out, i, col, weights, a0, a1, a2):
     The quantity is a0 + b1 (a1 - a0) + b2 (a2 - a0), and the weights b1, b2 are
     planes themselves (``weights``: the G-buffer's ``planes``), so it is one: its
     value at the centre of pixel (c0, r0) and its steps per column and per row.
+
+    Textbook: :func:`viewer.render.textbook.scanline`. Differs for speed: a quantity linear on
+    the screen as its value at one pixel and its steps per column and per row, evaluated at each
+    pixel directly: the same linear function the scanline's edge and span increments step along.
     """
     e1, e2 = float(a1) - float(a0), float(a2) - float(a0)
     out[i, col] = a0 + weights[i, 2] * e1 + weights[i, 5] * e2
@@ -167,7 +190,11 @@ def write_plane(out, i, col, weights, a0, a1, a2):
 @nb.njit(cache=True, inline="always")
 def row_span(img, r, extent, background):
     """Row r's covered columns (lo, hi) from the G-buffer's ``extent``, with the
-    background written outside them (lo > hi: the row is all background)."""
+    background written outside them (lo > hi: the row is all background).
+
+    Textbook: none; it serves :func:`viewer.render.textbook.scanline` for speed: the columns of
+    a row that any triangle covers, from the G-buffer.
+    """
     w = img.shape[1]
     lo, hi = extent[r, 0], extent[r, 1]
     if hi < lo:
@@ -186,6 +213,10 @@ def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol
     of pixel (c0, r0) and the steps per column and per row: the colour at a pixel
     is the ratio, perspective-correct interpolation of the vertex colours. A
     triangle takes the colours its facing was lit with (two-sided lighting).
+
+    Textbook: :func:`viewer.render.textbook.gouraud`. Differs for speed: the colour/w and 1/w of
+    each triangle as planes (``write_plane``), built once per G-buffer from colours lit once per
+    vertex.
     """
     t = tris.shape[0]
     out = np.empty((t, 14))
@@ -208,6 +239,7 @@ def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol
 
 @nb.njit(cache=True, inline="always")
 def _to_byte(x):
+    """Textbook: :func:`viewer.render.textbook.to_8bit`. Differs for speed: branch-free."""
     # clamp to [0, 1], then round(255 x), halves up; branch-free (and NaN -> 0)
     return np.uint8(np.int32(min(max(x, 0.0), 1.0) * 255.0 + 0.5))
 
@@ -220,6 +252,10 @@ def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
     interpolates the vertex colours with ``colors``, the (t, 14) planes of
     ``color_planes``. (Phong lights every pixel: see :mod:`viewer.render.phong`.)
     ``extent`` is the G-buffer's covered column range per row.
+
+    Textbook: :func:`viewer.render.textbook.gouraud`. Differs for speed: one parallel pass over
+    the G-buffer's rows (flat: ``flat``'s colour per triangle, precomputed); each pixel
+    evaluates its triangle's planes instead of stepping along the edges and spans.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)

@@ -34,6 +34,10 @@ def object_face_planes(positions, triangles):
     n is the triangle's (p1 - p0) x (p2 - p0) scaled to its largest component
     (``_scaled_normal``; zero for a zero-area triangle). Computed once per
     mesh: it tells, per camera, which side of each triangle the eye is on.
+
+    Textbook: :func:`viewer.render.textbook.faces_viewer`. Differs for speed: the plane is built
+    once per mesh, in object space, so that a camera move tells each triangle's facing with one
+    dot product, not a cross product in view space.
     """
     m = triangles.shape[0]
     out = np.empty((m, 4))
@@ -47,7 +51,11 @@ def object_face_planes(positions, triangles):
 
 @nb.njit(cache=True)
 def _inverse3(m):
-    """(inverse, determinant) of a 3 x 3 matrix by cofactors (inverse unset if det is 0)."""
+    """(inverse, determinant) of a 3 x 3 matrix by cofactors (inverse unset if det is 0).
+
+    Textbook: :func:`viewer.render.textbook.model_view`. Differs for speed: the normal matrix's
+    inverse by cofactors inside the kernel, instead of a numpy call per frame.
+    """
     inv = np.empty((3, 3))
     c00 = m[1, 1] * m[2, 2] - m[1, 2] * m[2, 1]
     c01 = m[1, 2] * m[2, 0] - m[1, 0] * m[2, 2]
@@ -84,6 +92,10 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
     parallel loop, on the calling thread (numba's static schedule gives it job
     0): after an idle spell the other threads take some 0.05-0.1 ms to wake, and
     the test is done in that time.
+
+    Textbook: :func:`viewer.render.textbook.vertex_stage`. Differs for speed: one parallel pass
+    computes P, N, clip coordinates, outcodes and the facing (``faces_viewer``, from the
+    object-space planes) together, with R M3 and R (t - e) formed once.
     """
     # A = R M3, b = R (t - e), G = R (normal matrix): the translation before the rotation
     A = np.empty((3, 3))
@@ -178,7 +190,11 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
 
 @nb.njit(cache=True, parallel=True)
 def face_data(P, tris):
-    """Unit face normals (m, 3) and centroids (m, 3) of triangles over view positions P."""
+    """Unit face normals (m, 3) and centroids (m, 3) of triangles over view positions P.
+
+    Textbook: :func:`viewer.render.textbook.flat`. Differs for speed: the centroids and face
+    normals of all triangles in one parallel call, instead of one triangle at a time.
+    """
     m = tris.shape[0]
     fn = np.empty((m, 3))
     centroid = np.empty((m, 3))
@@ -202,6 +218,9 @@ def _scaled_normal(P, a, b, c):
 
     |n| is the square of the triangle's size and a length squares it again: brought
     near 1 first, a scene 1e-80 (1e80) across gets no zero (infinite) normals.
+
+    Textbook: :func:`viewer.render.textbook.faces_viewer`. Differs for range, not speed: the
+    scaling above, where the textbook takes the cross product as it is.
     """
     ux, uy, uz = P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], P[b, 2] - P[a, 2]
     vx, vy, vz = P[c, 0] - P[a, 0], P[c, 1] - P[a, 1], P[c, 2] - P[a, 2]
