@@ -338,6 +338,32 @@ def machine() -> dict:
     }
 
 
+def textbook_speedup(size=(128, 128), resolution=142, repeats=11) -> dict:
+    """How many times faster the fast path draws the ~20k-triangle Phong sphere than the
+    textbook renderer (``viewer.render_textbook``, plain numpy and Python), and prints it.
+
+    The fast path's full frame as everywhere here (a camera move: transform, raster,
+    shade; the median of ``repeats``) against one textbook frame, which runs every
+    stage. At 128 x 128 by default, where the textbook takes seconds.
+    """
+    from .render.textbook import render_textbook
+
+    scene = bench_scene("sphere", resolution, size, "phong")
+    r = Renderer(scene)
+    r.render()  # the kernels loaded and the normals built: not timed
+    move = _camera_moves(scene)
+    fast = float(np.median(_timed(lambda: (move(), r.render()), repeats)))
+    textbook = float(_timed(lambda: render_textbook(scene), 1)[0])
+    out = {"size": list(size), "resolution": resolution, "fast_ms": fast, "textbook_ms": textbook}
+    out["speedup"] = textbook / fast
+    print(
+        f"textbook: a full frame of the sphere (res {resolution}, phong) at {size[0]}x{size[1]}"
+        f" takes the fast path {fast:.2f} ms, the textbook {textbook / 1e3:.2f} s: "
+        f"{out['speedup']:.0f}x faster"
+    )
+    return out
+
+
 # ------------------------------------------------------------------ report
 def _progress(done: int, total: int, label: str) -> None:
     if not sys.stderr.isatty() and done not in (0, total) and done % 5:
@@ -568,6 +594,8 @@ def main(argv: list[str] | None = None) -> int:
         "ratios_phong_20k": ratios(points),
         "cheapest_at_1_level": cheapest(points),
     }
+    if not args.no_extras:  # seconds of plain Python
+        report["textbook_speedup"] = textbook_speedup()
     if not args.no_vtk:
         cases = [(src, size) for size in viewports for src in sources]
         report["paired_phong_20k"] = {}

@@ -208,6 +208,16 @@ def test_render_textbook_is_the_public_api():
     assert np.abs(img.astype(int) - viewer.render(s).astype(int)).max() <= 1
 
 
+def test_the_benchmark_times_both_renderers_on_one_scene(capsys):
+    from viewer import bench
+
+    out = bench.textbook_speedup(size=(24, 20), resolution=8, repeats=2)
+    assert out["fast_ms"] > 0 and out["textbook_ms"] > 0
+    assert out["speedup"] == pytest.approx(out["textbook_ms"] / out["fast_ms"])
+    printed = capsys.readouterr().out
+    assert "textbook: a full frame of the sphere (res 8, phong) at 24x20" in printed
+
+
 # ---------------------------------------------------------- the fast path against it
 SOURCES = ("sphere", "torus", "cube", "cylinder", "prism", "plane")
 # colours and coefficients away from zero, so that the pictures have something to compare
