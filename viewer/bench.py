@@ -343,8 +343,9 @@ def textbook_speedup(size=(128, 128), resolution=142, repeats=11) -> dict:
     textbook renderer (``viewer.render_textbook``, plain numpy and Python), and prints it.
 
     The fast path's full frame as everywhere here (a camera move: transform, raster,
-    shade; the median of ``repeats``) against one textbook frame, which runs every
-    stage. At 128 x 128 by default, where the textbook takes seconds.
+    shade; the median of ``repeats``, and the best beside it, which a busy machine
+    disturbs less) against one textbook frame, which runs every stage. At 128 x 128
+    by default, where the textbook takes seconds.
     """
     from .render.textbook import render_textbook
 
@@ -352,14 +353,15 @@ def textbook_speedup(size=(128, 128), resolution=142, repeats=11) -> dict:
     r = Renderer(scene)
     r.render()  # the kernels loaded and the normals built: not timed
     move = _camera_moves(scene)
-    fast = float(np.median(_timed(lambda: (move(), r.render()), repeats)))
+    times = _timed(lambda: (move(), r.render()), repeats)
+    fast, best = float(np.median(times)), float(times.min())
     textbook = float(_timed(lambda: render_textbook(scene), 1)[0])
-    out = {"size": list(size), "resolution": resolution, "fast_ms": fast, "textbook_ms": textbook}
-    out["speedup"] = textbook / fast
+    out = {"size": list(size), "resolution": resolution, "fast_ms": fast, "fast_ms_min": best}
+    out.update(textbook_ms=textbook, speedup=textbook / fast, speedup_best=textbook / best)
     print(
         f"textbook: a full frame of the sphere (res {resolution}, phong) at {size[0]}x{size[1]}"
-        f" takes the fast path {fast:.2f} ms, the textbook {textbook / 1e3:.2f} s: "
-        f"{out['speedup']:.0f}x faster"
+        f" takes the fast path {fast:.2f} ms (best {best:.2f}), the textbook "
+        f"{textbook / 1e3:.2f} s: {out['speedup']:.0f}x faster ({out['speedup_best']:.0f}x)"
     )
     return out
 
