@@ -478,7 +478,7 @@ def shade(triangles, ids, P, mesh, config) -> np.ndarray:
     lights = lights_in_view(c.lights, *look_at(c.camera))
     light = partial(illuminate, lights=lights, material=c.material, illumination=r.illumination)
     perspective = r.perspective_correct
-    for k in np.unique(ids[ids >= 0]):
+    for k in np.unique(ids[ids >= 0]):  # after the z-buffer: a hidden triangle is never lit
         tri = triangles[k]
         if r.shading is Shading.FLAT:
             flat(image, ids, k, tri, light, P[mesh.triangles[tri.source]])
