@@ -51,6 +51,7 @@ from numba import njit, prange
 from ..scene.schema import Projection, SceneError
 from ..scene.sources import TORUS_R, TORUS_r  # one definition: mesh and ideal cannot drift
 from .illumination import shade, to_8bit, view_lights
+from .jit import parallel
 from .transform import camera_basis, model_matrix, normalize, to_view
 
 SPHERE, TORUS, PLANE, CYLINDER = 0, 1, 2, 3
@@ -278,7 +279,7 @@ def _torus(ox, oy, oz, ux, uy, uz, lo, hi, R, r):
     return 0.0, _MISS
 
 
-@njit(cache=True, parallel=True)
+@parallel()
 def _cast(kind, origin, direction, near, far, R, r):
     """Intersect n object-space rays o + t d, t in [near, far], with one surface.
 

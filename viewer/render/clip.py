@@ -25,6 +25,9 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from .jit import parallel
+from .memo import readonly_view
+
 # Screen coordinates stay within +-GUARD_PIXELS so 8-bit sub-pixel edge
 # functions fit in int64 with room to spare: (2^21 * 256)^2 = 2^58.
 GUARD_PIXELS = float(2**20)
@@ -92,7 +95,7 @@ def outcode(x, y, z, w, g):
     return code
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def outcodes(clip, g):
     """(k,) int32 ``outcode`` of each row of clip coordinates (k, 4)."""
     k = clip.shape[0]
@@ -102,7 +105,7 @@ def outcodes(clip, g):
     return out
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _sort(codes, triangles, front, facing):
     """Cull by facing and frustum, and sort the rest into inside and to-be-clipped.
 
@@ -250,6 +253,8 @@ def clip_triangles(
         away (the ones ``front`` calls hidden), 0 all of them
     """
     g = guard_factor(width, height)
+    # read-only, whoever made them: the kernels are compiled for one type (readonly_view)
+    clip, codes, triangles, front = map(readonly_view, (clip, codes, triangles, front))
     inside, inside_tris, inside_front, todo, n_kept, n_culled = _sort(
         codes, triangles, front, int(facing)
     )

@@ -29,6 +29,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .jit import parallel
 from .shading import fill_background, relative_inv_w, row_span, write_plane
 
 BAND = 8  # rows per task: the work arrays are allocated once per band
@@ -44,7 +45,7 @@ PLANE_COLUMNS = 23
 PLANE_COLUMNS_NO_P = 14
 
 
-@nb.njit(cache=True, parallel=True, error_model="numpy")
+@parallel(error_model="numpy")
 def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N, positions):
     """(t, 23) float32 ((t, 14) without positions): each triangle's attributes as planes.
 
@@ -250,7 +251,7 @@ def _byte(x):
 INTERPOLATE, KEEP, REUSE = 0, 1, 2
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def row_starts(tri_buf, extent):
     """(H + 1,) int64: where each row's covered pixels start in a packed per-pixel array."""
     h = tri_buf.shape[0]
@@ -265,7 +266,7 @@ def row_starts(tri_buf, extent):
     return count
 
 
-@nb.njit(cache=True, parallel=True, error_model="numpy", fastmath=_FAST)
+@parallel(error_model="numpy", fastmath=_FAST)
 def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_int,
                 blinn, background, geometry, starts, pix, cols):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.

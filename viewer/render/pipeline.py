@@ -33,7 +33,7 @@ from ..scene.schema import Illumination, SceneError, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend, guard_factor
 from .illumination import ViewLights, view_lights
-from .memo import by_value, readonly
+from .memo import by_value, readonly, readonly_view
 from .memory import keep_freed_buffers
 from .phong import INTERPOLATE, KEEP, REUSE, pixel_rays, row_starts, shade_phong, triangle_planes
 from .raster import GBuffer, marks, max_abs, rasterize_clip
@@ -235,9 +235,12 @@ class Raster:
         """
         key = (perspective_correct, positions)
         if key not in self._planes:
+            # read-only, whichever stage made them: one compiled type (see readonly_view)
+            inputs = (self.clipped.triangles, self.gbuffer.planes, self.inv_w, self.front)
+            tris, weights, inv_w, front, P, N = map(readonly_view, (*inputs, self.P, self.N))
             self._planes[key] = triangle_planes(
-                self.clipped.triangles, self.gbuffer.planes, self.inv_w, self.inv_w_top,
-                perspective_correct, self.front, self.P, 1.0 / self.unit, self.N, positions,
+                tris, weights, inv_w, self.inv_w_top, perspective_correct, front, P,
+                1.0 / self.unit, N, positions,
             )  # fmt: skip
         return self._planes[key]
 
@@ -488,8 +491,8 @@ class Renderer:
                 n_lit += ids.size
         self.frame.vertex_colors = (vc_front, vc_back)
         colors = color_planes(
-            ras.clipped.triangles, gb.planes, ras.inv_w, ras.inv_w_top, persp, ras.front,
-            vc_front, vc_back,
+            readonly_view(ras.clipped.triangles), gb.planes, ras.inv_w, ras.inv_w_top, persp,
+            ras.front, vc_front, vc_back,
         )  # fmt: skip
         img = shade_colors(gb.tri, gb.extent, GOURAUD, _NO_COLORS, colors, bg)
         return img, _point_counts(n_spec, n_lit)

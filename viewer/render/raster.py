@@ -44,7 +44,8 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
-from .memo import readonly
+from .jit import parallel
+from .memo import readonly, readonly_view
 
 SUBPIXEL_BITS = 8
 SUBPIXEL = 1 << SUBPIXEL_BITS
@@ -128,7 +129,7 @@ def weights_at(planes, t, r, c):
     return b1, b2
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _depth_image(tri_buf, planes, depth_planes):
     h, w = tri_buf.shape
     out = np.full((h, w), -np.inf, np.float32)
@@ -142,7 +143,7 @@ def _depth_image(tri_buf, planes, depth_planes):
     return out
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _weight_images(tri_buf, planes):
     h, w = tri_buf.shape
     b1 = np.zeros((h, w), np.float32)
@@ -185,7 +186,7 @@ Z, DZ, RZ = 0, 1, 2
 FLOAT_FIELDS = 3
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _setup(X, Y, key, key_top, tris, width, height):
     """Per-triangle constants, one contiguous record each (see INT_FIELDS, FLOAT_FIELDS).
 
@@ -265,7 +266,7 @@ def _setup(X, Y, key, key_top, tris, width, height):
     return area, ints, flts, planes
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _bin(area, ints, n_bands, chunks):
     """Triangle ids per horizontal band, in triangle order (a counting sort).
 
@@ -332,7 +333,7 @@ def _band_order(n_bands):
     return order
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _raster(X, Y, key, key_top, tris, width, height, count_writes):
     area, ints, flts, planes = _setup(X, Y, key, key_top, tris, width, height)
     tri_buf = np.empty((height, width), np.int32)  # cleared band by band in the loop
@@ -415,7 +416,7 @@ def _raster(X, Y, key, key_top, tris, width, height, count_writes):
     return tri_buf, flts, planes, writes, visible, covered.sum(), extent, n_visible
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _draw(clip, P, tris, parallel, width, height, count_writes):
     """The raster stage from clip coordinates on, in one call (see ``rasterize_clip``)."""
     k = clip.shape[0]
@@ -466,7 +467,7 @@ def _snap_point(x, y):
     return np.int64(math.floor(x + 0.5)), np.int64(math.floor(y + 0.5))
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _snap(xy):
     """Screen coordinates to 1/256-pixel integers, rounding halves up.
 
@@ -576,9 +577,12 @@ def rasterize_clip(
     every pixel). Returns the G-buffer, 1/w (k,), the screen coordinates (k, 2)
     before snapping and the largest |1/w| over the drawn corners (0: none).
     """
+    # read-only, C-ordered, of one dtype each: one compiled type for every caller
+    clip, P, triangles = (
+        readonly_view(np.ascontiguousarray(a, dtype=t))
+        for a, t in ((clip, np.float64), (P, np.float64), (triangles, np.int32))
+    )
     inv_w, screen, inv_w_top, out = _draw(
-        np.ascontiguousarray(clip, dtype=np.float64), np.ascontiguousarray(P, dtype=np.float64),
-        np.ascontiguousarray(triangles, dtype=np.int32), bool(parallel), int(width),
-        int(height), bool(count_writes),
-    )  # fmt: skip
+        clip, P, triangles, bool(parallel), int(width), int(height), bool(count_writes)
+    )
     return _gbuffer(out, count_writes), inv_w, screen, float(inv_w_top)

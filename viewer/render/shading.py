@@ -29,6 +29,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .jit import parallel
 from .memo import by_value, readonly
 
 FLAT, GOURAUD, PHONG = 0, 1, 2
@@ -105,7 +106,7 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
     return n_spec
 
 
-@nb.njit(cache=True, parallel=True, error_model="numpy")
+@parallel(error_model="numpy")
 def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
     """Clamped colours (n, 3) float32 at points P (n, 3) with normals N (n, 3),
     and the number of specular power evaluations.
@@ -176,7 +177,7 @@ def row_span(img, r, extent, background):
     return lo, hi
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol_back):
     """(t, 14) float64: each triangle's Gouraud colour as planes over the screen.
 
@@ -211,7 +212,7 @@ def _to_byte(x):
     return np.uint8(np.int32(min(max(x, 0.0), 1.0) * 255.0 + 0.5))
 
 
-@nb.njit(cache=True, parallel=True, error_model="numpy")
+@parallel(error_model="numpy")
 def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
     """Resolve the G-buffer into an (H, W, 3) uint8 image from precomputed colours.
 

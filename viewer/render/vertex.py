@@ -23,11 +23,12 @@ import numpy as np
 
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
 from .clip import outcode
+from .jit import parallel
 from .memo import by_value, readonly
 from .transform import camera_basis, model_matrix, normal_matrix, projection_matrix
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def object_face_planes(positions, triangles):
     """(m, 4) float64: each triangle's plane in object space, n and n . p0.
 
@@ -66,7 +67,7 @@ def _inverse3(m):
     return inv, det
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _view_space(positions, normals, triangles, planes, rot, eye, linear, translate, g, proj,
                 renorm, parallel, guard):  # fmt: skip
     """P, N, clip (k, 3 / 3 / 4), outcodes (k,), front (m,) and two summaries of the
@@ -176,7 +177,7 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
     return P, N, clip, codes, front, tops.max(), nears.min()
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def face_data(P, tris):
     """Unit face normals (m, 3) and centroids (m, 3) of triangles over view positions P."""
     m = tris.shape[0]
@@ -217,7 +218,10 @@ def _object_matrices(transform: TransformConfig, mode: NormalMatrix):
     """The model's linear part, its translation and the normal matrix (cached: an orbit
     changes the camera only, and the inverse is not free)."""
     m = model_matrix(transform)
-    out = (m[:3, :3].copy(), m[:3, 3].copy(), normal_matrix(m[:3, :3], mode))
+    # C order, whichever way the normal matrix came out (an inverse transpose is a
+    # Fortran-ordered view): the kernel is compiled for one memory layout
+    g = np.ascontiguousarray(normal_matrix(m[:3, :3], mode))
+    out = (m[:3, :3].copy(), m[:3, 3].copy(), g)
     readonly(*out)
     return out
 
