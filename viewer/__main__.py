@@ -29,19 +29,52 @@ def _size(text: str) -> tuple[int, int]:
     return w, h
 
 
+DESCRIPTION = (
+    "Shading Viewer: flat, Gouraud and Phong shading by a software renderer, beside a VTK "
+    "reference. Opens the app on SCENE, or with --screenshot renders it off screen to a PNG."
+)
+EPILOG = (
+    "Without SCENE the app reopens the last session's scene, and --screenshot renders the "
+    "default scene. Exit status: 0 on success; 2 on bad input, with one line on stderr and no "
+    "file written. The first start on a computer compiles the renderer (numba) and says so; "
+    "later starts load it from the cache."
+)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m viewer", description=__doc__.splitlines()[0])
+    p = _Parser(prog="python -m viewer", description=DESCRIPTION, epilog=EPILOG)
     p.add_argument("scene", nargs="?", help="a scene (.toml) or any mesh file pyvista can read")
-    p.add_argument("--screenshot", metavar="OUT.png", help="export without showing a window")
-    p.add_argument("--panel", choices=PANELS, default="software")
-    p.add_argument("--shading", choices=("flat", "gouraud", "phong"))
-    p.add_argument("--size", type=_size, metavar="WxH")
-    p.add_argument("--reference-model", choices=("phong", "flat", "vtk-gouraud", "true-gouraud"))
+    p.add_argument("--screenshot", metavar="OUT.png", help="render to OUT.png, show no window")
+    p.add_argument(
+        "--panel",
+        choices=PANELS,
+        default="software",
+        help="what --screenshot renders: the software renderer (default), the VTK reference, "
+        "their signed difference, or both side by side",
+    )
+    p.add_argument(
+        "--shading", choices=("flat", "gouraud", "phong"), help="the shading model (default: "
+        "the scene's)"
+    )  # fmt: skip
+    p.add_argument(
+        "--size", type=_size, metavar="WxH", help="the image size in pixels (default: the scene's)"
+    )
+    p.add_argument(
+        "--reference-model",
+        choices=("phong", "flat", "vtk-gouraud", "true-gouraud"),
+        help="how VTK draws the reference panel (default: the one that matches the shading)",
+    )
     p.add_argument(
         "--bench-drag",
         action="store_true",
         help="open the window, run a scripted light drag and orbit, print frames per second "
         "(at the 60 Hz cadence, then uncapped)",
+    )
+    p.add_argument(
+        "--bench-launch",
+        action="store_true",
+        help="open the app, print the seconds from process start to the first-start "
+        "progress indicator (cold cache only) and to the first frame painted, then quit",
     )
     return p
 
@@ -126,11 +159,16 @@ def main(argv: list[str] | None = None) -> int:
 
             # the app opens the file itself, as File > Open: a dialog (and status 2)
             # for bad input over the last session's scene, decimation offered if large
-            return run_app(None, args.scene, override)
+            return run_app(None, args.scene, override, bench_launch=args.bench_launch)
         scene = scene_from_argument(args.scene)
         if override:
             scene.update({"render": override})
-        export(scene, args.screenshot, args.panel, args.reference_model)
+        from .startup import renderer_prepared
+
+        # on a cold cache the software renderer is compiled first, with progress on stderr
+        models = [] if args.panel == "reference" else [scene.config.render.shading.value]
+        with renderer_prepared(models):
+            export(scene, args.screenshot, args.panel, args.reference_model)
     except (SceneError, ExportError) as e:
         print(f"python -m viewer: error: {e}", file=sys.stderr)
         return 2

@@ -1,12 +1,24 @@
-"""The desktop app's entry point: ``run_app(scene, arg, render)`` from ``python -m viewer``."""
+"""The desktop app's entry point: ``run_app(scene, arg, render)`` from ``python -m viewer``.
+
+On the first start on a computer the renderer's kernels are not yet
+compiled: a splash (:class:`FirstStartSplash`) says so, within a second of
+the start, and shows what is ready while two helper processes compile
+what the first frame needs (:mod:`viewer.render.warmup`); the window opens
+when they are done. The rest is compiled by a low-priority helper after
+the first frame, for the next start.
+"""
 
 from __future__ import annotations
 
 import os
 import sys
+import time
+import tomllib
 from pathlib import Path
 
-from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QEventLoop, Qt, QTimer
+from PySide6.QtGui import QFont
+from PySide6.QtWidgets import QApplication, QLabel, QProgressBar, QVBoxLayout, QWidget
 
 from . import theme
 
@@ -123,7 +135,150 @@ def open_argument(window, arg: str, render: dict | None = None) -> str | None:
     return None if opened or not said else said[0]
 
 
-def run_app(scene=None, arg: str | None = None, render: dict | None = None) -> int:
+class FirstStartSplash(QWidget):
+    """The first start's progress indicator: what is being prepared, that it happens once,
+    and what is ready so far, repainted while the helper processes compile.
+
+    Closing it quits the start (the helpers are stopped).
+    """
+
+    def __init__(self, job, announcement: str):
+        super().__init__(None, Qt.Window)
+        self.job = job
+        self.setWindowTitle("Shading Viewer: first start")
+        self.first_paint_s: float | None = None  # seconds after process start (benchmark)
+        self.closed = False
+        title = QLabel("Preparing Shading Viewer")
+        font = QFont(title.font())
+        font.setPointSizeF(font.pointSizeF() * 1.5)
+        font.setBold(True)
+        title.setFont(font)
+        text = QLabel(announcement[0].upper() + announcement[1:])
+        text.setWordWrap(True)
+        self.bar = QProgressBar()
+        self.bar.setRange(0, 0)  # busy: it moves while the helpers work
+        self.bar.setTextVisible(False)
+        self.status = QLabel()
+        self.status.setStyleSheet(f"color: {theme.MUTED.name()}")
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(28, 24, 28, 24)
+        layout.setSpacing(12)
+        for w in (title, text, self.bar, self.status):
+            layout.addWidget(w)
+        self.setFixedWidth(560)
+        self.refresh()
+        self.adjustSize()
+        screen = QApplication.primaryScreen()
+        if screen is not None:  # in the middle of the screen, where the window will open
+            self.move(screen.availableGeometry().center() - self.rect().center())
+
+    def refresh(self) -> None:
+        """Show the steps done so far and the seconds since the compile began."""
+        ready = [label for label, _ in self.job.done]
+        seconds = time.perf_counter() - self.job.started
+        done = f"{len(ready)} of {self.job.total} parts ready"
+        self.status.setText(f"{done}, {seconds:.0f} s" + (f": {', '.join(ready)}" if ready else ""))
+
+    def paintEvent(self, event) -> None:
+        if self.first_paint_s is None:
+            from ..startup import seconds_since_process_start
+
+            self.first_paint_s = seconds_since_process_start()
+        super().paintEvent(event)
+
+    def closeEvent(self, event) -> None:
+        self.closed = True
+        super().closeEvent(event)
+
+
+def first_frame_models(scene=None, arg: str | None = None, render: dict | None = None):
+    """The shading models the window's first frame draws: those of ``scene``, of the
+    scene file ``arg``, or of the last session's scene (all three in the triptych)."""
+    from ..scene import Scene, SceneError
+    from ..scene.schema import ViewMode
+
+    config = scene.config if scene is not None else None
+    try:
+        if config is None and arg and Path(arg).suffix.lower() == ".toml":
+            from ..scene import load_scene
+
+            config = load_scene(arg).config
+        if config is None:
+            from .settings import Settings
+
+            last = Settings().last_scene()
+            config = Scene(tomllib.loads(last[0])).config if last else Scene().config
+    except (OSError, SceneError, tomllib.TOMLDecodeError):
+        config = Scene().config
+    if config.view.mode is ViewMode.TRIPTYCH:
+        return ["flat", "gouraud", "phong"]
+    return [(render or {}).get("shading") or config.render.shading.value]
+
+
+def prepare_kernels(app, models) -> FirstStartSplash | None:
+    """Load the first frame's kernels; on a cold cache show the splash while the helper
+    processes compile them, and return it (None on a warm start). Raises SystemExit if
+    the splash is closed before they are done."""
+    from ..render import warmup
+
+    if not warmup.choose_kernels(models, app=True):
+        return None
+    job = warmup.Warmup(models, app=True)
+    splash = FirstStartSplash(job, warmup.ANNOUNCEMENT)
+    splash.show()
+    loop = QEventLoop()
+    timer = QTimer(interval=100)
+
+    def tick() -> None:
+        job.poll()
+        splash.refresh()
+        if job.finished or splash.closed:
+            timer.stop()
+            loop.quit()
+
+    timer.timeout.connect(tick)
+    timer.start()
+    app.processEvents()  # painted now, not at the first tick
+    loop.exec()
+    if splash.closed:
+        job.stop()
+        raise SystemExit(1)
+    job.poll()
+    if job.failed or not job.load():  # the first frame then compiles what is missing
+        print(f"python -m viewer: a compile helper failed: {job.failed}", file=sys.stderr)
+    splash.status.setText("ready: opening the window")
+    return splash
+
+
+def report_launch(window, splash: FirstStartSplash | None) -> None:
+    """For ``--bench-launch``: print when the splash and the first frame were painted
+    (seconds after the process started), then close the window."""
+    from ..startup import seconds_since_process_start
+
+    if splash is not None:
+        print(f"progress indicator painted {splash.first_paint_s:.2f} s after start", flush=True)
+    vp = window.page.primary()
+    state = {"paints": None}
+
+    def on_frame() -> None:
+        state["paints"] = vp.paints
+        wait.start()
+
+    def check() -> None:
+        if vp.paints > state["paints"]:
+            wait.stop()
+            seconds = seconds_since_process_start()
+            print(f"first frame painted {seconds:.2f} s after start", flush=True)
+            window.close()
+
+    wait = QTimer(interval=2)
+    wait.timeout.connect(check)
+    _once(window.scheduler.frame_done, on_frame)
+
+
+def run_app(
+    scene=None, arg: str | None = None, render: dict | None = None, bench_launch: bool = False
+) -> int:
     """Open the app and run until the window closes; the exit status.
 
     With a ``scene``, the window shows it (``arg`` names the file it came
@@ -131,15 +286,29 @@ def run_app(scene=None, arg: str | None = None, render: dict | None = None) -> i
     left, and then ``arg``, if given, is opened over it like File > Open
     (:func:`open_argument`): a bad file shows a dialog, is reported on
     stderr in one line and makes the exit status 2, and the last scene
-    stays on screen.
+    stays on screen. On a cold numba cache the first frame's kernels are
+    compiled first, behind a splash (:func:`prepare_kernels`); with
+    ``bench_launch`` the app reports when things were painted and quits
+    (:func:`report_launch`).
     """
+    from ..render import jit, warmup
+
     app = create_application()
     leave_a_core_for_the_display()
+    kernels_before = jit.serial_twins_in_use()
+    splash = prepare_kernels(app, first_frame_models(scene, arg, render))
     window = make_window(scene, arg if scene is not None else None)
     if scene is None or arg is None:
         window.restore_last_scene()
     freeze_startup_objects(window)
+    helpers: list[warmup.Background] = []
+    if jit.serial_twins_in_use():  # drawn by the twins: the rest compiles for the next start
+        _once(window.scheduler.frame_done, lambda: helpers.append(warmup.Background()))
+    if bench_launch:
+        report_launch(window, splash)
     window.show()
+    if splash is not None:
+        splash.close()
     status = 0
     if scene is None and arg:
         app.processEvents()  # the window on screen before a dialog over it
@@ -149,4 +318,9 @@ def run_app(scene=None, arg: str | None = None, render: dict | None = None) -> i
             status = 2
     elif render:
         window.controller.apply({"render": render})
-    return max(status, int(app.exec()))
+    try:
+        return max(status, int(app.exec()))
+    finally:
+        for helper in helpers:
+            helper.stop()
+        jit.use_serial_twins(kernels_before)  # (a caller in this process, a test, keeps its own)

@@ -1,0 +1,91 @@
+"""The first start on a terminal: say what is being prepared, then report its progress.
+
+``python -m viewer --screenshot`` calls :func:`prepare_renderer` before it
+renders. On a warm start it only loads the cached kernels and prints
+nothing; on a cold one it prints, before anything is compiled, one line
+that says what is being prepared and that it happens once, then one line
+per finished part and where the compiled code is kept (all on stderr:
+stdout stays for results). The app shows the same in a splash
+(:mod:`viewer.qt.app`).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+_first_call = 0.0
+
+
+def seconds_since_process_start() -> float:
+    """Seconds since this process was started (Linux: from /proc), so that the
+    interpreter's own start and the imports count; since the first call elsewhere."""
+    try:
+        ticks = os.sysconf("SC_CLK_TCK")
+        start = int(Path("/proc/self/stat").read_text().rsplit(")", 1)[1].split()[19]) / ticks
+        uptime = float(Path("/proc/uptime").read_text().split()[0])
+        return max(0.0, uptime - start)
+    except (OSError, ValueError, IndexError):
+        global _first_call
+        _first_call = _first_call or time.perf_counter()
+        return time.perf_counter() - _first_call
+
+
+@contextmanager
+def renderer_prepared(models: Iterable[str], prog: str = "python -m viewer") -> Iterator[None]:
+    """Inside, the software renderer draws ``models`` without compiling (see
+    :func:`prepare_renderer`); afterwards this process's kernels are as they were (a
+    caller in the same process, a test, keeps the parallel kernels)."""
+    models = list(models)
+    if not models:
+        yield
+        return
+    from .render import jit
+
+    before = jit.serial_twins_in_use()
+    try:
+        prepare_renderer(models, prog)
+        yield
+    finally:
+        jit.use_serial_twins(before)
+
+
+def prepare_renderer(models: Iterable[str], prog: str = "python -m viewer", out=None) -> bool:
+    """Make the software renderer's first frame ready to draw; True if it was compiled now.
+
+    Loads the first frame's kernels from numba's cache (the parallel
+    kernels, else their serial twins); if they are not cached, announces the
+    compile on ``out`` (stderr), has the helpers compile the twins and
+    reports each part as it is done.
+    """
+    from .render import warmup
+
+    out = out or sys.stderr
+    if not warmup.choose_kernels(models):
+        return False
+    print(f"{prog}: {warmup.ANNOUNCEMENT}", file=out, flush=True)
+    job = warmup.Warmup(models)
+    count = 0
+
+    def report(label: str, seconds: float) -> None:
+        nonlocal count
+        count += 1
+        print(f"{prog}:   [{count}/{job.total}] {label} ({seconds:.1f} s)", file=out, flush=True)
+
+    job.wait(report)
+    if job.failed or not job.load():
+        print(
+            f"{prog}: a compile helper failed ({job.failed or 'its code is not in the cache'}); "
+            "compiling here instead",
+            file=out,
+            flush=True,
+        )
+        return True
+    took = time.perf_counter() - job.started
+    where = warmup.cache_folder()
+    print(f"{prog}: compiled in {took:.1f} s, kept in {where}", file=out, flush=True)
+    return True
