@@ -1,6 +1,10 @@
 """The benchmark runs end to end and writes its table, JSON and plot (no timing asserted)."""
 
 import json
+import subprocess
+from pathlib import Path
+
+import pytest
 
 from viewer import bench
 
@@ -88,3 +92,48 @@ def test_targets_a_run_did_not_measure_are_not_judged():
     table = bench.targets_table(rows)
     assert table.count("not measured in this run") == len(bench.TARGETS)
     assert "met" not in table.replace("measured", "")
+
+
+def _git_status(root) -> str | None:
+    try:
+        out = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=all"],
+            cwd=root, capture_output=True, text=True, check=True,
+        )  # fmt: skip
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return out.stdout
+
+
+def test_everything_the_benchmark_writes_goes_into_its_out_folder(tmp_path, monkeypatch):
+    root = Path(bench.__file__).resolve().parent.parent
+    before = _git_status(root)
+    if before is None:
+        pytest.skip("not a git checkout")
+    monkeypatch.chdir(root)  # where a user runs it from
+    monkeypatch.setattr(bench, "QUICK_RESOLUTIONS", (10,))
+    monkeypatch.setattr(bench, "QUICK_VIEWPORTS", ((64, 64),))
+    out = tmp_path / "out"
+    assert (
+        bench.main(["--quick", "--no-extras", "--no-vtk", "--repeats", "1", "--out", str(out)]) == 0
+    )
+    assert sorted(p.name for p in out.iterdir()) == ["bench.json", "cost_of_appearance.png"]
+    assert _git_status(root) == before  # nothing tracked changed, nothing new appeared
+
+
+def test_the_first_start_is_reported_and_judged():
+    report = {
+        "first_start": {
+            "runs": 3, "headless_cold_first_line_s": 0.7, "headless_cold_image_s": 12.0,
+            "headless_warm_image_s": 1.1, "app_cold_indicator_s": 0.9,
+            "app_cold_first_frame_s": 16.0, "app_warm_first_frame_s": 1.6,
+        }
+    }  # fmt: skip
+    rows = {t["target"]: t for t in bench.targets(report)}
+    first_output = rows["first start: first output (empty cache)"]
+    assert first_output["measured"] == 0.9 and first_output["met"] is True  # the app's
+    first_image = rows["first start: first image (empty cache)"]
+    assert first_image["measured"] == 16.0 and first_image["met"] is False  # the app's again
+    table = bench.first_start_table(report["first_start"])
+    assert "median of 3" in table and "image written 12.00 s" in table
+    assert "first frame painted 16.00 s" in table and "second start 1.60 s" in table

@@ -19,12 +19,21 @@ ratios (Phong, ~20k triangles) are measured *paired*: each camera or light
 move drawn by both renderers back to back, the median of 41 per-frame
 ratios with its quartiles, so that both see the same machine.
 
-Output: a table on stdout, ``bench.json`` (with the machine described) and
-a log-log plot of time against error (``screenshots/cost_of_appearance.png``
-by default), plus the cheapest configuration of each model that reaches an
-RMSE of 1 level, and the issue's targets, each with what this run measured
-and whether it is met (``targets``). ``--quick`` runs a small subset in
-well under a minute.
+The extras (``--no-extras`` skips them) add a ~1M-triangle frame, the
+second launch (numba's cache warm) and the **first start**: the command
+line's screenshot and the app, each on an empty numba cache (a fresh
+``NUMBA_CACHE_DIR`` per run), timed from process start to the first line
+of output (the app: its progress indicator painted) and to the image
+written (the app: its first frame painted), then started once more on the
+cache that run filled (:func:`first_start`).
+
+Output: a table on stdout, and in the ``--out`` folder (``bench-out/`` by
+default) ``bench.json`` (with the machine described) and a log-log plot of
+time against error (``cost_of_appearance.png``, or ``--plot PATH``), plus
+the cheapest configuration of each model that reaches an RMSE of 1 level,
+and the issue's targets, each with what this run measured and whether it
+is met (``targets``). ``--quick`` runs a small subset of the sweep, and one
+first start instead of three.
 """
 
 from __future__ import annotations
@@ -312,6 +321,96 @@ def second_launch_first_frame() -> dict:
     }
 
 
+def _timed_lines(cmd: list[str], env: dict, timeout: float = 600.0) -> tuple[float, list]:
+    """Run ``cmd``; its seconds from start to exit, and each stdout/stderr line with the
+    seconds after the start at which it arrived."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True
+    )
+    lines = []
+    for line in proc.stdout:
+        lines.append((time.perf_counter() - t0, line.rstrip("\n")))
+    proc.wait(timeout=timeout)
+    return time.perf_counter() - t0, lines
+
+
+def _app_launch(env: dict) -> dict:
+    """The app's ``--bench-launch`` figures: seconds after its start to the progress
+    indicator painted (None when none was shown) and to the first frame painted."""
+    _, lines = _timed_lines([sys.executable, "-m", "viewer", "--bench-launch"], env)
+    out = {"indicator_s": None, "first_frame_s": None}
+    for _, line in lines:
+        words = line.split()
+        if line.startswith("progress indicator painted"):
+            out["indicator_s"] = float(words[3])
+        elif line.startswith("first frame painted"):
+            out["first_frame_s"] = float(words[3])
+    return out
+
+
+def first_start(runs: int = 3) -> dict:
+    """The first start on an empty numba cache, and the second start on the cache it filled.
+
+    Each run gets a fresh cache folder (``NUMBA_CACHE_DIR``, removed after)
+    and a fresh settings folder (the app opens the default scene). Headless:
+    ``python -m viewer --screenshot``, seconds from process start to its
+    first line of output and to its exit (the image written). The app:
+    ``python -m viewer --bench-launch``, which reports the seconds from its
+    own start to the progress indicator painted and to the first frame
+    painted. Medians over ``runs`` and every run's figures.
+    """
+    import shutil
+    import statistics
+    import tempfile
+
+    base = dict(os.environ)
+    base.pop("NUMBA_CACHE_DIR", None)
+    if not base.get("DISPLAY"):
+        base["QT_QPA_PLATFORM"] = "offscreen"
+    rows = []
+    for _ in range(runs):
+        tmp = tempfile.mkdtemp(prefix="viewer-first-start-")
+        try:
+            row = {}
+            for kind in ("headless", "app"):
+                env = dict(base, NUMBA_CACHE_DIR=os.path.join(tmp, f"numba-{kind}"))
+                env["XDG_CONFIG_HOME"] = os.path.join(tmp, "config")
+                for start in ("cold", "warm"):  # warm: the cache the cold run filled
+                    if kind == "app":
+                        row[f"{kind}_{start}"] = _app_launch(env)
+                        continue
+                    png = os.path.join(tmp, "first.png")
+                    cmd = [sys.executable, "-m", "viewer", "--screenshot", png]
+                    wall, lines = _timed_lines(cmd, env)
+                    row[f"{kind}_{start}"] = {
+                        "first_line_s": lines[0][0] if lines else None,
+                        "first_line": lines[0][1] if lines else None,
+                        "image_s": wall if os.path.exists(png) else None,
+                    }
+                    if os.path.exists(png):
+                        os.remove(png)
+            rows.append(row)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    def median(kind: str, key: str):
+        values = [r[kind][key] for r in rows if r[kind][key] is not None]
+        return statistics.median(values) if values else None
+
+    summary = {
+        f"{kind}_{key}": median(kind, key)
+        for kind, keys in (
+            ("headless_cold", ("first_line_s", "image_s")),
+            ("headless_warm", ("image_s",)),
+            ("app_cold", ("indicator_s", "first_frame_s")),
+            ("app_warm", ("first_frame_s",)),
+        )
+        for key in keys
+    }
+    return {"runs": runs, **summary, "each": rows}
+
+
 def machine() -> dict:
     import numba
     import pyvista
@@ -465,6 +564,12 @@ def _ratio(report: dict, kind: str, size: str) -> tuple[float | None, float | No
     )
 
 
+def _first(report: dict, headless: str, app: str) -> tuple[float | None, None]:
+    """A first-start figure: the slower of the headless and the app's medians."""
+    first = report.get("first_start", {})
+    return _worst([first.get(headless), first.get(app)]), None
+
+
 def _launch(report: dict) -> tuple[float | None, None]:
     """The slower of the headless second launch and the app's best one."""
     launch = report.get("second_launch", {})
@@ -484,6 +589,10 @@ TARGETS = (
     ("full frame, 1M triangles, 1280x720", 150.0, "ms",
      lambda rep: (rep.get("big_mesh", {}).get("full_ms"), None)),
     ("second launch to first frame", 1.5, "s", _launch),
+    ("first start: first output (empty cache)", 1.0, "s",
+     lambda rep: _first(rep, "headless_cold_first_line_s", "app_cold_indicator_s")),
+    ("first start: first image (empty cache)", 15.0, "s",
+     lambda rep: _first(rep, "headless_cold_image_s", "app_cold_first_frame_s")),
 )  # fmt: skip
 
 
@@ -495,7 +604,8 @@ def targets(report: dict) -> list[dict]:
     torus; ``sweep`` gives the same ratio from the sweep's separate medians
     beside it. The launch is the slower of headless and the app. A target
     this run did not measure (``--quick``, ``--no-vtk``, ``--no-extras``)
-    has ``measured`` and ``met`` None.
+    has ``measured`` and ``met`` None. The first start's figures are medians,
+    the slower of headless and the app.
     """
     out = []
     for what, limit, unit, measure in TARGETS:
@@ -506,6 +616,24 @@ def targets(report: dict) -> list[dict]:
              "met": met}
         )  # fmt: skip
     return out
+
+
+def first_start_table(first: dict) -> str:
+    """The first start's medians: empty cache, then the cache that run filled."""
+
+    def s(key: str) -> str:
+        value = first.get(key)
+        return "-" if value is None else f"{value:.2f} s"
+
+    return "\n".join(
+        [
+            f"first start, empty numba cache (median of {first['runs']}, from process start):",
+            f"  headless --screenshot: first output {s('headless_cold_first_line_s')}, image "
+            f"written {s('headless_cold_image_s')}; second start {s('headless_warm_image_s')}",
+            f"  the app: progress indicator painted {s('app_cold_indicator_s')}, first frame "
+            f"painted {s('app_cold_first_frame_s')}; second start {s('app_warm_first_frame_s')}",
+        ]
+    )
 
 
 def targets_table(rows: list[dict]) -> str:
@@ -530,17 +658,40 @@ def targets_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m viewer.bench", description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="a small subset, under a minute")
-    p.add_argument("--out", default=".", help="folder for bench.json (default: .)")
+DESCRIPTION = (
+    "The software renderer's run time against its error, beside VTK: a sweep of shading "
+    "models, tessellations and viewports, the headline ratios measured frame for frame, and "
+    "the start-up times. Prints a table; writes bench.json and a plot."
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m viewer.bench", description=DESCRIPTION)
     p.add_argument(
-        "--plot", default=None, help="plot path (default screenshots/cost_of_appearance.png)"
+        "--quick", action="store_true", help="a small subset, and one first start instead of three"
     )
-    p.add_argument("--repeats", type=int, default=None)
-    p.add_argument("--no-vtk", action="store_true")
-    p.add_argument("--no-extras", action="store_true", help="skip the 1M-triangle and launch runs")
-    args = p.parse_args(argv)
+    p.add_argument(
+        "--out", default="bench-out", metavar="DIR",
+        help="the folder for everything written: bench.json and the plot (default: bench-out)",
+    )  # fmt: skip
+    p.add_argument(
+        "--plot", default=None, metavar="PATH",
+        help="write the plot here instead (default: DIR/cost_of_appearance.png)",
+    )  # fmt: skip
+    p.add_argument(
+        "--repeats", type=int, default=None, metavar="N",
+        help="frames timed per configuration (default: 11, 5 with --quick)",
+    )  # fmt: skip
+    p.add_argument("--no-vtk", action="store_true", help="time the software renderer alone")
+    p.add_argument(
+        "--no-extras", action="store_true",
+        help="skip the 1M-triangle frame, the second launch and the first start",
+    )  # fmt: skip
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     # before the first kernel starts numba's threads: spinning on after our frame, they
     # would take a core from the VTK frame timed next (see viewer.threads)
     release_cores_after_frames()
@@ -576,17 +727,19 @@ def main(argv: list[str] | None = None) -> int:
             report["paired_phong_20k"][f"{src} {size[0]}x{size[1]}"] = paired(src, 142, size)
         _progress(len(cases), len(cases), "done")
     if not args.no_extras:
-        _progress(0, 2, "1M triangles at 1280x720")
+        _progress(0, 3, "1M triangles at 1280x720")
         report["big_mesh"] = big_mesh_frame(resolution=300 if args.quick else 1000)
-        _progress(1, 2, "second launch")
+        _progress(1, 3, "second launch")
         report["second_launch"] = second_launch_first_frame()
-        _progress(2, 2, "done")
+        _progress(2, 3, "first start, empty numba cache")
+        report["first_start"] = first_start(runs=1 if args.quick else 3)
+        _progress(3, 3, "done")
     report["targets"] = targets(report)
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "bench.json").write_text(json.dumps(report, indent=2))
-    plot_path = Path(args.plot) if args.plot else Path("screenshots") / "cost_of_appearance.png"
+    plot_path = Path(args.plot) if args.plot else out / "cost_of_appearance.png"
     plot(points, plot_path)
 
     print(table(points))
@@ -625,6 +778,7 @@ def main(argv: list[str] | None = None) -> int:
             f"second launch to first frame: headless {s['warm_wall_s']:.2f} s (wall, warm "
             f"numba cache); the app {min(s['app_first_frame_s'], default=float('nan')):.2f} s"
         )
+        print(first_start_table(report["first_start"]))
     print()
     print(targets_table(report["targets"]))
     print(f"wrote {out / 'bench.json'} and {plot_path}")

@@ -234,8 +234,14 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+DESCRIPTION = (
+    "Render every lecture preset off screen to PNGs for slides (software, VTK reference, "
+    "the two side by side, the triptych where the preset shows it) and write a gallery page."
+)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog=PROG, description=__doc__.splitlines()[0])
+    p = _Parser(prog=PROG, description=DESCRIPTION)
     p.add_argument("--out", required=True, metavar="DIR", help="folder for the PNGs (created)")
     p.add_argument("--gallery", metavar="PAGE.md", help="the gallery page (default DIR/GALLERY.md)")
     p.add_argument("--scenes", metavar="DIR", default=str(SCENES), help="the presets' folder")
