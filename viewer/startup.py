@@ -59,8 +59,8 @@ def prepare_renderer(models: Iterable[str], prog: str = "python -m viewer", out=
 
     Loads the first frame's kernels from numba's cache (the parallel
     kernels, else their serial twins); if they are not cached, announces the
-    compile on ``out`` (stderr), has the helpers compile the twins and
-    reports each part as it is done.
+    compile on ``out`` (stderr), compiles the twins on both cores
+    (:class:`viewer.render.warmup.Warmup`) and reports each part as it is done.
     """
     from .render import warmup
 
@@ -79,8 +79,8 @@ def prepare_renderer(models: Iterable[str], prog: str = "python -m viewer", out=
     job.wait(report)
     if job.failed or not job.load():
         print(
-            f"{prog}: a compile helper failed ({job.failed or 'its code is not in the cache'}); "
-            "compiling here instead",
+            f"{prog}: compiling ahead failed ({job.failed or 'the code is not in the cache'}); "
+            "compiling as the frame is drawn instead",
             file=out,
             flush=True,
         )

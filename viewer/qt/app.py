@@ -2,10 +2,11 @@
 
 On the first start on a computer the renderer's kernels are not yet
 compiled: a splash (:class:`FirstStartSplash`) says so, within a second of
-the start, and shows what is ready while two helper processes compile
-what the first frame needs (:mod:`viewer.render.warmup`); the window opens
-when they are done. The rest is compiled by a low-priority helper after
-the first frame, for the next start.
+the start, and shows what is ready while what the first frame needs is
+compiled on both cores, in a thread and in a helper process
+(:mod:`viewer.render.warmup`); the window opens when they are done. The rest
+is compiled by a low-priority helper after the first frame, for the next
+start.
 """
 
 from __future__ import annotations
@@ -137,9 +138,9 @@ def open_argument(window, arg: str, render: dict | None = None) -> str | None:
 
 class FirstStartSplash(QWidget):
     """The first start's progress indicator: what is being prepared, that it happens once,
-    and what is ready so far, repainted while the helper processes compile.
+    and what is ready so far, repainted while the kernels are compiled.
 
-    Closing it quits the start (the helpers are stopped).
+    Closing it quits the start (the helper process is stopped).
     """
 
     def __init__(self, job, announcement: str):
@@ -156,7 +157,7 @@ class FirstStartSplash(QWidget):
         text = QLabel(announcement[0].upper() + announcement[1:])
         text.setWordWrap(True)
         self.bar = QProgressBar()
-        self.bar.setRange(0, 0)  # busy: it moves while the helpers work
+        self.bar.setRange(0, 0)  # busy: it moves while the compile runs
         self.bar.setTextVisible(False)
         self.status = QLabel()
         self.status.setStyleSheet(f"color: {theme.MUTED.name()}")
@@ -216,9 +217,9 @@ def first_frame_models(scene=None, arg: str | None = None, render: dict | None =
 
 
 def prepare_kernels(app, models) -> FirstStartSplash | None:
-    """Load the first frame's kernels; on a cold cache show the splash while the helper
-    processes compile them, and return it (None on a warm start). Raises SystemExit if
-    the splash is closed before they are done."""
+    """Load the first frame's kernels; on a cold cache show the splash while they are
+    compiled, and return it (None on a warm start). Raises SystemExit if the splash is
+    closed before they are done."""
     from ..render import warmup
 
     if not warmup.choose_kernels(models, app=True):
@@ -245,7 +246,7 @@ def prepare_kernels(app, models) -> FirstStartSplash | None:
         raise SystemExit(1)
     job.poll()
     if job.failed or not job.load():  # the first frame then compiles what is missing
-        print(f"python -m viewer: a compile helper failed: {job.failed}", file=sys.stderr)
+        print(f"python -m viewer: compiling ahead failed: {job.failed}", file=sys.stderr)
     splash.status.setText("ready: opening the window")
     return splash
 

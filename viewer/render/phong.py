@@ -337,4 +337,7 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
                 img[r, c, 0] = br[k]
                 img[r, c, 1] = bg[k]
                 img[r, c, 2] = bb[k]
-    return img, spec.sum()
+    n_spec = 0
+    for b in range(n_bands):  # not spec.sum(): one function fewer to compile (raster.py)
+        n_spec += spec[b]
+    return img, n_spec

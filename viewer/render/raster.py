@@ -410,10 +410,15 @@ def _raster(X, Y, key, key_top, tris, width, height, count_writes):
                     visible[t] = True
                     n += 1
         covered[band] = n
+    # sums as plain loops: covered.sum() would be one more function (a parallel
+    # reduction here) for numba to compile on a first start, for 45 numbers
+    n_covered = 0
+    for b in range(n_bands):
+        n_covered += covered[b]
     n_visible = 0
     for i in range(visible.shape[0]):
         n_visible += visible[i]
-    return tri_buf, flts, planes, writes, visible, covered.sum(), extent, n_visible
+    return tri_buf, flts, planes, writes, visible, n_covered, extent, n_visible
 
 
 @parallel()

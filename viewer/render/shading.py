@@ -126,7 +126,10 @@ def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
         )  # fmt: skip
         for c in range(3):
             out[i, c] = min(max(rgb[c], 0.0), 1.0)
-    return out, spec.sum()
+    n_spec = 0
+    for i in range(m):  # not spec.sum(): one function fewer to compile (raster.py)
+        n_spec += spec[i]
+    return out, n_spec
 
 
 @nb.njit(cache=True, inline="always")

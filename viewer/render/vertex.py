@@ -174,7 +174,15 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
             else:  # the eye (the origin) on the positive side of the triangle's plane
                 facing = -(nx * P[a0, 0] + ny * P[a0, 1] + nz * P[a0, 2])
             front[t] = facing >= 0.0
-    return P, N, clip, codes, front, tops.max(), nears.min()
+    # the runs' largest extent and least near distance (neither is ever NaN), in plain
+    # loops: tops.max() and nears.min() would be two more functions to compile
+    top, near = 0.0, np.inf
+    for j in range(runs + 1):
+        if tops[j] > top:
+            top = tops[j]
+        if nears[j] < near:
+            near = nears[j]
+    return P, N, clip, codes, front, top, near
 
 
 @parallel()

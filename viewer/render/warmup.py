@@ -8,11 +8,10 @@ its first frame compiling, silently. The app and the command line instead:
    (:func:`choose_kernels`): on a warm start that is all (it is what the
    first frame would load anyway), and the parallel kernels draw;
 2. on a cold cache, say so, and have the first frame's kernels compiled
-   by two helper processes at once, one per core (:class:`Warmup`, each
-   running ``python -m viewer.render.warmup --part N``), as their serial
-   twins, which compile in about half the time of the parallel kernels;
-   the first frame is drawn with the twins, loaded from the cache the
-   helpers filled;
+   two at a time, one per core (:class:`Warmup`: half the steps in a
+   thread, half in a helper process, ``python -m viewer.render.warmup
+   --part 1``), as their serial twins, which compile in about half the time
+   of the parallel kernels; the first frame is drawn with the twins;
 3. after the first frame, the app compiles the rest in one more helper at
    low priority (:class:`Background`, ``--rest``): the twins the first
    frame did not need (other shading models, light drags, near clipping)
@@ -37,6 +36,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Iterable
 from contextlib import contextmanager
@@ -268,11 +268,15 @@ def _read_available(fd: int) -> str:
 
 
 class Warmup:
-    """Two helper processes compiling the first frame's steps (serial twins); poll them.
+    """The first frame's steps compiled two at a time (as serial twins); poll for progress.
 
-    ``done`` lists (label, seconds) as the steps finish; ``finished`` is True
-    when both helpers have ended, ``failed`` then holds the error of one that
-    did not succeed (the first frame then compiles what is missing itself).
+    The first part runs in a thread of this process (numba releases the GIL
+    while LLVM works, and a window's event loop keeps running beside it),
+    the second in a helper process: one per core, and what the thread
+    compiles needs no loading afterwards. ``done`` lists (label, seconds) as
+    steps finish, ``cpu`` their CPU seconds; ``finished`` is True when both
+    have ended, and ``failed`` then holds the error of one that did not
+    succeed (the first frame then compiles what is missing itself).
     """
 
     def __init__(self, models: Iterable[str] = ("phong",), app: bool = False):
@@ -280,51 +284,71 @@ class Warmup:
         self.parts = parts(self.models, app)
         self.total = sum(len(p) for p in self.parts)
         self.done: list[tuple[str, float]] = []
-        self.cpu: dict[str, float] = {}  # CPU seconds per step, in its helper
+        self.cpu: dict[str, float] = {}
         self.failed: str | None = None
         self.started = time.perf_counter()
         flags = ["--models", ",".join(self.models), *(["--app"] if app else [])]
-        self._helpers = [_helper(["--part", str(i), *flags]) for i in range(len(self.parts))]
+        self._helpers = [_helper(["--part", str(i), *flags]) for i in range(1, len(self.parts))]
         self._buffers = ["" for _ in self._helpers]
+        self._here: list[tuple[str, float, float]] = []  # appended by the thread
+        self._seen_here = 0
+        self._thread = threading.Thread(target=self._run, args=(self.parts[0],), daemon=True)
+        self._thread.start()
+
+    def _run(self, steps: list[Step]) -> None:
+        try:
+            for step in steps:
+                t0, c0 = time.perf_counter(), time.thread_time()
+                step.run()
+                self._here.append((step.label, time.perf_counter() - t0, time.thread_time() - c0))
+        except Exception as e:  # reported by poll; the first frame compiles what is missing
+            self.failed = f"{type(e).__name__}: {e}"
 
     def poll(self) -> list[tuple[str, float]]:
         """The steps finished since the last poll, as (label, seconds)."""
-        new = []
+        finished = [*self._here[self._seen_here :]]
+        self._seen_here += len(finished)
         for i, (proc, err) in enumerate(self._helpers):
             self._buffers[i] += _read_available(proc.stdout.fileno())
             *lines, self._buffers[i] = self._buffers[i].split("\n")
             for line in lines:  # "index wall-seconds cpu-seconds"
                 index, seconds, cpu = line.split()
-                new.append((self.parts[i][int(index)].label, float(seconds)))
-                self.cpu[self.parts[i][int(index)].label] = float(cpu)
+                finished.append((self.parts[i + 1][int(index)].label, float(seconds), float(cpu)))
             if proc.poll() not in (None, 0) and self.failed is None:
                 err.seek(0)
                 tail = err.read().decode(errors="replace").strip().splitlines()
                 self.failed = tail[-1] if tail else f"exit status {proc.returncode}"
+        new = [(label, seconds) for label, seconds, _ in finished]
+        self.cpu.update((label, cpu) for label, _, cpu in finished)
         self.done.extend(new)
         return new
 
     @property
     def finished(self) -> bool:
-        return all(proc.poll() is not None for proc, _ in self._helpers)
+        helpers = all(proc.poll() is not None for proc, _ in self._helpers)
+        return helpers and not self._thread.is_alive()
 
     def wait(self, report: Callable[[str, float], None] = lambda label, s: None) -> None:
-        """Block until both helpers end, calling ``report(label, seconds)`` per step."""
-        while True:
-            for label, seconds in self.poll():
-                report(label, seconds)
-            if self.finished:
+        """Block until both parts are done, calling ``report(label, seconds)`` per step."""
+        try:
+            while True:
+                finished = self.finished  # before the last poll: nothing is missed
                 for label, seconds in self.poll():
                     report(label, seconds)
-                return
-            time.sleep(0.05)
+                if finished:
+                    return
+                time.sleep(0.05)
+        except BaseException:  # Ctrl+C: no helper left behind
+            self.stop()
+            raise
 
     def load(self) -> bool:
-        """Load what the helpers compiled, into this process; False if some step still
-        had to compile (a helper failed): the first frame then compiles it here."""
+        """Load what the helper compiled, into this process; False if some step still
+        had to compile (a part failed): the first frame then compiles it here."""
         return cached(s for part in self.parts for s in part)
 
     def stop(self) -> None:
+        """Stop the helper (the thread ends with its current step)."""
         for proc, _ in self._helpers:
             if proc.poll() is None:
                 proc.terminate()
