@@ -127,6 +127,7 @@ def test_the_first_start_is_reported_and_judged():
             "runs": 3, "headless_cold_first_line_s": 0.7, "headless_cold_image_s": 12.0,
             "headless_warm_image_s": 1.1, "app_cold_indicator_s": 0.9,
             "app_cold_first_frame_s": 16.0, "app_warm_first_frame_s": 1.6,
+            "steps": {"the rasterizer": 7.5, "the vertex stage": 4.2},
         }
     }  # fmt: skip
     rows = {t["target"]: t for t in bench.targets(report)}
@@ -137,3 +138,6 @@ def test_the_first_start_is_reported_and_judged():
     table = bench.first_start_table(report["first_start"])
     assert "median of 3" in table and "image written 12.00 s" in table
     assert "first frame painted 16.00 s" in table and "second start 1.60 s" in table
+    assert "the rasterizer 7.5, the vertex stage 4.2" in table
+    lines = ["python -m viewer: first start", "python -m viewer:   [2/5] the vertex stage (4.1 s)"]
+    assert bench._step_seconds(lines) == {"the vertex stage": 4.1}

@@ -19,21 +19,47 @@ import viewer
 from viewer.render import jit, warmup
 from viewer.render.pipeline import Renderer
 from viewer.scene import Scene
+from viewer.startup import ANNOUNCEMENT
 
 PACKAGE = Path(viewer.__file__).resolve().parent
 
 
-def _read_only_install(tmp_path: Path) -> dict:
+def _read_only_install(tmp_path: Path, read_only: bool = True) -> dict:
     """A copy of the package whose folders cannot be written (as a system-wide install:
     here a file stands where numba would make its ``__pycache__``), and the environment
     that runs it, with its own user cache folder; no NUMBA_CACHE_DIR. (Run it from
     ``tmp_path``: from the checkout, ``python -m`` would find the checkout's package.)"""
     site = tmp_path / "site"
     shutil.copytree(PACKAGE, site / "viewer", ignore=shutil.ignore_patterns("__pycache__"))
-    (site / "viewer" / "render" / "__pycache__").write_text("not a folder\n")
+    if read_only:
+        (site / "viewer" / "render" / "__pycache__").write_text("not a folder\n")
     env = dict(os.environ, PYTHONPATH=str(site), XDG_CACHE_HOME=str(tmp_path / "cache"))
     env.pop("NUMBA_CACHE_DIR", None)
     return env
+
+
+@pytest.mark.parametrize("where", ["beside the sources", "read-only sources", "NUMBA_CACHE_DIR"])
+def test_the_cache_folder_found_without_numba_is_the_one_numba_uses(tmp_path, where):
+    env = _read_only_install(tmp_path, read_only=where == "read-only sources")
+    if where == "NUMBA_CACHE_DIR":
+        env["NUMBA_CACHE_DIR"] = str(tmp_path / "numba")
+    code = (
+        "import sys; from viewer import startup; guess = startup.kernel_cache_folder(); "
+        "assert 'numba' not in sys.modules; from viewer.render import warmup; "
+        "print(guess); print(warmup.cache_folder()); print(startup.surely_cold())"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    guess, numbas, cold = out.stdout.split()
+    assert guess == numbas and cold == "True"  # nothing compiled there yet
+    expected = {
+        "beside the sources": tmp_path / "site" / "viewer" / "render" / "__pycache__",
+        "read-only sources": tmp_path / "cache" / "numba",
+        "NUMBA_CACHE_DIR": tmp_path / "numba",
+    }[where]
+    assert Path(guess).is_relative_to(expected)
 
 
 def test_a_first_start_says_so_before_compiling_and_a_second_one_is_silent(tmp_path):
@@ -101,8 +127,7 @@ def test_the_splash_says_what_it_prepares_and_shows_what_is_ready(qtbot, paralle
 
     from viewer.qt.app import FirstStartSplash
 
-    job = warmup.Warmup(["phong"], app=True)  # real helpers; on this cache they mostly load
-    splash = FirstStartSplash(job, warmup.ANNOUNCEMENT)
+    splash = FirstStartSplash(ANNOUNCEMENT)
     qtbot.addWidget(splash)
     splash.show()
     qtbot.waitExposed(splash)
@@ -110,6 +135,8 @@ def test_the_splash_says_what_it_prepares_and_shows_what_is_ready(qtbot, paralle
     texts = " ".join(label.text() for label in splash.findChildren(QLabel))
     assert "compiling the renderer's kernels" in texts and "This happens once" in texts
     assert splash.bar.maximum() == 0  # a busy bar: it moves, the window is not frozen
+    job = warmup.Warmup(["phong"], app=True)  # a real compile; on this cache it mostly loads
+    splash.follow(job)
 
     def done() -> bool:
         job.poll()

@@ -387,6 +387,7 @@ def first_start(runs: int = 3) -> dict:
                         "first_line_s": lines[0][0] if lines else None,
                         "first_line": lines[0][1] if lines else None,
                         "image_s": wall if os.path.exists(png) else None,
+                        "steps": _step_seconds(line for _, line in lines),
                     }
                     if os.path.exists(png):
                         os.remove(png)
@@ -408,7 +409,24 @@ def first_start(runs: int = 3) -> dict:
         )
         for key in keys
     }
-    return {"runs": runs, **summary, "each": rows}
+    labels = {label for r in rows for label in r["headless_cold"]["steps"]}
+    steps = {
+        label: statistics.median(
+            r["headless_cold"]["steps"][label] for r in rows if label in r["headless_cold"]["steps"]
+        )
+        for label in sorted(labels)
+    }
+    return {"runs": runs, **summary, "steps": steps, "each": rows}
+
+
+def _step_seconds(lines) -> dict[str, float]:
+    """The first start's progress lines, "[k/n] what (s s)": seconds per step."""
+    out = {}
+    for line in lines:
+        if "] " in line and line.endswith(" s)"):
+            what, seconds = line.split("] ", 1)[1].rsplit(" (", 1)
+            out[what] = float(seconds[: -len(" s)")])
+    return out
 
 
 def machine() -> dict:
@@ -632,6 +650,8 @@ def first_start_table(first: dict) -> str:
             f"written {s('headless_cold_image_s')}; second start {s('headless_warm_image_s')}",
             f"  the app: progress indicator painted {s('app_cold_indicator_s')}, first frame "
             f"painted {s('app_cold_first_frame_s')}; second start {s('app_warm_first_frame_s')}",
+            "  each step (headless, seconds in its part): "
+            + ", ".join(f"{k} {v:.1f}" for k, v in first.get("steps", {}).items()),
         ]
     )
 

@@ -1,4 +1,4 @@
-"""The first start on a terminal: say what is being prepared, then report its progress.
+"""The first start: say what is being prepared, within a second, then report its progress.
 
 ``python -m viewer --screenshot`` calls :func:`prepare_renderer` before it
 renders. On a warm start it only loads the cached kernels and prints
@@ -7,16 +7,32 @@ that says what is being prepared and that it happens once, then one line
 per finished part and where the compiled code is kept (all on stderr:
 stdout stays for results). The app shows the same in a splash
 (:mod:`viewer.qt.app`).
+
+Importing numba takes half a second, and finding out from numba whether
+its cache is empty takes another, so the first start is recognised
+before either (:func:`surely_cold`): numba's cache folder for the
+renderer is found by numba's own rules, and it holds none of numba's
+index files. Whatever that finds, the kernels are then loaded or compiled
+by what numba itself finds (:mod:`viewer.render.warmup`).
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 import sys
+import tempfile
 import time
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+
+#: what the first start says, before anything is compiled
+ANNOUNCEMENT = (
+    "first start on this computer: compiling the renderer's kernels for it (numba). "
+    "This happens once; later starts take about a second."
+)
+RENDER_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), "render"))
 
 _first_call = 0.0
 
@@ -35,6 +51,41 @@ def seconds_since_process_start() -> float:
         return time.perf_counter() - _first_call
 
 
+def kernel_cache_folder() -> str | None:
+    """The folder numba keeps the renderer's compiled kernels in, found without numba.
+
+    numba's rules, in its order: ``NUMBA_CACHE_DIR``; else ``__pycache__``
+    beside the sources, if a file can be made there; else the user's cache
+    folder (Linux and macOS here; None, not known, elsewhere). Below
+    ``NUMBA_CACHE_DIR`` and the user's folder, numba names the sources'
+    folder and the SHA-1 of its path.
+    """
+    sub = f"{os.path.basename(RENDER_DIR)}_{hashlib.sha1(RENDER_DIR.encode()).hexdigest()}"
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return os.path.join(os.environ["NUMBA_CACHE_DIR"], sub)
+    in_tree = os.path.join(RENDER_DIR, "__pycache__")
+    try:
+        os.makedirs(in_tree, exist_ok=True)
+        tempfile.TemporaryFile(dir=in_tree).close()
+        return in_tree
+    except OSError:
+        pass
+    if sys.platform.startswith("linux"):
+        user = os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache")
+    elif sys.platform == "darwin":
+        user = os.path.expanduser("~/Library/Caches")
+    else:
+        return None
+    return os.path.join(user, "numba", sub)
+
+
+def surely_cold() -> bool:
+    """True when numba's cache folder for the renderer holds none of its index files:
+    a first start, known in a millisecond and before numba is imported."""
+    folder = kernel_cache_folder()
+    return folder is not None and not any(Path(folder).glob("*.nbi"))
+
+
 @contextmanager
 def renderer_prepared(models: Iterable[str], prog: str = "python -m viewer") -> Iterator[None]:
     """Inside, the software renderer draws ``models`` without compiling (see
@@ -44,30 +95,39 @@ def renderer_prepared(models: Iterable[str], prog: str = "python -m viewer") -> 
     if not models:
         yield
         return
+    announced = surely_cold()
+    if announced:  # before numba is imported
+        print(f"{prog}: {ANNOUNCEMENT}", file=sys.stderr, flush=True)
     from .render import jit
 
     before = jit.serial_twins_in_use()
     try:
-        prepare_renderer(models, prog)
+        prepare_renderer(models, prog, announced=announced)
         yield
     finally:
         jit.use_serial_twins(before)
 
 
-def prepare_renderer(models: Iterable[str], prog: str = "python -m viewer", out=None) -> bool:
+def prepare_renderer(
+    models: Iterable[str], prog: str = "python -m viewer", out=None, announced: bool = False
+) -> bool:
     """Make the software renderer's first frame ready to draw; True if it was compiled now.
 
     Loads the first frame's kernels from numba's cache (the parallel
     kernels, else their serial twins); if they are not cached, announces the
-    compile on ``out`` (stderr), compiles the twins on both cores
-    (:class:`viewer.render.warmup.Warmup`) and reports each part as it is done.
+    compile on ``out`` (stderr; unless ``announced`` already), compiles the
+    twins on both cores (:class:`viewer.render.warmup.Warmup`) and reports
+    each part as it is done.
     """
     from .render import warmup
 
     out = out or sys.stderr
     if not warmup.choose_kernels(models):
+        if announced:  # numba's own look found them after all
+            print(f"{prog}: found them compiled after all", file=out, flush=True)
         return False
-    print(f"{prog}: {warmup.ANNOUNCEMENT}", file=out, flush=True)
+    if not announced:
+        print(f"{prog}: {ANNOUNCEMENT}", file=out, flush=True)
     job = warmup.Warmup(models)
     count = 0
 

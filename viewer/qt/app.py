@@ -17,7 +17,7 @@ import time
 import tomllib
 from pathlib import Path
 
-from PySide6.QtCore import QEventLoop, Qt, QTimer
+from PySide6.QtCore import QEvent, QEventLoop, QObject, Qt, QTimer
 from PySide6.QtGui import QFont
 from PySide6.QtWidgets import QApplication, QLabel, QProgressBar, QVBoxLayout, QWidget
 
@@ -140,12 +140,13 @@ class FirstStartSplash(QWidget):
     """The first start's progress indicator: what is being prepared, that it happens once,
     and what is ready so far, repainted while the kernels are compiled.
 
+    Shown before the compile starts (:meth:`follow` then names its job).
     Closing it quits the start (the helper process is stopped).
     """
 
-    def __init__(self, job, announcement: str):
+    def __init__(self, announcement: str):
         super().__init__(None, Qt.Window)
-        self.job = job
+        self.job = None
         self.setWindowTitle("Shading Viewer: first start")
         self.first_paint_s: float | None = None  # seconds after process start (benchmark)
         self.closed = False
@@ -159,7 +160,7 @@ class FirstStartSplash(QWidget):
         self.bar = QProgressBar()
         self.bar.setRange(0, 0)  # busy: it moves while the compile runs
         self.bar.setTextVisible(False)
-        self.status = QLabel()
+        self.status = QLabel("starting")
         self.status.setStyleSheet(f"color: {theme.MUTED.name()}")
         layout = QVBoxLayout(self)
         layout.setContentsMargins(28, 24, 28, 24)
@@ -167,14 +168,20 @@ class FirstStartSplash(QWidget):
         for w in (title, text, self.bar, self.status):
             layout.addWidget(w)
         self.setFixedWidth(560)
-        self.refresh()
         self.adjustSize()
         screen = QApplication.primaryScreen()
         if screen is not None:  # in the middle of the screen, where the window will open
             self.move(screen.availableGeometry().center() - self.rect().center())
 
+    def follow(self, job) -> None:
+        """Show the progress of ``job`` (a :class:`viewer.render.warmup.Warmup`)."""
+        self.job = job
+        self.refresh()
+
     def refresh(self) -> None:
         """Show the steps done so far and the seconds since the compile began."""
+        if self.job is None:
+            return
         ready = [label for label, _ in self.job.done]
         seconds = time.perf_counter() - self.job.started
         done = f"{len(ready)} of {self.job.total} parts ready"
@@ -190,6 +197,19 @@ class FirstStartSplash(QWidget):
     def closeEvent(self, event) -> None:
         self.closed = True
         super().closeEvent(event)
+
+
+def early_splash(app) -> FirstStartSplash | None:
+    """On a first start for certain (``startup.surely_cold``, before numba is imported),
+    the splash, shown and painted; else None."""
+    from ..startup import ANNOUNCEMENT, surely_cold
+
+    if not surely_cold():
+        return None
+    splash = FirstStartSplash(ANNOUNCEMENT)
+    splash.show()
+    app.processEvents()
+    return splash
 
 
 def first_frame_models(scene=None, arg: str | None = None, render: dict | None = None):
@@ -216,17 +236,23 @@ def first_frame_models(scene=None, arg: str | None = None, render: dict | None =
     return [(render or {}).get("shading") or config.render.shading.value]
 
 
-def prepare_kernels(app, models) -> FirstStartSplash | None:
-    """Load the first frame's kernels; on a cold cache show the splash while they are
-    compiled, and return it (None on a warm start). Raises SystemExit if the splash is
-    closed before they are done."""
+def prepare_kernels(app, models, splash: FirstStartSplash | None = None):
+    """Load the first frame's kernels; on a cold cache show the splash (``splash``, if the
+    start already showed it) while they are compiled, and return it (None on a warm
+    start). Raises SystemExit if the splash is closed before they are done."""
     from ..render import warmup
+    from ..startup import ANNOUNCEMENT
 
     if not warmup.choose_kernels(models, app=True):
+        if splash is not None:  # numba's own look found them compiled after all
+            splash.close()
         return None
+    if splash is None:
+        splash = FirstStartSplash(ANNOUNCEMENT)
+        splash.show()
+        app.processEvents()  # painted before the compile competes for the interpreter
     job = warmup.Warmup(models, app=True)
-    splash = FirstStartSplash(job, warmup.ANNOUNCEMENT)
-    splash.show()
+    splash.follow(job)
     loop = QEventLoop()
     timer = QTimer(interval=100)
 
@@ -239,7 +265,6 @@ def prepare_kernels(app, models) -> FirstStartSplash | None:
 
     timer.timeout.connect(tick)
     timer.start()
-    app.processEvents()  # painted now, not at the first tick
     loop.exec()
     if splash.closed:
         job.stop()
@@ -251,30 +276,43 @@ def prepare_kernels(app, models) -> FirstStartSplash | None:
     return splash
 
 
+class _FirstPaint(QObject):
+    """Event filter: the seconds after process start of the first paint of a widget after
+    :meth:`arm`."""
+
+    def __init__(self, widget):
+        super().__init__(widget)
+        self.armed = False
+        self.seconds: float | None = None
+        widget.installEventFilter(self)
+
+    def arm(self) -> None:
+        self.armed = True
+
+    def eventFilter(self, obj, event) -> bool:
+        if self.armed and self.seconds is None and event.type() == QEvent.Paint:
+            from ..startup import seconds_since_process_start
+
+            self.seconds = seconds_since_process_start()
+        return False
+
+
 def report_launch(window, splash: FirstStartSplash | None) -> None:
     """For ``--bench-launch``: print when the splash and the first frame were painted
     (seconds after the process started), then close the window."""
-    from ..startup import seconds_since_process_start
-
     if splash is not None:
         print(f"progress indicator painted {splash.first_paint_s:.2f} s after start", flush=True)
-    vp = window.page.primary()
-    state = {"paints": None}
-
-    def on_frame() -> None:
-        state["paints"] = vp.paints
-        wait.start()
+    painted = _FirstPaint(window.page.primary())
 
     def check() -> None:
-        if vp.paints > state["paints"]:
+        if painted.seconds is not None:
             wait.stop()
-            seconds = seconds_since_process_start()
-            print(f"first frame painted {seconds:.2f} s after start", flush=True)
+            print(f"first frame painted {painted.seconds:.2f} s after start", flush=True)
             window.close()
 
-    wait = QTimer(interval=2)
+    wait = QTimer(interval=5)
     wait.timeout.connect(check)
-    _once(window.scheduler.frame_done, on_frame)
+    _once(window.scheduler.frame_done, lambda: (painted.arm(), wait.start()))
 
 
 def run_app(
@@ -292,12 +330,13 @@ def run_app(
     ``bench_launch`` the app reports when things were painted and quits
     (:func:`report_launch`).
     """
+    app = create_application()
+    splash = early_splash(app)  # a first start is told before numba is even imported
+    leave_a_core_for_the_display()
     from ..render import jit, warmup
 
-    app = create_application()
-    leave_a_core_for_the_display()
     kernels_before = jit.serial_twins_in_use()
-    splash = prepare_kernels(app, first_frame_models(scene, arg, render))
+    splash = prepare_kernels(app, first_frame_models(scene, arg, render), splash)
     window = make_window(scene, arg if scene is not None else None)
     if scene is None or arg is None:
         window.restore_last_scene()

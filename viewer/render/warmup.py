@@ -50,18 +50,13 @@ from ..scene import Scene, load_scene
 from ..scene.schema import Shading
 from .analytic import SOURCES, render_analytic
 from .clip import Clipped, clip_triangles
-from .jit import ParallelKernel, serial_twins_in_use, use_serial_twins
+from .jit import serial_twins_in_use, use_serial_twins
 from .phong import PLANE_COLUMNS
 from .pipeline import Raster, Renderer
 from .raster import GBuffer, rasterize_clip
 
 SIZE = (8, 8)  # the tiny frame's pixels: types, not sizes, decide what is compiled
 MODELS = tuple(s.value for s in Shading)
-#: what the first start says, before anything is compiled
-ANNOUNCEMENT = (
-    "first start on this computer: compiling the renderer's kernels for it (numba). "
-    "This happens once; later starts take about a second."
-)
 
 
 class NotCached(Exception):
@@ -156,7 +151,8 @@ def parts(models: Iterable[str] = ("phong",), app: bool = False) -> list[list[St
 
     ``models``: the shading models the first frame draws. ``app``: also what the
     app's first seconds need, a light drag and the ideal surface of the live error.
-    (The benchmark prints each step's compile seconds: the split follows them.)
+    The split follows the seconds each step took in the benchmark's first starts
+    (``python -m viewer.bench``, ``first_start.steps``).
     """
     frame = _TinyFrame()
     vertex = Step("the vertex stage", frame.transform)
@@ -165,12 +161,14 @@ def parts(models: Iterable[str] = ("phong",), app: bool = False) -> list[list[St
         Step(f"{m} shading", lambda m=m: frame.shade(m, 2 if app and m == "phong" else 1))
         for m in _models(models)
     ]
-    second = [Step("the rasterizer", _rasterize)]
-    if "phong" in _models(models):
-        second.append(Step("the Phong interpolation table", _phong_table))
+    rasterizer = Step("the rasterizer", _rasterize)
+    table = [Step("the Phong table", _phong_table)] if "phong" in _models(models) else []
     if app:
-        return [[vertex, clipping, *shading], [*second, Step("the ideal surface", _ideal_surface)]]
-    return [[vertex, *shading], [clipping, *second]]
+        return [
+            [vertex, clipping, *shading, *table],
+            [rasterizer, Step("the ideal surface", _ideal_surface)],
+        ]
+    return [[vertex, *shading], [clipping, rasterizer, *table]]
 
 
 def _models(models: Iterable[str]) -> list[str]:
@@ -240,9 +238,7 @@ def cache_folder() -> str | None:
     """Where numba keeps this renderer's compiled kernels (None: not cached)."""
     from . import raster
 
-    kernel = raster._draw
-    d = kernel.dispatcher(serial_twins_in_use()) if isinstance(kernel, ParallelKernel) else kernel
-    return d.stats.cache_path
+    return raster._draw.dispatcher(serial_twins_in_use()).stats.cache_path
 
 
 # ------------------------------------------------------------------ helpers
