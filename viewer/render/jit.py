@@ -15,8 +15,9 @@ compiled without ``parallel`` (``prange`` is then a plain ``range``), with
 its own cache entry. A twin does the same arithmetic in the same order, so
 it draws the same image, bit for bit (``tests/render/test_twins.py``); it
 only runs on one thread. On a cold cache the app and the command line draw
-their first frames with the twins (see :mod:`viewer.render.warmup`), and
-the parallel kernels are compiled in the background for the next start.
+their first frames with the twins (see :mod:`viewer.render.warmup`); the
+app then compiles the parallel kernels in the background for its next
+start (a screenshot, one frame, keeps to the twins).
 
 ``@parallel(**options)`` stands for ``@numba.njit(cache=True, parallel=True,
 **options)``. Calling the kernel runs the parallel version, or the twin
