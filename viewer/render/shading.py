@@ -33,6 +33,7 @@ import numba as nb
 import numpy as np
 
 from ..scene.schema import Illumination
+from .jit import parallel
 from .memo import by_value, readonly
 
 FLAT, GOURAUD, PHONG = 0, 1, 2
@@ -116,7 +117,7 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
     return n_spec
 
 
-@nb.njit(cache=True, parallel=True, error_model="numpy")
+@parallel(error_model="numpy")
 def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
     """Clamped colours (n, 3) float32 at points P (n, 3) with normals N (n, 3),
     and the number of specular power evaluations.
@@ -140,7 +141,10 @@ def shade_points(P, N, flip, lk, lv, lc, mat, n_int, blinn):
         )  # fmt: skip
         for c in range(3):
             out[i, c] = min(max(rgb[c], 0.0), 1.0)
-    return out, spec.sum()
+    n_spec = 0
+    for i in range(m):  # not spec.sum(): one function fewer to compile (raster.py)
+        n_spec += spec[i]
+    return out, n_spec
 
 
 @nb.njit(cache=True, inline="always")
@@ -207,7 +211,7 @@ def row_span(img, r, extent, background):
     return lo, hi
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol_back):
     """(t, 14) float64: each triangle's Gouraud colour as planes over the screen.
 
@@ -247,7 +251,7 @@ def _to_byte(x):
     return np.uint8(np.int32(min(max(x, 0.0), 1.0) * 255.0 + 0.5))
 
 
-@nb.njit(cache=True, parallel=True, error_model="numpy")
+@parallel(error_model="numpy")
 def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
     """Resolve the G-buffer into an (H, W, 3) uint8 image from precomputed colours.
 

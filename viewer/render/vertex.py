@@ -32,11 +32,12 @@ import numpy as np
 
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
 from .clip import outcode
+from .jit import parallel
 from .memo import by_value, readonly
 from .transform import camera_basis, model_matrix, normal_matrix, projection_matrix
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def object_face_planes(positions, triangles):
     """(m, 4) float64: each triangle's plane in object space, n and n . p0.
 
@@ -83,7 +84,7 @@ def _inverse3(m):
     return inv, det
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def _view_space(positions, normals, triangles, planes, rot, eye, linear, translate, g, proj,
                 renorm, parallel, guard):  # fmt: skip
     """P, N, clip (k, 3 / 3 / 4), outcodes (k,), front (m,) and two summaries of the
@@ -194,10 +195,18 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
             else:  # the eye (the origin) on the positive side of the triangle's plane
                 facing = -(nx * P[a0, 0] + ny * P[a0, 1] + nz * P[a0, 2])
             front[t] = facing >= 0.0
-    return P, N, clip, codes, front, tops.max(), nears.min()
+    # the runs' largest extent and least near distance (neither is ever NaN), in plain
+    # loops: tops.max() and nears.min() would be two more functions to compile
+    top, near = 0.0, np.inf
+    for j in range(runs + 1):
+        if tops[j] > top:
+            top = tops[j]
+        if nears[j] < near:
+            near = nears[j]
+    return P, N, clip, codes, front, top, near
 
 
-@nb.njit(cache=True, parallel=True)
+@parallel()
 def face_data(P, tris):
     """Unit face normals (m, 3) and centroids (m, 3) of triangles over view positions P.
 
@@ -245,7 +254,10 @@ def _object_matrices(transform: TransformConfig, mode: NormalMatrix):
     """The model's linear part, its translation and the normal matrix (cached: an orbit
     changes the camera only, and the inverse is not free)."""
     m = model_matrix(transform)
-    out = (m[:3, :3].copy(), m[:3, 3].copy(), normal_matrix(m[:3, :3], mode))
+    # C order, whichever way the normal matrix came out (an inverse transpose is a
+    # Fortran-ordered view): the kernel is compiled for one memory layout
+    g = np.ascontiguousarray(normal_matrix(m[:3, :3], mode))
+    out = (m[:3, :3].copy(), m[:3, 3].copy(), g)
     readonly(*out)
     return out
 
