@@ -43,7 +43,11 @@ EPILOG = (
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="python -m viewer", description=DESCRIPTION, epilog=EPILOG)
-    p.add_argument("scene", nargs="?", help="a scene (.toml) or any mesh file pyvista can read")
+    p.add_argument(
+        "scene",
+        nargs="?",
+        help="a scene (.toml) or a mesh file (OBJ, PLY, STL, VTK, VTP, VTU, glTF, 3DS)",
+    )
     p.add_argument("--screenshot", metavar="OUT.png", help="render to OUT.png, show no window")
     p.add_argument(
         "--panel",

@@ -282,27 +282,34 @@ def _command(args) -> str:
     return " ".join(parts)
 
 
-def run(args) -> int:
+def _export_preset(k: int, n: int, preset, out: Path, args) -> tuple:
+    """Write one preset's pictures; (preset, the gallery's picture)."""
     from .imageio import write_png
+
+    t0 = time.perf_counter()
+    panels = render_panels(preset, reference=not args.no_reference)
+    show = preset.gallery_panel if preset.gallery_panel in panels else "software"
+    written = []
+    for panel in PANELS:
+        if panel in panels and (not args.gallery_only or panel == show):
+            write_png(out / f"{preset.name}-{panel}.png", panels[panel])
+            written.append(panel)
+    seconds = time.perf_counter() - t0
+    print(f"[{k:2d}/{n}] {preset.name}: {', '.join(written)} ({seconds:.2f} s)", file=sys.stderr)
+    return preset, out / f"{preset.name}-{show}.png"
+
+
+def run(args) -> int:
+    from .startup import renderer_prepared
 
     presets, out, page = _prepare(args)
     t_all = time.perf_counter()
     entries = []
-    for k, preset in enumerate(presets, 1):
-        t0 = time.perf_counter()
-        panels = render_panels(preset, reference=not args.no_reference)
-        show = preset.gallery_panel if preset.gallery_panel in panels else "software"
-        written = []
-        for panel in PANELS:
-            if panel in panels and (not args.gallery_only or panel == show):
-                write_png(out / f"{preset.name}-{panel}.png", panels[panel])
-                written.append(panel)
-        entries.append((preset, out / f"{preset.name}-{show}.png"))
-        ms = time.perf_counter() - t0
-        print(
-            f"[{k:2d}/{len(presets)}] {preset.name}: {', '.join(written)} ({ms:.2f} s)",
-            file=sys.stderr,
-        )
+    # on a cold cache the kernels are compiled first, with progress on stderr (the
+    # triptych draws all three models)
+    with renderer_prepared(("flat", "gouraud", "phong"), PROG):
+        for k, preset in enumerate(presets, 1):
+            entries.append(_export_preset(k, len(presets), preset, out, args))
     existing = page.read_text(encoding="utf-8") if page.exists() else None
     write_text(page, merge_section(existing, gallery_section(entries, page, _command(args))))
     total = time.perf_counter() - t_all

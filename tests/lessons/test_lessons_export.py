@@ -206,3 +206,33 @@ def test_the_lessons_pictures_are_the_clis(tmp_path, panel):
     argv = [str(path), "--screenshot", str(out), "--panel", panel, "--size", "120x90"]
     assert cli(argv) == 0
     np.testing.assert_array_equal(ours, np.asarray(Image.open(out)))
+
+
+def test_the_kernels_are_prepared_before_the_first_preset(tmp_path, monkeypatch):
+    """On a cold cache the exporter says so and compiles first, like python -m viewer:
+    it renders every preset inside renderer_prepared, for all three models."""
+    from contextlib import contextmanager
+
+    import viewer.lessons
+    import viewer.startup
+
+    seen: list[str] = []
+
+    @contextmanager
+    def prepared(models, prog="python -m viewer"):
+        seen.append(f"prepare {sorted(models)} for {prog}")
+        yield
+        seen.append("done")
+
+    real = viewer.lessons.render_panels
+
+    def render_panels(preset, **kwargs):
+        seen.append(f"render {preset.name}")
+        return real(preset, **kwargs)
+
+    monkeypatch.setattr(viewer.startup, "renderer_prepared", prepared)
+    monkeypatch.setattr(viewer.lessons, "render_panels", render_panels)
+    assert main(["--out", str(tmp_path), "--pattern", "0[12]_*.toml", "--size", "48x36",
+                 "--no-reference"]) == 0  # fmt: skip
+    assert seen[0] == "prepare ['flat', 'gouraud', 'phong'] for python -m viewer.lessons"
+    assert [s.split()[0] for s in seen[1:]] == ["render", "render", "done"]

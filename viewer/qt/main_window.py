@@ -63,7 +63,7 @@ from .views import VIEW_MODES, ViewContext
 DEFAULT_MODE = "side-by-side"
 SCHEMA_MODES = {m.value for m in SchemaViewMode}
 OPEN_FILTER = (
-    "Scenes and meshes (*.toml *.obj *.ply *.stl *.vtk *.vtp *.vtu *.gltf *.glb *.off *.3ds);;"
+    "Scenes and meshes (*.toml *.obj *.ply *.stl *.vtk *.vtp *.vtu *.gltf *.glb *.3ds);;"
     "Scenes (*.toml);;All files (*)"
 )
 

@@ -57,7 +57,7 @@ class GeometryPanel(Panel):
             self.source.addItem(name, name)
         self.source.activated.connect(self._source_chosen)
         self.open_button = QPushButton("Open...")
-        self.open_button.setToolTip("Any mesh file pyvista reads (OBJ, PLY, STL, VTK, glTF...)")
+        self.open_button.setToolTip("A mesh file: OBJ, PLY, STL, VTK, VTP, VTU, glTF or 3DS")
         self.open_button.clicked.connect(lambda: ctx.window.open_mesh_dialog())
         row.addWidget(self.source, 1)
         row.addWidget(self.open_button)
