@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .imageio import ExportError, atomic_write
-from .scene.mesh import Mesh, is_closed
+from .scene.mesh import Mesh, is_solid
 from .scene.schema import SceneError
 
 # The app warns and offers decimation above this many triangles. Change it here,
@@ -148,7 +148,7 @@ def decimate(
         )
     triangles = conn.reshape(-1, 3)
     name = f"{mesh.name} (decimated)" if mesh.name else "decimated"
-    result = Mesh(points, triangles, name=name, closed=is_closed(triangles))
+    result = Mesh(points, triangles, name=name, closed=is_solid(points, triangles))
     _report(progress, 1.0)
     return result
 

@@ -172,3 +172,20 @@ def test_skipping_hidden_faces_never_changes_the_picture(
     )
     (a, img_a), (b, img_b) = both(s)
     assert_same_picture(a, img_a, b, img_b)
+
+
+@pytest.mark.parametrize("winding", ["outward", "inward"])
+def test_a_closed_mesh_file_is_skipped_only_when_it_is_wound_outward(tmp_path, winding):
+    """A watertight file wound inward is closed too, but its 'front' faces are the far
+    half: it must not be taken for a solid, or the faces the eye sees are skipped."""
+    from tests.conftest import write_obj
+    from viewer.scene.sources import icosphere
+
+    ico = icosphere(3)
+    tris = ico.triangles if winding == "outward" else ico.triangles[:, ::-1]
+    path = write_obj(tmp_path / f"{winding}.obj", ico.positions, tris)
+    s = make_scene(mesh={"source": str(path)}, render={"size": [80, 64]})
+    (a, img_a), (b, img_b) = both(s)
+    assert a.frame.mesh.closed == (winding == "outward")
+    assert (a.stats["triangles_culled_hidden"] > 0) == (winding == "outward")
+    assert_same_picture(a, img_a, b, img_b)

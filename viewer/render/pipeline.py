@@ -397,9 +397,12 @@ class Renderer:
 
         It applies when:
 
-        * the mesh is a built-in solid (``Mesh.closed``: watertight,
-          consistently oriented outward, never self-intersecting; a file is
-          never assumed to be all three);
+        * the mesh is a solid (``Mesh.closed``: watertight, consistently
+          oriented, wound outward; built-ins by construction, files when
+          :func:`viewer.scene.mesh.is_solid` finds all three: along a ray
+          from an eye outside, the first face is then an entry, a front
+          face, unless the surface turns itself inside out somewhere while
+          enclosing a positive volume, which is not checked);
         * the whole mesh lies beyond the near plane, so the eye is outside
           it and the clipped surface is still closed where it is seen;
         * the model transform is invertible; a mirroring one (negative

@@ -81,8 +81,11 @@ class Mesh:
     name : str
         What to call the mesh in messages.
     closed : bool
-        Watertight and consistently oriented: every edge is used by exactly
-        two triangles, once in each direction.
+        A solid seen from outside: watertight and consistently oriented
+        (every edge is used by exactly two triangles, once in each
+        direction) with its triangles facing outward (:func:`is_solid`).
+        The renderer then skips the faces turned away from an eye outside
+        it, which lie behind the front ones.
     """
 
     positions: np.ndarray
@@ -513,6 +516,15 @@ def is_closed(triangles) -> bool:
         return False  # an edge used twice in the same direction
     reverse = np.sort(end * n + start)
     return bool(np.array_equal(directed, reverse))
+
+
+def is_solid(positions, triangles) -> bool:
+    """:func:`is_closed` and wound outward (a positive :func:`signed_volume`).
+
+    A file wound inward is closed too, but its "front" faces are the far
+    ones: taking it for a solid would skip the faces the eye sees.
+    """
+    return is_closed(triangles) and signed_volume(positions, triangles) > 0.0
 
 
 def signed_volume(positions, triangles) -> float:

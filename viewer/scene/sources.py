@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from . import plyfile
-from .mesh import Mesh, is_closed
+from .mesh import Mesh, is_solid
 from .objfile import ObjError, fan, read_obj
 from .schema import MeshConfig, NormalsMode, SceneError
 from .weld import weld
@@ -666,7 +666,9 @@ def teapot(resolution: int = 16) -> Mesh:
     centre = 0.5 * (positions.min(0) + positions.max(0))
     positions = positions - centre
     positions *= TEAPOT_RADIUS / np.linalg.norm(positions, axis=1).max()
-    return Mesh(positions, tri, corner_normals=corner, name="teapot", closed=is_closed(tri))
+    return Mesh(
+        positions, tri, corner_normals=corner, name="teapot", closed=is_solid(positions, tri)
+    )
 
 
 # ============================================================ mesh files
@@ -852,7 +854,7 @@ def _welded_mesh(points, triangles, name: str, normals=None, corner_normals=None
         w.triangles,
         w.normals,
         name=name,
-        closed=is_closed(w.triangles),
+        closed=is_solid(w.positions, w.triangles),
         file_corner_normals=w.corner_normals,
     )
 
