@@ -10,10 +10,33 @@ import pytest
 from viewer import bench, lessons
 from viewer.__main__ import build_parser as viewer_parser
 
+
+def drag_parser():
+    """The drag benchmark's parser (it builds it inside main, with Qt already imported)."""
+    from viewer.qt import bench as drag
+
+    made = []
+    real = argparse.ArgumentParser.parse_args
+
+    def capture(self, *args, **kwargs):
+        made.append(self)
+        raise SystemExit(0)
+
+    argparse.ArgumentParser.parse_args = capture
+    try:
+        drag.main([])
+    except SystemExit:
+        pass
+    finally:
+        argparse.ArgumentParser.parse_args = real
+    return made[0]
+
+
 PARSERS = {
     "python -m viewer": viewer_parser,
     "python -m viewer.bench": bench.build_parser,
     "python -m viewer.lessons": lessons.build_parser,
+    "python -m viewer.qt.bench": drag_parser,
 }
 # reStructuredText that reads badly on a terminal: ``literals``, :roles:, *emphasis*
 MARKUP = re.compile(r"``|:\w+:`|(?<!\w)\*\w")

@@ -54,7 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=PANELS,
         default="software",
         help="what --screenshot renders: the software renderer (default), the VTK reference, "
-        "their signed difference, or both side by side",
+        "their signed difference, both side by side, or flat, Gouraud and Phong side by side",
     )
     p.add_argument(
         "--shading", choices=("flat", "gouraud", "phong"), help="the shading model (default: "
@@ -146,7 +146,9 @@ def main(argv: list[str] | None = None) -> int:
         from .startup import renderer_prepared
 
         # on a cold cache the software renderer is compiled first, with progress on stderr
-        models = [] if args.panel == "reference" else [scene.config.render.shading.value]
+        models = {"reference": [], "triptych": ["flat", "gouraud", "phong"]}.get(
+            args.panel, [scene.config.render.shading.value]
+        )
         with renderer_prepared(models):
             export(scene, args.screenshot, args.panel, args.reference_model)
     except (SceneError, ExportError) as e:

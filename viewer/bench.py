@@ -25,7 +25,8 @@ line's screenshot and the app, each on an empty numba cache (a fresh
 ``NUMBA_CACHE_DIR`` per run), timed from process start to the first line
 of output (the app: its progress indicator painted) and to the image
 written (the app: its first frame painted), then started once more on the
-cache that run filled (:func:`first_start`).
+cache that run filled (:func:`first_start`), and how much faster the fast
+path is than the textbook renderer (:func:`textbook_speedup`).
 
 Output: a table on stdout, and in the ``--out`` folder (``bench-out/`` by
 default) ``bench.json`` (with the machine described) and a log-log plot of
@@ -733,7 +734,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-vtk", action="store_true", help="time the software renderer alone")
     p.add_argument(
         "--no-extras", action="store_true",
-        help="skip the 1M-triangle frame, the second launch and the first start",
+        help="skip the 1M-triangle frame, the second launch, the first start and the "
+        "textbook renderer's speed-up",
     )  # fmt: skip
     return p
 

@@ -280,10 +280,14 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="python -m viewer.qt.bench", description=__doc__.splitlines()[0]
     )
-    p.add_argument("scene", nargs="?")
-    p.add_argument("--kind", choices=("light", "orbit", "both"), default="both")
-    p.add_argument("--seconds", type=float, default=3.0)
-    p.add_argument("--event-hz", type=int, default=240)
+    p.add_argument("scene", nargs="?", help="the scene or mesh to drag in (default: a 20k sphere)")
+    p.add_argument(
+        "--kind", choices=("light", "orbit", "both"), default="both", help="which drags to time"
+    )
+    p.add_argument("--seconds", type=float, default=3.0, help="how long each drag lasts")
+    p.add_argument(
+        "--event-hz", type=int, default=240, help="mouse events per second during a drag"
+    )
     p.add_argument("--size", default="800x600", help="the software viewport's size")
     p.add_argument(
         "--mode", default="side-by-side", help="the view mode to drag in (each panel --size)"

@@ -1,12 +1,13 @@
 """The VTK reference during a drag: a preview at reduced resolution, in step with the software.
 
 VTK draws on the GUI thread (its OpenGL context belongs to it), and with
-software OpenGL a full reference frame costs about 20 ms at 800x600 with
-20k triangles: with the software frame that is more than one 60 Hz
-interval, so drawing it on every frame of a drag would halve the software
-panel's frame rate. Holding the reference back until the hand rests keeps
-the software panel fluid but shows two different cameras side by side
-for as long as the drag lasts, which is what a student must not see.
+software OpenGL a full reference frame of a few thousand triangles at
+800x600 costs more than the rest of a 60 Hz interval after the software
+frame, so drawing it on every frame of a drag would halve the software
+panel's frame rate (``python -m viewer --bench-drag`` measures both).
+Holding the reference back until the hand rests keeps the software panel
+fluid but shows two different cameras side by side for as long as the
+drag lasts, which is what a student must not see.
 
 So while a drag lasts (a mouse button or a slider held, a burst of wheel
 notches) the scheduler has the reference drawn as a *preview*: VTK draws
@@ -22,9 +23,8 @@ measured cost is within :data:`PREVIEW_BUDGET_MS`. A factor not measured
 yet is estimated from the nearest measured one by its pixel count. That
 is pessimistic for a finer factor and optimistic for a coarser one: a
 frame costs partly per pixel and partly per triangle (with software
-OpenGL, 20k triangles: 21 ms at 800x600, 12 ms at 400x300, 10 ms at
-267x200, 2 ms at 200x150 for 48 triangles), so a coarser factor is tried,
-measured, and kept only if it pays. When even the cheapest preview costs
+OpenGL the per-triangle part does not shrink with the image), so a
+coarser factor is tried, measured, and kept only if it pays. When even the cheapest preview costs
 more than :data:`STALE_MS` (a mesh of a million triangles), no preview is
 drawn: the panel is marked stale until the drag ends instead.
 """
@@ -71,7 +71,7 @@ def resample(image: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     W, H = size
     rows = np.minimum(((np.arange(H) + 0.5) * (h / H)).astype(np.intp), h - 1)
     cols = np.minimum(((np.arange(W) + 0.5) * (w / W)).astype(np.intp), w - 1)
-    out = image.take(rows, axis=0).take(cols, axis=1)  # two gathers: 1.5 ms at 800x600
+    out = image.take(rows, axis=0).take(cols, axis=1)  # two gathers, no index grid
     out.flags.writeable = False
     return out
 

@@ -30,7 +30,6 @@ statement is gathered with one regular expression, and all its numbers are
 converted by one ``numpy.fromstring`` call; per-line word and slash counts
 come from the positions of the spaces and slashes. Only a file that mixes
 corner forms, or a malformed one (to name the line), takes a slower path.
-A million-triangle file reads in about twice the time of VTK's C++ reader.
 """
 
 from __future__ import annotations
