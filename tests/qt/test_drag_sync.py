@@ -190,6 +190,29 @@ def test_a_paused_hand_gets_its_preview_from_the_timer(pair, clock):
     assert r.calls == ["frame", "preview"]
 
 
+def test_the_full_reference_waits_for_the_frame_to_be_painted(pair, clock):
+    """VTK never holds a software frame off the screen: the slow part waits until the
+    frame is painted (the first one's window is exposed later), at most PAINT_WAIT_MS."""
+    r, s = pair()
+    painted = [False]
+    s.painted = lambda: painted[0]
+    s.request()
+    s.flush_frame()
+    s._tick_deferred()  # the frame is not on screen yet: the slow part waits
+    assert r.calls == ["frame"] and s._deferred.isActive()
+    painted[0] = True
+    s._tick_deferred()
+    assert r.calls == ["frame", "full"]
+    painted[0] = False  # a frame that is never painted (a hidden page) waits a bounded time
+    s.request()
+    s.flush_frame()
+    s._tick_deferred()
+    assert r.calls[-1] == "frame"
+    clock[0] += sched.PAINT_WAIT_MS / 1e3
+    s._tick_deferred()
+    assert r.calls[-1] == "full"
+
+
 def test_without_previews_the_reference_waits_as_it_used_to(pair, clock):
     r, s = pair()
     s.preview.enabled = False

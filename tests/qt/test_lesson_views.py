@@ -162,6 +162,33 @@ def test_live_error_for_preset_02_falls_as_the_resolution_rises(make_window):
     assert f"{errors[-1]:.1f}" in w.panel("LessonPanel").error.text()
 
 
+def test_live_error_waits_for_the_helper_compiling_its_kernel(make_window, qtbot, monkeypatch):
+    """On a first start the app's helper compiles the ray cast after the first frame: the
+    live error waits for it (figures grey) instead of freezing the window to compile it."""
+    from viewer.render import warmup
+
+    w = make_window({"mesh": {"source": "sphere", "resolution": 12}, "view": {"mode": "software"}})
+    live = w.live_error
+    qtbot.waitUntil(lambda: live.runs >= 1, timeout=20000)
+    runs = live.runs
+
+    class Helper:
+        running = True
+
+    w.background_compile = Helper()
+    monkeypatch.setattr(warmup, "ideal_surface_cached", lambda: False)
+    w.controller.apply({"mesh": {"resolution": 20}})
+    settle(w)
+    QTest.qWait(800)
+    assert live.runs == runs and live.stale  # waiting for the helper
+    monkeypatch.setattr(warmup, "ideal_surface_cached", lambda: True)  # it has compiled it
+    qtbot.waitUntil(lambda: live.runs == runs + 1 and not live.stale, timeout=20000)
+    Helper.running = False  # and a helper that ended without it is not waited for either
+    monkeypatch.setattr(warmup, "ideal_surface_cached", lambda: False)
+    w.controller.apply({"mesh": {"resolution": 24}})
+    qtbot.waitUntil(lambda: live.runs == runs + 2, timeout=20000)
+
+
 def test_live_error_waits_for_the_drag_to_end(make_window, qtbot):
     w = make_window({"mesh": {"source": "sphere", "resolution": 12}, "view": {"mode": "software"}})
     live = w.live_error

@@ -10,9 +10,10 @@ import pytest
 from viewer.render import jit, warmup
 
 # In a fresh process: run the warm-up's steps with the serial twins, count every kernel's
-# compiled signatures, then draw the real first frame (and, for the app, a light drag and
-# the live error's ideal surface) and count again: a kernel called with an argument type
-# the steps did not compile would have one more.
+# compiled signatures, then draw the real first frame (and, for the app, a light drag) and
+# count again: a kernel called with an argument type the steps did not compile would have
+# one more. (The app's live error waits for its ray cast, which the helper after the first
+# frame compiles first: test_the_rest_compiles_the_ideal_surface_first.)
 COVERAGE = textwrap.dedent(
     """
     import sys
@@ -45,7 +46,6 @@ COVERAGE = textwrap.dedent(
         for k in range(3):
             scene.update({"lights": [{"position": [1.0, 1.0 + 0.1 * k, 1.0]}]})
             r.render("phong")
-        analytic.render_analytic(scene.config)
     after = compiled()
     print({k: (before[k], after[k]) for k in after if after[k] != before[k]})
     """
@@ -62,6 +62,17 @@ def test_the_first_frame_calls_only_what_the_warm_up_compiled(models, app):
     )
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.strip().splitlines()[-1] == "{}"  # no kernel compiled anything more
+
+
+def test_the_rest_compiles_the_ideal_surface_first(monkeypatch):
+    """After the first frame the helper compiles the live error's ray cast before anything
+    else (serial twins first, as the app draws with them on a first start)."""
+    calls = []
+    monkeypatch.setattr(warmup, "render_analytic", lambda config: calls.append("ideal"))
+    monkeypatch.setattr(warmup, "_rest_frames", lambda: calls.append("frames") or [])
+    monkeypatch.setattr(warmup, "use_serial_twins", lambda serial: calls.append(serial))
+    warmup.compile_rest()
+    assert calls[:3] == [True, "ideal", "frames"]
 
 
 def test_a_kernel_that_is_not_cached_is_refused_then_compiles_as_usual():

@@ -342,8 +342,14 @@ def run_app(
         window.restore_last_scene()
     freeze_startup_objects(window)
     helpers: list[warmup.Background] = []
+
+    def compile_the_rest() -> None:
+        helper = warmup.Background()
+        helpers.append(helper)
+        window.background_compile = helper  # the live error waits for its kernel
+
     if jit.serial_twins_in_use():  # drawn by the twins: the rest compiles for the next start
-        _once(window.scheduler.frame_done, lambda: helpers.append(warmup.Background()))
+        _once(window.scheduler.frame_done, compile_the_rest)
     if bench_launch:
         report_launch(window, splash)
     window.show()

@@ -15,6 +15,10 @@ figures on show turn grey while they are out of date. The ideal image is
 cached on everything it reads, so moving the resolution slider or
 switching the model only re-compares.
 
+On a first start the ray cast's kernel is compiled by the app's helper
+after the first frame; the figures wait for it (they stay grey) instead
+of compiling it on the GUI thread.
+
 The figures go to the status bar and to the Lesson panel (its
 ``show_live_error``).
 """
@@ -31,6 +35,7 @@ from ..scene.schema import SceneError
 from . import theme
 
 DELAY_MS = 150
+WAIT_FOR_KERNEL_MS = 500  # how often to look whether the helper has compiled the ray cast
 
 
 def interior_rmse(image: np.ndarray, ideal: np.ndarray, interior: np.ndarray) -> float:
@@ -109,7 +114,21 @@ class LiveError(QObject):
         if self.scheduler.dragging or self.scheduler.pending:
             self._timer.start()  # not while the hand is on a control, nor a frame behind
             return
+        if self._kernel_on_its_way():
+            self._timer.start(WAIT_FOR_KERNEL_MS)
+            return
         self.compute()
+
+    def _kernel_on_its_way(self) -> bool:
+        """On a first start the app's helper compiles the ray cast after the first frame
+        (:func:`viewer.render.warmup.compile_rest`): wait for it rather than compile it
+        here, which would freeze the window for seconds just after it opened."""
+        helper = self.window.background_compile
+        if helper is None or not helper.running:
+            return False
+        from ..render.warmup import ideal_surface_cached
+
+        return not ideal_surface_cached()
 
     def flush(self) -> dict[str, float]:
         """Compute now if due (tests, exports); the figures."""

@@ -86,6 +86,11 @@ class MainWindow(QMainWindow):
         self.setAcceptDrops(True)
         self.setDockOptions(QMainWindow.AnimatedDocks | QMainWindow.AllowTabbedDocks)
         self.scheduler = FrameScheduler(self._render_frame, self._render_deferred, self)
+        self.scheduler.painted = self._frame_painted
+        #: the helper compiling the kernels for later frames on a first start
+        #: (warmup.Background, set by run_app), or None
+        self.background_compile = None
+        self._paints_at_frame: int | None = None  # the primary view's paints at the last frame
         self.opener = MeshOpener(self)  # large meshes: warned about, decimated on request
         self.overlays = FrameOverlays(controller)
         handles = LightHandles(controller, self.scheduler, self.overlays)
@@ -217,7 +222,16 @@ class MainWindow(QMainWindow):
         self.status.show_frame(stats)
         for p in self.panels:
             p.on_frame(stats[0] if stats else {})
+        self._paints_at_frame = getattr(self.page.primary(), "paints", None)
         return due
+
+    def _frame_painted(self) -> bool:
+        """Whether the software frame just rendered is on screen (or cannot be: hidden)."""
+        vp = self.page.primary() if self.page is not None else None
+        before = self._paints_at_frame
+        if vp is None or not vp.isVisible() or before is None:
+            return True  # hidden, or a page that does not count its paints (the stepper)
+        return vp.paints > before
 
     def _render_deferred(self) -> None:
         try:

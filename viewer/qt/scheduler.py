@@ -42,6 +42,8 @@ from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from .preview import PreviewPolicy
 
 FRAME_MS = 1000.0 / 60.0
+#: The slow part waits at most this long for the fast frame to reach the screen.
+PAINT_WAIT_MS = 250.0
 SETTLE_MS = 100
 #: Time kept free for painting both panels when deciding whether a preview fits a frame.
 PAINT_MS = 4.0
@@ -95,6 +97,11 @@ class FrameScheduler(QObject):
         self._behind_since: float | None = None  # first change the reference has not drawn
         self.preview = PreviewPolicy()
         self.previewing = False  # True while render_deferred draws a preview
+        #: () -> bool: has the last software frame been painted? The slow part waits
+        #: for it (at most PAINT_WAIT_MS), so a frame is never held off the screen by
+        #: VTK: the first one, whose window is exposed only later, least of all.
+        self.painted: Callable[[], bool] | None = None
+        self._frame_end = 0.0
         self.frames = 0  # software frames rendered
         self.deferred_runs = 0  # deferred renders in full
         self.previews = 0  # previews drawn
@@ -190,6 +197,7 @@ class FrameScheduler(QObject):
         now = time.perf_counter()
         self.frames += 1
         self.frame_times.append(now)
+        self._frame_end = now
         self.frame_done.emit()
         if due or self._deferred_due:
             self._deferred_due = True
@@ -222,6 +230,10 @@ class FrameScheduler(QObject):
             if self.preview.previews and self._behind_since is not None:
                 self._run_preview()
             self._deferred.start(max(1, int(wait + 0.5)))
+            return
+        waited_ms = 1e3 * (time.perf_counter() - self._frame_end)
+        if self.painted is not None and not self.painted() and waited_ms < PAINT_WAIT_MS:
+            self._deferred.start(5)  # the frame first: its paint is queued, or its expose
             return
         self._run_deferred()
 

@@ -150,7 +150,7 @@ def parts(models: Iterable[str] = ("phong",), app: bool = False) -> list[list[St
     """The first frame's steps in two parts of about equal compile time, each in call order.
 
     ``models``: the shading models the first frame draws. ``app``: also what the
-    app's first seconds need, a light drag and the ideal surface of the live error.
+    app's first seconds need, a light drag.
     The split follows the seconds each step took in the benchmark's first starts
     (``python -m viewer.bench``, ``first_start.steps``).
     """
@@ -163,11 +163,9 @@ def parts(models: Iterable[str] = ("phong",), app: bool = False) -> list[list[St
     ]
     rasterizer = Step("the rasterizer", _rasterize)
     table = [Step("the Phong table", _phong_table)] if "phong" in _models(models) else []
-    if app:
-        return [
-            [vertex, clipping, *shading, *table],
-            [rasterizer, Step("the ideal surface", _ideal_surface)],
-        ]
+    # the app's ideal surface (the live error) is not on the first frame's path: the
+    # helper after the first frame compiles it first (compile_rest), and the live
+    # error waits for it (ideal_surface_cached)
     return [[vertex, *shading], [clipping, rasterizer, *table]]
 
 
@@ -195,6 +193,18 @@ def from_cache_only():
     """
     with event.install_listener("numba:compile", _RefuseToCompile()):
         yield
+
+
+_IDEAL_CACHED: dict[bool, bool] = {}  # serial twins in use -> the ideal surface loads
+
+
+def ideal_surface_cached() -> bool:
+    """Whether the ideal surface's kernel (the app's live error) is loaded or loads from
+    the cache without compiling: the app waits for it while the helper compiles it."""
+    serial = serial_twins_in_use()
+    if not _IDEAL_CACHED.get(serial):
+        _IDEAL_CACHED[serial] = cached([Step("the ideal surface", _ideal_surface)])
+    return _IDEAL_CACHED[serial]
 
 
 def cached(steps: Iterable[Step]) -> bool:
@@ -386,6 +396,7 @@ def compile_rest(alive: Callable[[], bool] = lambda: True) -> None:
     pixel inspector's depth and weights, the ideal surface."""
     for serial in (True, False):
         use_serial_twins(serial)
+        render_analytic(Scene({"render": {"size": list(SIZE)}}).config)  # the live error's
         for scene, models in _rest_frames():
             r = Renderer(scene)
             for m in models:
