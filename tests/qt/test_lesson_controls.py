@@ -106,3 +106,32 @@ def test_the_convention_is_checked_on_a_text_that_breaks_it(make_window):
     assert not any(names(text, "gamma correction") for text, _ in controls(w))
     assert not any(names(text, "Cook-Torrance") for text in choices(w))
     assert "K" in keys(w) and any(names(t, "resolution") for t, _ in controls(w))
+
+
+KEY = re.compile(r"^(?:[A-Z0-9]|F\d{1,2}|Esc|(?:Ctrl|Shift)\+\S+)$")
+
+
+def test_the_lecture_plan_names_only_controls_and_keys_the_window_has(make_window):
+    """docs/CLASSROOM.md follows the lessons' convention: each *italic* control exists and
+    is enabled in the window opened on the lesson of its step, each bold key is a shortcut."""
+    plan = (SCENES.parent.parent / "docs" / "CLASSROOM.md").read_text(encoding="utf-8")
+    steps = re.split(r"\n### ", plan)[1:]
+    assert len(steps) == len(LESSONS)  # every lesson, once
+    w = make_window()
+    shortcuts = keys(w)
+    for step in steps:
+        preset = re.search(r"`(\d\d_\w+\.toml)`", step).group(1)
+        assert w.open_path(SCENES / preset)
+        settle(w)
+        bold, italic = emphasised(step)
+        labelled = controls(w)
+        for phrase in italic:
+            found = [c for text, c in labelled if names(text, phrase)]
+            assert found, f"{preset}: no control labelled {phrase!r}"
+            assert any(c.isEnabled() for c in found), f"{preset}: {phrase!r} is disabled"
+        for phrase in bold:
+            if KEY.match(phrase):
+                assert phrase in shortcuts, f"{preset}: {phrase!r} is not a key of the window"
+    assert {re.search(r"`(\d\d_\w+\.toml)`", st).group(1) for st in steps} == {
+        p.name for p in LESSONS
+    }
