@@ -153,8 +153,16 @@ def test_a_preview_that_fits_goes_with_every_frame(pair, clock):
     assert s.previews == 6 and s.deferred_runs == 0
 
 
+def test_a_preview_within_two_intervals_goes_with_every_frame(pair, clock):
+    """6 + 14 ms (+ paints) is over one 60 Hz interval but within two: both panels
+    move in step, every frame with its preview, at 30 frames a second or more."""
+    r, s = pair(frame_ms=6.0, deferred_ms=14.0, predicted_ms=14.0)
+    drag_frames(r, s, clock, 8)
+    assert r.calls == ["frame", "preview"] * 8
+
+
 def test_a_preview_that_does_not_fit_goes_with_every_other_frame(pair, clock):
-    r, s = pair(frame_ms=6.0, deferred_ms=14.0, predicted_ms=14.0)  # 6 + 14 > 16.7
+    r, s = pair(frame_ms=6.0, deferred_ms=28.0, predicted_ms=28.0)  # 6 + 28 > 2 x 16.7
     drag_frames(r, s, clock, 8)
     # a frame without a preview leaves the reference one interval behind: the next has one
     assert r.calls == ["frame", "frame", "preview"] * 4
@@ -179,7 +187,7 @@ def test_the_full_reference_waits_until_the_hand_rests(pair, clock):
 
 
 def test_a_paused_hand_gets_its_preview_from_the_timer(pair, clock):
-    r, s = pair(frame_ms=6.0, deferred_ms=14.0, predicted_ms=14.0)
+    r, s = pair(frame_ms=6.0, deferred_ms=28.0, predicted_ms=28.0)
     s.begin_interaction()
     s.request()
     s.flush_frame()  # the first frame: the preview does not fit, and it is not behind

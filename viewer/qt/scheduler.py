@@ -18,11 +18,12 @@ mouse drag, a slider held down, a burst of wheel events) it is drawn as a
 *preview* (:mod:`.preview`: VTK at reduced resolution) in the same tick
 as the software frame, before either is painted, so both panels show the
 same camera and lights on screen together. A preview goes with every
-software frame when the time left before the next frame's slot covers its
-expected cost, else with every other frame (when the reference is a whole
-interval behind), so the reference keeps at least half the software
-panel's rate and the software panel loses as little as the machine
-allows. The full-resolution work waits until :data:`SETTLE_MS` after the
+software frame when frame, preview and paints fit in two frame intervals
+(:data:`LOCKSTEP_SLOTS`): the two panels then move in step, at 30 frames
+a second or more, the software panel giving up what the preview costs.
+A preview that does not fit goes with every other frame (when the
+reference is a whole interval behind), so the reference keeps at least
+half the software panel's rate. The full-resolution work waits until :data:`SETTLE_MS` after the
 last change (the hand rests, or lets go); without an interaction it runs
 right after the software frame.
 
@@ -47,6 +48,9 @@ PAINT_WAIT_MS = 250.0
 SETTLE_MS = 100
 #: Time kept free for painting both panels when deciding whether a preview fits a frame.
 PAINT_MS = 4.0
+#: A preview goes with a frame when both fit in this many frame intervals (2: both
+#: panels in step at 30 frames a second or more; beyond, with every other frame).
+LOCKSTEP_SLOTS = 2
 
 
 class FrameScheduler(QObject):
@@ -95,6 +99,7 @@ class FrameScheduler(QObject):
         self._deferred_due = False
         self._touched = False
         self._behind_since: float | None = None  # first change the reference has not drawn
+        self._shown_without_preview = 0  # software frames of a drag shown with no preview
         self.preview = PreviewPolicy()
         self.previewing = False  # True while render_deferred draws a preview
         #: () -> bool: has the last software frame been painted? The slow part waits
@@ -102,6 +107,7 @@ class FrameScheduler(QObject):
         #: VTK: the first one, whose window is exposed only later, least of all.
         self.painted: Callable[[], bool] | None = None
         self._frame_end = 0.0
+        self._tick_start = 0.0  # when the frame being rendered began
         self.frames = 0  # software frames rendered
         self.deferred_runs = 0  # deferred renders in full
         self.previews = 0  # previews drawn
@@ -187,6 +193,7 @@ class FrameScheduler(QObject):
         # it rendered or finished: a frame that takes 8 ms still allows 60 frames per
         # second, not 1000 / (16 + 8), and timer latency does not add up
         now = time.perf_counter()
+        self._tick_start = now
         slot = self._slot + self.frame_ms / 1e3
         self._slot = slot if abs(now - slot) < self.frame_ms / 1e3 else now
         self._in_tick = True
@@ -203,6 +210,8 @@ class FrameScheduler(QObject):
             self._deferred_due = True
             if self._settle_left_ms() > 0.0 and self._preview_now():
                 self._run_preview()  # before either panel is painted: they show one state
+            elif self.preview.previews and self._behind_since is not None:
+                self._shown_without_preview += 1
             self._arm_deferred()
 
     def _preview_now(self) -> bool:
@@ -210,9 +219,12 @@ class FrameScheduler(QObject):
         if not self.preview.previews or self._behind_since is None:
             return False
         now = time.perf_counter()
-        behind_ms = 1e3 * (now - self._behind_since)
-        slack_ms = self.frame_ms - 1e3 * (now - self._slot)  # until the next frame's slot
-        return behind_ms >= self.frame_ms or slack_ms >= self.preview.predicted_ms() + PAINT_MS
+        if self._shown_without_preview >= 1 or 1e3 * (now - self._behind_since) >= self.frame_ms:
+            return True  # the reference is a frame (an interval) behind: it goes with this one
+        # frame, preview and paints within two intervals of the tick's start: a preview may
+        # delay the next frame by one interval, so both panels move in step at >= 30 fps
+        slack_ms = LOCKSTEP_SLOTS * self.frame_ms - 1e3 * (now - self._tick_start)
+        return slack_ms >= self.preview.predicted_ms() + PAINT_MS
 
     def _arm_deferred(self) -> None:
         wait = self._settle_left_ms()
@@ -239,6 +251,7 @@ class FrameScheduler(QObject):
 
     def _run_preview(self) -> None:
         self._behind_since = None
+        self._shown_without_preview = 0
         self.previewing = True
         try:
             self._render_deferred()
@@ -248,6 +261,7 @@ class FrameScheduler(QObject):
         self.preview_done.emit()
 
     def _run_deferred(self) -> None:
+        self._shown_without_preview = 0
         self._deferred_due = False
         self._touched = False
         self._behind_since = None
