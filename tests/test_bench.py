@@ -43,6 +43,9 @@ def test_quick_benchmark_writes_json_plot_and_table(tmp_path, monkeypatch, capsy
     # a 96x96 run without extras measures none of the targets, and says so
     assert [t["met"] for t in report["targets"]] == [None] * len(bench.TARGETS)
     assert "targets" in out and "not measured in this run" in out
+    # the figures after the table are summary.txt, word for word (PERFORMANCE.md quotes it)
+    text = (tmp_path / "summary.txt").read_text()
+    assert text.startswith("machine:") and text.strip() in out
 
 
 def _report(full_512=(0.19, 0.18), relight=(0.07, 0.06), full_1280=(0.20, 0.17), big=32.0):
@@ -117,7 +120,11 @@ def test_everything_the_benchmark_writes_goes_into_its_out_folder(tmp_path, monk
     assert (
         bench.main(["--quick", "--no-extras", "--no-vtk", "--repeats", "1", "--out", str(out)]) == 0
     )
-    assert sorted(p.name for p in out.iterdir()) == ["bench.json", "cost_of_appearance.png"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "bench.json",
+        "cost_of_appearance.png",
+        "summary.txt",
+    ]
     assert _git_status(root) == before  # nothing tracked changed, nothing new appeared
 
 

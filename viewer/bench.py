@@ -476,12 +476,18 @@ def textbook_speedup(size=(128, 128), resolution=142, repeats=11) -> dict:
     textbook = float(_timed(lambda: render_textbook(scene), 1)[0])
     out = {"size": list(size), "resolution": resolution, "fast_ms": fast, "fast_ms_min": best}
     out.update(textbook_ms=textbook, speedup=textbook / fast, speedup_best=textbook / best)
-    print(
-        f"textbook: a full frame of the sphere (res {resolution}, phong) at {size[0]}x{size[1]}"
-        f" takes the fast path {fast:.2f} ms (best {best:.2f}), the textbook "
-        f"{textbook / 1e3:.2f} s: {out['speedup']:.0f}x faster ({out['speedup_best']:.0f}x)"
-    )
+    print(textbook_line(out))
     return out
+
+
+def textbook_line(t: dict) -> str:
+    """One line for :func:`textbook_speedup`'s figures."""
+    return (
+        f"textbook: a full frame of the sphere (res {t['resolution']}, phong) at "
+        f"{t['size'][0]}x{t['size'][1]} takes the fast path {t['fast_ms']:.2f} ms (best "
+        f"{t['fast_ms_min']:.2f}), the textbook {t['textbook_ms'] / 1e3:.2f} s: "
+        f"{t['speedup']:.0f}x faster ({t['speedup_best']:.0f}x)"
+    )
 
 
 # ------------------------------------------------------------------ report
@@ -714,6 +720,52 @@ DESCRIPTION = (
 )
 
 
+def summary(report: dict) -> str:
+    """The run's headline figures and its targets, as printed after the table (and kept
+    in ``summary.txt``: docs/PERFORMANCE.md quotes it)."""
+    out: list[str] = []
+    m = report["machine"]
+    out.append(f"machine: {m['cpu']}, {m['cores']} cores, numba {m['numba']}, vtk {m['vtk']}")
+    for key, r in report["ratios_phong_20k"].items():
+        out.append(
+            f"phong {key}: full {r['software_full_ms']:.2f} ms = {r['full_ratio']:.2f}x VTK "
+            f"({r['vtk_full_ms']:.2f} ms); relight {r['software_relight_ms']:.2f} ms = "
+            f"{r['relight_ratio']:.2f}x"
+        )
+    for key, r in report.get("paired_phong_20k", {}).items():
+        f, rl = r["full"], r["relight"]
+        out.append(
+            f"paired, phong {key} ({r['triangles']} tris), {r['pairs']} frames each, median "
+            f"(quartiles): full {f['software_ms']:.2f} ms vs VTK {f['vtk_ms']:.2f} ms = "
+            f"{f['ratio']:.2f}x ({f['ratio_q1']:.2f}-{f['ratio_q3']:.2f}); relight "
+            f"{rl['software_ms']:.2f} ms = {rl['ratio']:.2f}x ({rl['ratio_q1']:.2f}-"
+            f"{rl['ratio_q3']:.2f})"
+        )
+    if "textbook_speedup" in report:
+        out.append(textbook_line(report["textbook_speedup"]))
+    for key, c in report["cheapest_at_1_level"].items():
+        out.append(
+            f"cheapest {key} at RMSE <= 1: {c['source']} res {c['resolution']} "
+            f"({c['triangles']} tris) {c['width']}x{c['height']}: {c['full_ms']:.2f} ms"
+        )
+    if "big_mesh" in report:
+        b = report["big_mesh"]
+        out.append(
+            f"big mesh: {b['triangles']} tris at {b['size'][0]}x{b['size'][1]}: full frame "
+            f"{b['full_ms']:.0f} ms (first {b['first_frame_ms']:.0f} ms), peak RSS "
+            f"{b['peak_rss_mb']:.0f} MB"
+        )
+        s = report["second_launch"]
+        out.append(
+            f"second launch to first frame: headless {s['warm_wall_s']:.2f} s (wall, warm "
+            f"numba cache); the app {min(s['app_first_frame_s'], default=float('nan')):.2f} s"
+        )
+        out.append(first_start_table(report["first_start"]))
+    out.append("")
+    out.append(targets_table(report["targets"]))
+    return "\n".join(out)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m viewer.bench", description=DESCRIPTION)
     p.add_argument(
@@ -796,44 +848,10 @@ def main(argv: list[str] | None = None) -> int:
 
     print(table(points))
     print()
-    m = report["machine"]
-    print(f"machine: {m['cpu']}, {m['cores']} cores, numba {m['numba']}, vtk {m['vtk']}")
-    for key, r in report["ratios_phong_20k"].items():
-        print(
-            f"phong {key}: full {r['software_full_ms']:.2f} ms = {r['full_ratio']:.2f}x VTK "
-            f"({r['vtk_full_ms']:.2f} ms); relight {r['software_relight_ms']:.2f} ms = "
-            f"{r['relight_ratio']:.2f}x"
-        )
-    for key, r in report.get("paired_phong_20k", {}).items():
-        f, rl = r["full"], r["relight"]
-        print(
-            f"paired, phong {key} ({r['triangles']} tris), {r['pairs']} frames each, median "
-            f"(quartiles): full {f['software_ms']:.2f} ms vs VTK {f['vtk_ms']:.2f} ms = "
-            f"{f['ratio']:.2f}x ({f['ratio_q1']:.2f}-{f['ratio_q3']:.2f}); relight "
-            f"{rl['software_ms']:.2f} ms = {rl['ratio']:.2f}x ({rl['ratio_q1']:.2f}-"
-            f"{rl['ratio_q3']:.2f})"
-        )
-    for key, c in report["cheapest_at_1_level"].items():
-        print(
-            f"cheapest {key} at RMSE <= 1: {c['source']} res {c['resolution']} "
-            f"({c['triangles']} tris) {c['width']}x{c['height']}: {c['full_ms']:.2f} ms"
-        )
-    if "big_mesh" in report:
-        b = report["big_mesh"]
-        print(
-            f"big mesh: {b['triangles']} tris at {b['size'][0]}x{b['size'][1]}: full frame "
-            f"{b['full_ms']:.0f} ms (first {b['first_frame_ms']:.0f} ms), peak RSS "
-            f"{b['peak_rss_mb']:.0f} MB"
-        )
-        s = report["second_launch"]
-        print(
-            f"second launch to first frame: headless {s['warm_wall_s']:.2f} s (wall, warm "
-            f"numba cache); the app {min(s['app_first_frame_s'], default=float('nan')):.2f} s"
-        )
-        print(first_start_table(report["first_start"]))
-    print()
-    print(targets_table(report["targets"]))
-    print(f"wrote {out / 'bench.json'} and {plot_path}")
+    text = summary(report)
+    print(text)
+    (out / "summary.txt").write_text(text + "\n")
+    print(f"wrote {out / 'bench.json'}, {out / 'summary.txt'} and {plot_path}")
     return 0
 
 
