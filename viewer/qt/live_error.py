@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
+from PySide6.QtGui import QFont, QFontMetrics
 from PySide6.QtWidgets import QLabel
 
 from ..analysis.metrics import interior_mask
@@ -187,6 +188,16 @@ class LiveError(QObject):
         text = "vs ideal: " + " · ".join(parts)
         return text if html else text.replace("<b>", "").replace("</b>", "")
 
+    def _keep_room(self) -> None:
+        """Claim the width the figures need, as if all bold, so a crowded status bar
+        (a 1024-pixel projector) shrinks the stage line, which can shorten itself,
+        and never cuts a number."""
+        bold = QFont(self.label.font())
+        bold.setBold(True)
+        need = QFontMetrics(bold).horizontalAdvance(self.text(html=False))
+        frame = self.label.width() - self.label.contentsRect().width()
+        self.label.setMinimumWidth(need + frame if need else 0)
+
     def _set_stale(self, stale: bool) -> None:
         self.stale = stale
         color = theme.MUTED if stale else theme.TEXT
@@ -196,5 +207,6 @@ class LiveError(QObject):
         self.figures = figures
         self._set_stale(False)
         self.label.setText(self.text())
+        self._keep_room()
         self.label.setVisible(bool(figures))
         self.updated.emit(dict(figures))
