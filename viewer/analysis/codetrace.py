@@ -335,6 +335,7 @@ def trace(scene, x: int, y: int, source: int | None = None, shading=None) -> Pix
     """
     c, r = scene.config, scene.config.render
     width, height = r.size
+    x, y = int(x), int(y)
     if not (0 <= x < width and 0 <= y < height):
         raise ValueError(f"trace: pixel ({x}, {y}) is outside the {width}x{height} image")
     model = r.shading if shading is None else Shading.parse("shading", shading)
