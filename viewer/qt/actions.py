@@ -107,6 +107,16 @@ ACTIONS: tuple[ActionSpec, ...] = (
         True,
         "Hide Shading, Geometry, Lights and Lesson (the views get the width), or show them",
     ),
+    ActionSpec(
+        "code",
+        "&Code behind the picture",
+        "C",
+        "toggle_code",
+        "View",
+        True,
+        "The textbook renderer's function for this shading model; with a pixel inspected, "
+        "the lines it ran and their values",
+    ),
     ActionSpec("wireframe", "&Wireframe overlay", "W", "toggle_wireframe", "View", True),
     ActionSpec("silhouette", "Sil&houette edges", "E", "toggle_silhouette", "View", True),
     ActionSpec("vertex_normals", "Vertex &normals", "N", "toggle_vertex_normals", "View", True),
@@ -214,7 +224,7 @@ def build_menus(window) -> dict[str, QAction]:
         modes.addAction(a)
         window.addAction(a)
         actions[f"mode:{mode.name}"] = a
-    for key in ("reset", "parallel", "presentation", "lesson_sheet", "panels"):
+    for key in ("reset", "parallel", "presentation", "lesson_sheet", "panels", "code"):
         menu.addAction(actions[key])
     menu.addSeparator()
     for key in ("wireframe", "silhouette", "vertex_normals", "light_handles", "slope_breaks"):

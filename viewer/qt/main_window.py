@@ -43,6 +43,7 @@ from ..imageio import ExportError, write_png
 from ..scene.schema import Illumination, Projection, SceneError, Shading
 from ..scene.schema import ViewMode as SchemaViewMode
 from .actions import build_menus
+from .code import CodePanel  # registers the Code dock
 from .dialogs import ShortcutsDialog, show_about
 from .export import ExportDialog, render_panel
 from .interaction import LightHandles, NavigationHandler
@@ -363,6 +364,13 @@ class MainWindow(QMainWindow):
         profile plot, if open) get the whole width."""
         self.layout_.toggle_panels()
         self._sync_actions()
+
+    def toggle_code(self, on: bool) -> None:
+        """The Code dock (C): the textbook function behind the picture and the inspected pixel."""
+        dock = next(p for p in self.panels if isinstance(p, CodePanel))
+        dock.setVisible(bool(on))
+        if on:
+            dock.raise_()
 
     def raise_lesson(self) -> None:
         """Bring the lesson's text to the front: the Lesson tab, or the sheet in presentation."""
