@@ -75,10 +75,9 @@ class CodeView(QPlainTextEdit):
         self.marked, self.notes = set(lines), dict(notes)
         self._apply_marks()
         first = min(self.marked, default=None)
-        if first is not None:  # the first line that ran in view, a little context above it
-            block = self.document().findBlockByNumber(max(0, first - self.first_line - 2))
-            self.setTextCursor(QTextCursor(block))
-            self.ensureCursorVisible()
+        if first is not None:  # the first line that ran at the top, two lines of context above
+            # (a plain text edit scrolls by whole lines: the bar's value is a line number)
+            self.verticalScrollBar().setValue(max(0, first - self.first_line - 2))
         self.viewport().update()
         self.gutter.update()
 

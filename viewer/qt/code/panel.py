@@ -133,6 +133,10 @@ class CodePanel(Panel):
             a.setChecked(not self.isHidden())
             a.blockSignals(False)
 
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        self._sync_action()  # also when the window restores the dock from its settings
+
     def hideEvent(self, event) -> None:
         super().hideEvent(event)
         self._sync_action()
