@@ -48,7 +48,7 @@ class CodePanel(Panel):
     title = "Code: the textbook function behind the picture"
     tab_title = "Code"
     on_demand = True
-    area = Qt.BottomDockWidgetArea
+    area = Qt.TopDockWidgetArea  # alone while the window builds its docks: see _to_the_bottom
     order = 70
 
     def __init__(self, ctx):
@@ -62,6 +62,10 @@ class CodePanel(Panel):
         row = QHBoxLayout()
         self.picker = QComboBox()
         self.picker.setToolTip(f"Which function of {SOURCE} to show")
+        # as narrow as a few words: the longest title must not widen the window (a bottom
+        # dock's minimum width is the window's)
+        self.picker.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.picker.setMinimumContentsLength(24)
         self.picker.currentIndexChanged.connect(lambda _i: self._show_listing())
         self.copy_button = QPushButton("Copy")
         self.copy_button.setToolTip("Copy the selected lines, or the whole function")
@@ -83,6 +87,26 @@ class CodePanel(Panel):
         self.visibilityChanged.connect(self._on_visible)
         self._apply_font()
         self.sync(None)
+        QTimer.singleShot(0, self._to_the_bottom)
+
+    def _to_the_bottom(self) -> None:
+        """Under the views, beside the profile plot, not in a tab group with it.
+
+        The window docks each panel in its ``area`` and tabs the docks of one
+        area together; a tab group of two closed docks leaves tab bars behind
+        that no one sees whole. So the dock is made alone at the top and moved.
+        """
+        w = self.ctx.window
+        if w.dockWidgetArea(self) == Qt.TopDockWidgetArea and not self.isFloating():
+            # (not where the last session's layout, restored by now, put it)
+            w.addDockWidget(Qt.BottomDockWidgetArea, self, Qt.Horizontal)
+        for p in w.panels:  # the profile plot opened while this is open: share the width too
+            if p is not self and w.dockWidgetArea(p) == Qt.BottomDockWidgetArea:
+                p.visibilityChanged.connect(lambda on: on and self.isVisible() and self._share())
+
+    def fit_width(self) -> int:
+        """A bottom dock, as the profile's: no minimum width forced on the window."""
+        return 480
 
     def sizeHint(self) -> QSize:
         from ..layout import bottom_height
@@ -124,7 +148,22 @@ class CodePanel(Panel):
     def _on_visible(self, on: bool) -> None:
         if on:
             self.sync(None)
+            self._share()
         self._sync_action()
+
+    def _share(self) -> None:
+        """Opened beside the profile plot: half the width each (the plot needs its controls)."""
+        w = self.ctx.window
+        if w.dockWidgetArea(self) != Qt.BottomDockWidgetArea or self.isFloating():
+            return
+        others = [
+            p for p in w.panels
+            if p is not self and p.isVisible() and not p.isFloating()
+            and w.dockWidgetArea(p) == Qt.BottomDockWidgetArea
+        ]  # fmt: skip
+        if others:
+            half = max(1, (self.width() + sum(p.width() for p in others)) // (len(others) + 1))
+            w.resizeDocks([*others, self], [half] * (len(others) + 1), Qt.Horizontal)
 
     def _sync_action(self) -> None:
         a = getattr(self.ctx.window, "actions_", {}).get("code")
