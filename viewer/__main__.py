@@ -10,10 +10,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 PANELS = ("software", "reference", "diff", "side-by-side", "triptych")  # analysis.panel.PANELS
-SCENE_SUFFIXES = (".toml",)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -83,26 +81,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def scene_from_argument(arg: str | None):
-    """A Scene from a .toml scene file, a mesh file (framed by the camera), or the default."""
-    from .scene import Scene, load_scene
-    from .scene.camera import frame_camera
-    from .scene.schema import SceneError
-    from .scene.sources import load_mesh
-
-    if arg is None:
-        return Scene()
-    path = Path(arg)
-    if path.suffix.lower() in SCENE_SUFFIXES:
-        return load_scene(path)
-    if not path.exists():
-        raise SceneError(f"{arg!r}: no such scene or mesh file")
-    scene = Scene({"mesh": {"source": str(path.resolve())}})
-    mesh = load_mesh(scene.config.mesh, scene.base_dir)
-    scene.update({"camera": frame_camera(mesh.positions, scene.config.camera, mesh.triangles)})
-    return scene
-
-
 def export(scene, out: str, panel: str, reference_model: str | None = None) -> None:
     """Render ``panel`` of ``scene`` and write it to ``out`` (atomically).
 
@@ -140,6 +118,8 @@ def main(argv: list[str] | None = None) -> int:
             # the app opens the file itself, as File > Open: a dialog (and status 2)
             # for bad input over the last session's scene, decimation offered if large
             return run_app(None, args.scene, override, bench_launch=args.bench_launch)
+        from .scene.opening import scene_from_argument
+
         scene = scene_from_argument(args.scene)
         if override:
             scene.update({"render": override})

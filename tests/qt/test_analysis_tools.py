@@ -10,7 +10,7 @@ from PySide6.QtGui import QImage
 from PySide6.QtTest import QTest
 
 from tests.qt.helpers import drag, point, settle
-from viewer.qt.tools import scene_key
+from viewer.analysis.keys import scene_key
 from viewer.qt.viewport import qimage_to_array
 
 CYLINDER = {

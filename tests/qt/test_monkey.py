@@ -68,7 +68,7 @@ from PySide6.QtWidgets import (
 import viewer.qt.large_mesh as lm
 from tests.qt.helpers import drag, settle
 from viewer.qt.export import EXPORT_PANELS
-from viewer.qt.views import VIEW_MODES
+from viewer.qt.view_modes import VIEW_MODES
 
 SEED = int(os.environ.get("MONKEY_SEED", 20240607))
 TRACE = os.environ.get("MONKEY_TRACE", "")  # "1": each step on stderr; "rss": with the RSS

@@ -10,8 +10,8 @@ from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
 from tests.qt.helpers import background_fraction, settle, software
+from viewer.qt.view_modes import VIEW_MODES
 from viewer.qt.viewport import qimage_to_array
-from viewer.qt.views import VIEW_MODES
 
 
 def painted(vp) -> np.ndarray:

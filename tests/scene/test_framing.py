@@ -17,8 +17,9 @@ import pytest
 from PIL import Image
 
 from tests.scene.meshfile_writers import uv_sphere, write_ply, write_sphere_obj
-from viewer.__main__ import main, scene_from_argument
+from viewer.__main__ import main
 from viewer.scene.camera import FILL, bounding_sphere, frame_camera
+from viewer.scene.opening import scene_from_argument
 from viewer.scene.schema import CameraConfig
 
 CENTRE = np.array([100.0, 0.0, 0.0])

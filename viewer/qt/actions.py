@@ -13,7 +13,7 @@ from operator import attrgetter
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
 from ..scene.schema import Shading
-from .views import VIEW_MODES
+from .view_modes import VIEW_MODES
 
 
 @dataclass(frozen=True)

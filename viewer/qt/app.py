@@ -101,7 +101,8 @@ def _once(signal, slot) -> None:
 
 def make_window(scene=None, arg: str | None = None, settings=None):
     """A MainWindow on ``scene``; ``arg`` is the scene file or mesh it came from, if any."""
-    from .controller import SCENE_SUFFIXES, SceneController
+    from ..scene.opening import SCENE_SUFFIXES
+    from .controller import SceneController
     from .main_window import MainWindow
 
     path = Path(arg) if arg and Path(arg).suffix.lower() in SCENE_SUFFIXES else None

@@ -253,7 +253,7 @@ def first_frame_seconds(arg: str | None = None) -> float:
     import os
     from pathlib import Path
 
-    from ..__main__ import scene_from_argument
+    from ..scene.opening import scene_from_argument
     from .app import create_application, leave_a_core_for_the_display, make_window
     from .settings import Settings
 
@@ -307,7 +307,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.first_frame:
         print(f"first frame {first_frame_seconds(args.scene):.2f} s after start", flush=True)
         return 0
-    from ..__main__ import scene_from_argument
+    from ..scene.opening import scene_from_argument
     from .app import (
         create_application,
         freeze_startup_objects,

@@ -41,9 +41,9 @@ from ..render.pipeline import Renderer
 from ..render.transform import model_matrix
 from ..scene import Scene, SceneError, load_scene
 from ..scene.camera import frame_camera
+from ..scene.opening import SCENE_SUFFIXES
 from ..scene.schema import CameraConfig, NormalsMode, TransformConfig, parse_scene
 
-SCENE_SUFFIXES = (".toml",)
 #: Display attributes stored as names in ``view.overlays``.
 OVERLAY_NAMES = {
     "wireframe": "wireframe",

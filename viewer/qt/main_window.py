@@ -58,7 +58,8 @@ from .scheduler import FrameScheduler
 from .settings import Settings
 from .statusbar import StatusPanel
 from .tools import AnalysisTools
-from .views import VIEW_MODES, ViewContext
+from .view_modes import VIEW_MODES
+from .views import ViewContext
 
 DEFAULT_MODE = "side-by-side"
 SCHEMA_MODES = {m.value for m in SchemaViewMode}

@@ -26,6 +26,7 @@ import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QLinearGradient, QPainter
 
+from ..analysis.keys import geometry_key, keep_stats, scene_key
 from ..analysis.slopebreak import OVERLAY_STOPS, overlay, slope_breaks
 from ..scene.schema import Shading
 from .viewport import qimage
@@ -75,8 +76,6 @@ class SlopeBreakLayer:
         }
 
     def stale(self) -> list[Shading]:
-        from .tools import scene_key
-
         key = scene_key(self.tools.controller.scene.config)
         return [m for m in self.models() if m not in self._cache or self._cache[m].scene != key]
 
@@ -92,8 +91,6 @@ class SlopeBreakLayer:
         """The hand rests: compute the maps that are out of date."""
         if not self.enabled:
             return
-        from .tools import geometry_key, keep_stats, scene_key
-
         cfg = self.tools.controller.scene.config
         r = self.tools.controller.renderer
         todo = self.stale()
@@ -140,8 +137,6 @@ class SlopeBreakLayer:
     def draw(self, p: QPainter, vp) -> None:
         if not self.enabled:
             return
-        from .tools import geometry_key
-
         cfg = self.tools.controller.scene.config
         size = tuple(cfg.render.size)
         if vp.image_size() != size:

@@ -55,7 +55,7 @@ from ..render.transform import to_view
 from ..scene.schema import Shading
 from . import theme
 from .stepper_canvas import P_COLOR, Q_COLOR, X_COLOR, StepperCanvas, qcolor, to_u8
-from .views import ViewMode, ViewPage, register_view_mode
+from .views import ViewMode, ViewPage
 
 GRID = (16, 16)
 #: The triangle the view opens with (grid coordinates), and its sphere patch.
@@ -710,12 +710,11 @@ class StepperPage(ViewPage):
         return f"<span style='font-size:{self._pt(1.1)}'>{text}</span>"
 
 
-register_view_mode(
-    ViewMode(
-        "stepper",
-        "Scan-conversion stepper",
-        "Ctrl+7",
-        StepperPage,
-        "The scanline algorithm on one triangle, step by step, with its numbers",
-    )
+#: its entry in View > Mode (registered by :mod:`viewer.qt.view_modes`)
+STEPPER_MODE = ViewMode(
+    "stepper",
+    "Scan-conversion stepper",
+    "Ctrl+7",
+    StepperPage,
+    "The scanline algorithm on one triangle, step by step, with its numbers",
 )

@@ -26,14 +26,13 @@ frame, so it follows a light drag), the lateral-inhibition parameters
 slope-break map (:class:`~viewer.qt.slopebreak_overlay.SlopeBreakLayer`).
 
 The analysis functions run shade stages of the controller's renderer (the
-other models from the same G-buffer); :func:`keep_stats` puts
+other models from the same G-buffer); :func:`~viewer.analysis.keys.keep_stats` puts
 ``Renderer.stats`` back afterwards, so it keeps describing the frame on
 show (the status bar, the drag benchmark and the tests read it).
 """
 
 from __future__ import annotations
 
-import contextlib
 import time
 import weakref
 
@@ -41,6 +40,7 @@ from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QActionGroup
 from PySide6.QtWidgets import QLabel, QSizePolicy, QToolBar, QWidget
 
+from ..analysis.keys import keep_stats, scene_key
 from ..analysis.perception import DEFAULT, LateralInhibition
 from ..scene.schema import Shading
 from . import theme
@@ -55,32 +55,6 @@ TOOL_HINTS = {
 SLOPE_BREAKS = "slope-breaks"  # its name in the scene's view.overlays
 #: wait this long after the last frame before the slow work (reference pixel, slope-break map)
 SETTLE_MS = 120
-
-
-@contextlib.contextmanager
-def keep_stats(renderer):
-    """Run analysis on ``renderer`` and restore ``renderer.stats`` afterwards.
-
-    The profile and the inspector re-render other shading models from the
-    frame's G-buffer (shade stages only); without this, ``stats`` would
-    describe the last of those calls instead of the frame on show.
-    """
-    saved = renderer.stats
-    try:
-        yield
-    finally:
-        renderer.stats = saved
-
-
-def scene_key(cfg) -> tuple:
-    """Everything an image depends on (not ``view.*``, title or description)."""
-    return (cfg.mesh, cfg.transform, cfg.camera, cfg.lights, cfg.material, cfg.render)
-
-
-def geometry_key(cfg) -> tuple:
-    """Everything the G-buffer depends on: a map keyed by this lines up with the image."""
-    r = cfg.render
-    return (cfg.mesh, cfg.transform, cfg.camera, r.size, r.cull_backfaces, r.normal_matrix)
 
 
 # ------------------------------------------------------------ perception

@@ -1,10 +1,11 @@
-"""View modes: what the central area shows, as a registry of pages.
+"""View pages: what the central area shows, and the four pages of the scene itself.
 
-A :class:`ViewMode` names a page factory; :data:`VIEW_MODES` holds them in
-menu order and :func:`register_view_mode` adds more (the Mach-band
-demonstration and the scan-conversion stepper of later issues plug in
-here). A :class:`ViewPage` owns its viewports and renders in two parts
-that the frame scheduler calls:
+A :class:`ViewMode` names a page factory; :mod:`.view_modes` holds them in
+menu order (:data:`~viewer.qt.view_modes.VIEW_MODES`) and registers the
+built-in ones, including the pages of their own features (the difference
+heat map, the Mach-band view, the scan-conversion stepper), which import
+this module and are imported by that one. A :class:`ViewPage` owns its
+viewports and renders in two parts that the frame scheduler calls:
 
 ``render_frame()``
     the fast part, once per displayed frame while something changes;
@@ -57,15 +58,6 @@ class ViewMode:
     shortcut: str
     build: Callable[[ViewContext], ViewPage]
     tip: str = ""
-
-
-VIEW_MODES: dict[str, ViewMode] = {}
-
-
-def register_view_mode(mode: ViewMode) -> ViewMode:
-    """Add (or replace) a view mode; it appears in View > Mode and in the settings."""
-    VIEW_MODES[mode.name] = mode
-    return mode
 
 
 # ------------------------------------------------------------------- pages
@@ -324,55 +316,3 @@ class TriptychPage(ViewPage):
 
     def images(self):
         return {f"software-{vp.shading.value}": vp.image_array() for vp in self._viewports}
-
-
-def _register_builtin_modes() -> None:
-    from .difference import DifferencePage
-
-    for mode in (
-        ViewMode(
-            "side-by-side",
-            "Side by side",
-            "Ctrl+1",
-            SideBySidePage,
-            "Software renderer and VTK reference, one shared camera",
-        ),
-        ViewMode("software", "Software only", "Ctrl+2", SoftwarePage, "The software renderer"),
-        ViewMode("reference", "Reference only", "Ctrl+3", ReferencePage, "The VTK reference"),
-        ViewMode(
-            "diff",
-            "Difference heat map",
-            "Ctrl+4",
-            DifferencePage,
-            "Software minus VTK, per pixel, with error figures",
-        ),
-        ViewMode(
-            "triptych",
-            "Flat · Gouraud · Phong",
-            "Ctrl+5",
-            TriptychPage,
-            "The three shading models from one G-buffer",
-        ),
-    ):
-        register_view_mode(mode)
-    # the Mach-band view plots with pyqtgraph (slow to import): its module is
-    # imported when the mode is first chosen, not when the window opens
-    register_view_mode(
-        ViewMode(
-            "machband",
-            "Mach bands (the illusion)",
-            "Ctrl+6",
-            _machband_page,
-            "The stepped strip and the ramp to a plateau, with perceived-brightness curves",
-        )
-    )
-    from . import stepper_view  # noqa: F401  registers "stepper", the scan-conversion stepper
-
-
-def _machband_page(ctx: ViewContext) -> ViewPage:
-    from .machband_view import MachBandPage
-
-    return MachBandPage(ctx)
-
-
-_register_builtin_modes()

@@ -367,8 +367,8 @@ class ProfilePanel(Panel):
 
     def refresh(self, force: bool = False) -> bool:
         """Sample the line again if anything it shows changed; True if it did."""
+        from ...analysis.keys import keep_stats, scene_key
         from ...analysis.profile import sample_line
-        from ..tools import keep_stats, scene_key
 
         if not self.isVisible():
             self._key = None  # sampled again when shown
