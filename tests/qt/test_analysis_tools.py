@@ -11,6 +11,7 @@ from PySide6.QtTest import QTest
 
 from tests.qt.helpers import drag, point, settle
 from viewer.analysis.keys import scene_key
+from viewer.qt.panels import InspectorPanel, ProfilePanel
 from viewer.qt.viewport import qimage_to_array
 
 CYLINDER = {
@@ -36,7 +37,7 @@ def curve_data(panel, shading="gouraud") -> np.ndarray:
 
 def test_the_profile_opens_placed_and_follows_a_light_drag(make_window, qtbot):
     w = make_window(CYLINDER)
-    panel = w.panel("ProfilePanel")
+    panel = w.panel(ProfilePanel)
     assert panel.isVisible() and panel.profile is not None  # view.profile: open and placed
     p = panel.profile
     assert p.n > 100 and len(p.edges) >= 6
@@ -77,7 +78,7 @@ def test_the_profile_opens_placed_and_follows_a_light_drag(make_window, qtbot):
 
 def test_the_profile_tool_draws_the_line_and_a_click_picks_a_scanline(make_window):
     w = make_window({"mesh": {"resolution": 24}, "render": {"shading": "gouraud"}})
-    panel = w.panel("ProfilePanel")
+    panel = w.panel(ProfilePanel)
     vp = w.page.primary()
     cam = w.controller.scene.config.camera
     QTest.keyClick(w, Qt.Key_P)
@@ -115,7 +116,7 @@ def test_the_inspector_reproduces_the_rendered_pixel(make_window, shading):
     scene = {"mesh": {"resolution": 16}, "render": {"shading": shading}}
     scene["material"] = {"specular": 0.6, "shininess": 20.0}
     w = make_window(scene)
-    panel = w.panel("InspectorPanel")
+    panel = w.panel(InspectorPanel)
     vp, ref_vp = w.page.viewports()
     QTest.keyClick(w, Qt.Key_I)
     width, height = w.controller.scene.config.render.size
@@ -203,16 +204,16 @@ def test_the_slope_break_map_is_computed_after_the_frame_not_during_a_drag(make_
 
 def test_exports_write_files(make_window, tmp_path):
     w = make_window(CYLINDER)
-    png = w.panel("ProfilePanel").export_png(tmp_path / "profile.png")
+    png = w.panel(ProfilePanel).export_png(tmp_path / "profile.png")
     assert png is not None and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     img = QImage(str(png))
-    assert img.width() >= 1.9 * w.panel("ProfilePanel").glw.width()
-    csv = w.panel("ProfilePanel").export_csv(tmp_path / "profile.csv")
+    assert img.width() >= 1.9 * w.panel(ProfilePanel).glw.width()
+    csv = w.panel(ProfilePanel).export_csv(tmp_path / "profile.csv")
     text = csv.read_text()
     assert "gouraud_luminance" in text and "flat_perceived" in text and "edge_kind" in text
     w.tools.inspect_pixel(*[s // 2 for s in w.controller.scene.config.render.size])
     settle(w)
-    out = w.panel("InspectorPanel").export_csv(tmp_path / "pixel.csv")
+    out = w.panel(InspectorPanel).export_csv(tmp_path / "pixel.csv")
     assert out.read_text().startswith("group,quantity,value\n") and "N.L" in out.read_text()
     w.set_view_mode("machband")
     settle(w)

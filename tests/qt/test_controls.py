@@ -6,6 +6,7 @@ from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QApplication, QColorDialog
 
 from tests.qt.helpers import settle, software
+from viewer.qt.panels import GeometryPanel, LightsPanel, ShadingPanel
 from viewer.scene.schema import (
     Illumination,
     LightKind,
@@ -26,15 +27,15 @@ def colour_dialog(monkeypatch):
 
 
 def shading(w):
-    return w.panel("ShadingPanel")
+    return w.panel(ShadingPanel)
 
 
 def geometry(w):
-    return w.panel("GeometryPanel")
+    return w.panel(GeometryPanel)
 
 
 def lights(w):
-    return w.panel("LightsPanel")
+    return w.panel(LightsPanel)
 
 
 def choose(combo, value):

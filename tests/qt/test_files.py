@@ -10,6 +10,7 @@ from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication
 
 from tests.qt.helpers import drag, settle, software
+from viewer.qt.panels import LessonPanel, LightsPanel
 from viewer.qt.settings import Settings
 
 LESSON = """title = "A lesson"
@@ -157,7 +158,7 @@ def test_a_mesh_file_saved_with_the_scene_is_found_relative_to_it(make_window, t
 def test_settings_survive_a_restart(make_window, settings_path, tmp_path, lesson):
     w = make_window()
     w.resize(780, 620)  # within the off-screen platform's 800x800 screen: restoreGeometry clamps
-    w.panel("LightsPanel").raise_()
+    w.panel(LightsPanel).raise_()
     assert w.open_path(lesson)
     # the view belongs to the scene (a preset brings its own): set it after opening
     w.set_view_mode("triptych")
@@ -197,12 +198,12 @@ def test_dropping_a_file_opens_it(make_window, lesson):
     QApplication.sendEvent(w, ev)
     settle(w)
     assert w.controller.scene.config.mesh.source == "cylinder"
-    assert "A lesson" in w.panel("LessonPanel").text.toPlainText()
+    assert "A lesson" in w.panel(LessonPanel).text.toPlainText()
 
 
 def test_lesson_panel_lists_presets_and_opens_them(make_window, lesson):
     w = make_window()
-    panel = w.panel("LessonPanel")
+    panel = w.panel(LessonPanel)
     panel.folder = lesson.parent
     panel.refresh_presets()
     titles = [panel.list.item(i).text() for i in range(panel.list.count())]

@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QApplication, QLabel, QTabBar
 
 from tests.qt.helpers import settle
 from viewer.qt import theme
+from viewer.qt.panels import LessonPanel, LightsPanel, ProfilePanel, ShadingPanel
 from viewer.qt.statusbar import FitLabel, plain_text, stages_variants
 
 #: a lesson with a profile line, as 04_mach_bands.toml has
@@ -78,12 +79,12 @@ def tabs_whole(w) -> list[str]:
 def test_a_mode_switch_detour_restores_docks_tabs_and_window(make_window):
     w = make_window(PROFILED)
     fit_screen(w, (1600, 1000))
-    assert w.panel("ProfilePanel").isVisible()  # the lesson placed a line
+    assert w.panel(ProfilePanel).isVisible()  # the lesson placed a line
     before = layout_key(w)
     w.set_view_mode("machband")  # its page is large and has no scene: the profile dock goes
     settle(w)
     assert (w.width(), w.height()) == before[0]  # the page did not widen the window
-    assert not w.panel("ProfilePanel").isVisible()
+    assert not w.panel(ProfilePanel).isVisible()
     w.set_view_mode("side-by-side")
     settle(w)
     assert layout_key(w) == before
@@ -105,7 +106,7 @@ def test_every_mode_switch_keeps_the_layout(make_window, mode):
 def test_presentation_round_trip_restores_the_layout_exactly(make_window):
     w = make_window(PROFILED)
     fit_screen(w, (1280, 800))
-    w.panel("LightsPanel").raise_()
+    w.panel(LightsPanel).raise_()
     settle(w)
     before = layout_key(w)
     w.set_presentation(True)
@@ -249,7 +250,7 @@ def test_a_fit_label_shortens_by_whole_phrases(qtbot):
 
 def test_a_scene_without_a_profile_line_closes_the_profile_dock(make_window, tmp_path):
     w = make_window(PROFILED)
-    dock = w.panel("ProfilePanel")
+    dock = w.panel(ProfilePanel)
     assert dock.isVisible()
     plain = tmp_path / "plain.toml"
     plain.write_text(PLAIN)
@@ -267,9 +268,9 @@ def test_a_lesson_opens_on_the_lesson_tab(make_window, tmp_path):
     from viewer.qt.app import open_argument
 
     w = make_window()
-    w.panel("ShadingPanel").raise_()
+    w.panel(ShadingPanel).raise_()
     settle(w)
-    lesson = w.panel("LessonPanel")
+    lesson = w.panel(LessonPanel)
     assert lesson.visibleRegion().isEmpty()  # behind the Shading tab
     plain = tmp_path / "plain.toml"
     plain.write_text(PLAIN)
@@ -278,7 +279,7 @@ def test_a_lesson_opens_on_the_lesson_tab(make_window, tmp_path):
     assert not lesson.visibleRegion().isEmpty()
     assert "No profile line here" in lesson.text.toPlainText()
     # and from the presets list
-    w.panel("ShadingPanel").raise_()
+    w.panel(ShadingPanel).raise_()
     lesson.folder = tmp_path
     lesson.refresh_presets()
     lesson.list.setCurrentRow(0)

@@ -16,6 +16,7 @@ import viewer
 from tests.qt.helpers import settle
 from viewer.analysis.lesson_geometry import clip_vertices, halfway
 from viewer.assets import SCENES
+from viewer.qt.panels import LessonPanel
 from viewer.qt.viewport import qimage_to_array
 
 
@@ -29,7 +30,7 @@ def painted(vp) -> np.ndarray:
 
 
 def open_from_lesson_panel(w, path) -> None:
-    panel = w.panel("LessonPanel")
+    panel = w.panel(LessonPanel)
     rows = [panel.list.item(i).data(Qt.UserRole) for i in range(panel.list.count())]
     panel.list.setCurrentRow(rows.index(str(path)))
     panel.open_button.click()
@@ -76,7 +77,7 @@ def test_every_preset_mode_is_honoured(make_window, name):
 
 # ---------------------------------------------------------------- overlays
 def _overlay_on_off(w, name: str) -> tuple[np.ndarray, np.ndarray]:
-    box = w.panel("LessonPanel").overlay_boxes[name]
+    box = w.panel(LessonPanel).overlay_boxes[name]
     vp = w.page.viewports()[0]
     assert box.isChecked()  # the preset opens with it on
     on = painted(vp)
@@ -150,8 +151,8 @@ def test_live_error_for_preset_02_falls_as_the_resolution_rises(make_window):
     live = w.live_error
     figures = live.flush()
     assert set(figures) == {"flat", "gouraud", "phong"}
-    text = w.panel("LessonPanel").error.text()
-    assert w.panel("LessonPanel").error.isVisibleTo(w) and "Gouraud" in text
+    text = w.panel(LessonPanel).error.text()
+    assert w.panel(LessonPanel).error.isVisibleTo(w) and "Gouraud" in text
     assert live.label.isVisibleTo(w) and "Gouraud" in live.label.text()
     errors = [figures["gouraud"]]
     for res in (16, 32):
@@ -159,7 +160,7 @@ def test_live_error_for_preset_02_falls_as_the_resolution_rises(make_window):
         settle(w)
         errors.append(live.flush()["gouraud"])
     assert errors[0] > errors[1] > errors[2] and errors[2] < errors[0] / 2
-    assert f"{errors[-1]:.1f}" in w.panel("LessonPanel").error.text()
+    assert f"{errors[-1]:.1f}" in w.panel(LessonPanel).error.text()
 
 
 def test_live_error_waits_for_the_helper_compiling_its_kernel(make_window, qtbot, monkeypatch):

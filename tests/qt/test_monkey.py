@@ -68,6 +68,7 @@ from PySide6.QtWidgets import (
 import viewer.qt.large_mesh as lm
 from tests.qt.helpers import drag, settle
 from viewer.qt.export import EXPORT_PANELS
+from viewer.qt.panels import GeometryPanel, LessonPanel, LightsPanel
 from viewer.qt.view_modes import VIEW_MODES
 
 SEED = int(os.environ.get("MONKEY_SEED", 20240607))
@@ -188,9 +189,9 @@ class Monkey:
         """
         for kind in self.actions:
             self.do(kind)
-        for row in range(self.w.panel("LessonPanel").list.count()):
+        for row in range(self.w.panel(LessonPanel).list.count()):
             self.do("preset", row)
-        for i in range(self.w.panel("GeometryPanel").source.count()):
+        for i in range(self.w.panel(GeometryPanel).source.count()):
             self.do("source", i)
         for name in VIEW_MODES:
             self.do("view_mode", name)
@@ -262,7 +263,7 @@ class Monkey:
         return out
 
     def _is_resolution(self, widget) -> bool:
-        res = self.w.panel("GeometryPanel").resolution
+        res = self.w.panel(GeometryPanel).resolution
         return widget is res.slider or widget is res.spin
 
     def slider(self) -> None:
@@ -375,7 +376,7 @@ class Monkey:
 
     # ----------------------------------------------------------- scenes
     def preset(self, row: int | None = None) -> None:
-        lesson = self.w.panel("LessonPanel")
+        lesson = self.w.panel(LessonPanel)
         if lesson.list.count():
             lesson.list.setCurrentRow(
                 self.rng.randrange(lesson.list.count()) if row is None else row
@@ -383,7 +384,7 @@ class Monkey:
             lesson.open_button.click()
 
     def source(self, i: int | None = None) -> None:
-        combo = self.w.panel("GeometryPanel").source
+        combo = self.w.panel(GeometryPanel).source
         i = self.rng.randrange(combo.count()) if i is None else i
         combo.setCurrentIndex(i)
         combo.activated.emit(i)
@@ -438,7 +439,7 @@ class Monkey:
             panel.raise_()
 
     def light_select(self) -> None:
-        lights = self.w.panel("LightsPanel").list
+        lights = self.w.panel(LightsPanel).list
         if lights.count():
             lights.setCurrentRow(self.rng.randrange(lights.count()))
 

@@ -7,6 +7,7 @@ from PySide6.QtGui import QWheelEvent
 from PySide6.QtWidgets import QApplication
 
 from tests.qt.helpers import drag, settle
+from viewer.qt.panels import LightsPanel
 
 TWO_LIGHTS = {
     "mesh": {"source": "sphere", "resolution": 12},
@@ -23,7 +24,7 @@ def test_a_scene_with_fewer_lights_clamps_the_selected_light(make_window, tmp_pa
     assert w.open_path(one)
     settle(w)
     assert w.controller.selected_light == 0
-    assert w.panel("LightsPanel").list.currentRow() == 0
+    assert w.panel(LightsPanel).list.currentRow() == 0
     vp = w.page.viewports()[0]
     c = vp.rect().center()
     drag(vp, c, c + QPoint(30, -20), modifiers=Qt.ControlModifier)  # raised IndexError

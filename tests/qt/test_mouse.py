@@ -8,6 +8,7 @@ from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
 from tests.qt.helpers import drag, point, settle
+from viewer.qt.panels import LightsPanel
 from viewer.reference import reference_renderer
 from viewer.scene import navigation as nav
 
@@ -139,7 +140,7 @@ def test_dragging_a_handle_moves_its_light_as_ctrl_drag_does(make_window):
     )
     assert w.controller.scene.config.lights[1].position != (-1.0, 0.0, 1.0)
     # the Lights panel follows the selection and the new position
-    panel = w.panel("LightsPanel")
+    panel = w.panel(LightsPanel)
     assert panel.list.currentRow() == 1
     assert panel.position.value() == pytest.approx(
         w.controller.scene.config.lights[1].position, abs=1e-3

@@ -10,6 +10,7 @@ from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
 from tests.qt.helpers import background_fraction, settle, software
+from viewer.qt.panels import ShadingPanel
 from viewer.qt.view_modes import VIEW_MODES
 from viewer.qt.viewport import qimage_to_array
 
@@ -83,7 +84,7 @@ def test_nothing_renders_while_idle(make_window):
 def test_a_burst_of_slider_events_renders_once(make_window):
     w = make_window()
     frames = w.scheduler.frames
-    ka = w.panel("ShadingPanel").sliders["ambient"]
+    ka = w.panel(ShadingPanel).sliders["ambient"]
     for v in np.linspace(0.1, 0.6, 25):  # 25 events before the event loop runs
         ka.slider.setValue(ka._to_pos(v))
     settle(w)
@@ -112,7 +113,7 @@ def test_the_reference_renders_only_when_its_inputs_change(make_window):
 
 def test_reference_model_choice_follows_the_combo(make_window):
     w = make_window()
-    combo = w.panel("ShadingPanel").reference
+    combo = w.panel(ShadingPanel).reference
     combo.setCurrentIndex(combo.findData("vtk-gouraud"))
     combo.activated.emit(combo.currentIndex())
     settle(w)

@@ -110,7 +110,7 @@ def make_window(scene=None, arg: str | None = None, settings=None):
     window = MainWindow(controller, settings)
     if arg:
         window.settings.add_recent(arg)
-        window._rebuild_recent()
+        window.rebuild_recent()
     return window
 
 

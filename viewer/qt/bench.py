@@ -143,7 +143,7 @@ def drag_benchmark(
     previews0 = getattr(window.scheduler, "previews", 0)
     # time the whole frame (render, status bar, panels); the viewport times its paints
     tick_ms: list[float] = []
-    render_frame = window.scheduler._render_frame
+    render_frame = window.scheduler.render_frame
     paint_ms0 = vp.paint_ms
 
     def timed_frame():
@@ -153,7 +153,7 @@ def drag_benchmark(
         finally:
             tick_ms.append(1e3 * (time.perf_counter() - t0))
 
-    window.scheduler._render_frame = timed_frame
+    window.scheduler.render_frame = timed_frame
     cadence = window.scheduler.frame_ms
     if uncapped:
         window.scheduler.frame_ms = 0.0
@@ -185,7 +185,7 @@ def drag_benchmark(
         previews = getattr(window.scheduler, "previews", 0) - previews0
     _mouse(vp, QMouseEvent.MouseButtonRelease, start, Qt.LeftButton, Qt.NoButton, mods)
     window.scheduler.frame_done.disconnect(on_frame)
-    window.scheduler._render_frame = render_frame
+    window.scheduler.render_frame = render_frame
     window.scheduler.frame_ms = cadence
     frames = window.scheduler.frames - frames0
     ran = sorted({s for st in stats for s in st.get("stages_run", ())})

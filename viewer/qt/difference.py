@@ -243,3 +243,7 @@ class DifferencePage(ViewPage):
 
     def images(self):
         return {"software": self._viewports[0].image_array(), "difference": self.heat.image_array()}
+
+    def reference_image(self):
+        """The VTK image the heat map was computed from (not on show itself)."""
+        return self._ref

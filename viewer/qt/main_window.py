@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
+from typing import TypeVar
 
 from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import (
@@ -52,7 +53,7 @@ from .lesson_overlays import LessonOverlays
 from .lesson_sheet import LessonSheet
 from .live_error import LiveError
 from .overlays import FrameOverlays
-from .panels import PANELS, PanelContext
+from .panels import PANELS, LessonPanel, Panel, PanelContext, ProfilePanel
 from .presentation import Presentation
 from .scheduler import FrameScheduler
 from .settings import Settings
@@ -60,6 +61,8 @@ from .statusbar import StatusPanel
 from .tools import AnalysisTools
 from .view_modes import VIEW_MODES
 from .views import ViewContext
+
+P = TypeVar("P", bound=Panel)
 
 DEFAULT_MODE = "side-by-side"
 SCHEMA_MODES = {m.value for m in SchemaViewMode}
@@ -122,7 +125,7 @@ class MainWindow(QMainWindow):
         self.tools.build_toolbar(self.actions_)
         self._build_panels()
         self.live_error = LiveError(self)
-        self.live_error.updated.connect(self.panel("LessonPanel").show_live_error)
+        self.live_error.updated.connect(self.panel(LessonPanel).show_live_error)
         controller.changed.connect(self._on_changed)
         controller.display_changed.connect(self._on_display)
         controller.replaced.connect(self._on_replaced)
@@ -134,7 +137,7 @@ class MainWindow(QMainWindow):
         self._sheet_took_panels = False  # L put the control panels away (and brings them back)
         self._restored = False
         self._restore_settings()
-        self._rebuild_recent()
+        self.rebuild_recent()
         self._sync_actions()
         self._update_title()
 
@@ -159,8 +162,12 @@ class MainWindow(QMainWindow):
             if panel.on_demand:
                 panel.hide()  # until its tool or a lesson asks (restoreState may show it)
 
-    def panel(self, cls_name: str):
-        return next(p for p in self.panels if type(p).__name__ == cls_name)
+    def panel(self, cls: type[P]) -> P:
+        """This window's dock of class ``cls`` (LookupError if it has none)."""
+        for p in self.panels:
+            if isinstance(p, cls):
+                return p
+        raise LookupError(f"no {cls.__name__} in this window")
 
     # ----------------------------------------------------------- view modes
     def set_view_mode(self, name: str) -> None:
@@ -370,7 +377,7 @@ class MainWindow(QMainWindow):
         if self.presenting:
             self.toggle_lesson_sheet(True)
             return
-        panel = self.panel("LessonPanel")
+        panel = self.panel(LessonPanel)
         if self.layout_.hidden_by_user is None or panel not in self.layout_.hidden_by_user:
             panel.show()
         panel.raise_()
@@ -398,9 +405,9 @@ class MainWindow(QMainWindow):
         """
         if not self.opener.open(path):
             return False
-        self._rebuild_recent(self.settings.add_recent(path))
+        self.rebuild_recent(self.settings.add_recent(path))
         if not self.controller.scene.config.view.profile:
-            self.panel("ProfilePanel").hide()  # a dock this scene did not ask for
+            self.panel(ProfilePanel).hide()  # a dock this scene did not ask for
         if Path(path).suffix.lower() == ".toml":
             self.raise_lesson()
         return True
@@ -476,11 +483,11 @@ class MainWindow(QMainWindow):
         if not self.controller.save(path):
             return False
         self.settings.set_user_folder(path.parent)
-        self._rebuild_recent(self.settings.add_recent(path))
+        self.rebuild_recent(self.settings.add_recent(path))
         self.statusBar().showMessage(f"Saved {path}", 4000)
         return True
 
-    def _rebuild_recent(self, files: list[str] | None = None) -> None:
+    def rebuild_recent(self, files: list[str] | None = None) -> None:
         self.recent_menu.clear()
         for f in files if files is not None else self.settings.recent_files():
             a = self.recent_menu.addAction(Path(f).name)

@@ -45,6 +45,8 @@ from .preview import PreviewPolicy
 FRAME_MS = 1000.0 / 60.0
 #: The slow part waits at most this long for the fast frame to reach the screen.
 PAINT_WAIT_MS = 250.0
+#: The slow work (the full-resolution reference, the tools' settled work) waits this
+#: long after the last change of an interaction: the hand rests.
 SETTLE_MS = 100
 #: Time kept free for painting both panels when deciding whether a preview fits a frame.
 PAINT_MS = 4.0
@@ -85,7 +87,8 @@ class FrameScheduler(QObject):
         parent: QObject | None = None,
     ):
         super().__init__(parent)
-        self._render_frame = render_frame
+        #: the page's fast part (the drag benchmark wraps it to time whole frames)
+        self.render_frame = render_frame
         self._render_deferred = render_deferred
         self._timer = QTimer(self, singleShot=True, timerType=Qt.PreciseTimer)
         self._timer.timeout.connect(self._tick)
@@ -135,7 +138,7 @@ class FrameScheduler(QObject):
         self._drags = max(0, self._drags - 1)
         self._last_change = time.perf_counter()
         if self._deferred_due and not self._timer.isActive():
-            self._deferred.start(int(self._settle_left_ms()))
+            self._deferred.start(int(self.settle_left_ms()))
 
     def touch(self) -> None:
         """A discrete interaction event (a wheel notch): defer the slow work like a drag."""
@@ -154,11 +157,17 @@ class FrameScheduler(QObject):
         """A drag is held, or a wheel burst is recent."""
         return self._drags > 0 or self._touched
 
-    def _settle_left_ms(self) -> float:
-        """How long the slow work must still wait (0: it may run now)."""
+    def settle_left_ms(self) -> float:
+        """How long the slow work must still wait (0: it may run now): :data:`SETTLE_MS`
+        after the last change of an interaction, 0 without one."""
         if not self.interacting:
             return 0.0
         return max(0.0, SETTLE_MS - 1e3 * (time.perf_counter() - self._last_change))
+
+    @property
+    def frame_due(self) -> bool:
+        """A software frame is on its way (requested, its timer running)."""
+        return self._timer.isActive()
 
     @property
     def pending(self) -> bool:
@@ -198,7 +207,7 @@ class FrameScheduler(QObject):
         self._slot = slot if abs(now - slot) < self.frame_ms / 1e3 else now
         self._in_tick = True
         try:
-            due = self._render_frame()
+            due = self.render_frame()
         finally:
             self._in_tick = False
         now = time.perf_counter()
@@ -208,7 +217,7 @@ class FrameScheduler(QObject):
         self.frame_done.emit()
         if due or self._deferred_due:
             self._deferred_due = True
-            if self._settle_left_ms() > 0.0 and self._preview_now():
+            if self.settle_left_ms() > 0.0 and self._preview_now():
                 self._run_preview()  # before either panel is painted: they show one state
             elif self.preview.previews and self._behind_since is not None:
                 self._shown_without_preview += 1
@@ -227,7 +236,7 @@ class FrameScheduler(QObject):
         return slack_ms >= self.preview.predicted_ms() + PAINT_MS
 
     def _arm_deferred(self) -> None:
-        wait = self._settle_left_ms()
+        wait = self.settle_left_ms()
         if wait > 0.0 and self.preview.previews and self._behind_since is not None:
             # no preview went with this frame: if no frame follows within an interval
             # (the hand paused, still down), the timer draws it alone
@@ -237,7 +246,7 @@ class FrameScheduler(QObject):
     def _tick_deferred(self) -> None:
         if self._timer.isActive():  # a newer frame is coming; it re-arms the slow work
             return
-        wait = self._settle_left_ms()
+        wait = self.settle_left_ms()
         if wait > 0.0:
             if self.preview.previews and self._behind_since is not None:
                 self._run_preview()

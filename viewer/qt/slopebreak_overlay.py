@@ -11,7 +11,7 @@ has no slopes to break, only *steps*, which ``kind="value"`` (and
 
 The exact map costs more than a frame for Gouraud and Phong at a
 window's size, so it is computed after the frame settles (no
-frame for :data:`viewer.qt.tools.SETTLE_MS` and the hand at rest), never
+frame for :data:`viewer.qt.scheduler.SETTLE_MS` and the hand at rest), never
 during a drag. While a light moves the old map stays on show: the edges
 have not moved, only the sizes of the breaks lag. While the camera moves
 the map is hidden, as it would no longer line up with the image.
@@ -85,7 +85,7 @@ class SlopeBreakLayer:
         if not self.enabled:
             self._cache.clear()  # off: nothing kept
         elif self.stale():
-            self.tools._settle.start()
+            self.tools.settle_later()
 
     def settled(self) -> None:
         """The hand rests: compute the maps that are out of date."""

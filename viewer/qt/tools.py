@@ -44,6 +44,8 @@ from ..analysis.keys import keep_stats, scene_key
 from ..analysis.perception import DEFAULT, LateralInhibition
 from ..scene.schema import Shading
 from . import theme
+from .panels import InspectorPanel, Panel, ProfilePanel
+from .scheduler import SETTLE_MS
 
 NAVIGATE, PROFILE, INSPECT = "navigate", "profile", "inspect"
 TOOLS = (NAVIGATE, PROFILE, INSPECT)
@@ -53,8 +55,6 @@ TOOL_HINTS = {
     INSPECT: "click or drag over a pixel, in either view",
 }
 SLOPE_BREAKS = "slope-breaks"  # its name in the scene's view.overlays
-#: wait this long after the last frame before the slow work (reference pixel, slope-break map)
-SETTLE_MS = 120
 
 
 # ------------------------------------------------------------ perception
@@ -174,9 +174,9 @@ class AnalysisTools(QObject):
         for vp in self.scene_viewports():
             vp.unsetCursor()
         if name == PROFILE:
-            self._show_panel("ProfilePanel")
+            self._show_panel(ProfilePanel)
         elif name == INSPECT:
-            self._show_panel("InspectorPanel")
+            self._show_panel(InspectorPanel)
         self._show_hint()
         self.tool_changed.emit(name)
 
@@ -196,10 +196,10 @@ class AnalysisTools(QObject):
             hint.setText(TOOL_HINTS[self.tool])
             hint.setToolTip(TOOL_HINTS[self.tool])
 
-    def _show_panel(self, name: str):
+    def _show_panel(self, cls: type[Panel]):
         try:
-            panel = self.window.panel(name)
-        except StopIteration:
+            panel = self.window.panel(cls)
+        except LookupError:
             return None
         panel.show()
         panel.raise_()
@@ -267,13 +267,13 @@ class AnalysisTools(QObject):
         settings = getattr(self.window, "settings", None)
         restored = settings is not None and settings.window_state()[1] is not None
         try:
-            dock = self.window.panel("ProfilePanel")
-        except StopIteration:
+            dock = self.window.panel(ProfilePanel)
+        except LookupError:
             return
         if not restored:  # a first start: the plot gets 45% of the height once shown
             QTimer.singleShot(0, lambda: self._dock_height(dock))
         if self.controller.scene.config.view.profile:
-            self._show_panel("ProfilePanel")
+            self._show_panel(ProfilePanel)
         elif not restored:  # no dock under the views until it is wanted
             dock.hide()
 
@@ -286,8 +286,8 @@ class AnalysisTools(QObject):
     def _on_page(self, _index: int) -> None:
         """A page without the scene (the Mach-band view) has no use for the profile dock."""
         try:
-            dock = self.window.panel("ProfilePanel")
-        except (StopIteration, AttributeError):
+            dock = self.window.panel(ProfilePanel)
+        except (LookupError, AttributeError):
             return
         if not self.scene_viewports():
             if dock.isVisible():
@@ -352,7 +352,7 @@ class AnalysisTools(QObject):
         self._inspected_key = None
         self._reference_key = None
         self.refresh_inspection()
-        self._show_panel("InspectorPanel")
+        self._show_panel(InspectorPanel)
 
     def clear_inspection(self) -> None:
         self.pixel = None
@@ -401,10 +401,7 @@ class AnalysisTools(QObject):
         page = self.page()
         if page is None or not hasattr(page, "reference_stale") or page.reference_stale():
             return None
-        img = page.images().get("reference")
-        if img is None:
-            img = getattr(page, "_ref", None)  # the difference page keeps its reference here
-        return img
+        return page.reference_image()
 
     def _reference_from_page(self) -> bool:
         insp = self.inspection
@@ -463,9 +460,13 @@ class AnalysisTools(QObject):
         self.slope_breaks.on_frame()
         self._settle.start()
 
+    def settle_later(self) -> None:
+        """Do the settled work :data:`SETTLE_MS` from now (again), once the hand rests."""
+        self._settle.start()
+
     def _settled(self) -> None:
-        left = self.scheduler._settle_left_ms()  # the scheduler's own "the hand rests"
-        if left > 0.0 or self.scheduler._timer.isActive():  # moving, or a frame is due
+        left = self.scheduler.settle_left_ms()  # the scheduler's own "the hand rests"
+        if left > 0.0 or self.scheduler.frame_due:  # moving, or a frame is on its way
             self._settle.start(max(10, int(left)))
             return
         self.flush()
@@ -488,20 +489,20 @@ class AnalysisTools(QObject):
         self.sync_actions()
         self.clear_inspection()
         if self.controller.scene.config.view.profile:
-            self._show_panel("ProfilePanel")
+            self._show_panel(ProfilePanel)
 
     # -------------------------------------------------------------- exports
     def export_profile_png_dialog(self) -> None:
-        panel = self._show_panel("ProfilePanel")
+        panel = self._show_panel(ProfilePanel)
         if panel is not None:
             panel.export_png_dialog()
 
     def export_profile_csv_dialog(self) -> None:
-        panel = self._show_panel("ProfilePanel")
+        panel = self._show_panel(ProfilePanel)
         if panel is not None:
             panel.export_csv_dialog()
 
     def export_inspection_csv_dialog(self) -> None:
-        panel = self._show_panel("InspectorPanel")
+        panel = self._show_panel(InspectorPanel)
         if panel is not None:
             panel.export_csv_dialog()

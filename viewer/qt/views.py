@@ -26,6 +26,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QRectF, Qt
 from PySide6.QtGui import QColor, QPen
@@ -38,17 +39,22 @@ from . import theme
 from .preview import STALE_NOTE, preview_note, preview_size, resample
 from .viewport import ImageViewport
 
+if TYPE_CHECKING:
+    from .contexts import LessonLayer, LightHandleLayer, MouseHandler, SceneOverlays
+    from .controller import SceneController
+    from .scheduler import FrameScheduler
+
 
 @dataclass
 class ViewContext:
     """What a page needs: the controller, the scheduler and the shared gesture handlers."""
 
-    controller: object
-    scheduler: object
-    navigation: object  # NavigationHandler, shared by every scene viewport
-    overlays: object  # FrameOverlays of the controller's renderer
-    handles: object  # LightHandles
-    lessons: object = None  # LessonOverlays: the halfway lines, the clip vertices
+    controller: SceneController
+    scheduler: FrameScheduler
+    navigation: MouseHandler  # NavigationHandler, shared by every scene viewport
+    overlays: SceneOverlays  # FrameOverlays of the controller's renderer
+    handles: LightHandleLayer  # LightHandles
+    lessons: LessonLayer | None = None  # LessonOverlays: the halfway lines, the clip vertices
 
 
 @dataclass(frozen=True)
@@ -103,6 +109,10 @@ class ViewPage(QWidget):
     def images(self) -> dict[str, object]:
         """The arrays on show by role ("software", "reference", ...), for export."""
         return {}
+
+    def reference_image(self):
+        """The VTK image this page shows or computed from (None: none), for the inspector."""
+        return self.images().get("reference")
 
     # ---------------------------------------------------------- builders
     def software_viewport(self, shading: Shading | None = None) -> ImageViewport:

@@ -16,16 +16,24 @@ controls.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDockWidget, QScrollArea, QVBoxLayout, QWidget
 
+if TYPE_CHECKING:
+    from ..contexts import PanelHost
+    from ..controller import SceneController
+    from ..scheduler import FrameScheduler
+
 
 @dataclass
 class PanelContext:
-    controller: object
-    scheduler: object
-    window: object  # the MainWindow: open dialogs, errors
+    """What a panel is built from: the scene's controller, the scheduler, the window."""
+
+    controller: SceneController
+    scheduler: FrameScheduler
+    window: PanelHost  # the MainWindow: open dialogs, errors, the tools
 
 
 PANELS: list[type[Panel]] = []

@@ -267,7 +267,7 @@ class ProfilePanel(Panel):
             return getattr(self, name)
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
-    def _style(self) -> None:
+    def style_axes(self) -> None:
         plots.style_plot(self.plot, "", "Y (levels)")
         plots.style_plot(self.dplot, "distance along the line (pixels)", "dY/ds")
         for p in (self.plot, self.dplot):
@@ -293,7 +293,7 @@ class ProfilePanel(Panel):
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
         if event.type() == QEvent.FontChange and self.__dict__.get("_plots_built"):
-            self._style()  # presentation mode: the axes grow with the type
+            self.style_axes()  # presentation mode: the axes grow with the type
             self._style_key = ()  # the legend's type too
             self._replot()  # the dock's height is the window's (viewer.qt.layout) to keep
 
@@ -357,7 +357,7 @@ class ProfilePanel(Panel):
 
     def _catch_up_now(self) -> None:
         """The update a fast frame skipped; if another frame is on its way, it brings it."""
-        if self.ctx.scheduler._timer.isActive():  # the scheduler's pending software frame
+        if self.ctx.scheduler.frame_due:
             return
         self.refresh()
 
@@ -554,7 +554,7 @@ class ProfilePanel(Panel):
             self._heading_shown = (html, size)
             self.heading.setText(html, size=size)
 
-    def _hover(self, pos) -> None:
+    def hover(self, pos) -> None:
         prof = self.profile
         hit = None
         if prof is not None and prof.n:

@@ -72,7 +72,7 @@ def build_plot_area(panel):
     """The value plot over the derivative plot, with heading and legend; the widget.
 
     Sets the plot items on ``panel`` (``PLOT_ATTRIBUTES`` in :mod:`.profile`)
-    and connects the mouse to its ``_hover``.
+    and connects the mouse to its ``hover``.
     """
     glw = panel.glw = _PlotArea()
     glw.setMinimumHeight(190)
@@ -92,7 +92,7 @@ def build_plot_area(panel):
     glw.ci.layout.setRowStretchFactor(2, 2)
     glw.ci.layout.setRowStretchFactor(3, 1)
     dplot.setXLink(plot)
-    panel._style()
+    panel.style_axes()
     panel.curves = {m: plot.plot(name=m.value.capitalize()) for m in Shading}
     panel.dcurves = {m: dplot.plot() for m in Shading}
     panel.rgb = {ch: plot.plot(name=ch.upper()) for ch in "rgb"}
@@ -107,5 +107,5 @@ def build_plot_area(panel):
         c.hide()
         p.addItem(c, ignoreBounds=True)
         panel.cursor_lines.append(c)
-    glw.scene().sigMouseMoved.connect(panel._hover)
+    glw.scene().sigMouseMoved.connect(panel.hover)
     return glw
