@@ -251,7 +251,7 @@ def test_the_default_triangle_shows_a_gradient_and_a_highlight():
     highlight stays inside, away from the vertices: Phong's brightest pixel
     is at least 3 pixels from each, and brighter than anything Gouraud draws.
     """
-    from viewer.qt.stepper_view import START, highlight_normals, stepper_lighting
+    from viewer.analysis.stepper_setup import START, highlight_normals, stepper_lighting
 
     scene = viewer.Scene()
     lighting = stepper_lighting(scene)

@@ -13,7 +13,7 @@ import pytest
 from PySide6.QtGui import QImage, QPainter
 
 from tests.qt.helpers import settle
-from viewer.qt import handle_layout as layout
+from viewer.analysis import handle_layout as layout
 from viewer.scene import load_scene
 
 LESSON_02 = Path(__file__).parents[2] / "assets" / "scenes" / "02_gouraud_misses_highlight.toml"

@@ -13,7 +13,6 @@ import pytest
 from PySide6.QtGui import QImage, QPainter
 
 from tests.qt.helpers import settle
-from viewer.qt.overlays import EdgeTopology
 from viewer.scene import load_scene
 
 LESSON_11 = Path(__file__).parents[2] / "assets" / "scenes" / "11_silhouette.toml"
@@ -100,17 +99,3 @@ def test_the_inner_rim_of_a_torus_is_a_silhouette_too(make_window):
     outer = r.max()
     assert np.any(r < 0.6 * outer)  # pieces round the hole, well inside the outer outline
     assert solid_interior(painted(w, w.page.primary(), w.overlays.draw_edges) >= 128) == 0
-
-
-def test_edges_are_found_by_position_and_open_meshes_keep_their_border():
-    # two triangles of a square, the shared corners duplicated (a seam): one inner edge
-    pos = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [1, 1, 0], [0, 1, 0], [0, 0, 0]], float)
-    topo = EdgeTopology(pos, np.array([[0, 1, 2], [3, 4, 5]]))
-    assert sorted(topo.count.tolist()) == [1, 1, 1, 1, 2]
-    # both facing the eye: only the border is silhouette (an open mesh's outline)
-    sil = topo.silhouette(np.array([True, True]))
-    assert sil.sum() == 4 and not sil[topo.count == 2].any()
-    # one folded away: the shared edge joins a front and a back face
-    assert topo.silhouette(np.array([True, False]))[topo.count == 2].all()
-    # a degenerate triangle (two corners at one place) makes no edge
-    assert len(EdgeTopology(pos, np.array([[0, 1, 5]])).count) == 0

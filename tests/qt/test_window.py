@@ -144,7 +144,7 @@ def test_keyboard_shortcuts(make_window, qtbot):
 
 
 def test_wireframe_and_silhouette_are_drawn_from_the_gbuffer(make_window):
-    from viewer.qt.overlays import wire_mask
+    from viewer.analysis.edges import wire_mask
 
     w = make_window({"mesh": {"source": "torus", "resolution": 16}})
     wire = wire_mask(w.controller.renderer.frame)

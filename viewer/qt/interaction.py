@@ -15,7 +15,7 @@ Ctrl+left drag (anywhere)              move the selected light (directional:
 Ctrl+wheel                             selected point light nearer / farther
 left drag on a light handle            the same for that light (software
                                        views); handles sit off the object,
-                                       see :mod:`.handle_layout`
+                                       see :mod:`viewer.analysis.handle_layout`
 =====================================  ==========================================
 
 Deltas are measured in *image* pixels (the renderer's screen space), so a
@@ -33,9 +33,9 @@ import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QFont, QPainter, QPen
 
+from ..analysis import handle_layout as layout
 from ..scene import navigation as nav
 from ..scene.schema import LightKind
-from . import handle_layout as layout
 from . import theme
 
 HANDLE_RADIUS_PX = 11.0
@@ -132,7 +132,7 @@ class LightHandles:
     A handle never covers the object: it sits just outside the object's
     outline on screen, in the direction the light comes from as seen, with
     an arrow pointing at the object as long as the light's direction looks
-    (see :mod:`.handle_layout`): filled when the light is on the eye's
+    (see :mod:`viewer.analysis.handle_layout`): filled when the light is on the eye's
     side, hollow behind the object. A point light is drawn as a small sun,
     placed by its direction from the object's centre. Dragging a handle
     moves its light as Ctrl+drag does (a directional light turns with the
