@@ -10,9 +10,11 @@ run, and they are how a type hint names a class without importing it.
 
 An edge goes from a module to each module it names: ``import a.b`` and
 ``from a import b`` (when ``a/b.py`` or ``a/b/`` exists) name ``a.b``,
-``from a import name`` names ``a``. The parent packages that Python
-imports on the way are not edges (every module would otherwise be in a
-cycle with its package's ``__init__``).
+``from a import name`` names ``a``. Importing ``a.b`` runs the package
+``a``'s ``__init__`` first, so that is an edge too, unless ``a`` is a
+package of the importing module itself (then it is already being
+imported: ``a/__init__.py`` importing ``.c``, which imports ``.b``, is
+fine).
 """
 
 from __future__ import annotations
@@ -79,12 +81,15 @@ def import_graph(package: Path) -> dict[str, set[str]]:
                 for a in node.names:
                     sub = f"{source}.{a.name}"
                     targets.append(sub if sub in modules else source)
+            own = {name.rsplit(".", k)[0] for k in range(name.count(".") + 1)}  # its packages
             for t in targets:
                 # "import viewer.a.b.c" where c is a function's module: the longest module prefix
                 while t and t not in modules:
                     t = t.rpartition(".")[0]
-                if t and t != name:
-                    graph[name].add(t)
+                while t and t not in own:  # the module and the packages run on the way to it
+                    if t in modules:
+                        graph[name].add(t)
+                    t = t.rpartition(".")[0]
     return graph
 
 
@@ -161,6 +166,23 @@ def test_a_synthetic_lazy_cycle_is_found(tmp_path):
     assert cycle == ["pkg.a", "pkg.sub.b", "pkg.c", "pkg.a"]
     with pytest.raises(AssertionError, match=r"pkg\.a -> pkg\.sub\.b -> pkg\.c -> pkg\.a$"):
         assert_no_cycle(graph)
+
+
+def test_a_cycle_through_a_packages_init_is_found(tmp_path):
+    # reg/__init__ imports feat.panel, which imports reg.base: running reg/__init__ again
+    pkg = _write(
+        tmp_path,
+        {
+            "pkg/__init__.py": "",
+            "pkg/reg/__init__.py": "from ..feat.panel import Panel\n",
+            "pkg/reg/base.py": "",
+            "pkg/feat/__init__.py": "",
+            "pkg/feat/panel.py": "from ..reg.base import x\n",
+        },
+    )
+    graph = import_graph(pkg)
+    assert graph["pkg.feat.panel"] == {"pkg.reg.base", "pkg.reg"}
+    assert find_cycle(graph) == ["pkg.feat.panel", "pkg.reg", "pkg.feat.panel"]
 
 
 def test_no_cycle_in_a_synthetic_tree(tmp_path):

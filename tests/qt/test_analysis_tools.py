@@ -11,7 +11,8 @@ from PySide6.QtTest import QTest
 
 from tests.qt.helpers import drag, point, settle
 from viewer.analysis.keys import scene_key
-from viewer.qt.panels import InspectorPanel, ProfilePanel
+from viewer.qt.inspector.panel import InspectorPanel
+from viewer.qt.profile.panel import ProfilePanel
 from viewer.qt.viewport import qimage_to_array
 
 CYLINDER = {

@@ -10,7 +10,8 @@ from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication
 
 from tests.qt.helpers import drag, settle, software
-from viewer.qt.panels import LessonPanel, LightsPanel
+from viewer.qt.lesson.panel import LessonPanel
+from viewer.qt.panels import LightsPanel
 from viewer.qt.settings import Settings
 
 LESSON = """title = "A lesson"

@@ -13,7 +13,9 @@ from PySide6.QtWidgets import QApplication, QLabel, QTabBar
 
 from tests.qt.helpers import settle
 from viewer.qt import theme
-from viewer.qt.panels import LessonPanel, LightsPanel, ProfilePanel, ShadingPanel
+from viewer.qt.lesson.panel import LessonPanel
+from viewer.qt.panels import LightsPanel, ShadingPanel
+from viewer.qt.profile.panel import ProfilePanel
 from viewer.qt.statusbar import FitLabel, plain_text, stages_variants
 
 #: a lesson with a profile line, as 04_mach_bands.toml has

@@ -16,7 +16,7 @@ import viewer
 from tests.qt.helpers import settle
 from viewer.analysis.lesson_geometry import clip_vertices, halfway
 from viewer.assets import SCENES
-from viewer.qt.panels import LessonPanel
+from viewer.qt.lesson.panel import LessonPanel
 from viewer.qt.viewport import qimage_to_array
 
 

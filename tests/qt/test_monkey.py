@@ -68,7 +68,8 @@ from PySide6.QtWidgets import (
 import viewer.qt.large_mesh as lm
 from tests.qt.helpers import drag, settle
 from viewer.qt.export import EXPORT_PANELS
-from viewer.qt.panels import GeometryPanel, LessonPanel, LightsPanel
+from viewer.qt.lesson.panel import LessonPanel
+from viewer.qt.panels import GeometryPanel, LightsPanel
 from viewer.qt.view_modes import VIEW_MODES
 
 SEED = int(os.environ.get("MONKEY_SEED", 20240607))

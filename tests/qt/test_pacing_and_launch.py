@@ -100,7 +100,7 @@ def test_the_window_opens_without_importing_pyqtgraph(tmp_path):
         "import sys\n"
         "from viewer.qt.app import create_application, make_window\n"
         "from viewer.qt.settings import Settings\n"
-        "from viewer.qt.panels.profile import ProfilePanel\n"
+        "from viewer.qt.profile.panel import ProfilePanel\n"
         "app = create_application()\n"
         f"w = make_window(None, None, Settings({str(tmp_path / 's.ini')!r}))\n"
         "w.show()\n"

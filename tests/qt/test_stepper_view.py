@@ -20,7 +20,7 @@ from tests.conftest import write_obj
 from tests.qt.helpers import settle
 from viewer.analysis.stepper import view_positions
 from viewer.analysis.stepper_setup import GRID
-from viewer.qt.stepper_canvas import StepperCanvas
+from viewer.qt.stepper.canvas import StepperCanvas
 
 # lights in camera coordinates; the point light reaches the stepper as a directional
 # light (from the focal point towards it), which the one-triangle scene is given

@@ -1,6 +1,6 @@
 """The stepper's triangle: where it is lit from, its vertex normals, where a rebuilt run resumes.
 
-The scan-conversion stepper (:mod:`viewer.qt.stepper_view`) steps one
+The scan-conversion stepper (:mod:`viewer.qt.stepper.page`) steps one
 triangle on a :data:`GRID` of large pixels with
 :class:`viewer.analysis.stepper.ScanConversion`. This module chooses what
 that triangle looks like, in plain numpy: the scene's lights as seen

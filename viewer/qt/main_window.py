@@ -12,7 +12,7 @@ mode never resizes the window, and a detour (the Mach-band page, which
 hides the profile dock, or presentation mode) puts the docks back exactly.
 Presentation mode (F11) is for a projector: full screen, larger type and
 thicker overlay lines, every dock and bar put away so the views fill the
-screen; L shows the lesson text beside them (:mod:`viewer.qt.lesson_sheet`),
+screen; L shows the lesson text beside them (:mod:`viewer.qt.lesson.sheet`),
 F9 the control panels.
 
 Files: the shipped presets in ``assets/`` are read-only to the app. Save
@@ -45,15 +45,15 @@ from ..scene.schema import Illumination, Projection, SceneError, Shading
 from ..scene.schema import ViewMode as SchemaViewMode
 from .actions import build_menus
 from .dialogs import ShortcutsDialog, show_about
+from .docks import PANELS, LessonPanel, Panel, PanelContext, ProfilePanel
 from .export import ExportDialog, render_panel
 from .interaction import LightHandles, NavigationHandler
 from .large_mesh import MeshOpener
 from .layout import DockLayout, PageHolder
-from .lesson_overlays import LessonOverlays
-from .lesson_sheet import LessonSheet
-from .live_error import LiveError
+from .lesson.live_error import LiveError
+from .lesson.overlays import LessonOverlays
+from .lesson.sheet import LessonSheet
 from .overlays import FrameOverlays
-from .panels import PANELS, LessonPanel, Panel, PanelContext, ProfilePanel
 from .presentation import Presentation
 from .scheduler import FrameScheduler
 from .settings import Settings

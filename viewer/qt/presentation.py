@@ -7,7 +7,7 @@ times thicker; the docks, the menu bar, the toolbar and the status bar put
 away, so the views fill the screen. The keys keep working (the actions
 belong to the window); a line at the top says the ones that matter here
 for a few seconds: L shows the lesson's text large beside the views
-(:mod:`viewer.qt.lesson_sheet`), F9 brings the docks back, F11 leaves.
+(:mod:`viewer.qt.lesson.sheet`), F9 brings the docks back, F11 leaves.
 
 Off: the type, the bars, the docks with their sizes and tabs, the lesson
 sheet and the window's geometry exactly as before

@@ -23,7 +23,7 @@ it placed), the last sampled :class:`~viewer.analysis.profile.Profile`
 :class:`~viewer.analysis.inspector.Inspection` (recomputed after every
 frame, so it follows a light drag), the lateral-inhibition parameters
 (:class:`PerceptionSettings`, shared with the Mach-band view), and the
-slope-break map (:class:`~viewer.qt.slopebreak_overlay.SlopeBreakLayer`).
+slope-break map (:class:`~viewer.qt.slopebreak.overlay.SlopeBreakLayer`).
 
 The analysis functions run shade stages of the controller's renderer (the
 other models from the same G-buffer); :func:`~viewer.analysis.keys.keep_stats` puts
@@ -44,7 +44,9 @@ from ..analysis.keys import keep_stats, scene_key
 from ..analysis.perception import DEFAULT, LateralInhibition
 from ..scene.schema import Shading
 from . import theme
-from .panels import InspectorPanel, Panel, ProfilePanel
+from .inspector.panel import InspectorPanel
+from .panels.base import Panel
+from .profile.panel import ProfilePanel
 from .scheduler import SETTLE_MS
 
 NAVIGATE, PROFILE, INSPECT = "navigate", "profile", "inspect"
@@ -123,9 +125,9 @@ class AnalysisTools(QObject):
 
     def __init__(self, window):
         super().__init__(window)
-        from .inspect_tool import InspectTool
-        from .profile_tool import ProfileLineTool
-        from .slopebreak_overlay import SlopeBreakLayer
+        from .inspector.tool import InspectTool
+        from .profile.tool import ProfileLineTool
+        from .slopebreak.overlay import SlopeBreakLayer
 
         self.window = window
         self.controller = window.controller

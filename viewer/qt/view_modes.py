@@ -9,7 +9,7 @@ module imports :mod:`.views` and nothing imports back.
 from __future__ import annotations
 
 from .difference import DifferencePage
-from .stepper_view import STEPPER_MODE
+from .stepper.page import STEPPER_MODE
 from .views import (
     ReferencePage,
     SideBySidePage,
@@ -32,7 +32,7 @@ def register_view_mode(mode: ViewMode) -> ViewMode:
 def _machband_page(ctx: ViewContext) -> ViewPage:
     # the Mach-band view plots with pyqtgraph (slow to import): its module is
     # imported when the mode is first chosen, not when the window opens
-    from .machband_view import MachBandPage
+    from .machband.page import MachBandPage
 
     return MachBandPage(ctx)
 

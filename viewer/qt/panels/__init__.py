@@ -1,28 +1,23 @@
-"""Dock panels: a registry (:func:`register_panel`) and the built-in panels.
+"""Dock panels: a registry (:func:`register_panel`) and the scene's own panels.
 
-Importing this package registers Shading, Geometry and normals, Lights and
-Lesson, in that order, then the pixel inspector (right) and the intensity
-profile (bottom); a later tool registers its own panel the same way before
-the main window is made.
+Importing this package registers Shading, Geometry and normals, and
+Lights. The features' docks live with their feature (the Lesson dock in
+:mod:`viewer.qt.lesson`, the inspector in :mod:`viewer.qt.inspector`, the
+profile in :mod:`viewer.qt.profile`) and import :mod:`.base` from here;
+:mod:`viewer.qt.docks` imports them all for the main window.
 """
 
 from .base import PANELS, Panel, PanelContext, register_panel
 from .geometry import GeometryPanel
-from .inspector import InspectorPanel
-from .lesson import LessonPanel
 from .lights import LightsPanel
-from .profile import ProfilePanel
 from .shading import ShadingPanel
 
 __all__ = [
     "PANELS",
     "GeometryPanel",
-    "InspectorPanel",
-    "LessonPanel",
     "LightsPanel",
     "Panel",
     "PanelContext",
-    "ProfilePanel",
     "ShadingPanel",
     "register_panel",
 ]

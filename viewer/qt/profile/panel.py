@@ -51,8 +51,8 @@ from PySide6.QtWidgets import (
 
 from ...scene.schema import Shading
 from .. import plots
+from ..panels.base import Panel, register_panel
 from ..widgets import LabeledSlider
-from .base import Panel, register_panel
 
 CHANNELS = (
     ("luminance", "Luminance Y"),
@@ -256,7 +256,7 @@ class ProfilePanel(Panel):
         if self._plots_built:
             return
         self._plots_built = True
-        from .profile_plots import build_plot_area
+        from .plots import build_plot_area
 
         self._plot_layout.insertWidget(0, build_plot_area(self), 1)
 

@@ -28,8 +28,8 @@ import numpy as np
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen
 
-from ..analysis.lesson_geometry import clip_vertices, halfway
-from . import theme
+from ...analysis.lesson_geometry import clip_vertices, halfway
+from .. import theme
 
 HALFWAY = "halfway"
 CLIP_VERTICES = "clip-vertices"

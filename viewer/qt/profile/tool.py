@@ -21,7 +21,7 @@ import math
 from PySide6.QtCore import QLineF, QPointF, Qt
 from PySide6.QtGui import QColor, QPainter, QPen
 
-from . import theme
+from .. import theme
 
 CLICK_PX = 4.0  # widget pixels: a press and release closer than this is a click
 GRAB_END_PX = 11.0  # widget pixels from an end that grab it

@@ -1,6 +1,6 @@
 r"""The scan-conversion stepper view: the lecture's scanline algorithm, one step at a time.
 
-The board (:mod:`viewer.qt.stepper_canvas`) shows one triangle on a 16 x 16
+The board (:mod:`viewer.qt.stepper.canvas`) shows one triangle on a 16 x 16
 grid of large pixels; the side panel shows the current step as the lecture
 writes it, with its numbers, and the values it builds on (the vertex
 attributes, P and Q on this scanline, the increment, X). The steps are
@@ -48,12 +48,12 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..analysis.stepper import ScanConversion, SceneLighting
-from ..analysis.stepper_setup import GRID, START, highlight_normals, same_place, stepper_lighting
-from ..scene.schema import Shading
-from . import theme
-from .stepper_canvas import P_COLOR, Q_COLOR, X_COLOR, StepperCanvas, qcolor, to_u8
-from .views import ViewMode, ViewPage
+from ...analysis.stepper import ScanConversion, SceneLighting
+from ...analysis.stepper_setup import GRID, START, highlight_normals, same_place, stepper_lighting
+from ...scene.schema import Shading
+from .. import theme
+from ..views import ViewMode, ViewPage
+from .canvas import P_COLOR, Q_COLOR, X_COLOR, StepperCanvas, qcolor, to_u8
 
 SPEEDS = (1, 2, 4, 8, 16, 32, 64)  # steps per second when playing
 DEFAULT_SPEED = 3  # index into SPEEDS: 8 steps per second

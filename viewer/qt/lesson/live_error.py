@@ -29,10 +29,10 @@ import numpy as np
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtWidgets import QLabel
 
-from ..analysis.metrics import interior_mask
-from ..render.analytic import SOURCES, render_analytic
-from ..scene.schema import SceneError
-from . import theme
+from ...analysis.metrics import interior_mask
+from ...render.analytic import SOURCES, render_analytic
+from ...scene.schema import SceneError
+from .. import theme
 
 DELAY_MS = 150
 WAIT_FOR_KERNEL_MS = 500  # how often to look whether the helper has compiled the ray cast
@@ -126,7 +126,7 @@ class LiveError(QObject):
         helper = self.window.background_compile
         if helper is None or not helper.running:
             return False
-        from ..render.warmup import ideal_surface_cached
+        from ...render.warmup import ideal_surface_cached
 
         return not ideal_surface_cached()
 

@@ -1,7 +1,7 @@
 """The profile dock's pyqtgraph plots, built when the dock is first shown.
 
-Kept apart from :mod:`.profile` so that opening the window does not import
-pyqtgraph (slow to import); :meth:`.profile.ProfilePanel._ensure_plots` calls
+Kept apart from :mod:`.panel` so that opening the window does not import
+pyqtgraph (slow to import); :meth:`.panel.ProfilePanel._ensure_plots` calls
 :func:`build_plot_area` once.
 """
 
@@ -71,7 +71,7 @@ class _Heading(pg.LabelItem):
 def build_plot_area(panel):
     """The value plot over the derivative plot, with heading and legend; the widget.
 
-    Sets the plot items on ``panel`` (``PLOT_ATTRIBUTES`` in :mod:`.profile`)
+    Sets the plot items on ``panel`` (``PLOT_ATTRIBUTES`` in :mod:`.panel`)
     and connects the mouse to its ``hover``.
     """
     glw = panel.glw = _PlotArea()

@@ -27,9 +27,9 @@ from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QFontMetricsF, QImage, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from ..scene.schema import Shading
-from . import theme
-from .viewport import qimage_to_array
+from ...scene.schema import Shading
+from .. import theme
+from ..viewport import qimage_to_array
 
 P_COLOR = QColor(90, 215, 255)  # P, the left end of the span, and its edge: cyan
 Q_COLOR = QColor(255, 120, 205)  # Q, the right end: pink

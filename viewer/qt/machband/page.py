@@ -43,12 +43,12 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..analysis.machband import ramp_plateau, stepped_strip
-from . import plots, theme
-from .tools import perception_for
-from .viewport import ImageViewport
-from .views import ViewPage
-from .widgets import LabeledSlider
+from ...analysis.machband import ramp_plateau, stepped_strip
+from .. import plots, theme
+from ..tools import perception_for
+from ..viewport import ImageViewport
+from ..views import ViewPage
+from ..widgets import LabeledSlider
 
 STRIP_HEIGHT = 100  # pixels of each stimulus on screen
 AXIS_WIDTH = 64  # the plots' left axis; the stimuli are inset by as much, to line up
@@ -268,7 +268,7 @@ class MachBandPage(ViewPage):
 
     def export_csv(self, folder) -> list[Path]:
         """``mach-stepped-strip.csv`` and ``mach-ramp-plateau.csv`` in ``folder``."""
-        from ..analysis.export import write_stimulus_csv
+        from ...analysis.export import write_stimulus_csv
 
         model = self.perception.model
         out = []
@@ -278,13 +278,13 @@ class MachBandPage(ViewPage):
 
     def export_png(self, path) -> Path:
         """The page as on screen (stimuli and plots), atomically."""
-        from ..imageio import write_png
-        from .viewport import qimage_to_array
+        from ...imageio import write_png
+        from ..viewport import qimage_to_array
 
         return write_png(path, qimage_to_array(self.grab().toImage()))
 
     def export_csv_dialog(self) -> None:
-        from ..imageio import ExportError
+        from ...imageio import ExportError
 
         folder = QFileDialog.getExistingDirectory(
             self, "Export the Mach-band data to", str(self._folder())
@@ -296,7 +296,7 @@ class MachBandPage(ViewPage):
                 self.window().show_error("Export failed", str(e))
 
     def export_png_dialog(self) -> None:
-        from ..imageio import ExportError
+        from ...imageio import ExportError
 
         start = str(self._folder() / "mach-bands.png")
         path, _ = QFileDialog.getSaveFileName(

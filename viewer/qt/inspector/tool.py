@@ -27,11 +27,11 @@ import numpy as np
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QPainter, QPainterPath, QPen
 
-from ..render.transform import camera_basis
-from ..scene import navigation as nav
-from ..scene.schema import Shading
-from . import theme
-from .profile_tool import widget_scale
+from ...render.transform import camera_basis
+from ...scene import navigation as nav
+from ...scene.schema import Shading
+from .. import theme
+from ..profile.tool import widget_scale
 
 ARROW_LENGTH = 0.8  # times the mesh's bounding radius
 N_COLOR = QColor(90, 215, 255)

@@ -26,10 +26,10 @@ import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QLinearGradient, QPainter
 
-from ..analysis.keys import geometry_key, keep_stats, scene_key
-from ..analysis.slopebreak import OVERLAY_STOPS, overlay, slope_breaks
-from ..scene.schema import Shading
-from .viewport import qimage
+from ...analysis.keys import geometry_key, keep_stats, scene_key
+from ...analysis.slopebreak import OVERLAY_STOPS, overlay, slope_breaks
+from ...scene.schema import Shading
+from ..viewport import qimage
 
 KINDS = ("auto", "slope", "value")
 UNITS = {"slope": "levels/px", "value": "levels"}

@@ -4,10 +4,10 @@ Presets are listed in file-name order (name them ``01-...toml`` to fix the
 lecture order) by their ``title``. Double-click, or select and press
 Open, to load one (a lesson opens with this tab in front); the scene's
 ``title`` and ``description`` (Markdown) show below the list (large, beside
-the views, with L: :mod:`viewer.qt.lesson_sheet`), then the live error
+the views, with L: :mod:`viewer.qt.lesson.sheet`), then the live error
 against the ideal surface (for the sources that have one,
-:mod:`viewer.qt.live_error`) and the switches of the lesson overlays
-(:mod:`viewer.qt.lesson_overlays`).
+:mod:`viewer.qt.lesson.live_error`) and the switches of the lesson overlays
+(:mod:`viewer.qt.lesson.overlays`).
 """
 
 from __future__ import annotations
@@ -26,8 +26,8 @@ from PySide6.QtWidgets import (
 )
 
 from ...assets import SCENES
-from ..lesson_sheet import lesson_markdown
-from .base import Panel, register_panel
+from ..panels.base import Panel, register_panel
+from .sheet import lesson_markdown
 
 
 def presets(folder: Path = SCENES) -> list[tuple[Path, str]]:

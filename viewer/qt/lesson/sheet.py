@@ -15,7 +15,7 @@ from __future__ import annotations
 from PySide6.QtGui import QFont, QTextDocument
 from PySide6.QtWidgets import QApplication, QFrame, QTextBrowser, QVBoxLayout
 
-from . import theme
+from .. import theme
 
 #: the column's share of the window's width
 WIDTH_FRACTION = 0.36

@@ -43,7 +43,7 @@ from PySide6.QtWidgets import (
 
 from ...scene.schema import Shading
 from .. import theme
-from .base import Panel, register_panel
+from ..panels.base import Panel, register_panel
 
 MIN_WIDTH = 430  # the dock: room for the quantity names and three vectors' worth of values
 RGB8 = re.compile(r"\((\d+), (\d+), (\d+)\)$")

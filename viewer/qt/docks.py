@@ -1,0 +1,26 @@
+"""Every dock of the main window: importing this module registers them all.
+
+:data:`~viewer.qt.panels.base.PANELS` holds the classes in dock order
+(their ``order``): Shading, Geometry and normals, Lights and Lesson on the
+right, then the pixel inspector (right) and the intensity profile
+(bottom). A later tool registers its own panel with
+:func:`~viewer.qt.panels.base.register_panel` and is imported here.
+"""
+
+from .inspector.panel import InspectorPanel
+from .lesson.panel import LessonPanel
+from .panels import GeometryPanel, LightsPanel, ShadingPanel
+from .panels.base import PANELS, Panel, PanelContext
+from .profile.panel import ProfilePanel
+
+__all__ = [
+    "PANELS",
+    "GeometryPanel",
+    "InspectorPanel",
+    "LessonPanel",
+    "LightsPanel",
+    "Panel",
+    "PanelContext",
+    "ProfilePanel",
+    "ShadingPanel",
+]
