@@ -83,14 +83,14 @@ def test_the_profile_tool_draws_the_line_and_a_click_picks_a_scanline(make_windo
     vp = w.page.primary()
     cam = w.controller.scene.config.camera
     QTest.keyClick(w, Qt.Key_P)
-    assert w.tools.tool == "profile" and panel.isVisible()
+    assert w.tools.mode.tool == "profile" and panel.isVisible()
     settle(w)  # the dock opened under the views: they render smaller
     width, height = w.controller.scene.config.render.size
     a, b = (0.15 * width, 0.3 * height), (0.85 * width, 0.6 * height)
     drag(vp, point(vp, *a), point(vp, *b), steps=8)
     settle(w)
     assert w.controller.scene.config.camera == cam  # the drag drew, it did not orbit
-    x0, y0, x1, y1 = w.tools.profile_line()
+    x0, y0, x1, y1 = w.tools.line.pixels()
     assert np.allclose([x0, y0, x1, y1], [*a, *b], atol=1.5)
     assert panel.profile is not None and panel.profile.n > 0.6 * width
     # the line is painted: along it the widget differs from the image under it
@@ -109,7 +109,7 @@ def test_the_profile_tool_draws_the_line_and_a_click_picks_a_scanline(make_windo
     prof = panel.profile
     assert prof.n == width and np.all(prof.row == row)
     QTest.keyClick(w, Qt.Key_Escape)
-    assert w.tools.tool == "navigate"
+    assert w.tools.mode.tool == "navigate"
 
 
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
@@ -125,7 +125,7 @@ def test_the_inspector_reproduces_the_rendered_pixel(make_window, shading):
     QTest.mouseClick(vp, Qt.LeftButton, Qt.NoModifier, point(vp, x + 0.5, y + 0.5))
     settle(w)
     w.tools.flush()  # the reference pixel is read once the frame has settled
-    insp = w.tools.inspection
+    insp = w.tools.inspector.inspection
     assert (insp.x, insp.y) == (x, y) and insp.covered and panel.isVisible()
     image = vp.image_array()
     np.testing.assert_array_equal(insp.rendered, image[y, x])
@@ -151,13 +151,13 @@ def test_the_inspector_reproduces_the_rendered_pixel(make_window, shading):
     old = insp.pixel.lights[0].L.copy()
     w.controller.apply({"lights": [{"position": [-1.0, 1.0, 1.0]}]})
     settle(w)
-    assert not np.allclose(w.tools.inspection.pixel.lights[0].L, old)
+    assert not np.allclose(w.tools.inspector.inspection.pixel.lights[0].L, old)
 
 
 def test_a_click_in_the_reference_view_inspects_the_same_pixel(make_window):
     w = make_window({"mesh": {"resolution": 16}, "render": {"shading": "phong"}})
     _vp, ref_vp = w.page.viewports()
-    w.tools.set_tool("inspect")
+    w.tools.mode.set("inspect")
     width, height = w.controller.scene.config.render.size
     q = point(ref_vp, width // 2 + 0.5, height // 2 + 0.5)
     # the pixel under that point: the reference view may scale its image by a hair (one
@@ -167,7 +167,7 @@ def test_a_click_in_the_reference_view_inspects_the_same_pixel(make_window):
     QTest.mouseClick(ref_vp, Qt.LeftButton, Qt.NoModifier, q)
     settle(w)
     w.tools.flush()
-    insp = w.tools.inspection
+    insp = w.tools.inspector.inspection
     assert (insp.x, insp.y) == (x, y)
     assert np.max(np.abs(insp.rendered.astype(int) - insp.reference_pixel.astype(int))) <= 2
 
@@ -212,7 +212,7 @@ def test_exports_write_files(make_window, tmp_path):
     csv = w.panel(ProfilePanel).export_csv(tmp_path / "profile.csv")
     text = csv.read_text()
     assert "gouraud_luminance" in text and "flat_perceived" in text and "edge_kind" in text
-    w.tools.inspect_pixel(*[s // 2 for s in w.controller.scene.config.render.size])
+    w.tools.inspector.inspect(*[s // 2 for s in w.controller.scene.config.render.size])
     settle(w)
     out = w.panel(InspectorPanel).export_csv(tmp_path / "pixel.csv")
     assert out.read_text().startswith("group,quantity,value\n") and "N.L" in out.read_text()

@@ -116,7 +116,7 @@ def test_presentation_round_trip_restores_the_layout_exactly(make_window):
     # a projector: the views fill the screen; no dock, menu, toolbar or status bar
     assert not any(p.isVisible() for p in w.panels)
     assert not w.menuBar().isVisible() and not w.statusBar().isVisible()
-    assert not w.tools.toolbar.isVisible()
+    assert not w.tools.mode.toolbar.isVisible()
     assert w.stack.width() >= w.width() - 2 and w.stack.height() >= w.height() - 2
     assert QApplication.font().pointSizeF() == pytest.approx(
         theme.BASE_POINT_SIZE * theme.PRESENTATION_SCALE

@@ -122,7 +122,8 @@ class MainWindow(QMainWindow):
         self.status = StatusPanel(self.statusBar(), self.scheduler)
         self.tools = AnalysisTools(self)  # Navigate / Profile / Inspect: before the menus
         self.actions_ = build_menus(self)
-        self.tools.build_toolbar(self.actions_)
+        self.tools.mode.build_toolbar(self.actions_)
+        self.tools.slope_breaks.sync_action()
         self._build_panels()
         self.live_error = LiveError(self)
         self.live_error.updated.connect(self.panel(LessonPanel).show_live_error)

@@ -39,7 +39,7 @@ class Presentation:
 
     def bars(self) -> list:
         w = self.window
-        toolbar = getattr(w.tools, "toolbar", None)
+        toolbar = w.tools.mode.toolbar
         return [b for b in (w.menuBar(), toolbar, w.statusBar()) if b is not None]
 
     def set(self, on: bool) -> bool:

@@ -157,13 +157,13 @@ class InspectorPanel(Panel):
         self.csv_button = QPushButton("Export CSV...")
         self.csv_button.clicked.connect(self.export_csv_dialog)
         self.clear_button = QPushButton("Clear")
-        self.clear_button.clicked.connect(self.tools.clear_inspection)
+        self.clear_button.clicked.connect(self.tools.inspector.clear)
         row.addWidget(self.copy_button)
         row.addWidget(self.csv_button)
         row.addStretch(1)
         row.addWidget(self.clear_button)
         self.body.addLayout(row)
-        self.tools.inspection_changed.connect(self.show_inspection)
+        self.tools.inspector.changed.connect(self.show_inspection)
         self.visibilityChanged.connect(lambda on: on and self.show_inspection())
         self.show_inspection()
 
@@ -177,7 +177,7 @@ class InspectorPanel(Panel):
 
     # ----------------------------------------------------------------- show
     def show_inspection(self) -> None:
-        insp = self.tools.inspection
+        insp = self.tools.inspector.inspection
         has = insp is not None
         for w in (self.header, self.compare, self.how, self.copy_button, self.csv_button,
                   self.clear_button):  # fmt: skip
@@ -324,7 +324,7 @@ class InspectorPanel(Panel):
 
     # --------------------------------------------------------------- export
     def rows(self) -> list[tuple[str, str, str]]:
-        insp = self.tools.inspection
+        insp = self.tools.inspector.inspection
         return [] if insp is None else insp.as_rows(6)
 
     def copy(self) -> None:
@@ -336,7 +336,7 @@ class InspectorPanel(Panel):
         from ...analysis.export import write_inspection_csv
         from ...imageio import ExportError
 
-        insp = self.tools.inspection
+        insp = self.tools.inspector.inspection
         if insp is None:
             self.ctx.window.show_error(
                 "Nothing to export", "Inspect a pixel first (I, then click)."
@@ -351,7 +351,7 @@ class InspectorPanel(Panel):
         return out
 
     def export_csv_dialog(self) -> None:
-        insp = self.tools.inspection
+        insp = self.tools.inspector.inspection
         c = self.controller
         stem = c.path.stem if c.path else Path(c.scene.config.mesh.source).stem
         name = f"{stem}-pixel-{insp.x}-{insp.y}.csv" if insp is not None else f"{stem}-pixel.csv"

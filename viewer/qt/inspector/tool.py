@@ -22,6 +22,7 @@ weights). Every view marks the pixel itself.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
@@ -32,6 +33,9 @@ from ...scene import navigation as nav
 from ...scene.schema import Shading
 from .. import theme
 from ..profile.tool import widget_scale
+
+if TYPE_CHECKING:
+    from ..tools import AnalysisTools
 
 ARROW_LENGTH = 0.8  # times the mesh's bounding radius
 N_COLOR = QColor(90, 215, 255)
@@ -50,7 +54,7 @@ def _cosmetic(color: QColor, width: float, style=Qt.SolidLine) -> QPen:
 class InspectTool:
     """Mouse handler (Inspect tool) and painter of the inspected pixel, for any scene viewport."""
 
-    def __init__(self, tools):
+    def __init__(self, tools: AnalysisTools):
         self.tools = tools
         self._down = False
 
@@ -66,7 +70,7 @@ class InspectTool:
 
     def press(self, vp, event) -> bool:
         if (
-            self.tools.tool != "inspect"
+            self.tools.mode.tool != "inspect"
             or event.button() != Qt.LeftButton
             or event.modifiers() & Qt.ControlModifier
             or self._on_handle(vp, event)
@@ -87,13 +91,13 @@ class InspectTool:
         return was
 
     def hover(self, vp, event) -> bool:
-        if self.tools.tool != "inspect" or self._on_handle(vp, event):
+        if self.tools.mode.tool != "inspect" or self._on_handle(vp, event):
             return False
         vp.setCursor(Qt.CrossCursor)
         return True
 
     def double_click(self, _vp, event) -> bool:
-        return self.tools.tool == "inspect" and event.button() == Qt.LeftButton
+        return self.tools.mode.tool == "inspect" and event.button() == Qt.LeftButton
 
     def _pick(self, vp, event) -> None:
         if vp.image_size() != self.tools.size():
@@ -102,11 +106,11 @@ class InspectTool:
         if pos is None:
             return
         shading = getattr(vp, "shading", None) if vp.role == "software" else None
-        self.tools.inspect_pixel(pos[0], pos[1], shading)
+        self.tools.inspector.inspect(pos[0], pos[1], shading)
 
     # ---------------------------------------------------------------- paint
     def draw(self, p: QPainter, vp) -> None:
-        insp = self.tools.inspection
+        insp = self.tools.inspector.inspection
         if insp is None or vp.image_size() != self.tools.size():
             return
         s = widget_scale(vp)

@@ -45,10 +45,10 @@ from PySide6.QtWidgets import (
 
 from ...analysis.machband import ramp_plateau, stepped_strip
 from .. import plots, theme
-from ..tools import perception_for
 from ..viewport import ImageViewport
 from ..views import ViewPage
 from ..widgets import LabeledSlider
+from .perception import perception_for
 
 STRIP_HEIGHT = 100  # pixels of each stimulus on screen
 AXIS_WIDTH = 64  # the plots' left axis; the stimuli are inset by as much, to line up

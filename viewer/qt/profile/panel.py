@@ -100,7 +100,7 @@ class ProfilePanel(Panel):
         row.addLayout(self._plots(), 1)
         self.body.addLayout(row, 1)
         self.tools.perception.changed.connect(self._on_perception)
-        self.tools.tool_changed.connect(lambda _t: self._sync_tool())
+        self.tools.mode.changed.connect(lambda _t: self._sync_tool())
         self.visibilityChanged.connect(self._on_visibility)
         self.sync(None)
 
@@ -119,14 +119,14 @@ class ProfilePanel(Panel):
             "The Profile tool: drag across the software view to draw the line, drag its ends "
             "to move them; a click places a scanline"
         )
-        self.draw_button.toggled.connect(self.tools.set_profile)
+        self.draw_button.toggled.connect(self.tools.mode.set_profile)
         self.scanline_button = QPushButton("Middle row")
         self.scanline_button.setToolTip("The scanline through the middle of the image")
         self.scanline_button.clicked.connect(
-            lambda: self.tools.set_scanline(self.tools.size()[1] // 2)
+            lambda: self.tools.line.scanline(self.tools.size()[1] // 2)
         )
         self.clear_button = QPushButton("Clear")
-        self.clear_button.clicked.connect(self.tools.clear_profile)
+        self.clear_button.clicked.connect(self.tools.line.clear)
         for b in (self.draw_button, self.scanline_button, self.clear_button):
             line.addWidget(b)
         col.addLayout(line)
@@ -197,7 +197,7 @@ class ProfilePanel(Panel):
             "Colour the software view where the intensity's slope jumps across a triangle "
             "edge (where Mach bands appear); flat shows its steps instead"
         )
-        self.slope_map.toggled.connect(self.tools.toggle_slope_breaks)
+        self.slope_map.toggled.connect(self.tools.slope_breaks.toggle)
         self.slope_kind = QComboBox()
         for value, text in (("auto", "auto"), ("slope", "slope breaks"), ("value", "value jumps")):
             self.slope_kind.addItem(text, value)
@@ -306,7 +306,7 @@ class ProfilePanel(Panel):
                 "The current model: always drawn, thick" if m is cur else f"Also plot {m.value}"
             )
         self.slope_map.blockSignals(True)
-        self.slope_map.setChecked(self.tools.slope_breaks_on())
+        self.slope_map.setChecked(self.tools.slope_breaks.enabled)
         self.slope_map.blockSignals(False)
         self._sync_tool()
         has = bool(self.controller.scene.config.view.profile)
@@ -316,7 +316,7 @@ class ProfilePanel(Panel):
 
     def _sync_tool(self) -> None:
         self.draw_button.blockSignals(True)
-        self.draw_button.setChecked(self.tools.tool == "profile")
+        self.draw_button.setChecked(self.tools.mode.tool == "profile")
         self.draw_button.blockSignals(False)
 
     def _show_perception(self, m) -> None:
@@ -376,7 +376,7 @@ class ProfilePanel(Panel):
         page = self.tools.page()
         if page is None or not self.tools.scene_viewports():
             return False  # the Mach-band view: no scene on show
-        line = self.tools.profile_line()
+        line = self.tools.line.pixels()
         cfg = self.controller.scene.config
         model = self.tools.perception.model
         key = (scene_key(cfg), line, tuple(self.overlay_models()), model)
@@ -384,7 +384,7 @@ class ProfilePanel(Panel):
             return False
         self._key = key
         if line is None:
-            self.profile = self.tools.profile = None
+            self.profile = self.tools.line.profile = None
             self._replot()
             return True
         t0 = time.perf_counter()
@@ -393,7 +393,7 @@ class ProfilePanel(Panel):
             self.profile = sample_line(
                 r, line[:2], line[2:], overlays=self.overlay_models(), model=model
             )
-        self.tools.profile = self.profile
+        self.tools.line.profile = self.profile
         self._replot()
         self.sample_ms.append(1e3 * (time.perf_counter() - t0))
         self._last_update = time.perf_counter()
@@ -565,8 +565,8 @@ class ProfilePanel(Panel):
             for c in self.cursor_lines:
                 c.hide()
             self.readout.setText("")
-            if self.tools.cursor is not None:
-                self.tools.cursor = None
+            if self.tools.line.cursor is not None:
+                self.tools.line.cursor = None
                 self.tools.repaint()
             return
         k = int(np.clip(np.searchsorted(prof.distance, hit), 0, prof.n - 1))
@@ -591,7 +591,7 @@ class ProfilePanel(Panel):
             + " · ".join(vals)
             + f" · {per} · dY/ds {prof.current.derivative[k]:+.2f}"
         )
-        self.tools.cursor = (float(prof.x[k]), float(prof.y[k]))
+        self.tools.line.cursor = (float(prof.x[k]), float(prof.y[k]))
         self.tools.repaint()
 
     # --------------------------------------------------------------- export

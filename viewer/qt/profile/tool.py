@@ -17,11 +17,15 @@ a ring follows the plot's hover cursor.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QLineF, QPointF, Qt
 from PySide6.QtGui import QColor, QPainter, QPen
 
 from .. import theme
+
+if TYPE_CHECKING:
+    from ..tools import AnalysisTools
 
 CLICK_PX = 4.0  # widget pixels: a press and release closer than this is a click
 GRAB_END_PX = 11.0  # widget pixels from an end that grab it
@@ -54,7 +58,7 @@ def widget_scale(vp) -> float:
 class ProfileLineTool:
     """Mouse handler (Profile tool) and painter of the profile line, for any scene viewport."""
 
-    def __init__(self, tools):
+    def __init__(self, tools: AnalysisTools):
         self.tools = tools
         self._grab: str | None = None  # "new", "p0", "p1" or "move"
         self._press = (0.0, 0.0)  # image pixels
@@ -64,7 +68,7 @@ class ProfileLineTool:
 
     def _active(self, event) -> bool:
         return (
-            self.tools.tool == "profile"
+            self.tools.mode.tool == "profile"
             and event.button() == Qt.LeftButton
             and not event.modifiers() & Qt.ControlModifier
         )
@@ -80,7 +84,7 @@ class ProfileLineTool:
 
     def _what(self, vp, x, y) -> str:
         """What a press at image point (x, y) grabs."""
-        line = self.tools.profile_line()
+        line = self.tools.line.pixels()
         if line is None:
             return "new"
         s = widget_scale(vp)
@@ -102,7 +106,7 @@ class ProfileLineTool:
         self._grab = self._what(vp, x, y)
         self._press = (x, y)
         self._press_widget = QPointF(event.position())
-        self._line0 = self.tools.profile_line()
+        self._line0 = self.tools.line.pixels()
         self._moved = False
         self.tools.scheduler.begin_interaction()
         vp.setCursor(Qt.ClosedHandCursor if self._grab == "move" else Qt.CrossCursor)
@@ -139,7 +143,7 @@ class ProfileLineTool:
                 if shift:
                     x, y = _snap45(x0, y0, x, y)
                 line = (x0, y0, x, y)
-        self.tools.set_profile_line(*line)
+        self.tools.line.place(*line)
         return True
 
     def release(self, vp, _event) -> bool:
@@ -147,13 +151,13 @@ class ProfileLineTool:
             return False
         grab, self._grab = self._grab, None
         if not self._moved and grab == "new":
-            self.tools.set_scanline(math.floor(self._press[1]))
+            self.tools.line.scanline(math.floor(self._press[1]))
         vp.setCursor(Qt.CrossCursor)
         self.tools.scheduler.end_interaction()
         return True
 
     def hover(self, vp, event) -> bool:
-        if self.tools.tool != "profile":
+        if self.tools.mode.tool != "profile":
             return False
         x, y = vp.to_image(event.position())
         if self._on_handle(vp, x, y):
@@ -166,11 +170,11 @@ class ProfileLineTool:
 
     def double_click(self, _vp, event) -> bool:
         # the second click of a double click is a click: no camera reset in this tool
-        return self.tools.tool == "profile" and event.button() == Qt.LeftButton
+        return self.tools.mode.tool == "profile" and event.button() == Qt.LeftButton
 
     # ---------------------------------------------------------------- paint
     def draw(self, p: QPainter, vp) -> None:
-        line = self.tools.profile_line()
+        line = self.tools.line.pixels()
         if line is None or vp.image_size() != self.tools.size():
             return
         s = widget_scale(vp)
@@ -188,7 +192,7 @@ class ProfileLineTool:
             p.drawLines(head)
             p.drawEllipse(a, 5.0 * s, 5.0 * s)
         self._draw_ticks(p, s, line)
-        cur = self.tools.cursor
+        cur = self.tools.line.cursor
         if cur is not None:
             ring = QPen(theme.ACCENT, theme.line_width(2.5))
             ring.setCosmetic(True)
@@ -208,7 +212,7 @@ class ProfileLineTool:
         ]
 
     def _draw_ticks(self, p: QPainter, s: float, line) -> None:
-        prof = self.tools.profile
+        prof = self.tools.line.profile
         if prof is None or prof.size != self.tools.size() or not len(prof.edges):
             return
         x0, y0, x1, y1 = line

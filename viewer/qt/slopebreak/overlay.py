@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
@@ -31,6 +32,10 @@ from ...analysis.slopebreak import OVERLAY_STOPS, overlay, slope_breaks
 from ...scene.schema import Shading
 from ..viewport import qimage
 
+if TYPE_CHECKING:
+    from ..tools import AnalysisTools
+
+SLOPE_BREAKS = "slope-breaks"  # its name in the scene's view.overlays
 KINDS = ("auto", "slope", "value")
 UNITS = {"slope": "levels/px", "value": "levels"}
 TITLES = {"slope": "slope break |Δ dL/ds|", "value": "value jump |ΔL|"}
@@ -50,7 +55,7 @@ class _Entry:
 class SlopeBreakLayer:
     """Computes (deferred) and draws the slope-break map of each software view's model."""
 
-    def __init__(self, tools):
+    def __init__(self, tools: AnalysisTools):
         self.tools = tools
         self.kind = "auto"
         #: full colour at this many levels per pixel (slope) or levels (value)
@@ -61,7 +66,22 @@ class SlopeBreakLayer:
 
     @property
     def enabled(self) -> bool:
-        return self.tools.slope_breaks_on()
+        """Whether the scene asks for the map (``"slope-breaks"`` in ``view.overlays``)."""
+        return SLOPE_BREAKS in self.tools.controller.scene.config.view.overlays
+
+    def toggle(self, on: bool) -> None:
+        """Show or hide the map: the scene's ``view.overlays`` (the Tools toolbar's button)."""
+        overlays = self.tools.controller.scene.config.view.overlays
+        overlays = [o for o in overlays if o != SLOPE_BREAKS] + ([SLOPE_BREAKS] if on else [])
+        self.tools.controller.apply({"view": {"overlays": overlays}})
+
+    def sync_action(self) -> None:
+        """Check the window's ``slope_breaks`` action as the scene says."""
+        a = getattr(self.tools.window, "actions_", {}).get("slope_breaks")
+        if a is not None:
+            a.blockSignals(True)
+            a.setChecked(self.enabled)
+            a.blockSignals(False)
 
     def kind_for(self, shading: Shading) -> str:
         if self.kind == "auto":
