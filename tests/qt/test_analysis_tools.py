@@ -14,6 +14,7 @@ from viewer.analysis.keys import scene_key
 from viewer.qt.inspector.panel import InspectorPanel
 from viewer.qt.profile.panel import ProfilePanel
 from viewer.qt.viewport import qimage_to_array
+from viewer.reference import reference_renderer
 
 CYLINDER = {
     "mesh": {"source": "cylinder", "resolution": 12, "crease_angle": 60.0},
@@ -170,6 +171,25 @@ def test_a_click_in_the_reference_view_inspects_the_same_pixel(make_window):
     insp = w.tools.inspector.inspection
     assert (insp.x, insp.y) == (x, y)
     assert np.max(np.abs(insp.rendered.astype(int) - insp.reference_pixel.astype(int))) <= 2
+
+
+def test_a_page_without_the_reference_gets_its_vtk_pixel_with_no_new_frame(make_window, qtbot):
+    # the triptych shows no VTK image: the pixel is rendered once settled, even if no
+    # frame follows the click (a click renders nothing)
+    w = make_window({"mesh": {"resolution": 16}, "view": {"mode": "triptych"}})
+    vp = w.page.viewports()[2]
+    w.tools.mode.set("inspect")
+    settle(w)
+    w.tools.flush()  # nothing left for a timer to do: the frame before has settled
+    frames = w.scheduler.frames
+    width, height = w.controller.scene.config.render.size
+    QTest.mouseClick(vp, Qt.LeftButton, Qt.NoModifier, point(vp, width // 2 + 0.5, height // 2))
+    insp = w.tools.inspector.inspection
+    assert insp is not None and insp.reference_pixel is None
+    qtbot.waitUntil(lambda: insp.reference_pixel is not None, timeout=10000)
+    assert w.scheduler.frames == frames
+    ref = reference_renderer(w.controller.scene).render(w.controller.reference_model())
+    assert np.array_equal(insp.reference_pixel, ref[insp.y, insp.x])
 
 
 def test_the_slope_break_map_is_computed_after_the_frame_not_during_a_drag(make_window):

@@ -71,6 +71,7 @@ class AnalysisTools(QObject):
         self._profile_put_away = False
         self.mode.changed.connect(self._on_tool)
         self.inspector.picked.connect(lambda: self._show_panel(InspectorPanel))
+        self.inspector.picked.connect(self.settle_later)  # its VTK pixel, even with no new frame
         window.stack.currentChanged.connect(self._on_page)
         self.scheduler.frame_done.connect(self._on_frame)
         self.scheduler.deferred_done.connect(self.inspector.fill_reference)
