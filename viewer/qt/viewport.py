@@ -35,6 +35,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSize, Qt, Signal
@@ -42,6 +43,9 @@ from PySide6.QtGui import QColor, QFont, QImage, QPainter, QTransform
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from . import theme
+
+if TYPE_CHECKING:
+    from .contexts import MouseHandler
 
 Overlay = Callable[[QPainter, "ImageViewport"], None]
 
@@ -92,8 +96,8 @@ class ImageViewport(QWidget):
         self._array: np.ndarray | None = None
         self._image: QImage | None = None
         self._overlays: list[tuple[float, str, Overlay]] = []
-        self._handlers: list[object] = []
-        self._grab: object | None = None
+        self._handlers: list[MouseHandler] = []
+        self._grab: MouseHandler | None = None
         self.paints = 0  # paint events, and their total milliseconds (for the benchmark)
         self.paint_ms = 0.0
 
@@ -179,11 +183,11 @@ class ImageViewport(QWidget):
         return [o[1] for o in self._overlays]
 
     # ------------------------------------------------------- mouse handlers
-    def add_mouse_handler(self, handler: object) -> None:
+    def add_mouse_handler(self, handler: MouseHandler) -> None:
         if handler not in self._handlers:
             self._handlers.insert(0, handler)
 
-    def remove_mouse_handler(self, handler: object) -> None:
+    def remove_mouse_handler(self, handler: MouseHandler) -> None:
         if handler in self._handlers:
             self._handlers.remove(handler)
         if self._grab is handler:
