@@ -10,8 +10,11 @@ from PySide6.QtGui import QImage
 from PySide6.QtTest import QTest
 
 from tests.qt.helpers import drag, point, settle
-from viewer.qt.tools import scene_key
+from viewer.analysis.keys import scene_key
+from viewer.qt.inspector.panel import InspectorPanel
+from viewer.qt.profile.panel import ProfilePanel
 from viewer.qt.viewport import qimage_to_array
+from viewer.reference import reference_renderer
 
 CYLINDER = {
     "mesh": {"source": "cylinder", "resolution": 12, "crease_angle": 60.0},
@@ -36,7 +39,7 @@ def curve_data(panel, shading="gouraud") -> np.ndarray:
 
 def test_the_profile_opens_placed_and_follows_a_light_drag(make_window, qtbot):
     w = make_window(CYLINDER)
-    panel = w.panel("ProfilePanel")
+    panel = w.panel(ProfilePanel)
     assert panel.isVisible() and panel.profile is not None  # view.profile: open and placed
     p = panel.profile
     assert p.n > 100 and len(p.edges) >= 6
@@ -77,18 +80,18 @@ def test_the_profile_opens_placed_and_follows_a_light_drag(make_window, qtbot):
 
 def test_the_profile_tool_draws_the_line_and_a_click_picks_a_scanline(make_window):
     w = make_window({"mesh": {"resolution": 24}, "render": {"shading": "gouraud"}})
-    panel = w.panel("ProfilePanel")
+    panel = w.panel(ProfilePanel)
     vp = w.page.primary()
     cam = w.controller.scene.config.camera
     QTest.keyClick(w, Qt.Key_P)
-    assert w.tools.tool == "profile" and panel.isVisible()
+    assert w.tools.mode.tool == "profile" and panel.isVisible()
     settle(w)  # the dock opened under the views: they render smaller
     width, height = w.controller.scene.config.render.size
     a, b = (0.15 * width, 0.3 * height), (0.85 * width, 0.6 * height)
     drag(vp, point(vp, *a), point(vp, *b), steps=8)
     settle(w)
     assert w.controller.scene.config.camera == cam  # the drag drew, it did not orbit
-    x0, y0, x1, y1 = w.tools.profile_line()
+    x0, y0, x1, y1 = w.tools.line.pixels()
     assert np.allclose([x0, y0, x1, y1], [*a, *b], atol=1.5)
     assert panel.profile is not None and panel.profile.n > 0.6 * width
     # the line is painted: along it the widget differs from the image under it
@@ -107,7 +110,7 @@ def test_the_profile_tool_draws_the_line_and_a_click_picks_a_scanline(make_windo
     prof = panel.profile
     assert prof.n == width and np.all(prof.row == row)
     QTest.keyClick(w, Qt.Key_Escape)
-    assert w.tools.tool == "navigate"
+    assert w.tools.mode.tool == "navigate"
 
 
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
@@ -115,7 +118,7 @@ def test_the_inspector_reproduces_the_rendered_pixel(make_window, shading):
     scene = {"mesh": {"resolution": 16}, "render": {"shading": shading}}
     scene["material"] = {"specular": 0.6, "shininess": 20.0}
     w = make_window(scene)
-    panel = w.panel("InspectorPanel")
+    panel = w.panel(InspectorPanel)
     vp, ref_vp = w.page.viewports()
     QTest.keyClick(w, Qt.Key_I)
     width, height = w.controller.scene.config.render.size
@@ -123,7 +126,7 @@ def test_the_inspector_reproduces_the_rendered_pixel(make_window, shading):
     QTest.mouseClick(vp, Qt.LeftButton, Qt.NoModifier, point(vp, x + 0.5, y + 0.5))
     settle(w)
     w.tools.flush()  # the reference pixel is read once the frame has settled
-    insp = w.tools.inspection
+    insp = w.tools.inspector.inspection
     assert (insp.x, insp.y) == (x, y) and insp.covered and panel.isVisible()
     image = vp.image_array()
     np.testing.assert_array_equal(insp.rendered, image[y, x])
@@ -149,13 +152,13 @@ def test_the_inspector_reproduces_the_rendered_pixel(make_window, shading):
     old = insp.pixel.lights[0].L.copy()
     w.controller.apply({"lights": [{"position": [-1.0, 1.0, 1.0]}]})
     settle(w)
-    assert not np.allclose(w.tools.inspection.pixel.lights[0].L, old)
+    assert not np.allclose(w.tools.inspector.inspection.pixel.lights[0].L, old)
 
 
 def test_a_click_in_the_reference_view_inspects_the_same_pixel(make_window):
     w = make_window({"mesh": {"resolution": 16}, "render": {"shading": "phong"}})
     _vp, ref_vp = w.page.viewports()
-    w.tools.set_tool("inspect")
+    w.tools.mode.set("inspect")
     width, height = w.controller.scene.config.render.size
     q = point(ref_vp, width // 2 + 0.5, height // 2 + 0.5)
     # the pixel under that point: the reference view may scale its image by a hair (one
@@ -165,9 +168,28 @@ def test_a_click_in_the_reference_view_inspects_the_same_pixel(make_window):
     QTest.mouseClick(ref_vp, Qt.LeftButton, Qt.NoModifier, q)
     settle(w)
     w.tools.flush()
-    insp = w.tools.inspection
+    insp = w.tools.inspector.inspection
     assert (insp.x, insp.y) == (x, y)
     assert np.max(np.abs(insp.rendered.astype(int) - insp.reference_pixel.astype(int))) <= 2
+
+
+def test_a_page_without_the_reference_gets_its_vtk_pixel_with_no_new_frame(make_window, qtbot):
+    # the triptych shows no VTK image: the pixel is rendered once settled, even if no
+    # frame follows the click (a click renders nothing)
+    w = make_window({"mesh": {"resolution": 16}, "view": {"mode": "triptych"}})
+    vp = w.page.viewports()[2]
+    w.tools.mode.set("inspect")
+    settle(w)
+    w.tools.flush()  # nothing left for a timer to do: the frame before has settled
+    frames = w.scheduler.frames
+    width, height = w.controller.scene.config.render.size
+    QTest.mouseClick(vp, Qt.LeftButton, Qt.NoModifier, point(vp, width // 2 + 0.5, height // 2))
+    insp = w.tools.inspector.inspection
+    assert insp is not None and insp.reference_pixel is None
+    qtbot.waitUntil(lambda: insp.reference_pixel is not None, timeout=10000)
+    assert w.scheduler.frames == frames
+    ref = reference_renderer(w.controller.scene).render(w.controller.reference_model())
+    assert np.array_equal(insp.reference_pixel, ref[insp.y, insp.x])
 
 
 def test_the_slope_break_map_is_computed_after_the_frame_not_during_a_drag(make_window):
@@ -203,16 +225,16 @@ def test_the_slope_break_map_is_computed_after_the_frame_not_during_a_drag(make_
 
 def test_exports_write_files(make_window, tmp_path):
     w = make_window(CYLINDER)
-    png = w.panel("ProfilePanel").export_png(tmp_path / "profile.png")
+    png = w.panel(ProfilePanel).export_png(tmp_path / "profile.png")
     assert png is not None and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     img = QImage(str(png))
-    assert img.width() >= 1.9 * w.panel("ProfilePanel").glw.width()
-    csv = w.panel("ProfilePanel").export_csv(tmp_path / "profile.csv")
+    assert img.width() >= 1.9 * w.panel(ProfilePanel).glw.width()
+    csv = w.panel(ProfilePanel).export_csv(tmp_path / "profile.csv")
     text = csv.read_text()
     assert "gouraud_luminance" in text and "flat_perceived" in text and "edge_kind" in text
-    w.tools.inspect_pixel(*[s // 2 for s in w.controller.scene.config.render.size])
+    w.tools.inspector.inspect(*[s // 2 for s in w.controller.scene.config.render.size])
     settle(w)
-    out = w.panel("InspectorPanel").export_csv(tmp_path / "pixel.csv")
+    out = w.panel(InspectorPanel).export_csv(tmp_path / "pixel.csv")
     assert out.read_text().startswith("group,quantity,value\n") and "N.L" in out.read_text()
     w.set_view_mode("machband")
     settle(w)

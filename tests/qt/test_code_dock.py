@@ -70,7 +70,7 @@ def test_an_inspected_pixel_marks_the_lines_it_ran(make_window):
     d = open_dock(w)
     assert d.view.marked == set()
     x, y = inspect_centre(w, d)
-    insp = w.tools.inspection
+    insp = w.tools.inspector.inspection
     assert insp.covered and d.trace is not None and (d.trace.x, d.trace.y) == (x, y)
     header = d.header.text()
     assert f"Pixel ({x}, {y})" in header and f"triangle {insp.source}" in header
@@ -124,9 +124,9 @@ def test_the_dock_waits_while_hidden_and_grows_in_presentation_mode(make_window)
     w = make_window(SCENE)
     d = dock(w)
     assert not d.isVisible()
-    w.tools.set_tool("inspect")
+    w.tools.mode.set("inspect")
     width, height = w.controller.scene.config.render.size
-    w.tools.inspect_pixel(int(0.45 * width), int(0.42 * height))
+    w.tools.inspector.inspect(int(0.45 * width), int(0.42 * height))
     settle(w)
     d.flush()
     assert d.trace is None  # nothing traced for a closed dock

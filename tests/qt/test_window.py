@@ -10,8 +10,9 @@ from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
 from tests.qt.helpers import background_fraction, settle, software
+from viewer.qt.panels import ShadingPanel
+from viewer.qt.view_modes import VIEW_MODES
 from viewer.qt.viewport import qimage_to_array
-from viewer.qt.views import VIEW_MODES
 
 
 def painted(vp) -> np.ndarray:
@@ -83,7 +84,7 @@ def test_nothing_renders_while_idle(make_window):
 def test_a_burst_of_slider_events_renders_once(make_window):
     w = make_window()
     frames = w.scheduler.frames
-    ka = w.panel("ShadingPanel").sliders["ambient"]
+    ka = w.panel(ShadingPanel).sliders["ambient"]
     for v in np.linspace(0.1, 0.6, 25):  # 25 events before the event loop runs
         ka.slider.setValue(ka._to_pos(v))
     settle(w)
@@ -112,7 +113,7 @@ def test_the_reference_renders_only_when_its_inputs_change(make_window):
 
 def test_reference_model_choice_follows_the_combo(make_window):
     w = make_window()
-    combo = w.panel("ShadingPanel").reference
+    combo = w.panel(ShadingPanel).reference
     combo.setCurrentIndex(combo.findData("vtk-gouraud"))
     combo.activated.emit(combo.currentIndex())
     settle(w)
@@ -143,7 +144,7 @@ def test_keyboard_shortcuts(make_window, qtbot):
 
 
 def test_wireframe_and_silhouette_are_drawn_from_the_gbuffer(make_window):
-    from viewer.qt.overlays import wire_mask
+    from viewer.analysis.edges import wire_mask
 
     w = make_window({"mesh": {"source": "torus", "resolution": 16}})
     wire = wire_mask(w.controller.renderer.frame)

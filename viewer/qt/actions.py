@@ -13,7 +13,7 @@ from operator import attrgetter
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
 from ..scene.schema import Shading
-from .views import VIEW_MODES
+from .view_modes import VIEW_MODES
 
 
 @dataclass(frozen=True)
@@ -125,7 +125,7 @@ ACTIONS: tuple[ActionSpec, ...] = (
         "slope_breaks",
         "Slope-brea&k map",
         "K",
-        "tools.toggle_slope_breaks",
+        "tools.slope_breaks.toggle",
         "View",
         True,
         "Where the intensity's slope jumps across a triangle edge: where Mach bands appear",
@@ -134,7 +134,7 @@ ACTIONS: tuple[ActionSpec, ...] = (
         "tool:navigate",
         "&Navigate",
         "Esc",
-        "tools.set_navigate",
+        "tools.mode.set_navigate",
         "Tools",
         True,
         "Left drag orbits the camera",
@@ -143,7 +143,7 @@ ACTIONS: tuple[ActionSpec, ...] = (
         "tool:profile",
         "&Profile line",
         "P",
-        "tools.set_profile",
+        "tools.mode.set_profile",
         "Tools",
         True,
         "Left drag draws the intensity-profile line; a click picks a scanline",
@@ -152,7 +152,7 @@ ACTIONS: tuple[ActionSpec, ...] = (
         "tool:inspect",
         "&Inspect pixel",
         "I",
-        "tools.set_inspect",
+        "tools.mode.set_inspect",
         "Tools",
         True,
         "Left click inspects a pixel: every term of the shading equation there",

@@ -143,7 +143,7 @@ def drag_benchmark(
     previews0 = getattr(window.scheduler, "previews", 0)
     # time the whole frame (render, status bar, panels); the viewport times its paints
     tick_ms: list[float] = []
-    render_frame = window.scheduler._render_frame
+    render_frame = window.scheduler.render_frame
     paint_ms0 = vp.paint_ms
 
     def timed_frame():
@@ -153,7 +153,7 @@ def drag_benchmark(
         finally:
             tick_ms.append(1e3 * (time.perf_counter() - t0))
 
-    window.scheduler._render_frame = timed_frame
+    window.scheduler.render_frame = timed_frame
     cadence = window.scheduler.frame_ms
     if uncapped:
         window.scheduler.frame_ms = 0.0
@@ -185,7 +185,7 @@ def drag_benchmark(
         previews = getattr(window.scheduler, "previews", 0) - previews0
     _mouse(vp, QMouseEvent.MouseButtonRelease, start, Qt.LeftButton, Qt.NoButton, mods)
     window.scheduler.frame_done.disconnect(on_frame)
-    window.scheduler._render_frame = render_frame
+    window.scheduler.render_frame = render_frame
     window.scheduler.frame_ms = cadence
     frames = window.scheduler.frames - frames0
     ran = sorted({s for st in stats for s in st.get("stages_run", ())})
@@ -253,7 +253,7 @@ def first_frame_seconds(arg: str | None = None) -> float:
     import os
     from pathlib import Path
 
-    from ..__main__ import scene_from_argument
+    from ..scene.opening import scene_from_argument
     from .app import create_application, leave_a_core_for_the_display, make_window
     from .settings import Settings
 
@@ -307,7 +307,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.first_frame:
         print(f"first frame {first_frame_seconds(args.scene):.2f} s after start", flush=True)
         return 0
-    from ..__main__ import scene_from_argument
+    from ..scene.opening import scene_from_argument
     from .app import (
         create_application,
         freeze_startup_objects,

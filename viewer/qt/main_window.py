@@ -12,7 +12,7 @@ mode never resizes the window, and a detour (the Mach-band page, which
 hides the profile dock, or presentation mode) puts the docks back exactly.
 Presentation mode (F11) is for a projector: full screen, larger type and
 thicker overlay lines, every dock and bar put away so the views fill the
-screen; L shows the lesson text beside them (:mod:`viewer.qt.lesson_sheet`),
+screen; L shows the lesson text beside them (:mod:`viewer.qt.lesson.sheet`),
 F9 the control panels.
 
 Files: the shipped presets in ``assets/`` are read-only to the app. Save
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
+from typing import TypeVar
 
 from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import (
@@ -43,23 +44,25 @@ from ..imageio import ExportError, write_png
 from ..scene.schema import Illumination, Projection, SceneError, Shading
 from ..scene.schema import ViewMode as SchemaViewMode
 from .actions import build_menus
-from .code import CodePanel  # registers the Code dock
 from .dialogs import ShortcutsDialog, show_about
+from .docks import PANELS, CodePanel, LessonPanel, Panel, PanelContext, ProfilePanel
 from .export import ExportDialog, render_panel
 from .interaction import LightHandles, NavigationHandler
 from .large_mesh import MeshOpener
 from .layout import DockLayout, PageHolder
-from .lesson_overlays import LessonOverlays
-from .lesson_sheet import LessonSheet
-from .live_error import LiveError
+from .lesson.live_error import LiveError
+from .lesson.overlays import LessonOverlays
+from .lesson.sheet import LessonSheet
 from .overlays import FrameOverlays
-from .panels import PANELS, PanelContext
 from .presentation import Presentation
 from .scheduler import FrameScheduler
 from .settings import Settings
 from .statusbar import StatusPanel
 from .tools import AnalysisTools
-from .views import VIEW_MODES, ViewContext
+from .view_modes import VIEW_MODES
+from .views import ViewContext
+
+P = TypeVar("P", bound=Panel)
 
 DEFAULT_MODE = "side-by-side"
 SCHEMA_MODES = {m.value for m in SchemaViewMode}
@@ -119,10 +122,11 @@ class MainWindow(QMainWindow):
         self.status = StatusPanel(self.statusBar(), self.scheduler)
         self.tools = AnalysisTools(self)  # Navigate / Profile / Inspect: before the menus
         self.actions_ = build_menus(self)
-        self.tools.build_toolbar(self.actions_)
+        self.tools.mode.build_toolbar(self.actions_)
+        self.tools.slope_breaks.sync_action()
         self._build_panels()
         self.live_error = LiveError(self)
-        self.live_error.updated.connect(self.panel("LessonPanel").show_live_error)
+        self.live_error.updated.connect(self.panel(LessonPanel).show_live_error)
         controller.changed.connect(self._on_changed)
         controller.display_changed.connect(self._on_display)
         controller.replaced.connect(self._on_replaced)
@@ -134,7 +138,7 @@ class MainWindow(QMainWindow):
         self._sheet_took_panels = False  # L put the control panels away (and brings them back)
         self._restored = False
         self._restore_settings()
-        self._rebuild_recent()
+        self.rebuild_recent()
         self._sync_actions()
         self._update_title()
 
@@ -159,8 +163,12 @@ class MainWindow(QMainWindow):
             if panel.on_demand:
                 panel.hide()  # until its tool or a lesson asks (restoreState may show it)
 
-    def panel(self, cls_name: str):
-        return next(p for p in self.panels if type(p).__name__ == cls_name)
+    def panel(self, cls: type[P]) -> P:
+        """This window's dock of class ``cls`` (LookupError if it has none)."""
+        for p in self.panels:
+            if isinstance(p, cls):
+                return p
+        raise LookupError(f"no {cls.__name__} in this window")
 
     # ----------------------------------------------------------- view modes
     def set_view_mode(self, name: str) -> None:
@@ -367,7 +375,7 @@ class MainWindow(QMainWindow):
 
     def toggle_code(self, on: bool) -> None:
         """The Code dock (C): the textbook function behind the picture and the inspected pixel."""
-        dock = next(p for p in self.panels if isinstance(p, CodePanel))
+        dock = self.panel(CodePanel)
         dock.setVisible(bool(on))
         if on:
             dock.raise_()
@@ -377,7 +385,7 @@ class MainWindow(QMainWindow):
         if self.presenting:
             self.toggle_lesson_sheet(True)
             return
-        panel = self.panel("LessonPanel")
+        panel = self.panel(LessonPanel)
         if self.layout_.hidden_by_user is None or panel not in self.layout_.hidden_by_user:
             panel.show()
         panel.raise_()
@@ -405,9 +413,9 @@ class MainWindow(QMainWindow):
         """
         if not self.opener.open(path):
             return False
-        self._rebuild_recent(self.settings.add_recent(path))
+        self.rebuild_recent(self.settings.add_recent(path))
         if not self.controller.scene.config.view.profile:
-            self.panel("ProfilePanel").hide()  # a dock this scene did not ask for
+            self.panel(ProfilePanel).hide()  # a dock this scene did not ask for
         if Path(path).suffix.lower() == ".toml":
             self.raise_lesson()
         return True
@@ -483,11 +491,11 @@ class MainWindow(QMainWindow):
         if not self.controller.save(path):
             return False
         self.settings.set_user_folder(path.parent)
-        self._rebuild_recent(self.settings.add_recent(path))
+        self.rebuild_recent(self.settings.add_recent(path))
         self.statusBar().showMessage(f"Saved {path}", 4000)
         return True
 
-    def _rebuild_recent(self, files: list[str] | None = None) -> None:
+    def rebuild_recent(self, files: list[str] | None = None) -> None:
         self.recent_menu.clear()
         for f in files if files is not None else self.settings.recent_files():
             a = self.recent_menu.addAction(Path(f).name)

@@ -53,7 +53,7 @@ class CodePanel(Panel):
 
     def __init__(self, ctx):
         super().__init__(ctx)
-        self.tools = ctx.window.tools
+        self.inspector = ctx.window.tools.inspector  # the inspected pixel (qt/inspector/pixel.py)
         self.header = QLabel("")
         self.header.setTextFormat(Qt.RichText)
         self.header.setWordWrap(True)
@@ -83,7 +83,7 @@ class CodePanel(Panel):
         self._traced_key = None
         self._timer = QTimer(self, singleShot=True, interval=DEBOUNCE_MS)
         self._timer.timeout.connect(self._retrace)
-        self.tools.inspection_changed.connect(self._schedule)
+        self.inspector.changed.connect(self._schedule)
         self.visibilityChanged.connect(self._on_visible)
         self._apply_font()
         self.sync(None)
@@ -126,7 +126,7 @@ class CodePanel(Panel):
     # ------------------------------------------------------------- model
     def _model(self) -> tuple:
         cfg = self.controller.scene.config
-        insp = self.tools.inspection
+        insp = self.inspector.inspection
         shading = insp.shading if insp is not None else cfg.render.shading
         return shading, cfg.render.illumination
 
@@ -198,7 +198,7 @@ class CodePanel(Panel):
             return
         if not self.isVisible():
             return  # traced when shown
-        insp = self.tools.inspection
+        insp = self.inspector.inspection
         if insp is None or not insp.covered:
             self._timer.stop()
             if self.trace is not None or self._traced_key is not None:
@@ -210,7 +210,7 @@ class CodePanel(Panel):
             self._timer.start()  # again: the pixel or the scene is still moving
 
     def _retrace(self) -> None:
-        insp = self.tools.inspection
+        insp = self.inspector.inspection
         if insp is None or not insp.covered or not self.isVisible():
             return
         renderer = self.controller.renderer
@@ -248,7 +248,7 @@ class CodePanel(Panel):
             self.picker.setItemText(i, f"{lst.name}()  —  {lst.title}{mark}")
 
     def _show_header(self) -> None:
-        insp, t, lst = self.tools.inspection, self.trace, self.current()
+        insp, t, lst = self.inspector.inspection, self.trace, self.current()
         where = f"<b>{lst.name}()</b>, line {lst.first_line} of {SOURCE}" if lst else SOURCE
         if insp is None:
             self.header.setText(

@@ -51,8 +51,8 @@ from PySide6.QtWidgets import (
 
 from ...scene.schema import Shading
 from .. import plots
+from ..panels.base import Panel, register_panel
 from ..widgets import LabeledSlider
-from .base import Panel, register_panel
 
 CHANNELS = (
     ("luminance", "Luminance Y"),
@@ -100,7 +100,7 @@ class ProfilePanel(Panel):
         row.addLayout(self._plots(), 1)
         self.body.addLayout(row, 1)
         self.tools.perception.changed.connect(self._on_perception)
-        self.tools.tool_changed.connect(lambda _t: self._sync_tool())
+        self.tools.mode.changed.connect(lambda _t: self._sync_tool())
         self.visibilityChanged.connect(self._on_visibility)
         self.sync(None)
 
@@ -119,14 +119,14 @@ class ProfilePanel(Panel):
             "The Profile tool: drag across the software view to draw the line, drag its ends "
             "to move them; a click places a scanline"
         )
-        self.draw_button.toggled.connect(self.tools.set_profile)
+        self.draw_button.toggled.connect(self.tools.mode.set_profile)
         self.scanline_button = QPushButton("Middle row")
         self.scanline_button.setToolTip("The scanline through the middle of the image")
         self.scanline_button.clicked.connect(
-            lambda: self.tools.set_scanline(self.tools.size()[1] // 2)
+            lambda: self.tools.line.scanline(self.tools.size()[1] // 2)
         )
         self.clear_button = QPushButton("Clear")
-        self.clear_button.clicked.connect(self.tools.clear_profile)
+        self.clear_button.clicked.connect(self.tools.line.clear)
         for b in (self.draw_button, self.scanline_button, self.clear_button):
             line.addWidget(b)
         col.addLayout(line)
@@ -197,7 +197,7 @@ class ProfilePanel(Panel):
             "Colour the software view where the intensity's slope jumps across a triangle "
             "edge (where Mach bands appear); flat shows its steps instead"
         )
-        self.slope_map.toggled.connect(self.tools.toggle_slope_breaks)
+        self.slope_map.toggled.connect(self.tools.slope_breaks.toggle)
         self.slope_kind = QComboBox()
         for value, text in (("auto", "auto"), ("slope", "slope breaks"), ("value", "value jumps")):
             self.slope_kind.addItem(text, value)
@@ -256,7 +256,7 @@ class ProfilePanel(Panel):
         if self._plots_built:
             return
         self._plots_built = True
-        from .profile_plots import build_plot_area
+        from .plots import build_plot_area
 
         self._plot_layout.insertWidget(0, build_plot_area(self), 1)
 
@@ -267,7 +267,7 @@ class ProfilePanel(Panel):
             return getattr(self, name)
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
-    def _style(self) -> None:
+    def style_axes(self) -> None:
         plots.style_plot(self.plot, "", "Y (levels)")
         plots.style_plot(self.dplot, "distance along the line (pixels)", "dY/ds")
         for p in (self.plot, self.dplot):
@@ -293,7 +293,7 @@ class ProfilePanel(Panel):
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
         if event.type() == QEvent.FontChange and self.__dict__.get("_plots_built"):
-            self._style()  # presentation mode: the axes grow with the type
+            self.style_axes()  # presentation mode: the axes grow with the type
             self._style_key = ()  # the legend's type too
             self._replot()  # the dock's height is the window's (viewer.qt.layout) to keep
 
@@ -306,7 +306,7 @@ class ProfilePanel(Panel):
                 "The current model: always drawn, thick" if m is cur else f"Also plot {m.value}"
             )
         self.slope_map.blockSignals(True)
-        self.slope_map.setChecked(self.tools.slope_breaks_on())
+        self.slope_map.setChecked(self.tools.slope_breaks.enabled)
         self.slope_map.blockSignals(False)
         self._sync_tool()
         has = bool(self.controller.scene.config.view.profile)
@@ -316,7 +316,7 @@ class ProfilePanel(Panel):
 
     def _sync_tool(self) -> None:
         self.draw_button.blockSignals(True)
-        self.draw_button.setChecked(self.tools.tool == "profile")
+        self.draw_button.setChecked(self.tools.mode.tool == "profile")
         self.draw_button.blockSignals(False)
 
     def _show_perception(self, m) -> None:
@@ -357,7 +357,7 @@ class ProfilePanel(Panel):
 
     def _catch_up_now(self) -> None:
         """The update a fast frame skipped; if another frame is on its way, it brings it."""
-        if self.ctx.scheduler._timer.isActive():  # the scheduler's pending software frame
+        if self.ctx.scheduler.frame_due:
             return
         self.refresh()
 
@@ -367,8 +367,8 @@ class ProfilePanel(Panel):
 
     def refresh(self, force: bool = False) -> bool:
         """Sample the line again if anything it shows changed; True if it did."""
+        from ...analysis.keys import keep_stats, scene_key
         from ...analysis.profile import sample_line
-        from ..tools import keep_stats, scene_key
 
         if not self.isVisible():
             self._key = None  # sampled again when shown
@@ -376,7 +376,7 @@ class ProfilePanel(Panel):
         page = self.tools.page()
         if page is None or not self.tools.scene_viewports():
             return False  # the Mach-band view: no scene on show
-        line = self.tools.profile_line()
+        line = self.tools.line.pixels()
         cfg = self.controller.scene.config
         model = self.tools.perception.model
         key = (scene_key(cfg), line, tuple(self.overlay_models()), model)
@@ -384,7 +384,7 @@ class ProfilePanel(Panel):
             return False
         self._key = key
         if line is None:
-            self.profile = self.tools.profile = None
+            self.profile = self.tools.line.profile = None
             self._replot()
             return True
         t0 = time.perf_counter()
@@ -393,7 +393,7 @@ class ProfilePanel(Panel):
             self.profile = sample_line(
                 r, line[:2], line[2:], overlays=self.overlay_models(), model=model
             )
-        self.tools.profile = self.profile
+        self.tools.line.profile = self.profile
         self._replot()
         self.sample_ms.append(1e3 * (time.perf_counter() - t0))
         self._last_update = time.perf_counter()
@@ -554,7 +554,7 @@ class ProfilePanel(Panel):
             self._heading_shown = (html, size)
             self.heading.setText(html, size=size)
 
-    def _hover(self, pos) -> None:
+    def hover(self, pos) -> None:
         prof = self.profile
         hit = None
         if prof is not None and prof.n:
@@ -565,8 +565,8 @@ class ProfilePanel(Panel):
             for c in self.cursor_lines:
                 c.hide()
             self.readout.setText("")
-            if self.tools.cursor is not None:
-                self.tools.cursor = None
+            if self.tools.line.cursor is not None:
+                self.tools.line.cursor = None
                 self.tools.repaint()
             return
         k = int(np.clip(np.searchsorted(prof.distance, hit), 0, prof.n - 1))
@@ -591,7 +591,7 @@ class ProfilePanel(Panel):
             + " · ".join(vals)
             + f" · {per} · dY/ds {prof.current.derivative[k]:+.2f}"
         )
-        self.tools.cursor = (float(prof.x[k]), float(prof.y[k]))
+        self.tools.line.cursor = (float(prof.x[k]), float(prof.y[k]))
         self.tools.repaint()
 
     # --------------------------------------------------------------- export

@@ -11,7 +11,7 @@ has no slopes to break, only *steps*, which ``kind="value"`` (and
 
 The exact map costs more than a frame for Gouraud and Phong at a
 window's size, so it is computed after the frame settles (no
-frame for :data:`viewer.qt.tools.SETTLE_MS` and the hand at rest), never
+frame for :data:`viewer.qt.scheduler.SETTLE_MS` and the hand at rest), never
 during a drag. While a light moves the old map stays on show: the edges
 have not moved, only the sizes of the breaks lag. While the camera moves
 the map is hidden, as it would no longer line up with the image.
@@ -21,15 +21,21 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QLinearGradient, QPainter
 
-from ..analysis.slopebreak import OVERLAY_STOPS, overlay, slope_breaks
-from ..scene.schema import Shading
-from .viewport import qimage
+from ...analysis.keys import geometry_key, keep_stats, scene_key
+from ...analysis.slopebreak import OVERLAY_STOPS, overlay, slope_breaks
+from ...scene.schema import Shading
+from ..viewport import qimage
 
+if TYPE_CHECKING:
+    from ..tools import AnalysisTools
+
+SLOPE_BREAKS = "slope-breaks"  # its name in the scene's view.overlays
 KINDS = ("auto", "slope", "value")
 UNITS = {"slope": "levels/px", "value": "levels"}
 TITLES = {"slope": "slope break |Δ dL/ds|", "value": "value jump |ΔL|"}
@@ -49,7 +55,7 @@ class _Entry:
 class SlopeBreakLayer:
     """Computes (deferred) and draws the slope-break map of each software view's model."""
 
-    def __init__(self, tools):
+    def __init__(self, tools: AnalysisTools):
         self.tools = tools
         self.kind = "auto"
         #: full colour at this many levels per pixel (slope) or levels (value)
@@ -60,7 +66,22 @@ class SlopeBreakLayer:
 
     @property
     def enabled(self) -> bool:
-        return self.tools.slope_breaks_on()
+        """Whether the scene asks for the map (``"slope-breaks"`` in ``view.overlays``)."""
+        return SLOPE_BREAKS in self.tools.controller.scene.config.view.overlays
+
+    def toggle(self, on: bool) -> None:
+        """Show or hide the map: the scene's ``view.overlays`` (the Tools toolbar's button)."""
+        overlays = self.tools.controller.scene.config.view.overlays
+        overlays = [o for o in overlays if o != SLOPE_BREAKS] + ([SLOPE_BREAKS] if on else [])
+        self.tools.controller.apply({"view": {"overlays": overlays}})
+
+    def sync_action(self) -> None:
+        """Check the window's ``slope_breaks`` action as the scene says."""
+        a = getattr(self.tools.window, "actions_", {}).get("slope_breaks")
+        if a is not None:
+            a.blockSignals(True)
+            a.setChecked(self.enabled)
+            a.blockSignals(False)
 
     def kind_for(self, shading: Shading) -> str:
         if self.kind == "auto":
@@ -75,8 +96,6 @@ class SlopeBreakLayer:
         }
 
     def stale(self) -> list[Shading]:
-        from .tools import scene_key
-
         key = scene_key(self.tools.controller.scene.config)
         return [m for m in self.models() if m not in self._cache or self._cache[m].scene != key]
 
@@ -86,14 +105,12 @@ class SlopeBreakLayer:
         if not self.enabled:
             self._cache.clear()  # off: nothing kept
         elif self.stale():
-            self.tools._settle.start()
+            self.tools.settle_later()
 
     def settled(self) -> None:
         """The hand rests: compute the maps that are out of date."""
         if not self.enabled:
             return
-        from .tools import geometry_key, keep_stats, scene_key
-
         cfg = self.tools.controller.scene.config
         r = self.tools.controller.renderer
         todo = self.stale()
@@ -140,8 +157,6 @@ class SlopeBreakLayer:
     def draw(self, p: QPainter, vp) -> None:
         if not self.enabled:
             return
-        from .tools import geometry_key
-
         cfg = self.tools.controller.scene.config
         size = tuple(cfg.render.size)
         if vp.image_size() != size:
