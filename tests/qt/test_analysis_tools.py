@@ -192,6 +192,28 @@ def test_a_page_without_the_reference_gets_its_vtk_pixel_with_no_new_frame(make_
     assert np.array_equal(insp.reference_pixel, ref[insp.y, insp.x])
 
 
+def test_the_triptych_compares_each_view_with_vtk_drawing_the_same_model(make_window, qtbot):
+    # lesson 02 opens Gouraud in the triptych: a pixel of its Phong view is compared with
+    # VTK's Phong, not with the scene's Gouraud reference (that was 207 levels "apart")
+    w = make_window(
+        {"mesh": {"resolution": 16}, "render": {"shading": "gouraud"}, "view": {"mode": "triptych"}}
+    )
+    vp = w.page.viewports()[2]
+    w.tools.mode.set("inspect")
+    settle(w)
+    scene = w.controller.scene
+    phong, gouraud = (reference_renderer(scene).render(m) for m in ("phong", "true-gouraud"))
+    apart = np.abs(phong.astype(int) - gouraud.astype(int)).sum(axis=-1)
+    y, x = np.unravel_index(np.argmax(apart), apart.shape)  # in the highlight
+    assert apart[y, x] > 60
+    QTest.mouseClick(vp, Qt.LeftButton, Qt.NoModifier, point(vp, x + 0.5, y + 0.5))
+    insp = w.tools.inspector.inspection
+    assert insp.shading.value == "phong" and (insp.x, insp.y) == (x, y)
+    qtbot.waitUntil(lambda: insp.reference_pixel is not None, timeout=10000)
+    assert np.array_equal(insp.reference_pixel, phong[y, x])
+    assert np.max(np.abs(insp.rendered.astype(int) - insp.reference_pixel.astype(int))) <= 2
+
+
 def test_the_slope_break_map_is_computed_after_the_frame_not_during_a_drag(make_window):
     w = make_window({**CYLINDER, "view": {"mode": "software"}})
     vp = w.page.primary()

@@ -107,7 +107,7 @@ class InspectedPixel(QObject):
         self.inspect_ms = 1e3 * (time.perf_counter() - t0)
         self._inspected_key = key
         old = self.inspection
-        if old is not None and self._reference_key == (scene_key(cfg), pos):
+        if old is not None and self._reference_key == (scene_key(cfg), pos, insp.shading):
             insp.reference_pixel = old.reference_pixel
         self.inspection = insp
         self._reference_from_page()
@@ -129,24 +129,37 @@ class InspectedPixel(QObject):
         if img is None or img.shape[:2] != self.size()[::-1]:
             return False
         insp.reference_pixel = img[insp.y, insp.x].copy()
-        self._reference_key = (scene_key(self.controller.scene.config), (insp.x, insp.y))
+        self._reference_key = (
+            scene_key(self.controller.scene.config),
+            (insp.x, insp.y),
+            insp.shading,
+        )
         return True
+
+    def _reference_model(self, insp) -> str | None:
+        """VTK's model for the inspected pixel: the display's choice, or, when it follows
+        the shading, the default for the model of the view clicked (in the triptych the
+        Phong view's pixel is compared with VTK's Phong, not the scene's Gouraud)."""
+        from ...reference.mapping import DEFAULT_FOR_SHADING
+
+        chosen = self.controller.reference_model()
+        if chosen is not None or insp.shading is self.controller.scene.config.render.shading:
+            return chosen
+        return DEFAULT_FOR_SHADING[insp.shading].value
 
     def fill_reference(self) -> None:
         """After the frame settled: the VTK pixel under the inspected one (renders if need be)."""
         insp = self.inspection
         if insp is None:
             return
-        key = (scene_key(self.controller.scene.config), (insp.x, insp.y))
+        key = (scene_key(self.controller.scene.config), (insp.x, insp.y), insp.shading)
         if key == self._reference_key:
             return
         if not self._reference_from_page():
             from ...reference import reference_renderer
 
             try:
-                img = reference_renderer(self.controller.scene).render(
-                    self.controller.reference_model()
-                )
+                img = reference_renderer(self.controller.scene).render(self._reference_model(insp))
             except (RuntimeError, ValueError, MemoryError):
                 return
             if img.shape[:2] != self.size()[::-1]:
