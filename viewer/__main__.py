@@ -120,6 +120,9 @@ def export(scene, out: str, panel: str, reference_model: str | None = None) -> N
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    from .render.memory import keep_freed_buffers
+
+    keep_freed_buffers()  # the app's frame buffers: reused pages, not fresh ones (memory.py)
     if args.bench_drag:
         from .qt.bench import main as bench_drag
 

@@ -55,6 +55,7 @@ import numpy as np
 from .analysis.metrics import compare
 from .render.analytic import render_analytic
 from .render.geometry import world_mesh
+from .render.memory import keep_freed_buffers
 from .render.pipeline import Renderer
 from .scene import Scene
 from .threads import release_cores_after_frames
@@ -797,6 +798,7 @@ def main(argv: list[str] | None = None) -> int:
     # before the first kernel starts numba's threads: spinning on after our frame, they
     # would take a core from the VTK frame timed next (see viewer.threads)
     release_cores_after_frames()
+    keep_freed_buffers()  # as the app does: frame buffers are reused pages (render/memory.py)
 
     resolutions = QUICK_RESOLUTIONS if args.quick else FULL_RESOLUTIONS
     viewports = QUICK_VIEWPORTS if args.quick else FULL_VIEWPORTS

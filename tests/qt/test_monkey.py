@@ -86,10 +86,10 @@ MAX_RESOLUTION = 20  # small meshes (a teapot of 13k triangles): leaks, not the 
 def rss() -> int:
     """This process's resident set size in bytes, after a full collection.
 
-    The renderer raises glibc's trim threshold (:mod:`viewer.render.memory`),
-    so freed frame buffers stay in the heap and the RSS would be the peak of
-    the whole run; ``malloc_trim`` hands them back first, so what is left is
-    what is still allocated.
+    The app may raise glibc's trim threshold (:mod:`viewer.render.memory`; a
+    test in the same process may have), so freed frame buffers can stay in the
+    heap and the RSS would be the peak of the whole run; ``malloc_trim`` hands
+    them back first, so what is left is what is still allocated.
     """
     gc.collect()
     try:

@@ -4,7 +4,8 @@ The shade and transform stages ask for the same small derived arrays
 (camera basis, model and normal matrices, the packed material) on every
 frame. The schema's configs are frozen dataclasses of tuples, so they are
 hashable and can key a cache; one built by hand with lists in it is not,
-and is then simply computed afresh. Cached arrays are shared, so the
+and is then simply computed afresh. Only that case is let through: a
+``TypeError`` the function itself raises reaches the caller. Cached arrays are shared, so the
 wrapped function must return read-only ones (``readonly``); a kernel's
 inputs are handed to it read-only too (``readonly_view``), so that numba
 compiles it for one type of each.
@@ -31,12 +32,23 @@ def by_value(maxsize: int = 16) -> Callable[[Callable[..., T]], Callable[..., T]
         def call(*args, **kwargs):
             try:
                 return cached(*args, **kwargs)
-            except TypeError:  # an argument built by hand with lists in it
-                return fn(*args, **kwargs)
+            except TypeError:
+                if _hashable(args, kwargs):
+                    raise  # from the function itself, not from the cache's key
+            return fn(*args, **kwargs)  # an argument built by hand with lists in it
 
         return call
 
     return wrap
+
+
+def _hashable(args: tuple, kwargs: dict) -> bool:
+    """Whether the arguments can key the cache (asked only after a TypeError)."""
+    try:
+        hash((args, tuple(kwargs.items())))
+    except TypeError:
+        return False
+    return True
 
 
 def readonly(*arrays) -> None:

@@ -8,6 +8,12 @@ Raising glibc's mmap and trim thresholds keeps those pages mapped and
 reused across frames.
 The price is that the process keeps its peak heap; elsewhere than glibc
 this does nothing.
+
+It is a setting of the whole process, so the library never makes it on
+import: the programs that draw frame after frame call
+:func:`keep_freed_buffers` where they start (``python -m viewer``, which
+opens the app, and the benchmark ``python -m viewer.bench``). A script
+that imports :mod:`viewer` keeps its allocator as it was.
 """
 
 from __future__ import annotations

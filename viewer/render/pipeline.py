@@ -35,7 +35,6 @@ from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend, guard_factor
 from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly, readonly_view
-from .memory import keep_freed_buffers
 from .phong import INTERPOLATE, KEEP, REUSE, pixel_rays, row_starts, shade_phong, triangle_planes
 from .raster import GBuffer, marks, max_abs, rasterize_clip
 from .shading import (
@@ -101,8 +100,6 @@ def check_frame_memory(width: int, height: int) -> None:
         f"allowed here: at most about {side * side / 1e6:.0f} megapixels (e.g. {side}x{side})"
     )
 
-
-keep_freed_buffers()  # frame buffers are reused pages, not fresh ones (see memory.py)
 
 # Phong keeps each pixel's P and N (28 bytes) for the next light move up to this many
 # covered pixels (112 MB); beyond, every light move interpolates them again
