@@ -296,7 +296,7 @@ class PointEval:
 class GouraudEval:
     """Gouraud at the pixel: the three lit vertices and the weights that mix them."""
 
-    vertices: tuple[PointEval, PointEval, PointEval]
+    vertices: tuple[PointEval, ...]  # the three corners'
     weights: np.ndarray  # (3,) the pixel's interpolation weights
     color: np.ndarray  # (3,) sum_i weights_i * vertices[i].color
     color_8bit: np.ndarray  # (3,) uint8
@@ -449,6 +449,11 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
         rows.append(("pixel", "reference pixel", _vec(s.reference_pixel, 0)))
     if not s.covered:
         return rows
+    # a covered pixel has every field set
+    assert s.vertex_ids is not None and s.clip_vertex is not None
+    assert s.vertex_normals is not None and s.pixel is not None and s.flat is not None
+    g = s.gouraud
+    assert g is not None
     rows += [
         ("triangle", "clipped id", str(s.triangle)),
         ("triangle", "original id", str(s.source)),
@@ -475,7 +480,6 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
     label = s.R_or_H_label
     rows += _point_rows("phong (pixel)", s.pixel, label, d)
     rows += _point_rows("flat (centroid)", s.flat, label, d)
-    g = s.gouraud
     for i, v in enumerate(g.vertices):
         rows.append((f"gouraud · vertex {i}", "colour", _col(v.color, v.color_8bit, d)))
     rows += [
@@ -518,7 +522,10 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
     verts = tuple(_point(ras.P[i], sign * ras.N[i], lights, mat, illum) for i in ids)
     g_col = np.einsum("i,ic->c", px.weights[0], np.array([v.color for v in verts]))
     gouraud = GouraudEval(verts, px.weights[0].copy(), g_col, to_8bit(g_col))
-    chosen = {Shading.FLAT: flat, Shading.GOURAUD: gouraud, Shading.PHONG: pixel}[cur]
+    by_model: dict[Shading, PointEval | GouraudEval] = {
+        Shading.FLAT: flat, Shading.GOURAUD: gouraud, Shading.PHONG: pixel
+    }  # fmt: skip
+    chosen = by_model[cur]
     rot, eye = camera_basis(cfg.camera)
     P = px.P[0].copy()
     out = Inspection(

@@ -98,6 +98,8 @@ class Shots:
 # ------------------------------------------------------------ difference
 def comparison(shots: Shots, background) -> Comparison:
     """software - reference (:func:`viewer.analysis.metrics.compare`) of ``shots``."""
+    if shots.software is None or shots.reference is None:
+        raise ValueError("comparison: the shots need both the software and the reference image")
     return compare(
         shots.software, shots.reference, mask_a=shots.software_mask, background=background
     )

@@ -46,6 +46,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -276,7 +277,7 @@ class ScanConversion:
             if normals is None or self.lighting is None:
                 raise ValueError("Gouraud needs vertex shades, or normals and a lighting function")
             shades = np.clip(self.lighting(positions, _unit(normals)), 0.0, 1.0)
-        settled = {"screen": screen, "shading": shading, "grid": (w, h)}
+        settled: dict[str, Any] = {"screen": screen, "shading": shading, "grid": (w, h)}
         settled |= {"positions": positions, "normals": normals, "shades": shades}
         for name, value in settled.items():
             object.__setattr__(self, name, value)
@@ -291,6 +292,7 @@ class ScanConversion:
         """
         screen = np.array(self.screen)
         screen[i] = np.asarray(xy, dtype=np.float64)
+        assert self.positions is not None  # settled by __post_init__
         default = np.allclose(self.positions, view_positions(self.screen, self.grid))
         return ScanConversion(
             screen,
@@ -336,6 +338,7 @@ class ScanConversion:
         n = a[:3]
         length = float(np.linalg.norm(n))
         unit = n / length if length > 0.0 else n
+        assert self.lighting is not None  # Phong has one (checked by __post_init__)
         c = np.clip(self.lighting(a[None, 3:], unit[None])[0], 0.0, 1.0)
         return c, f"N = {_fmt(n)}, |N| = {length:.3f}, N/|N| = {_fmt(unit)} -> I = {_fmt(c)}"
 
@@ -350,6 +353,7 @@ class ScanConversion:
         xy = self.corners
         attr = self._attributes()
         name = self._name()
+        shades = self.shades if self.shades is not None else np.zeros((3, 3))  # Phong: unused
         steps = [
             Step(
                 kind="vertex",
@@ -359,7 +363,7 @@ class ScanConversion:
                 y=float(xy[i, 1]),
                 value=attr[i].copy(),
                 delta=None,
-                color=np.array(self.shades[i]) if self.shading is Shading.GOURAUD else None,
+                color=np.array(shades[i]) if self.shading is Shading.GOURAUD else None,
                 text=f"vertex {i + 1} at ({xy[i, 0]:.3f}, {xy[i, 1]:.3f}): "
                 f"{name}{i + 1} = {self._show(attr[i])}",
             )

@@ -153,8 +153,8 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
         _divide(cnt, den, px, py, pz)
     if renorm:
         for k in range(cnt):  # the scale of N/w drops out
-            d = math.sqrt(nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k])
-            d = one / d if d > zero else zero
+            length = math.sqrt(nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k])
+            d = one / length if length > zero else zero
             nx[k] *= d
             ny[k] *= d
             nz[k] *= d

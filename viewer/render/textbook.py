@@ -247,7 +247,7 @@ def fragments(tri: Triangle, shape) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     rows = np.arange(max(y0, 0), min(y1, shape[0] - 1) + 1)[:, None]
     cols = np.arange(max(x0, 0), min(x1, shape[1] - 1) + 1)[None, :]
     centre = (cols * SUBPIXEL + HALF, rows * SUBPIXEL + HALF)
-    inside, z = True, 0.0
+    inside, z = np.ones((rows.size, cols.size), bool), np.zeros((rows.size, cols.size))
     for i in range(3):  # the edge opposite corner i, from corner i + 1 to corner i + 2
         a, b = v[corners[(i + 1) % 3]], v[corners[(i + 2) % 3]]
         e = edge(a, b, centre)
@@ -392,8 +392,8 @@ def scanline(tri: Triangle, A: np.ndarray, ids, k):
     x, y = tri.screen[:, 0] / SUBPIXEL, tri.screen[:, 1] / SUBPIXEL
     top, mid, bot = np.argsort(y, kind="stable")
     mine = ids == k
-    rows = np.flatnonzero(mine.any(axis=1))
-    rows = range(rows[0], rows[-1] + 1)
+    owned = np.flatnonzero(mine.any(axis=1))
+    rows = range(owned[0], owned[-1] + 1)
     # the first scanline at or below the middle corner (none, if it is level with the bottom)
     split = rows.stop if y[mid] == y[bot] else max(math.ceil(y[mid] - 0.5), rows.start)
     upper, lower = range(rows.start, min(split, rows.stop)), range(split, rows.stop)

@@ -32,6 +32,7 @@ compiles nothing more.
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import subprocess
 import sys
@@ -42,6 +43,7 @@ from collections.abc import Callable, Iterable
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 from numba.core import event
@@ -158,7 +160,7 @@ def parts(models: Iterable[str] = ("phong",), app: bool = False) -> list[list[St
     vertex = Step("the vertex stage", frame.transform)
     clipping = Step("clipping", _clip)
     shading = [
-        Step(f"{m} shading", lambda m=m: frame.shade(m, 2 if app and m == "phong" else 1))
+        Step(f"{m} shading", functools.partial(frame.shade, m, 2 if app and m == "phong" else 1))
         for m in _models(models)
     ]
     rasterizer = Step("the rasterizer", _rasterize)
@@ -252,7 +254,13 @@ def cache_folder() -> str | None:
 
 
 # ------------------------------------------------------------------ helpers
-def _helper(args: list[str], nice: int = 0) -> tuple[subprocess.Popen, object]:
+def _pipe(proc: subprocess.Popen) -> int:
+    """The file descriptor of a helper's stdout (always a pipe, see ``_helper``)."""
+    assert proc.stdout is not None
+    return proc.stdout.fileno()
+
+
+def _helper(args: list[str], nice: int = 0) -> tuple[subprocess.Popen, IO[bytes]]:
     """Start ``python -m viewer.render.warmup ARGS``; its stdout is a pipe, stderr a file."""
     env = dict(os.environ, NUMBA_NUM_THREADS="1")  # it compiles; one thread runs the tiny frame
     err = tempfile.TemporaryFile()
@@ -261,7 +269,7 @@ def _helper(args: list[str], nice: int = 0) -> tuple[subprocess.Popen, object]:
         stdout=subprocess.PIPE, stderr=err, env=env,
         preexec_fn=(lambda: os.nice(nice)) if nice else None,
     )  # fmt: skip
-    os.set_blocking(proc.stdout.fileno(), False)
+    os.set_blocking(_pipe(proc), False)
     return proc, err
 
 
@@ -315,7 +323,7 @@ class Warmup:
         finished = [*self._here[self._seen_here :]]
         self._seen_here += len(finished)
         for i, (proc, err) in enumerate(self._helpers):
-            self._buffers[i] += _read_available(proc.stdout.fileno())
+            self._buffers[i] += _read_available(_pipe(proc))
             *lines, self._buffers[i] = self._buffers[i].split("\n")
             for line in lines:  # "index wall-seconds cpu-seconds"
                 index, seconds, cpu = line.split()
@@ -405,6 +413,7 @@ def compile_rest(alive: Callable[[], bool] = lambda: True) -> None:
                     r.render(m)
                 if not alive():
                     return
+            assert r.frame.raster is not None  # rendered above
             gb = r.frame.raster.gbuffer
             gb.depth, gb.b1  # noqa: B018 (computed on first use)
             if scene.config.mesh.source in SOURCES:

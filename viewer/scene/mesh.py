@@ -462,7 +462,9 @@ def _file_normals(mesh: Mesh) -> NormalMesh:
         )
     if mesh.file_corner_normals is not None:
         return _split_by_corner_normals(mesh, mesh.file_corner_normals)
-    fn = np.where(np.isfinite(mesh.file_normals), mesh.file_normals, 0.0)
+    stored = mesh.file_normals
+    assert stored is not None  # has_file_normals, and not per corner
+    fn = np.where(np.isfinite(stored), stored, 0.0)
     n = mesh.n_vertices
     return NormalMesh(mesh.positions, mesh.triangles, _normalize_rows(fn), np.arange(n))
 

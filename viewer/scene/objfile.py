@@ -202,21 +202,22 @@ def _corners(data: bytes, payloads: list[bytes]) -> tuple[np.ndarray, np.ndarray
                 vn = parts[:, 2] if k == 2 else np.zeros(len(parts), dtype=np.int64)
                 return counts, parts[:, 0], vn
     # mixed forms, or something unreadable: corner by corner, to name the line
-    v, vn = [], []
+    v_ids: list[int] = []
+    vn_ids: list[int] = []
     for f, payload in enumerate(payloads):
         for word in payload.split():
             fields = word.split(b"/")
             try:
                 if len(fields) > 3:
                     raise ValueError
-                v.append(int(fields[0]))
-                vn.append(int(fields[2]) if len(fields) == 3 and fields[2] else 0)
+                v_ids.append(int(fields[0]))
+                vn_ids.append(int(fields[2]) if len(fields) == 3 and fields[2] else 0)
             except ValueError:
                 raise ObjError(
                     f"line {_line_of(data, b'f', f)}: cannot read the face corner "
                     f"{word.decode('latin-1')!r} (v, v/vt, v//vn or v/vt/vn, whole numbers)"
                 ) from None
-    return counts, np.array(v, dtype=np.int64), np.array(vn, dtype=np.int64)
+    return counts, np.array(v_ids, dtype=np.int64), np.array(vn_ids, dtype=np.int64)
 
 
 _PLURAL = {"vertex": "vertices", "normal": "normals"}

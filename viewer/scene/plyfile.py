@@ -140,7 +140,10 @@ def _check_ascii(data: bytes, header: Header) -> None:
 def _list_layout(header: Header, e: Element) -> tuple[int, int, np.dtype, int, int]:
     """(bytes before the list, size of its length, length dtype, item size, bytes after)."""
     li = e.list_index()
+    if li is None:
+        raise PlyError(f"PLY element {e.name!r} has no list property")
     kind, item, _ = e.props[li]
+    assert item is not None  # a list property has an item type
     pre = sum(SIZES[k] for k, _, _ in e.props[:li])
     post = sum(SIZES[k] for k, _, _ in e.props[li + 1 :])
     csize = SIZES[kind]
@@ -221,11 +224,12 @@ def read_strips(path: str | Path) -> np.ndarray:
     data = Path(path).read_bytes()
     header = parse_header(data)
     e = header.element(STRIPS)
-    if e is None or e.list_index() is None:
+    li = None if e is None else e.list_index()
+    if e is None or li is None:
         raise PlyError(f"no {STRIPS!r} element with an index list")
-    li = e.list_index()
     records: list[np.ndarray] = []
     item = e.props[li][1]
+    assert item is not None  # a list property has an item type
     if header.format == "ascii":
         largest = 2 ** (8 * SIZES[item]) - 1 if item.startswith("u") else None
         first = 0

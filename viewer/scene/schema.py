@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 from enum import Enum
-from typing import Any
+from typing import Any, Self
 
 
 class SceneError(ValueError):
@@ -29,7 +29,7 @@ class Choice(str, Enum):
     """An enum whose values are the schema strings; shared by schema, GUI and VTK mapping."""
 
     @classmethod
-    def parse(cls, key: str, value: Any) -> Choice:
+    def parse(cls, key: str, value: Any) -> Self:
         if isinstance(value, cls):
             return value
         for member in cls:
@@ -267,9 +267,9 @@ def _require(ok: bool, key: str, value: Any, rule: str) -> None:
 
 
 def _color(key: str, value: Any) -> Vec3:
-    c = _vector(key, value)
+    r, g, b = c = _vector(key, value)
     _require(all(0.0 <= v <= 1.0 for v in c), key, value, "each channel must be in [0, 1]")
-    return c
+    return r, g, b
 
 
 def _nonneg(key: str, value: Any) -> float:
@@ -339,7 +339,7 @@ def _parse_section(section: str, cls: type, data: Any, base: Any) -> Any:
 
 
 # ----------------------------------------------------- cross-field rules
-def _norm(v: Vec3) -> float:
+def _norm(v: tuple[float, ...]) -> float:
     return math.sqrt(sum(x * x for x in v))
 
 

@@ -33,7 +33,7 @@ import os
 import re
 import threading
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -420,7 +420,8 @@ def cube() -> Mesh:
             n = [0.0, 0.0, 0.0]
             n[axis] = float(s)
             normals += [[n, n, n]] * 2
-    return Mesh(signs, triangles, corner_normals=normals, name="cube", closed=True)
+    corner_normals = np.array(normals)
+    return Mesh(signs, np.array(triangles), corner_normals=corner_normals, name="cube", closed=True)
 
 
 def plane(resolution: int = 16) -> Mesh:
@@ -511,7 +512,7 @@ def _bernstein_d(t: np.ndarray) -> np.ndarray:
     )
 
 
-def _pairsum(b: np.ndarray, q: np.ndarray) -> np.ndarray:
+def _pairsum(b: Sequence[np.ndarray], q: Sequence[np.ndarray]) -> np.ndarray:
     """sum_j b_j q_j as (b0 q0 + b3 q3) + (b1 q1 + b2 q2): symmetric under j -> 3 - j."""
     return (b[0] * q[0] + b[3] * q[3]) + (b[1] * q[1] + b[2] * q[2])
 
@@ -769,9 +770,9 @@ def _read_dataset(path: Path, label: str):
         lines = str(e).strip().splitlines()
         reason = _vtk_error(caught) or _vtk_message(lines[-1] if lines else e)
         raise _fail(label, f"{path.name} cannot be read (VTK: {reason})") from None
-    reason = _vtk_error(caught)
-    if reason:
-        raise _fail(label, f"{path.name} cannot be read (VTK: {reason})")
+    late = _vtk_error(caught)  # an error VTK only logged
+    if late:
+        raise _fail(label, f"{path.name} cannot be read (VTK: {late})")
     return data
 
 
