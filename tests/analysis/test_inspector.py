@@ -178,8 +178,10 @@ def test_inspect_leaves_the_frame_as_the_scene_renders_it():
     r = Renderer(s)
     img = r.render().copy()
     x, y = covered_pixels(r, 1)[0]
-    inspect(r, x, y, "phong")  # renders phong: the frame now holds phong
-    ins = inspect(r, x, y)  # back to the scene's model
+    frame = r.frame
+    inspect(r, x, y, "phong")  # shades phong on the side (Renderer.shade_as)
+    assert r.frame is frame
+    ins = inspect(r, x, y)  # the scene's model
     assert ins.shading.value == "gouraud"
     np.testing.assert_array_equal(r.frame.image, img)
     assert r.frame.vertex_colors is not None

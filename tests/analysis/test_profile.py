@@ -200,20 +200,21 @@ def test_overlays_come_from_one_gbuffer_and_leave_the_frame_alone():
     s = make_scene(render={"size": [64, 48], "shading": "gouraud"})
     r = Renderer(s)
     img = r.render().copy()
-    r.render()
+    frame, stats = r.frame, dict(r.stats)
     pr = sample_line(r, (0, 24), (64, 24), overlays=["flat", "phong", "gouraud"])
     assert set(pr.curves) == set(Shading) and pr.shading is Shading.GOURAUD
     assert set(pr.overlays) == {Shading.FLAT, Shading.PHONG}
-    # only the shade stage ran, and the frame is the scene's model again
-    assert r.stats["stages_run"] == ["shade"] and r.stats["shading"] == "gouraud"
+    # the overlays are snapshots (Renderer.shade_as): the frame and the stats are untouched
+    assert r.frame is frame and r.stats == stats and r.stats["shading"] == "gouraud"
     np.testing.assert_array_equal(r.frame.image, img)
     assert r.frame.vertex_colors is not None
     # each overlay is that model's own image along the line
     for m in (Shading.FLAT, Shading.PHONG):
         np.testing.assert_array_equal(pr.curves[m].rgb, r.render(m)[pr.row, pr.col])
-    # a viewport showing another model (triptych): that model is current, and stays so
+    # a viewport showing another model (triptych): its curve is current; the frame stays
+    shown = r.frame
     pp = sample_line(r, (0, 24), (64, 24), shading="flat", overlays=["phong"])
-    assert pp.shading is Shading.FLAT and r.stats["shading"] == "flat"
+    assert pp.shading is Shading.FLAT and r.frame is shown  # nothing re-rendered
 
 
 def test_curves_give_channels_and_perceived_with_the_chosen_model():

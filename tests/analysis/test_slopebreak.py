@@ -143,7 +143,7 @@ def test_phong_on_a_fine_sphere_breaks_little_gouraud_a_lot():
     assert not fl.slope.any() and fl.value[inner].max() > 50
 
 
-def test_image_method_renders_and_restores_the_frame():
+def test_image_method_leaves_the_frame_alone():
     s = sphere(12, 64, shading="phong")
     r = Renderer(s)
     img = r.render().copy()

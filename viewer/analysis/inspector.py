@@ -36,7 +36,8 @@ slope-break map too: it gives the colour *before* rounding to 8 bits.
 
 Preconditions: the renderer has rendered the scene as it is now (the G-buffer
 is read from ``renderer.frame``); :func:`inspect` and :func:`render_models`
-make sure of it themselves.
+make sure of it themselves. Other models are shaded with
+``Renderer.shade_as``: no function here changes the frame on show.
 """
 
 from __future__ import annotations
@@ -70,19 +71,20 @@ def _model(shading, renderer) -> Shading:
 def render_models(renderer, models: Iterable, current=None) -> dict[Shading, np.ndarray]:
     """The 8-bit images of several shading models, all from the same G-buffer.
 
-    ``renderer.render(model)`` re-runs the shade stage only, so this is
-    cheap. The models other than ``current`` (None: the scene's
-    ``render.shading``) are rendered first and ``current`` last, which
-    leaves ``renderer.frame`` (image, vertex and triangle colours) as it
-    was: rendered with ``current``. ``renderer.stats`` then describes that
-    last call.
+    Each is ``renderer.shade_as(model)``: one shade stage on the current
+    G-buffer, which leaves ``renderer.frame`` and ``renderer.stats`` as
+    they are (the frame on show is returned as it is). ``current`` (None:
+    the scene's ``render.shading``) is always among them. The images are
+    read-only.
     """
     cur = _model(current, renderer)
-    wanted = list(dict.fromkeys(_model(m, renderer) for m in models))
-    out = {}
-    for m in [m for m in wanted if m is not cur] + [cur]:
-        out[m] = renderer.render(m)
-    return {m: out[m] for m in [*wanted, cur]}
+    wanted = list(dict.fromkeys(_model(m, renderer) for m in [*models, cur]))
+    return {m: _image(renderer.shade_as(m)) for m in wanted}
+
+
+def _image(frame) -> np.ndarray:
+    assert frame.image is not None  # shade_as rendered the scene first if it had to
+    return frame.image
 
 
 # ------------------------------------------------------- vectorised pixels
@@ -492,8 +494,9 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
 def inspect(renderer, x, y, shading=None) -> Inspection:
     """Inspect pixel (column ``x``, row ``y``) of the image rendered with ``shading``.
 
-    ``shading`` None is the scene's ``render.shading``; the renderer is
-    brought up to date with it (a no-op when it already is). Fractional
+    ``shading`` None is the scene's ``render.shading``; it is shaded on the
+    current G-buffer with ``renderer.shade_as``, which leaves the renderer's
+    frame and stats as they are. Fractional
     coordinates are floored to the pixel that contains them.
     """
     cfg = renderer.scene.config

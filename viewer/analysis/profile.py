@@ -268,7 +268,8 @@ def sample_line(
         major axis (see the module docstring).
     shading
         The current model (the one on show): None is ``render.shading``.
-        The renderer's frame is left rendered with it.
+        Every model is shaded with ``renderer.shade_as``: the renderer's
+        frame and stats are left as they are.
     overlays
         Other models to sample from the same G-buffer ("flat", "gouraud",
         "phong"); each costs one shade stage.
@@ -279,7 +280,7 @@ def sample_line(
     """
     cfg = renderer.scene.config
     cur = _model(shading, renderer)
-    images = render_models(renderer, overlays, cur)  # current last: the frame is left as it is
+    images = render_models(renderer, overlays, cur)  # snapshots: the frame is left as it is
     w, h = cfg.render.size
     scale = (w, h) if fractions else (1.0, 1.0)
     a0 = (float(p0[0]) * scale[0], float(p0[1]) * scale[1])

@@ -330,8 +330,9 @@ def slope_breaks(renderer, shading=None, method: str = "analytic", current=None)
 
     ``method="analytic"`` evaluates the model exactly either side of every
     boundary of the current G-buffer; ``"image"`` renders the model's 8-bit
-    image (one shade stage; the frame is left rendered with ``current``,
-    None: the scene's model) and measures it from its pixels.
+    image (``renderer.shade_as``: one shade stage, the frame on show and the
+    stats unchanged) and measures it from its pixels. ``current`` is kept
+    for callers that name the model on show; it changes nothing.
     """
     if method not in METHODS:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(METHODS)}")

@@ -158,7 +158,7 @@ class LightHandles:
         return mask, (mask.shape[1], mask.shape[0])
 
     def _object_centre(self, mask, size) -> tuple[float, float]:
-        key = (id(self.controller.renderer.frame.raster), size)
+        key = (self.controller.renderer.frame.geometry_serial, size)
         if key != self._centre_key:
             self._centre = layout.object_centre(mask, size)
             self._centre_key = key

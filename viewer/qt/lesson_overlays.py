@@ -97,7 +97,7 @@ class LessonOverlays:
         f = self.controller.renderer.frame
         if f.raster is None or f.view is None:
             return None
-        key = (id(f.raster), id(f.view), self._size())
+        key = (f.geometry_serial, self._size())
         if key != self._key:
             self._key, self._cache = key, {}
         if name not in self._cache:

@@ -222,7 +222,7 @@ class FrameOverlays:
     def edge_images(self) -> dict[str, tuple[np.ndarray, object]]:
         """The wireframe as an RGBA image (and its QImage), per raster output."""
         thick = round(theme.line_scale())  # presentation mode: lines of 2 pixels
-        key = (id(self.frame.raster), self.frame.raster.gbuffer.tri.shape, thick)
+        key = (self.frame.geometry_serial, thick)  # a new G-buffer, a new serial
         if key != self._edges_key:
             arr = mask_rgba(thicken(wire_mask(self.frame), thick), WIRE_RGBA)
             self._edges = {"wire": (arr, qimage(arr))}
@@ -266,18 +266,18 @@ class FrameOverlays:
     # ------------------------------------------------------------- normals
     def bounding_radius(self) -> float:
         view = self.frame.view
-        if id(view) != self._radius_key:
+        if self.frame.geometry_serial != self._radius_key:
             P = view.P
             centre = 0.5 * (P.min(axis=0) + P.max(axis=0))
             self._radius = float(np.linalg.norm(P - centre, axis=1).max()) or 1.0
-            self._radius_key = id(view)
+            self._radius_key = self.frame.geometry_serial
         return self._radius
 
     def segments(self, kind: str) -> np.ndarray:
         """(n, 4) float screen segments (x0, y0, x1, y1) of ``kind`` = "vertex" | "face"."""
         d = self.controller.display
         f = self.frame
-        key = (id(f.raster), id(f.view), d.normal_length)
+        key = (f.geometry_serial, d.normal_length)
         if key != self._normals_key:
             self._segments = {}
             self._normals_key = key

@@ -22,9 +22,10 @@ changes the transform key but not the normals key.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -245,10 +246,50 @@ class Raster:
         return self._planes[key]
 
 
-@dataclass
-class Frame:
-    """Everything the last render produced, for the analysis tools."""
+# every snapshot's serial number, across renderers: a cache keyed on it cannot mistake
+# one frame for another (``id()`` of a freed frame is reused by the next)
+_SERIALS = itertools.count(1)
 
+
+@dataclass
+class _Stages:
+    """The renderer's working state: what the stages up to rasterization last made."""
+
+    mesh: Mesh | None = None
+    normal_mesh: NormalMesh | None = None
+    view: ViewGeometry | None = None
+    raster: Raster | None = None
+    geometry_serial: int = 0  # names the raster stage's last G-buffer (see Frame)
+
+
+@dataclass(frozen=True)
+class _Shaded:
+    """What one shade stage made from the G-buffer."""
+
+    shading: Shading
+    image: np.ndarray
+    lights: ViewLights
+    counts: dict[str, Any]
+    vertex_colors: tuple[np.ndarray, np.ndarray] | None = None
+    tri_colors: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One image the renderer made and everything it was made from: a snapshot.
+
+    It never changes: a later render makes a new ``Frame`` (``Renderer.frame``
+    is replaced, not updated), and its arrays are read-only. ``serial``
+    grows with every snapshot (of any renderer), so a cache keyed on it is
+    never fooled. ``geometry_serial`` names the G-buffer (from the same
+    counter): a light or model change keeps it, a camera, mesh or size
+    change gives a new one (key caches of geometry on it).
+    Before the first render every field is None and the serials are 0.
+    """
+
+    serial: int = 0
+    geometry_serial: int = 0
+    shading: Shading | None = None
     mesh: Mesh | None = None
     normal_mesh: NormalMesh | None = None
     view: ViewGeometry | None = None
@@ -257,6 +298,25 @@ class Frame:
     vertex_colors: tuple[np.ndarray, np.ndarray] | None = None  # Gouraud front, back
     tri_colors: np.ndarray | None = None  # flat, per clipped triangle
     image: np.ndarray | None = None
+    shade_counts: dict[str, Any] = field(default_factory=dict)  # the shade stage's stats
+
+
+def _snapshot(work: _Stages, shaded: _Shaded) -> Frame:
+    """A new Frame of ``shaded`` on the G-buffer in ``work``, its own arrays read-only."""
+    own = [shaded.image, *(shaded.vertex_colors or ()), shaded.tri_colors]
+    readonly(*(a for a in own if a is not None))
+    return Frame(
+        next(_SERIALS), work.geometry_serial, shaded.shading, work.mesh, work.normal_mesh,
+        work.view, work.raster, shaded.lights, shaded.vertex_colors, shaded.tri_colors,
+        shaded.image, shaded.counts,
+    )  # fmt: skip
+
+
+def _need(value: Any, stage: str) -> Any:
+    """``value``, which the stage ``stage`` made: a stage only runs after the one it needs."""
+    if value is None:
+        raise RuntimeError(f"the {stage} stage has not run")
+    return value
 
 
 class Renderer:
@@ -268,6 +328,9 @@ class Renderer:
     ``ms`` per stage and in total, triangle counts, covered pixels,
     which illumination terms were evaluated, and (``phong_geometry``) whether
     Phong interpolated each pixel's P and N, also kept them, or reused them.
+    ``frame`` is the last render's :class:`Frame`, a read-only snapshot; the
+    analysis tools shade the same G-buffer with another model with
+    :meth:`shade_as`, which changes neither ``frame`` nor ``stats``.
     """
 
     #: skip the faces of a closed solid that its own front faces must hide (see
@@ -277,12 +340,13 @@ class Renderer:
     def __init__(self, scene, count_writes: bool = False):
         self.scene = scene
         self.frame = Frame()
+        self._work = _Stages()
+        self._shading_arg: Shading | None = None  # what the last render() was asked for
         self.stats: dict[str, Any] = {}
         self.count_writes = count_writes
         self._keys: dict[str, Any] = {}
-        self._last_shading = ""
         self._memory_checked: tuple[int, int] | None = None
-        self._shade_counts: dict[str, int] = {}
+        self._shaded: _Shaded | None = None
         self._n_hidden = 0
         self._face_planes: np.ndarray | None = None
 
@@ -312,8 +376,9 @@ class Renderer:
     # ---------------------------------------------------------- render
     def render(self, shading: Shading | str | None = None) -> np.ndarray:
         """Render the scene (optionally with another shading model, from the same G-buffer)."""
-        shading = Shading.parse("render.shading", shading) if shading is not None else None
-        keys = self._stage_keys(shading)
+        model = Shading.parse("render.shading", shading) if shading is not None else None
+        self._shading_arg = model
+        keys = self._stage_keys(model)
         run, ms = [], {}
         dirty = False
         t_all = time.perf_counter()
@@ -322,36 +387,55 @@ class Renderer:
             if not dirty:
                 continue
             t0 = time.perf_counter()
-            getattr(self, f"_run_{stage}")(shading)
+            getattr(self, f"_run_{stage}")(model)
             ms[stage] = (time.perf_counter() - t0) * 1e3
             self._keys[stage] = keys[stage]
             run.append(stage)
+        if "raster" in run:
+            self._work.geometry_serial = next(_SERIALS)  # names the new G-buffer
+        if "shade" in run:
+            self.frame = _snapshot(self._work, _need(self._shaded, "shade"))
         ms["total"] = (time.perf_counter() - t_all) * 1e3
         self._update_stats(run, ms)
-        return self.frame.image
+        return _need(self.frame.image, "shade")
+
+    def shade_as(self, shading: Shading | str) -> Frame:
+        """The current G-buffer shaded with ``shading``: a new snapshot, no side effect.
+
+        ``frame``, ``stats`` and what the next ``render()`` does are left as
+        they are. The analysis tools use it to compare models on one
+        G-buffer. If the scene changed since the last render, it renders
+        first (as ``render()`` would be asked to).
+        """
+        model = Shading.parse("shading", shading)
+        if self._stage_keys(self._shading_arg) != self._keys:
+            self.render(self._shading_arg)
+        if model is self.frame.shading:
+            return self.frame  # a snapshot already
+        return _snapshot(self._work, self._shade(model, record=False))
 
     # ---------------------------------------------------------- stages
     def _run_geometry(self, _shading) -> None:
-        self.frame.mesh = geo.geometry(self.scene.config.mesh, self.scene.base_dir)
+        self._work.mesh = geo.geometry(self.scene.config.mesh, self.scene.base_dir)
 
     def _run_normals(self, _shading) -> None:
-        nm = geo.normals(self.frame.mesh, self.scene.config.mesh)
-        self.frame.normal_mesh = nm
+        nm = geo.normals(_need(self._work.mesh, "geometry"), self.scene.config.mesh)
+        self._work.normal_mesh = nm
         # once per mesh, so that a camera move tells each triangle's facing in one product
         self._face_planes = object_face_planes(nm.positions, nm.triangles)
 
     def _run_transform(self, _shading) -> None:
         c = self.scene.config
-        nm = self.frame.normal_mesh
+        nm: NormalMesh = _need(self._work.normal_mesh, "normals")
         w, h = c.render.size
-        self.frame.view = transform_vertices(
+        self._work.view = transform_vertices(
             nm.positions, nm.normals, nm.triangles, c.transform, c.camera, w / h,
             c.render.normal_matrix, c.render.renormalize, self._face_planes, guard_factor(w, h),
         )  # fmt: skip
 
     def _run_raster(self, _shading) -> None:
         c = self.scene.config
-        v = self.frame.view
+        v: ViewGeometry = _need(self._work.view, "transform")
         tri = v.triangles
         w, h = c.render.size
         if self._memory_checked != (w, h):  # once per size, not on every camera move
@@ -375,8 +459,8 @@ class Renderer:
         gb, inv_w, screen, inv_w_top = rasterize_clip(
             clip, P, cl.triangles, v.parallel, w, h, self.count_writes
         )
-        self.frame.raster = Raster(
-            cl, P, N, inv_w, cl.front, gb, gb.visible, screen, inv_w_top, extent
+        self._work.raster = Raster(
+            cl, P, N, inv_w, cl.front, gb, _need(gb.visible, "raster"), screen, inv_w_top, extent
         )
 
     def hidden_side(self) -> bool | None:
@@ -408,49 +492,59 @@ class Renderer:
         * back faces are not being culled anyway.
         """
         c = self.scene.config
-        if not self.occlusion_culling or c.render.cull_backfaces or not self.frame.mesh.closed:
+        mesh: Mesh = _need(self._work.mesh, "geometry")
+        if not self.occlusion_culling or c.render.cull_backfaces or not mesh.closed:
             return None
         sx, sy, sz = c.transform.scale
         det = sx * sy * sz  # of the model's linear part: rotations have determinant 1
         if not (det != 0.0 and math.isfinite(det)):
             return None
-        view = self.frame.view
+        view: ViewGeometry = _need(self._work.view, "transform")
         if view.clip.shape[0] == 0 or not view.near > 0.0:
             return None  # some vertex at or before the near plane
         return det < 0.0  # outward winding: back faces (front False) are hidden
 
     def _run_shade(self, shading) -> None:
+        self._shaded = self._shade(shading or self.scene.config.render.shading, record=True)
+
+    def _shade(self, shading: Shading, record: bool) -> _Shaded:
+        """The shade stage's work, on the G-buffer in ``_work``, with ``shading``.
+
+        ``record`` False (``shade_as``) leaves Phong's kept per-pixel geometry
+        alone, so that the next ``render()`` keeps or reuses exactly as it
+        would have.
+        """
         c = self.scene.config
         r = c.render
-        shading = shading or r.shading
-        ras = self.frame.raster
+        ras: Raster = _need(self._work.raster, "raster")
+        view: ViewGeometry = _need(self._work.view, "transform")
         lights = view_lights(c.lights, c.camera, extent=ras.extent)
         mat, n_int = material_vector(c.material, r.illumination)
         blinn = r.illumination is Illumination.BLINN_PHONG
         bg = _background_bytes(tuple(r.background))
-        persp = r.perspective_correct and not self.frame.view.parallel
-        self.frame.vertex_colors = self.frame.tri_colors = None
+        persp = r.perspective_correct and not view.parallel
         args = (lights.kind, lights.vec, lights.color, mat, n_int, blinn)
         if shading is Shading.PHONG:
-            img, counts = self._shade_phong(lights, mat, n_int, blinn, bg, persp)
-        elif shading is Shading.FLAT:
-            img, counts = self._shade_flat(args, bg)
-        else:
-            img, counts = self._shade_gouraud(args, bg, persp)
-        self.frame.lights = lights
-        self.frame.image = img
-        self._shade_counts = counts
-        self._last_shading = shading.value
+            img, counts = self._shade_phong(ras, view, lights, mat, n_int, blinn, bg, persp, record)
+            return _Shaded(shading, img, lights, counts)
+        if shading is Shading.FLAT:
+            img, counts, tri_colors = self._shade_flat(ras, view, args, bg)
+            return _Shaded(shading, img, lights, counts, tri_colors=tri_colors)
+        img, counts, vertex_colors = self._shade_gouraud(ras, args, bg, persp)
+        return _Shaded(shading, img, lights, counts, vertex_colors=vertex_colors)
 
-    def _shade_phong(self, lights: ViewLights, mat, n_int, blinn, bg, persp):
+    def _shade_phong(self, ras: Raster, view: ViewGeometry, lights: ViewLights, mat, n_int,
+                     blinn, bg, persp, record: bool):  # fmt: skip
         # the per-pixel kernel: P and N interpolated (or reused) at every covered pixel
         r = self.scene.config.render
-        ras = self.frame.raster
         gb = ras.gbuffer
-        ray = ras.rays(persp, self.frame.view.proj, r.size)
+        ray = ras.rays(persp, view.proj, r.size)
         planes = ras.planes(persp, positions=bool(ray[0] == 0.0))
         key = (persp, r.renormalize)
-        geometry, *kept = ras.phong_geometry(key)
+        if record:
+            geometry, *kept = ras.phong_geometry(key)
+        else:  # interpolate, and remember nothing
+            geometry, kept = INTERPOLATE, [_NO_STARTS, _NO_PIX, _NO_COLS]
         img, n = shade_phong(
             gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
             lights.color, mat, n_int, blinn, bg, geometry, *kept,
@@ -464,9 +558,8 @@ class Renderer:
         }
         return img, counts
 
-    def _shade_flat(self, args, bg):
+    def _shade_flat(self, ras: Raster, v: ViewGeometry, args, bg):
         # one evaluation per visible original triangle: centroid and face normal
-        v, ras = self.frame.view, self.frame.raster
         src = ras.clipped.source
         orig, centroids, normals, flip = ras.flat_points(v)
         colors = np.zeros((v.front.shape[0], 3), np.float32)
@@ -474,13 +567,11 @@ class Renderer:
         if orig.size:
             colors[orig], n = shade_points(centroids, normals, flip, *args)
         tri_color = colors[src] if src.size else np.zeros((0, 3), np.float32)
-        self.frame.tri_colors = tri_color
         img = shade_colors(ras.gbuffer.tri, ras.gbuffer.extent, FLAT, tri_color, _NO_PLANES, bg)
-        return img, _point_counts(n, orig.size)
+        return img, _point_counts(n, orig.size), tri_color
 
-    def _shade_gouraud(self, args, bg, persp):
+    def _shade_gouraud(self, ras: Raster, args, bg, persp):
         # light only the vertices of visible triangles, once per facing they are seen with
-        ras = self.frame.raster
         gb = ras.gbuffer
         k = ras.P.shape[0]
         vc_front = np.zeros((k, 3), np.float32)
@@ -492,21 +583,22 @@ class Renderer:
                 out[ids], n = shade_points(P, N, flip, *args)
                 n_spec += n
                 n_lit += ids.size
-        self.frame.vertex_colors = (vc_front, vc_back)
         colors = color_planes(
             readonly_view(ras.clipped.triangles), gb.planes, ras.inv_w, ras.inv_w_top, persp,
             ras.front, vc_front, vc_back,
         )  # fmt: skip
         img = shade_colors(gb.tri, gb.extent, GOURAUD, _NO_COLORS, colors, bg)
-        return img, _point_counts(n_spec, n_lit)
+        return img, _point_counts(n_spec, n_lit), (vc_front, vc_back)
 
     # ----------------------------------------------------------- stats
     def _update_stats(self, run: list[str], ms: dict[str, float]) -> None:
-        f = self.frame
+        f = self._work
         c = self.scene.config
         m = f.normal_mesh.triangles.shape[0] if f.normal_mesh is not None else 0
-        ras = f.raster
-        culled_back = int(np.count_nonzero(~f.view.front)) if c.render.cull_backfaces else 0
+        ras: Raster = _need(f.raster, "raster")
+        view: ViewGeometry = _need(f.view, "transform")
+        shaded: _Shaded = _need(self._shaded, "shade")
+        culled_back = int(np.count_nonzero(~view.front)) if c.render.cull_backfaces else 0
         self.stats = {
             "stages_run": run,
             "stages_skipped": [s for s in STAGES if s not in run],
@@ -524,8 +616,8 @@ class Renderer:
                 "diffuse": c.material.diffuse > 0,
                 "specular": c.material.specular > 0,
             },
-            "shading": self._last_shading,
-            **self._shade_counts,
+            "shading": shaded.shading.value,
+            **shaded.counts,
         }
 
 

@@ -94,11 +94,12 @@ class _TinyFrame:
         it is a stand-in of the type its kernel returns.
         """
         r = self.renderer
-        v = r.frame.view
+        v = r._work.view
+        assert v is not None  # transform() ran first
         raster = _standin_raster(v.P, v.N, v.triangles)
         for key in ((True, True), (True, False), (False, True), (False, False)):
             raster._planes[key] = np.zeros((1, PLANE_COLUMNS), np.float32)
-        r.frame.raster = raster
+        r._work.raster = raster
         for _ in range(times):
             r._run_shade(Shading.parse("shading", model))
 
