@@ -30,19 +30,56 @@ import numba as nb
 import numpy as np
 
 from .jit import parallel
-from .shading import fill_background, relative_inv_w, row_span, write_plane
+from .raster import ORIGIN_C, ORIGIN_R, PER_C, PER_R, PLANE
+from .shading import (
+    MAT_CB,
+    MAT_CG,
+    MAT_CR,
+    MAT_KA,
+    MAT_KD,
+    MAT_KS,
+    MAT_N,
+    MAT_SB,
+    MAT_SG,
+    MAT_SR,
+    fill_background,
+    relative_inv_w,
+    row_span,
+    write_plane,
+)
 
 BAND = 8  # rows per task: the work arrays are allocated once per band
 _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}  # never assumes "no NaN / inf"
 
 
-# per-triangle interpolation table: the triangle's pixel origin (c0, r0), then for each of
-# the 7 quantities q (P x, y, z and N x, y, z divided by w, then 1/w itself) three float32s,
-# q at the centre of pixel (c0, r0) and its steps per column and per row, so that
-# q(r, c) = q0 + (c - c0) qc + (r - r0) qr at any pixel of the triangle. A table without
-# positions (the kernel follows the pixel rays) leaves out P: N starts at column 2.
+# triangle_planes, (t, 23) float32: the triangle's pixel origin (c0, r0), then for each of
+# the 7 quantities q (P x, y, z and N x, y, z divided by w, then 1/w itself) a plane (see
+# raster.py: q at the centre of pixel (c0, r0), its steps per column and per row)
+#   column  0   1   2-4   5-7   8-10  11-13  14-16  17-19  20-22
+#           c0  r0  Px/w  Py/w  Pz/w  Nx/w   Ny/w   Nz/w   1/w
+# A table without positions, (t, 14) (the kernel follows the pixel rays), leaves out P:
+#   column  0   1   2-4   5-7   8-10  11-13
+#           c0  r0  Nx/w  Ny/w  Nz/w  1/w
+P_X, P_Y, P_Z = 2, 5, 8  # the planes of P/w
+N_AT, N_AT_NO_P = 11, 2  # the first column of N/w, with and without P: n0 below
+# the planes from n0 on, whichever the table
+N_X, N_Y, N_Z, INV_W = 0, PLANE, 2 * PLANE, 3 * PLANE
 PLANE_COLUMNS = 23
 PLANE_COLUMNS_NO_P = 14
+
+# pixel_rays, (5,) float32: P/w along a pixel's ray, (x k_x, y k_y, k_z) at NDC (x, y),
+# and the map from a pixel centre to NDC; k_x = 0 means "no rays: interpolate P"
+#   index  0    1    2    3     4
+#          k_x  k_y  k_z  2/W   2/H
+RAY_KX, RAY_KY, RAY_KZ, RAY_NDC_X, RAY_NDC_Y = range(5)
+RAY_SIZE = 5
+
+# the pixel geometry shade_phong keeps for the next light move, (6, n) float32, one
+# column per covered pixel, row after row: its view position and normal
+#   row  0   1   2   3   4   5
+#        Px  Py  Pz  Nx  Ny  Nz
+KEPT_PX, KEPT_PY, KEPT_PZ, KEPT_NX, KEPT_NY, KEPT_NZ = range(6)
+KEPT_ROWS = 6
 
 
 @parallel(error_model="numpy")
@@ -70,26 +107,26 @@ def triangle_planes(tris, weights, inv_w, inv_w_top, persp, front, P, p_scale, N
     """
     t = tris.shape[0]
     out = np.empty((t, PLANE_COLUMNS if positions else PLANE_COLUMNS_NO_P), np.float32)
-    n0 = 11 if positions else 2  # N's first column
+    n0 = N_AT if positions else N_AT_NO_P
     for i in nb.prange(t):
         sign = 1.0 if front[i] else -1.0
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         w0 = relative_inv_w(inv_w[v0], inv_w_top, persp)
         w1 = relative_inv_w(inv_w[v1], inv_w_top, persp)
         w2 = relative_inv_w(inv_w[v2], inv_w_top, persp)
-        out[i, 0], out[i, 1] = weights[i, 0], weights[i, 1]
+        out[i, ORIGIN_C], out[i, ORIGIN_R] = weights[i, ORIGIN_C], weights[i, ORIGIN_R]
         if positions:
             for q in range(3):
                 a0 = np.float32(P[v0, q] * p_scale) * w0
                 a1 = np.float32(P[v1, q] * p_scale) * w1
                 a2 = np.float32(P[v2, q] * p_scale) * w2
-                write_plane(out, i, 2 + 3 * q, weights, a0, a1, a2)
+                write_plane(out, i, P_X + PLANE * q, weights, a0, a1, a2)
         for q in range(3):
             a0 = np.float32(sign * N[v0, q]) * w0
             a1 = np.float32(sign * N[v1, q]) * w1
             a2 = np.float32(sign * N[v2, q]) * w2
-            write_plane(out, i, n0 + 3 * q, weights, a0, a1, a2)
-        write_plane(out, i, n0 + 9, weights, w0, w1, w2)
+            write_plane(out, i, n0 + N_X + PLANE * q, weights, a0, a1, a2)
+        write_plane(out, i, n0 + INV_W, weights, w0, w1, w2)
     return out
 
 
@@ -120,25 +157,27 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
     # and (without rays) P/w, packed densely; the background is written here
     cnt = 0
     fr = np.float32(r)
-    use_ray = ray[0] != 0.0
-    n0 = 2 if use_ray else 11  # N's first column: the table has no P columns with rays
-    ray_y = (np.float32(1.0) - (fr + np.float32(0.5)) * ray[4]) * ray[1]
+    use_ray = ray[RAY_KX] != 0.0
+    n0 = N_AT_NO_P if use_ray else N_AT  # the table has no P columns with rays
+    nx_at, ny_at, nz_at, w_at = n0 + N_X, n0 + N_Y, n0 + N_Z, n0 + INV_W
+    ray_y = (np.float32(1.0) - (fr + np.float32(0.5)) * ray[RAY_NDC_Y]) * ray[RAY_KY]
     for c in range(lo, hi + 1):
         t = tri_buf[r, c]
         if t < 0:
             fill_background(img, r, c, c + 1, background)
             continue
-        dc = np.float32(c) - planes[t, 0]
-        dr = fr - planes[t, 1]
+        dc = np.float32(c) - planes[t, ORIGIN_C]
+        dr = fr - planes[t, ORIGIN_R]
         col[cnt] = c
+        # each quantity q: q0 + dc qc + dr qr, from its plane's three columns
         if not use_ray:  # with rays, P/w follows from the column, in pass 2
-            px[cnt] = planes[t, 2] + dc * planes[t, 3] + dr * planes[t, 4]
-            py[cnt] = planes[t, 5] + dc * planes[t, 6] + dr * planes[t, 7]
-            pz[cnt] = planes[t, 8] + dc * planes[t, 9] + dr * planes[t, 10]
-        nx[cnt] = planes[t, n0] + dc * planes[t, n0 + 1] + dr * planes[t, n0 + 2]
-        ny[cnt] = planes[t, n0 + 3] + dc * planes[t, n0 + 4] + dr * planes[t, n0 + 5]
-        nz[cnt] = planes[t, n0 + 6] + dc * planes[t, n0 + 7] + dr * planes[t, n0 + 8]
-        den[cnt] = planes[t, n0 + 9] + dc * planes[t, n0 + 10] + dr * planes[t, n0 + 11]
+            px[cnt] = planes[t, P_X] + dc * planes[t, P_X + PER_C] + dr * planes[t, P_X + PER_R]
+            py[cnt] = planes[t, P_Y] + dc * planes[t, P_Y + PER_C] + dr * planes[t, P_Y + PER_R]
+            pz[cnt] = planes[t, P_Z] + dc * planes[t, P_Z + PER_C] + dr * planes[t, P_Z + PER_R]
+        nx[cnt] = planes[t, nx_at] + dc * planes[t, nx_at + PER_C] + dr * planes[t, nx_at + PER_R]
+        ny[cnt] = planes[t, ny_at] + dc * planes[t, ny_at + PER_C] + dr * planes[t, ny_at + PER_R]
+        nz[cnt] = planes[t, nz_at] + dc * planes[t, nz_at + PER_C] + dr * planes[t, nz_at + PER_R]
+        den[cnt] = planes[t, w_at] + dc * planes[t, w_at + PER_C] + dr * planes[t, w_at + PER_R]
         cnt += 1
     # pass 2 (SIMD): divide by the interpolated 1/w (1 in screen-space mode), renormalise
     one, zero = np.float32(1.0), np.float32(0.0)
@@ -146,9 +185,9 @@ def _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img, col,
         half = np.float32(0.5)
         for k in range(cnt):
             inv = one / den[k]
-            px[k] = ((np.float32(col[k]) + half) * ray[3] - one) * ray[0] * inv
+            px[k] = ((np.float32(col[k]) + half) * ray[RAY_NDC_X] - one) * ray[RAY_KX] * inv
             py[k] = ray_y * inv
-            pz[k] = ray[2] * inv
+            pz[k] = ray[RAY_KZ] * inv
     else:
         _divide(cnt, den, px, py, pz)
     if renorm:
@@ -188,9 +227,9 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, unit, lc, mat, n_int, bits, 
     n, for all pixels at once.
     """
     f32 = np.float32
-    cr, cg, cb = f32(mat[0]), f32(mat[1]), f32(mat[2])
-    sr, sg, sb = f32(mat[3]), f32(mat[4]), f32(mat[5])
-    ka, kd, ks, n = f32(mat[6]), f32(mat[7]), f32(mat[8]), mat[9]
+    cr, cg, cb = f32(mat[MAT_CR]), f32(mat[MAT_CG]), f32(mat[MAT_CB])
+    sr, sg, sb = f32(mat[MAT_SR]), f32(mat[MAT_SG]), f32(mat[MAT_SB])
+    ka, kd, ks, n = f32(mat[MAT_KA]), f32(mat[MAT_KD]), f32(mat[MAT_KS]), mat[MAT_N]
     zero, one = f32(0.0), f32(1.0)
     for k in range(cnt):
         d = math.sqrt(px[k] * px[k] + py[k] * py[k] + pz[k] * pz[k])
@@ -340,8 +379,8 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
                 fill_background(img, r, lo, hi + 1, background)
                 a, b = starts[r], starts[r + 1]
                 cnt = b - a
-                qx, qy, qz = pix[0, a:b], pix[1, a:b], pix[2, a:b]
-                mx, my, mz = pix[3, a:b], pix[4, a:b], pix[5, a:b]
+                qx, qy, qz = pix[KEPT_PX, a:b], pix[KEPT_PY, a:b], pix[KEPT_PZ, a:b]
+                mx, my, mz = pix[KEPT_NX, a:b], pix[KEPT_NY, a:b], pix[KEPT_NZ, a:b]
                 at, first = cols, a
             else:
                 cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img,
@@ -350,8 +389,9 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
                     a = starts[r]
                     for k in range(cnt):
                         cols[a + k] = col[k]
-                        pix[0, a + k], pix[1, a + k], pix[2, a + k] = px[k], py[k], pz[k]
-                        pix[3, a + k], pix[4, a + k], pix[5, a + k] = nx[k], ny[k], nz[k]
+                        j = a + k
+                        pix[KEPT_PX, j], pix[KEPT_PY, j], pix[KEPT_PZ, j] = px[k], py[k], pz[k]
+                        pix[KEPT_NX, j], pix[KEPT_NY, j], pix[KEPT_NZ, j] = nx[k], ny[k], nz[k]
                 qx, qy, qz, mx, my, mz = px, py, pz, nx, ny, nz
                 at, first = col, 0
             spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat,

@@ -36,9 +36,21 @@ from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend, guard_factor
 from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly, readonly_view
-from .phong import INTERPOLATE, KEEP, REUSE, pixel_rays, row_starts, shade_phong, triangle_planes
+from .phong import (
+    INTERPOLATE,
+    KEEP,
+    KEPT_ROWS,
+    RAY_KX,
+    RAY_SIZE,
+    REUSE,
+    pixel_rays,
+    row_starts,
+    shade_phong,
+    triangle_planes,
+)
 from .raster import GBuffer, marks, max_abs, rasterize_clip
 from .shading import (
+    COLOR_COLUMNS,
     FLAT,
     GOURAUD,
     color_planes,
@@ -107,12 +119,12 @@ def check_frame_memory(width: int, height: int) -> None:
 MAX_KEPT_PIXELS = 4_000_000
 # what shade_phong is handed when it neither keeps nor reuses them (never read)
 _NO_STARTS = np.zeros(1, np.int64)
-_NO_PIX = np.zeros((6, 0), np.float32)
+_NO_PIX = np.zeros((KEPT_ROWS, 0), np.float32)
 _NO_COLS = np.zeros(0, np.int32)
-_NO_RAYS = np.zeros(5, np.float32)  # the kernel interpolates P instead of following rays
+_NO_RAYS = np.zeros(RAY_SIZE, np.float32)  # the kernel interpolates P instead of following rays
 GEOMETRY_NAMES = {INTERPOLATE: "interpolated", KEEP: "interpolated, kept", REUSE: "reused"}
 # what shade_colors is handed for the model it does not draw (never read)
-_NO_PLANES = np.zeros((0, 14))
+_NO_PLANES = np.zeros((0, COLOR_COLUMNS))
 _NO_COLORS = np.zeros((0, 3), np.float32)
 
 
@@ -201,7 +213,7 @@ class Raster:
         if key in self._phong_shaded and 0 < self.gbuffer.covered <= MAX_KEPT_PIXELS:
             starts = row_starts(self.gbuffer.tri, self.gbuffer.extent)
             n = int(starts[-1])
-            return KEEP, starts, np.empty((6, n), np.float32), np.empty(n, np.int32)
+            return KEEP, starts, np.empty((KEPT_ROWS, n), np.float32), np.empty(n, np.int32)
         self._phong_shaded.add(key)
         return INTERPOLATE, _NO_STARTS, _NO_PIX, _NO_COLS
 
@@ -223,7 +235,7 @@ class Raster:
             if perspective_correct and self.inv_w_top > 0.0:
                 ray = pixel_rays(proj[0, 0], proj[1, 1], self.unit, self.inv_w_top, *size)
                 values = ray.tolist()  # (math on five floats: numpy's isfinite costs more)
-                if not all(map(math.isfinite, values)) or values[0] == 0.0:
+                if not all(map(math.isfinite, values)) or values[RAY_KX] == 0.0:
                     ray = _NO_RAYS  # out of float32's range: interpolate P
             self._rays[perspective_correct] = ray
         return self._rays[perspective_correct]
@@ -539,7 +551,7 @@ class Renderer:
         r = self.scene.config.render
         gb = ras.gbuffer
         ray = ras.rays(persp, view.proj, r.size)
-        planes = ras.planes(persp, positions=bool(ray[0] == 0.0))
+        planes = ras.planes(persp, positions=bool(ray[RAY_KX] == 0.0))
         key = (persp, r.renormalize)
         if record:
             geometry, *kept = ras.phong_geometry(key)

@@ -53,6 +53,23 @@ HALF = SUBPIXEL // 2
 BAND_ROWS = 16
 BIN_RUNS = 16  # the triangle list is binned in this many runs, in parallel
 
+# Named columns. numba reads module-level integers as compile-time constants, so a
+# named column costs exactly what the bare number did.
+#
+# A plane over the screen is a quantity that is affine in the pixel's row and column:
+# three numbers, its value at the centre of the triangle's pixel (c0, r0) and its steps
+# per column and per row, q(r, c) = q[VALUE] + (c - c0) q[PER_C] + (r - r0) q[PER_R].
+# The tables of planes (this G-buffer's, Gouraud's colours, Phong's attributes) start
+# with the pixel (c0, r0) and hold one plane per quantity, PLANE columns each.
+VALUE, PER_C, PER_R = 0, 1, 2  # a plane's columns, from its first
+PLANE = 3  # columns per plane
+ORIGIN_C, ORIGIN_R = 0, 1  # every table of planes: the pixel (c0, r0) the planes start at
+# GBuffer.planes, (t, 8) float64: the screen-space weights of corners 1 and 2
+#   column  0   1   2   3    4    5   6    7
+#           c0  r0  b1  b1c  b1r  b2  b2c  b2r
+B1, B2 = 2, 5  # the first column of each weight's plane
+WEIGHT_COLUMNS = 8
+
 
 @dataclass(frozen=True)
 class GBuffer:
@@ -127,10 +144,10 @@ def weights_at(planes, t, r, c):
     from per-triangle planes (a value and steps per column and row), not from edge functions
     divided by the area at each pixel.
     """
-    dc = c - planes[t, 0]
-    dr = r - planes[t, 1]
-    b1 = planes[t, 2] + planes[t, 3] * dc + planes[t, 4] * dr
-    b2 = planes[t, 5] + planes[t, 6] * dc + planes[t, 7] * dr
+    dc = c - planes[t, ORIGIN_C]
+    dr = r - planes[t, ORIGIN_R]
+    b1 = planes[t, B1] + planes[t, B1 + PER_C] * dc + planes[t, B1 + PER_R] * dr
+    b2 = planes[t, B2] + planes[t, B2 + PER_C] * dc + planes[t, B2 + PER_R] * dr
     return b1, b2
 
 
@@ -146,8 +163,8 @@ def _depth_image(tri_buf, planes, depth_planes):
         for c in range(w):
             t = tri_buf[r, c]
             if t >= 0:
-                dc = c - planes[t, 0]
-                dr = r - planes[t, 1]
+                dc = c - planes[t, ORIGIN_C]
+                dr = r - planes[t, ORIGIN_R]
                 out[r, c] = depth_planes[t, Z] + depth_planes[t, DZ] * dc + depth_planes[t, RZ] * dr
     return out
 
@@ -223,8 +240,9 @@ def _setup(X, Y, key, key_top, tris, width, height):
     t = tris.shape[0]
     area = np.zeros(t, np.int64)
     ints = np.empty((t, INT_FIELDS), np.int64)
-    flts = np.empty((t, FLOAT_FIELDS), np.float64)  # (these two: zeros for triangles
-    planes = np.empty((t, 8), np.float64)  # that draw nothing; the G-buffer keeps both)
+    # these two are zeroed below for triangles that draw nothing; the G-buffer keeps both
+    flts = np.empty((t, FLOAT_FIELDS), np.float64)
+    planes = np.empty((t, WEIGHT_COLUMNS), np.float64)
     for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])
@@ -260,7 +278,7 @@ def _setup(X, Y, key, key_top, tris, width, height):
         # the triangle's own corners 1 and 2 are oriented corners 2 and 1 if turned
         own1 = 2 if swapped else 1
         own2 = 1 if swapped else 2
-        planes[i, 0], planes[i, 1] = c0, r0
+        planes[i, ORIGIN_C], planes[i, ORIGIN_R] = c0, r0
         for e in range(3):
             # edge e is opposite corner e and runs from corner e+1 to corner e+2
             a = idx[(e + 1) % 3]
@@ -283,9 +301,9 @@ def _setup(X, Y, key, key_top, tris, width, height):
             dz += wc * k
             rz += wr * k
             if e == own1:
-                planes[i, 2], planes[i, 3], planes[i, 4] = we, wc, wr
+                planes[i, B1], planes[i, B1 + PER_C], planes[i, B1 + PER_R] = we, wc, wr
             elif e == own2:
-                planes[i, 5], planes[i, 6], planes[i, 7] = we, wc, wr
+                planes[i, B2], planes[i, B2 + PER_C], planes[i, B2 + PER_R] = we, wc, wr
         flts[i, Z], flts[i, DZ], flts[i, RZ] = z, dz, rz
     return area, ints, flts, planes
 

@@ -35,8 +35,21 @@ import numpy as np
 from ..scene.schema import Illumination
 from .jit import parallel
 from .memo import by_value, readonly
+from .raster import B1, B2, ORIGIN_C, ORIGIN_R, PER_C, PER_R, PLANE, VALUE
 
 FLAT, GOURAUD, PHONG = 0, 1, 2
+
+# material_vector, (10,) float64: the material as the kernels read it
+#   index  0   1   2   3    4    5    6   7   8   9
+#          Cr  Cg  Cb  Csr  Csg  Csb  ka  kd  ks  n
+#   (C: the diffuse colour, Cs: the specular colour, n: the exponent illumination uses)
+MAT_CR, MAT_CG, MAT_CB, MAT_SR, MAT_SG, MAT_SB, MAT_KA, MAT_KD, MAT_KS, MAT_N = range(10)
+
+# color_planes, (t, 14) float64: Gouraud's colour over each triangle, as planes (raster.py)
+#   column  0   1   2-4   5-7   8-10  11-13
+#           c0  r0  R w   G w   B w   w        (w: 1/w of clip space, or 1 in screen space)
+COLOR_R, COLOR_W = 2, 11  # the first plane of the colour (G and B follow), and w's
+COLOR_COLUMNS = 14
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
@@ -69,8 +82,8 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
     Textbook: :func:`viewer.render.textbook.illuminate`. Differs for speed: scalar arithmetic,
     no arrays; no diffuse work when kd = 0 and no power when ks = 0.
     """
-    cr, cg, cb = mat[0], mat[1], mat[2]
-    ka, kd, ks, n = mat[6], mat[7], mat[8], mat[9]
+    cr, cg, cb = mat[MAT_CR], mat[MAT_CG], mat[MAT_CB]
+    ka, kd, ks, n = mat[MAT_KA], mat[MAT_KD], mat[MAT_KS], mat[MAT_N]
     r = ka * cr
     g = ka * cg
     b = ka * cb
@@ -110,9 +123,9 @@ def _illuminate(px, py, pz, nx, ny, nz, lk, lv, lc, mat, n_int, blinn, out):
             s = min(max(s, 0.0), 1.0)
             sp = ks * _spec_pow(s, n, n_int)
             n_spec += 1
-            r += sp * mat[3] * lc[j, 0]
-            g += sp * mat[4] * lc[j, 1]
-            b += sp * mat[5] * lc[j, 2]
+            r += sp * mat[MAT_SR] * lc[j, 0]
+            g += sp * mat[MAT_SG] * lc[j, 1]
+            b += sp * mat[MAT_SB] * lc[j, 2]
     out[0], out[1], out[2] = r, g, b
     return n_spec
 
@@ -189,9 +202,9 @@ def write_plane(out, i, col, weights, a0, a1, a2):
     pixel directly: the same linear function the scanline's edge and span increments step along.
     """
     e1, e2 = float(a1) - float(a0), float(a2) - float(a0)
-    out[i, col] = a0 + weights[i, 2] * e1 + weights[i, 5] * e2
-    out[i, col + 1] = weights[i, 3] * e1 + weights[i, 6] * e2
-    out[i, col + 2] = weights[i, 4] * e1 + weights[i, 7] * e2
+    out[i, col + VALUE] = a0 + weights[i, B1] * e1 + weights[i, B2] * e2
+    out[i, col + PER_C] = weights[i, B1 + PER_C] * e1 + weights[i, B2 + PER_C] * e2
+    out[i, col + PER_R] = weights[i, B1 + PER_R] * e1 + weights[i, B2 + PER_R] * e2
 
 
 @nb.njit(cache=True, inline="always")
@@ -226,9 +239,9 @@ def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol
     vertex.
     """
     t = tris.shape[0]
-    out = np.empty((t, 14))
+    out = np.empty((t, COLOR_COLUMNS))
     for i in nb.prange(t):
-        out[i, 0], out[i, 1] = weights[i, 0], weights[i, 1]
+        out[i, ORIGIN_C], out[i, ORIGIN_R] = weights[i, ORIGIN_C], weights[i, ORIGIN_R]
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         w0 = float(relative_inv_w(inv_w[v0], inv_w_top, persp))
         w1 = float(relative_inv_w(inv_w[v1], inv_w_top, persp))
@@ -240,7 +253,7 @@ def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol
                 a0, a1, a2 = vcol_front[v0, q] * w0, vcol_front[v1, q] * w1, vcol_front[v2, q] * w2
             else:
                 a0, a1, a2 = vcol_back[v0, q] * w0, vcol_back[v1, q] * w1, vcol_back[v2, q] * w2
-            write_plane(out, i, 2 + 3 * q, weights, a0, a1, a2)
+            write_plane(out, i, COLOR_R + PLANE * q, weights, a0, a1, a2)  # R, G, B w, then w
     return out
 
 
@@ -282,12 +295,16 @@ def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
                 for k in range(3):
                     img[r, c, k] = flat[t, k]
             else:
-                dc = c - colors[t, 0]
-                dr = r - colors[t, 1]
-                inv = 1.0 / (colors[t, 11] + colors[t, 12] * dc + colors[t, 13] * dr)
+                dc = c - colors[t, ORIGIN_C]
+                dr = r - colors[t, ORIGIN_R]
+                inv = 1.0 / (
+                    colors[t, COLOR_W]
+                    + colors[t, COLOR_W + PER_C] * dc
+                    + colors[t, COLOR_W + PER_R] * dr
+                )
                 for k in range(3):
-                    j = 2 + 3 * k
-                    x = (colors[t, j] + colors[t, j + 1] * dc + colors[t, j + 2] * dr) * inv
+                    j = COLOR_R + PLANE * k
+                    x = (colors[t, j] + colors[t, j + PER_C] * dc + colors[t, j + PER_R] * dr) * inv
                     img[r, c, k] = _to_byte(x)
     return img
 
@@ -300,6 +317,7 @@ def material_vector(
 
     The exponent is the one ``illumination`` uses (``MaterialConfig.exponent``).
     Cached per material (a read-only array): the shade stage asks on every frame.
+    Its entries are in the order of the MAT_* table at the top of this module.
     """
     ka = material.ambient if terms_on[0] else 0.0
     kd = material.diffuse if terms_on[1] else 0.0

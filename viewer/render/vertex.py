@@ -36,6 +36,12 @@ from .jit import parallel
 from .memo import by_value, readonly
 from .transform import camera_basis, model_matrix, normal_matrix, projection_matrix
 
+# object_face_planes, (m, 4) float64: each triangle's plane n . x = d in object space
+#   column  0   1   2   3
+#           nx  ny  nz  d
+FACE_NX, FACE_NY, FACE_NZ, FACE_D = range(4)
+FACE_COLUMNS = 4
+
 
 @parallel()
 def object_face_planes(positions, triangles):
@@ -50,12 +56,12 @@ def object_face_planes(positions, triangles):
     dot product, not a cross product in view space.
     """
     m = triangles.shape[0]
-    out = np.empty((m, 4))
+    out = np.empty((m, FACE_COLUMNS))
     for t in nb.prange(m):
         a = triangles[t, 0]
         nx, ny, nz = _scaled_normal(positions, a, triangles[t, 1], triangles[t, 2])
-        out[t, 0], out[t, 1], out[t, 2] = nx, ny, nz
-        out[t, 3] = nx * positions[a, 0] + ny * positions[a, 1] + nz * positions[a, 2]
+        out[t, FACE_NX], out[t, FACE_NY], out[t, FACE_NZ] = nx, ny, nz
+        out[t, FACE_D] = nx * positions[a, 0] + ny * positions[a, 1] + nz * positions[a, 2]
     return out
 
 
@@ -151,9 +157,11 @@ def _view_space(positions, normals, triangles, planes, rot, eye, linear, transla
         if job == 0:
             if by_planes:
                 for t in range(m):
-                    side = planes[t, 0] * ox + planes[t, 1] * oy + planes[t, 2] * oz
+                    side = (
+                        planes[t, FACE_NX] * ox + planes[t, FACE_NY] * oy + planes[t, FACE_NZ] * oz
+                    )
                     if not parallel:  # a point, not a direction: measured from the plane
-                        side -= planes[t, 3]
+                        side -= planes[t, FACE_D]
                     front[t] = sign * side >= 0.0
             continue
         top, near = 0.0, np.inf
