@@ -86,7 +86,9 @@ def test_serials_increase_and_name_the_gbuffer():
 
 def test_before_the_first_render_the_frame_is_empty():
     r = Renderer(make_scene(render={"size": [16, 16]}))
-    assert r.frame == Frame() and r.frame.serial == 0 and r.frame.image is None
+    f = r.frame
+    assert isinstance(f, Frame) and f.serial == f.geometry_serial == 0
+    assert f.image is None and f.raster is None and f.shading is None
 
 
 @pytest.mark.parametrize("shading", MODELS)

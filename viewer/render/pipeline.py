@@ -286,7 +286,7 @@ class _Shaded:
     tri_colors: np.ndarray | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # frames are compared by identity (or serial)
 class Frame:
     """One image the renderer made and everything it was made from: a snapshot.
 
