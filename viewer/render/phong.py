@@ -379,8 +379,10 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
                 fill_background(img, r, lo, hi + 1, background)
                 a, b = starts[r], starts[r + 1]
                 cnt = b - a
-                qx, qy, qz = pix[KEPT_PX, a:b], pix[KEPT_PY, a:b], pix[KEPT_PZ, a:b]
-                mx, my, mz = pix[KEPT_NX, a:b], pix[KEPT_NY, a:b], pix[KEPT_NZ, a:b]
+                # rows KEPT_PX .. KEPT_NZ; literals here: in this parallel loop a named row
+                # changes numba's machine code (see raster.py, "Named columns")
+                qx, qy, qz = pix[0, a:b], pix[1, a:b], pix[2, a:b]
+                mx, my, mz = pix[3, a:b], pix[4, a:b], pix[5, a:b]
                 at, first = cols, a
             else:
                 cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img,
@@ -389,9 +391,9 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
                     a = starts[r]
                     for k in range(cnt):
                         cols[a + k] = col[k]
-                        j = a + k
-                        pix[KEPT_PX, j], pix[KEPT_PY, j], pix[KEPT_PZ, j] = px[k], py[k], pz[k]
-                        pix[KEPT_NX, j], pix[KEPT_NY, j], pix[KEPT_NZ, j] = nx[k], ny[k], nz[k]
+                        # rows KEPT_PX .. KEPT_NZ (literals: see REUSE above)
+                        pix[0, a + k], pix[1, a + k], pix[2, a + k] = px[k], py[k], pz[k]
+                        pix[3, a + k], pix[4, a + k], pix[5, a + k] = nx[k], ny[k], nz[k]
                 qx, qy, qz, mx, my, mz = px, py, pz, nx, ny, nz
                 at, first = col, 0
             spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat,

@@ -54,7 +54,11 @@ BAND_ROWS = 16
 BIN_RUNS = 16  # the triangle list is binned in this many runs, in parallel
 
 # Named columns. numba reads module-level integers as compile-time constants, so a
-# named column costs exactly what the bare number did.
+# named column costs what the bare number did. Not always inside a parallel kernel:
+# numba's parallel analysis of np.empty((t, 8)) and of shade_phong's kept rows makes
+# other machine code from a named number, so those few stay literals, commented (the
+# compiled code of every kernel is the same as with bare numbers; checked with
+# inspect_asm).
 #
 # A plane over the screen is a quantity that is affine in the pixel's row and column:
 # three numbers, its value at the centre of the triangle's pixel (c0, r0) and its steps
@@ -242,7 +246,7 @@ def _setup(X, Y, key, key_top, tris, width, height):
     ints = np.empty((t, INT_FIELDS), np.int64)
     # these two are zeroed below for triangles that draw nothing; the G-buffer keeps both
     flts = np.empty((t, FLOAT_FIELDS), np.float64)
-    planes = np.empty((t, WEIGHT_COLUMNS), np.float64)
+    planes = np.empty((t, 8), np.float64)  # WEIGHT_COLUMNS (a literal: see above)
     for i in nb.prange(t):
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
         a2 = (X[v1] - X[v0]) * (Y[v2] - Y[v0]) - (Y[v1] - Y[v0]) * (X[v2] - X[v0])

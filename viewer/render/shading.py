@@ -239,7 +239,7 @@ def color_planes(tris, weights, inv_w, inv_w_top, persp, front, vcol_front, vcol
     vertex.
     """
     t = tris.shape[0]
-    out = np.empty((t, COLOR_COLUMNS))
+    out = np.empty((t, 14))  # COLOR_COLUMNS (a literal: see raster.py)
     for i in nb.prange(t):
         out[i, ORIGIN_C], out[i, ORIGIN_R] = weights[i, ORIGIN_C], weights[i, ORIGIN_R]
         v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]

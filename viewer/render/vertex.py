@@ -56,7 +56,7 @@ def object_face_planes(positions, triangles):
     dot product, not a cross product in view space.
     """
     m = triangles.shape[0]
-    out = np.empty((m, FACE_COLUMNS))
+    out = np.empty((m, 4))  # FACE_COLUMNS (a literal: see raster.py)
     for t in nb.prange(m):
         a = triangles[t, 0]
         nx, ny, nz = _scaled_normal(positions, a, triangles[t, 1], triangles[t, 2])
