@@ -36,7 +36,8 @@ slope-break map too: it gives the colour *before* rounding to 8 bits.
 
 Preconditions: the renderer has rendered the scene as it is now (the G-buffer
 is read from ``renderer.frame``); :func:`inspect` and :func:`render_models`
-make sure of it themselves.
+make sure of it themselves. Other models are shaded with
+``Renderer.shade_as``: no function here changes the frame on show.
 """
 
 from __future__ import annotations
@@ -70,19 +71,20 @@ def _model(shading, renderer) -> Shading:
 def render_models(renderer, models: Iterable, current=None) -> dict[Shading, np.ndarray]:
     """The 8-bit images of several shading models, all from the same G-buffer.
 
-    ``renderer.render(model)`` re-runs the shade stage only, so this is
-    cheap. The models other than ``current`` (None: the scene's
-    ``render.shading``) are rendered first and ``current`` last, which
-    leaves ``renderer.frame`` (image, vertex and triangle colours) as it
-    was: rendered with ``current``. ``renderer.stats`` then describes that
-    last call.
+    Each is ``renderer.shade_as(model)``: one shade stage on the current
+    G-buffer, which leaves ``renderer.frame`` and ``renderer.stats`` as
+    they are (the frame on show is returned as it is). ``current`` (None:
+    the scene's ``render.shading``) is always among them. The images are
+    read-only.
     """
     cur = _model(current, renderer)
-    wanted = list(dict.fromkeys(_model(m, renderer) for m in models))
-    out = {}
-    for m in [m for m in wanted if m is not cur] + [cur]:
-        out[m] = renderer.render(m)
-    return {m: out[m] for m in [*wanted, cur]}
+    wanted = list(dict.fromkeys(_model(m, renderer) for m in [*models, cur]))
+    return {m: _image(renderer.shade_as(m)) for m in wanted}
+
+
+def _image(frame) -> np.ndarray:
+    assert frame.image is not None  # shade_as rendered the scene first if it had to
+    return frame.image
 
 
 # ------------------------------------------------------- vectorised pixels
@@ -296,7 +298,7 @@ class PointEval:
 class GouraudEval:
     """Gouraud at the pixel: the three lit vertices and the weights that mix them."""
 
-    vertices: tuple[PointEval, PointEval, PointEval]
+    vertices: tuple[PointEval, ...]  # the three corners'
     weights: np.ndarray  # (3,) the pixel's interpolation weights
     color: np.ndarray  # (3,) sum_i weights_i * vertices[i].color
     color_8bit: np.ndarray  # (3,) uint8
@@ -449,6 +451,11 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
         rows.append(("pixel", "reference pixel", _vec(s.reference_pixel, 0)))
     if not s.covered:
         return rows
+    # a covered pixel has every field set
+    assert s.vertex_ids is not None and s.clip_vertex is not None
+    assert s.vertex_normals is not None and s.pixel is not None and s.flat is not None
+    g = s.gouraud
+    assert g is not None
     rows += [
         ("triangle", "clipped id", str(s.triangle)),
         ("triangle", "original id", str(s.source)),
@@ -475,7 +482,6 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
     label = s.R_or_H_label
     rows += _point_rows("phong (pixel)", s.pixel, label, d)
     rows += _point_rows("flat (centroid)", s.flat, label, d)
-    g = s.gouraud
     for i, v in enumerate(g.vertices):
         rows.append((f"gouraud · vertex {i}", "colour", _col(v.color, v.color_8bit, d)))
     rows += [
@@ -488,8 +494,9 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
 def inspect(renderer, x, y, shading=None) -> Inspection:
     """Inspect pixel (column ``x``, row ``y``) of the image rendered with ``shading``.
 
-    ``shading`` None is the scene's ``render.shading``; the renderer is
-    brought up to date with it (a no-op when it already is). Fractional
+    ``shading`` None is the scene's ``render.shading``; it is shaded on the
+    current G-buffer with ``renderer.shade_as``, which leaves the renderer's
+    frame and stats as they are. Fractional
     coordinates are floored to the pixel that contains them.
     """
     cfg = renderer.scene.config
@@ -518,7 +525,10 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
     verts = tuple(_point(ras.P[i], sign * ras.N[i], lights, mat, illum) for i in ids)
     g_col = np.einsum("i,ic->c", px.weights[0], np.array([v.color for v in verts]))
     gouraud = GouraudEval(verts, px.weights[0].copy(), g_col, to_8bit(g_col))
-    chosen = {Shading.FLAT: flat, Shading.GOURAUD: gouraud, Shading.PHONG: pixel}[cur]
+    by_model: dict[Shading, PointEval | GouraudEval] = {
+        Shading.FLAT: flat, Shading.GOURAUD: gouraud, Shading.PHONG: pixel
+    }  # fmt: skip
+    chosen = by_model[cur]
     rot, eye = camera_basis(cfg.camera)
     P = px.P[0].copy()
     out = Inspection(
