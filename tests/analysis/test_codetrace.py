@@ -179,5 +179,5 @@ def test_values_are_written_briefly():
     assert ct.format_value(np.array([1.0, 0.5, 0.25])) == "(1, 0.5, 0.25)"
     assert ct.format_value(True) == "True"
     t = ct.trace(scene("phong"), SIZE[0] // 2, SIZE[1] // 2)
-    notes = ct.annotations(t, "illuminate")
+    notes = ct.line_values(t, "illuminate")
     assert notes[line_with("illuminate", "NL = N @ L")].count("NL = ") == len(LIGHTS)

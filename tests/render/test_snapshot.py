@@ -111,7 +111,7 @@ def test_the_analysis_tools_leave_frame_and_stats_alone():
     images = render_models(r, MODELS, "phong")
     inspect(r, 20, 20, "flat")
     sample_line(r, (0.1, 0.5), (0.9, 0.5), shading="phong", overlays=MODELS, fractions=True)
-    slope_breaks(r, "phong", method="image", current="gouraud")
+    slope_breaks(r, "phong", method="image")
     assert r.frame is frame and r.stats == stats
     assert np.array_equal(images["gouraud"], frame.image)
     assert images["phong"] is not frame.image and not images["phong"].flags.writeable

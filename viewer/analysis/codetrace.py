@@ -33,6 +33,7 @@ import sys
 from dataclasses import dataclass, field
 from functools import cache, partial
 from types import SimpleNamespace
+from typing import TypeGuard
 
 import numpy as np
 
@@ -188,7 +189,7 @@ def _names_by_line() -> dict[int, tuple[str, ...]]:
     return out
 
 
-def _written(node: ast.AST) -> bool:
+def _written(node: ast.AST) -> TypeGuard[ast.Name]:
     return isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store)
 
 
@@ -409,7 +410,7 @@ def format_value(value) -> str:
     return str(value)
 
 
-def annotations(t: PixelTrace, name: str, limit: int = 3) -> dict[int, str]:
+def line_values(t: PixelTrace, name: str, limit: int = 3) -> dict[int, str]:
     """Per line of function ``name`` that ran: ``"a = 1 · b = (0.5, 0.2, 0)"``.
 
     A line that ran more than once (a loop over the lights, Gouraud's three

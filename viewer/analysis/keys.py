@@ -1,4 +1,4 @@
-"""What a cached analysis result depends on, and running analysis without disturbing the stats.
+"""What a cached analysis result depends on.
 
 The analysis tools keep results (an inspected pixel, a slope-break map, a
 sampled profile) until the scene changes in a way that changes them.
@@ -7,8 +7,6 @@ equal keys mean the same inputs, whatever objects hold them.
 """
 
 from __future__ import annotations
-
-import contextlib
 
 
 def scene_key(cfg) -> tuple:
@@ -20,18 +18,3 @@ def geometry_key(cfg) -> tuple:
     """Everything the G-buffer depends on: a map keyed by this lines up with the image."""
     r = cfg.render
     return (cfg.mesh, cfg.transform, cfg.camera, r.size, r.cull_backfaces, r.normal_matrix)
-
-
-@contextlib.contextmanager
-def keep_stats(renderer):
-    """Run analysis on ``renderer`` and restore ``renderer.stats`` afterwards.
-
-    The profile and the inspector re-render other shading models from the
-    frame's G-buffer (shade stages only); without this, ``stats`` would
-    describe the last of those calls instead of the frame on show.
-    """
-    saved = renderer.stats
-    try:
-        yield
-    finally:
-        renderer.stats = saved

@@ -325,21 +325,20 @@ def breaks_from_image(lum: np.ndarray, tri: np.ndarray, shading=None) -> SlopeBr
 
 
 # ---------------------------------------------------------------- entry
-def slope_breaks(renderer, shading=None, method: str = "analytic", current=None) -> SlopeBreaks:
+def slope_breaks(renderer, shading=None, method: str = "analytic") -> SlopeBreaks:
     """The slope-break and value-jump maps of ``shading`` (None: ``render.shading``).
 
     ``method="analytic"`` evaluates the model exactly either side of every
     boundary of the current G-buffer; ``"image"`` renders the model's 8-bit
     image (``renderer.shade_as``: one shade stage, the frame on show and the
-    stats unchanged) and measures it from its pixels. ``current`` is kept
-    for callers that name the model on show; it changes nothing.
+    stats unchanged) and measures it from its pixels.
     """
     if method not in METHODS:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
     m = _model(shading, renderer)
     if method == "analytic":
         return _analytic(renderer, m)
-    img = render_models(renderer, [m], current)[m]
+    img = render_models(renderer, [m], m)[m]  # that model only
     return breaks_from_image(luminance(img), renderer.frame.raster.gbuffer.tri, m)
 
 

@@ -236,7 +236,7 @@ class CodePanel(Panel):
         self.view.show_source(lst.text, lst.first_line)
         t = self.trace
         if t is not None and t.covered:
-            self.view.mark(t.lines(lst.name), codetrace.annotations(t, lst.name))
+            self.view.mark(t.lines(lst.name), codetrace.line_values(t, lst.name))
         self._show_header()
         self._label_picker()
 

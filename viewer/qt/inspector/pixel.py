@@ -4,9 +4,9 @@ The pixel is kept as the centre of a pixel in fractions of the image
 (and the shading model the view showed), so it stays on the same place
 of the surface when the image is resized. It is evaluated again after
 every frame whose inputs changed (:meth:`InspectedPixel.refresh`, so it
-follows a light drag), by shade stages of the controller's renderer;
-``Renderer.stats`` is put back afterwards
-(:func:`~viewer.analysis.keys.keep_stats`). The VTK reference's pixel
+follows a light drag), from the G-buffer of the controller's renderer
+by :meth:`~viewer.render.pipeline.Renderer.shade_as`, which leaves its
+frame and stats as they are. The VTK reference's pixel
 under it is read from the page when it shows the current scene in full,
 else rendered once the frame settled (:meth:`InspectedPixel.fill_reference`).
 """
@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QObject, Signal
 
-from ...analysis.keys import keep_stats, scene_key
+from ...analysis.keys import scene_key
 from ...scene.schema import Shading
 
 if TYPE_CHECKING:
@@ -100,8 +100,7 @@ class InspectedPixel(QObject):
         r = self.controller.renderer
         t0 = time.perf_counter()
         try:
-            with keep_stats(r):
-                insp = inspect(r, pos[0], pos[1], shading)
+            insp = inspect(r, pos[0], pos[1], shading)
         except ValueError:
             return  # the image is being resized: the next frame tries again
         self.inspect_ms = 1e3 * (time.perf_counter() - t0)

@@ -367,7 +367,7 @@ class ProfilePanel(Panel):
 
     def refresh(self, force: bool = False) -> bool:
         """Sample the line again if anything it shows changed; True if it did."""
-        from ...analysis.keys import keep_stats, scene_key
+        from ...analysis.keys import scene_key
         from ...analysis.profile import sample_line
 
         if not self.isVisible():
@@ -389,10 +389,9 @@ class ProfilePanel(Panel):
             return True
         t0 = time.perf_counter()
         r = self.controller.renderer
-        with keep_stats(r):
-            self.profile = sample_line(
-                r, line[:2], line[2:], overlays=self.overlay_models(), model=model
-            )
+        self.profile = sample_line(
+            r, line[:2], line[2:], overlays=self.overlay_models(), model=model
+        )
         self.tools.line.profile = self.profile
         self._replot()
         self.sample_ms.append(1e3 * (time.perf_counter() - t0))

@@ -27,7 +27,7 @@ import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QLinearGradient, QPainter
 
-from ...analysis.keys import geometry_key, keep_stats, scene_key
+from ...analysis.keys import geometry_key, scene_key
 from ...analysis.slopebreak import OVERLAY_STOPS, overlay, slope_breaks
 from ...scene.schema import Shading
 from ..viewport import qimage
@@ -125,8 +125,7 @@ class SlopeBreakLayer:
             return  # no frame of this scene yet: the next frame re-arms the timer
         for m in todo:
             t0 = time.perf_counter()
-            with keep_stats(r):
-                sb = slope_breaks(r, m, method="analytic")
+            sb = slope_breaks(r, m, method="analytic")
             ms = 1e3 * (time.perf_counter() - t0)
             # keep the two (H, W) maps only: the boundary arrays are ten times as large
             maps = {k: getattr(sb, k).astype(np.float32) for k in ("slope", "value")}
