@@ -19,7 +19,7 @@ frame nothing.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QEvent, QSize, Qt, QTimer
+from PySide6.QtCore import QEvent, Qt, QTimer
 from PySide6.QtWidgets import (
     QApplication,
     QComboBox,
@@ -29,7 +29,7 @@ from PySide6.QtWidgets import (
 )
 
 from ...analysis import codetrace
-from ..panels.base import Panel, register_panel
+from ..panels.base import BottomPanel, register_panel
 from .editor import CodeView
 
 DEBOUNCE_MS = 150
@@ -44,7 +44,7 @@ def trace_key(renderer, insp) -> tuple:
 
 
 @register_panel
-class CodePanel(Panel):
+class CodePanel(BottomPanel):
     title = "Code: the textbook function behind the picture"
     tab_title = "Code"
     on_demand = True
@@ -103,15 +103,6 @@ class CodePanel(Panel):
         for p in w.panels:  # the profile plot opened while this is open: share the width too
             if p is not self and w.dockWidgetArea(p) == Qt.BottomDockWidgetArea:
                 p.visibilityChanged.connect(lambda on: on and self.isVisible() and self._share())
-
-    def fit_width(self) -> int:
-        """A bottom dock, as the profile's: no minimum width forced on the window."""
-        return 480
-
-    def sizeHint(self) -> QSize:
-        from ..layout import bottom_height
-
-        return QSize(900, bottom_height(self.ctx.window.height()))
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)

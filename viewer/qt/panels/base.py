@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QSize, Qt
 from PySide6.QtWidgets import QDockWidget, QScrollArea, QVBoxLayout, QWidget
 
 if TYPE_CHECKING:
@@ -115,3 +115,19 @@ class Panel(QDockWidget):
         """Tell the scheduler while a slider is held (the reference waits)."""
         widget.pressed.connect(self.ctx.scheduler.begin_interaction)
         widget.released.connect(self.ctx.scheduler.end_interaction)
+
+
+class BottomPanel(Panel):
+    """A dock under the views, as wide as they are (the profile plot, the Code dock)."""
+
+    area = Qt.BottomDockWidgetArea
+
+    def fit_width(self) -> int:
+        """No minimum width forced on the window: the dock takes the views' width."""
+        return 480
+
+    def sizeHint(self) -> QSize:
+        from ..layout import bottom_height
+
+        # the height the dock opens with (later: as left): a share of the window's
+        return QSize(900, bottom_height(self.ctx.window.height()))

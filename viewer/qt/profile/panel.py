@@ -32,7 +32,7 @@ from collections import deque
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QEvent, QSize, Qt, QTimer
+from PySide6.QtCore import QEvent, Qt, QTimer
 from PySide6.QtWidgets import (
     QApplication,
     QCheckBox,
@@ -51,7 +51,7 @@ from PySide6.QtWidgets import (
 
 from ...scene.schema import Shading
 from .. import plots
-from ..panels.base import Panel, register_panel
+from ..panels.base import BottomPanel, register_panel
 from ..widgets import LabeledSlider
 
 CHANNELS = (
@@ -71,10 +71,9 @@ PLOT_ATTRIBUTES = frozenset(
 
 
 @register_panel
-class ProfilePanel(Panel):
+class ProfilePanel(BottomPanel):
     title = "Intensity profile"
     on_demand = True
-    area = Qt.BottomDockWidgetArea
     order = 60
     watches = ("view.profile", "view.overlays", "render.shading")
 
@@ -279,16 +278,6 @@ class ProfilePanel(Panel):
         if on:
             self._ensure_plots()
             self._timer.start()
-
-    def fit_width(self) -> int:
-        """A bottom dock: no minimum width forced on the window."""
-        return 480
-
-    def sizeHint(self) -> QSize:
-        from ..layout import bottom_height
-
-        # the height the dock opens with (later: as left): a share of the window's
-        return QSize(900, bottom_height(self.ctx.window.height()))
 
     def changeEvent(self, event) -> None:
         super().changeEvent(event)
