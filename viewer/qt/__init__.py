@@ -8,6 +8,7 @@ the order a frame flows through them:
 - :mod:`.views` (+ :mod:`.difference`): the pages; :mod:`.view_modes`: their registry;
 - :mod:`.viewport`: a QWidget painting a numpy image, with overlay and mouse hooks;
 - :mod:`.interaction`, :mod:`.overlays`: camera and light gestures, what is drawn on top;
+  :mod:`.lights`: the light handles (drawn, hit-tested, dragged);
 - :mod:`.panels`: the dock-panel registry and the Shading, Geometry, Lights docks;
   :mod:`.docks`: every dock of the window;
 - :mod:`.tools` and :mod:`.toolmode`: the analysis tools and the tool mode;

@@ -47,12 +47,13 @@ from .actions import build_menus
 from .dialogs import ShortcutsDialog, show_about
 from .docks import PANELS, CodePanel, LessonPanel, Panel, PanelContext, ProfilePanel
 from .export import ExportDialog, render_panel
-from .interaction import LightHandles, NavigationHandler
+from .interaction import NavigationHandler
 from .large_mesh import MeshOpener
 from .layout import DockLayout, PageHolder
 from .lesson.live_error import LiveError
 from .lesson.overlays import LessonOverlays
 from .lesson.sheet import LessonSheet
+from .lights.handles import LightHandles
 from .overlays import FrameOverlays
 from .presentation import Presentation
 from .scheduler import FrameScheduler
