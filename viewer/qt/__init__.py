@@ -5,7 +5,8 @@ the order a frame flows through them:
 
 - :mod:`.controller`: the scene, its Renderer, display options, file I/O;
 - :mod:`.scheduler`: render on demand, once per displayed frame, reference deferred;
-- :mod:`.views` (+ :mod:`.difference`): the pages; :mod:`.view_modes`: their registry;
+- :mod:`.views` (+ :mod:`.difference`: its page and colour bar): the pages;
+  :mod:`.view_modes`: their registry;
 - :mod:`.viewport`: a QWidget painting a numpy image, with overlay and mouse hooks;
 - :mod:`.interaction`, :mod:`.overlays`: camera and light gestures, what is drawn on top;
   :mod:`.lights`: the light handles (drawn, hit-tested, dragged);

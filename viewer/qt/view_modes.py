@@ -8,7 +8,7 @@ module imports :mod:`.views` and nothing imports back.
 
 from __future__ import annotations
 
-from .difference import DifferencePage
+from .difference.page import DifferencePage
 from .stepper.page import STEPPER_MODE
 from .views import (
     ReferencePage,

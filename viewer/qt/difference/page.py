@@ -1,5 +1,7 @@
 """The difference view: software minus VTK as a signed heat map, with legend and figures.
 
+The page is here; its colour bar and the figures' text are in :mod:`.legend`.
+
 Left: the live software view (drags stay fluid). Right: the heat map of
 ``software - reference`` per pixel (:func:`viewer.analysis.metrics.compare`,
 the channel that differs most, diverging map: red where ours is
@@ -12,7 +14,7 @@ The colour scale is fixed (+-16 levels by default, chosen in the combo
 above the colour bar and used by File > Export too): a scale fitted to
 each image would draw one level of rounding noise as strong stripes.
 The heat map is computed with the reference: during a drag from its
-preview (see :mod:`.preview`), at the preview's resolution, with the
+preview (see :mod:`viewer.qt.preview`), at the preview's resolution, with the
 figures marked preliminary, and in full when the hand rests; it always
 compares two images of the same frame.
 """
@@ -21,9 +23,8 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-from PySide6.QtCore import QRectF, Qt, Signal
-from PySide6.QtGui import QColor, QFont, QPainter
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (
     QComboBox,
     QHBoxLayout,
@@ -34,63 +35,12 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..analysis.panel import DIFF_SCALE, DIFF_SCALES, DIFF_TITLE, diff_heat, diff_lines
-from . import theme
-from .preview import preview_note, resample
-from .viewport import ImageViewport, qimage
-from .views import ViewPage
-
-HEAT_LABEL = DIFF_TITLE.replace(" - ", " − ")  # the panel's title: a real minus sign
-
-
-def figures_text(cmp, vmax: float = DIFF_SCALE) -> str:
-    """:func:`~viewer.analysis.panel.diff_lines` as rich text, the figures in bold."""
-    import html
-    import re
-
-    lines = [html.escape(ln) for ln in diff_lines(cmp, vmax)]
-    figure = r"(max [0-9.]+|[0-9,]+ px differ|RMSE [0-9.]+|[0-9,]+ px object)"
-    bold = [re.sub(figure, r"<b>\1</b>", ln) for ln in lines[1:]]
-    muted = theme.MUTED.name()
-    return f"<span style='color:{muted}'>{lines[0]}</span><br>" + "<br>".join(bold)
-
-
-class LegendBar(QWidget):
-    """The colour bar with its ticks and title."""
-
-    def __init__(self):
-        super().__init__()
-        self.legend = None
-        self._strip = None
-        self.setMinimumHeight(64)
-        self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Fixed)
-
-    def set_legend(self, legend) -> None:
-        self.legend = legend
-        self._strip = (np.ascontiguousarray(legend.strip), None)
-        self._strip = (self._strip[0], qimage(self._strip[0]))
-        self.update()
-
-    def paintEvent(self, _event) -> None:
-        p = QPainter(self)
-        p.fillRect(self.rect(), theme.WINDOW)
-        if self.legend is None:
-            return
-        m = 16
-        bar = QRectF(m, 22, self.width() - 2 * m, 14)
-        p.drawImage(bar, self._strip[1])
-        p.setPen(theme.TEXT)
-        f = QFont(self.font())
-        p.setFont(f)
-        p.drawText(
-            QRectF(m, 0, bar.width(), 20),
-            Qt.AlignLeft | Qt.AlignVCenter,
-            f"software − VTK, 8-bit levels, fixed ±{self.legend.vmax:g} (red: ours brighter)",
-        )
-        for t, text in self.legend.ticks:
-            x = bar.left() + t * bar.width()
-            p.drawLine(int(x), int(bar.bottom()), int(x), int(bar.bottom() + 4))
-            p.drawText(QRectF(x - 40, bar.bottom() + 4, 80, 20), Qt.AlignCenter, text)
+from ...analysis.panel import DIFF_SCALE, DIFF_SCALES, diff_heat
+from .. import theme
+from ..preview import preview_note, resample
+from ..viewport import ImageViewport
+from ..views import ViewPage
+from .legend import HEAT_LABEL, LegendBar, figures_text
 
 
 class DifferencePage(ViewPage):
@@ -208,7 +158,7 @@ class DifferencePage(ViewPage):
         sw = c.renderer.frame.image
         if sw is None:
             return
-        from ..analysis.metrics import compare
+        from ...analysis.metrics import compare
 
         mask = c.renderer.frame.raster.gbuffer.mask
         if factor > 1:  # a preview: compare at its resolution, ours sampled to it
@@ -224,7 +174,7 @@ class DifferencePage(ViewPage):
         self._note_drawn(factor, ref, rendered, t0)
 
     def _show(self, cmp) -> None:
-        from ..analysis.metrics import legend
+        from ...analysis.metrics import legend
 
         self.comparison = cmp
         heat = diff_heat(cmp, self.vmax)
