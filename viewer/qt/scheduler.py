@@ -15,7 +15,7 @@ one.
 The slow part of a frame (the VTK reference, the difference heat map) is
 *deferred*: it runs after the fast frame. While the user interacts (a
 mouse drag, a slider held down, a burst of wheel events) it is drawn as a
-*preview* (:mod:`.preview`: VTK at reduced resolution) in the same tick
+*preview* (:mod:`viewer.analysis.preview`: VTK at reduced resolution) in the same tick
 as the software frame, before either is painted, so both panels show the
 same camera and lights on screen together. A preview goes with every
 software frame when frame, preview and paints fit in two frame intervals
@@ -40,7 +40,7 @@ from collections.abc import Callable
 
 from PySide6.QtCore import QObject, Qt, QTimer, Signal
 
-from .preview import PreviewPolicy
+from ..analysis.preview import PreviewPolicy
 
 FRAME_MS = 1000.0 / 60.0
 #: The slow part waits at most this long for the fast frame to reach the screen.

@@ -15,7 +15,7 @@ viewports and renders in two parts that the frame scheduler calls:
     the slow part (the VTK reference, the difference heat map); while a
     drag is in progress the scheduler asks for a *preview* of it
     (``scheduler.previewing``): VTK at reduced resolution, scaled up and
-    marked in the panel's label (:mod:`.preview`), drawn in full once the
+    marked in the panel's label (:mod:`viewer.analysis.preview`), drawn in full once the
     hand rests.
 
 The page's :meth:`~ViewPage.primary` viewport drives ``render.size``.
@@ -33,10 +33,10 @@ from PySide6.QtGui import QColor, QPen
 from PySide6.QtWidgets import QHBoxLayout, QSplitter, QVBoxLayout, QWidget
 
 from ..analysis.panel import software_label  # the labels: one definition for the views
+from ..analysis.preview import STALE_NOTE, preview_note, preview_size, resample
 from ..pictures import reference_label  # and every exported picture
 from ..scene.schema import Shading
 from . import theme
-from .preview import STALE_NOTE, preview_note, preview_size, resample
 from .viewport import ImageViewport
 
 if TYPE_CHECKING:

@@ -14,7 +14,7 @@ The colour scale is fixed (+-16 levels by default, chosen in the combo
 above the colour bar and used by File > Export too): a scale fitted to
 each image would draw one level of rounding noise as strong stripes.
 The heat map is computed with the reference: during a drag from its
-preview (see :mod:`viewer.qt.preview`), at the preview's resolution, with the
+preview (see :mod:`viewer.analysis.preview`), at the preview's resolution, with the
 figures marked preliminary, and in full when the hand rests; it always
 compares two images of the same frame.
 """
@@ -36,8 +36,8 @@ from PySide6.QtWidgets import (
 )
 
 from ...analysis.panel import DIFF_SCALE, DIFF_SCALES, diff_heat
+from ...analysis.preview import preview_note, resample
 from .. import theme
-from ..preview import preview_note, resample
 from ..viewport import ImageViewport
 from ..views import ViewPage
 from .legend import HEAT_LABEL, LegendBar, figures_text

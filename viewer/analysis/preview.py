@@ -123,8 +123,9 @@ class PreviewPolicy:
         if key != self._key:
             self._ms.clear()
             self._key = key
-        self._ms.setdefault(factor, deque(maxlen=KEEP)).append(float(ms))
-        if factor == self.factor and self.estimate(factor) > 2.0 * PREVIEW_BUDGET_MS:
+        costs = self._ms.setdefault(factor, deque(maxlen=KEEP))
+        costs.append(float(ms))
+        if factor == self.factor and statistics.median(costs) > 2.0 * PREVIEW_BUDGET_MS:
             # far over (a heavier scene mid-drag): coarser at once, but not stale: that
             # is decided when a drag starts, not in the middle of one
             stale = self.stale
@@ -133,10 +134,12 @@ class PreviewPolicy:
 
     def estimate(self, factor: int) -> float | None:
         """The expected cost at ``factor`` in ms; None before anything was measured."""
+        return self._estimate(factor) if self._ms else None
+
+    def _estimate(self, factor: int) -> float:
+        """:meth:`estimate` once something was measured."""
         if factor in self._ms:
             return statistics.median(self._ms[factor])
-        if not self._ms:
-            return None
         near = min(self._ms, key=lambda k: (abs(k - factor), k))
         # the cost is mostly per pixel, (W / k)(H / k): pessimistic for a finer factor
         return statistics.median(self._ms[near]) * (near / factor) ** 2
@@ -149,10 +152,10 @@ class PreviewPolicy:
         partly per triangle, so beyond some factor a coarser preview only
         looks worse without being faster.
         """
-        est = {k: self.estimate(k) for k in FACTORS}
-        if est[FACTORS[0]] is None:  # nothing measured yet
+        if not self._ms:  # nothing measured yet
             self.factor, self.stale = FIRST_FACTOR, False
             return self.factor
+        est = {k: self._estimate(k) for k in FACTORS}
         fits = [k for k in FACTORS if est[k] <= PREVIEW_BUDGET_MS]
         cheapest = min(est.values())
         if fits:
