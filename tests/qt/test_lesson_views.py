@@ -15,6 +15,7 @@ from PySide6.QtTest import QTest
 import viewer
 from tests.qt.helpers import settle
 from viewer.analysis.lesson_geometry import clip_vertices, halfway
+from viewer.analysis.metrics import compare
 from viewer.assets import SCENES
 from viewer.qt.lesson.panel import LessonPanel
 from viewer.qt.viewport import qimage_to_array
@@ -151,6 +152,13 @@ def test_live_error_for_preset_02_falls_as_the_resolution_rises(make_window):
     live = w.live_error
     figures = live.flush()
     assert set(figures) == {"flat", "gouraud", "phong"}
+    # the figure is compare's interior RMSE (analysis.metrics), not a second formula
+    ideal, ideal_mask = live.ideal()
+    mask = w.controller.renderer.frame.raster.gbuffer.mask
+    for model, img in w.page.images().items():
+        if model.startswith("software-"):
+            inside = compare(img, ideal, mask_a=mask, mask_b=ideal_mask).inside
+            assert figures[model.split("-", 1)[1]] == pytest.approx(inside.rmse, rel=1e-12)
     text = w.panel(LessonPanel).error.text()
     assert w.panel(LessonPanel).error.isVisibleTo(w) and "Gouraud" in text
     assert live.label.isVisibleTo(w) and "Gouraud" in live.label.text()

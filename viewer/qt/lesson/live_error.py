@@ -30,23 +30,13 @@ from PySide6.QtCore import QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QFont, QFontMetrics
 from PySide6.QtWidgets import QLabel
 
-from ...analysis.metrics import interior_mask
+from ...analysis.metrics import interior_mask, stats
 from ...render.analytic import SOURCES, render_analytic
 from ...scene.schema import SceneError
 from .. import theme
 
 DELAY_MS = 150
 WAIT_FOR_KERNEL_MS = 500  # how often to look whether the helper has compiled the ray cast
-
-
-def interior_rmse(image: np.ndarray, ideal: np.ndarray, interior: np.ndarray) -> float:
-    """RMSE in 8-bit levels of ``image - ideal`` over ``interior`` (every channel a sample).
-
-    The same figure as ``compare(image, ideal, mask_a, mask_b).inside.rmse``,
-    without the rest of the comparison.
-    """
-    d = image[interior].astype(np.float64) - ideal[interior]
-    return float(np.sqrt(np.mean(d * d))) if d.size else 0.0
 
 
 class LiveError(QObject):
@@ -175,7 +165,9 @@ class LiveError(QObject):
             interior = interior_mask(mask, ideal_mask)
             for model, img in images.items():
                 if img.shape[:2] == mask.shape:
-                    figures[model] = interior_rmse(img, ideal, interior)
+                    # the figure compare(img, ideal, ...).inside.rmse gives, on the interior only
+                    d = img[interior].astype(np.float64) - ideal[interior]
+                    figures[model] = stats(d).rmse
         self.runs += 1
         self._show(figures)
         return figures
