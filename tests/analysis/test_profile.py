@@ -8,7 +8,13 @@ import pytest
 from tests.conftest import make_scene
 from viewer.analysis.export import profile_columns, write_profile_csv
 from viewer.analysis.perception import LateralInhibition, luminance
-from viewer.analysis.profile import profile_from_config, sample_line, scanline
+from viewer.analysis.profile import (
+    distance_to_segment,
+    profile_from_config,
+    sample_line,
+    scanline,
+    snap_45,
+)
 from viewer.render.pipeline import Renderer
 from viewer.scene.schema import Shading
 
@@ -251,3 +257,22 @@ def test_profile_from_the_scene_and_csv(tmp_path):
     assert {rows[i]["edge_kind"] for i in marked} <= {"edge", "silhouette", "clip"}
     assert profile_from_config(Renderer(make_scene())) is None
     assert not list(tmp_path.glob(".export-*"))
+
+
+# ------------------------------------------------- the line tool's geometry
+def test_snap_45_turns_the_end_onto_the_nearest_eighth_and_keeps_the_length():
+    # 10 degrees off horizontal: horizontal; 40 degrees: the diagonal (y down)
+    x, y = snap_45(1.0, 2.0, 1.0 + 5.0 * np.cos(np.radians(10)), 2.0 + 5.0 * np.sin(np.radians(10)))
+    assert (x, y) == pytest.approx((6.0, 2.0))
+    x, y = snap_45(0.0, 0.0, 3.0 * np.cos(np.radians(40)), 3.0 * np.sin(np.radians(40)))
+    assert (x, y) == pytest.approx((3.0 / np.sqrt(2.0), 3.0 / np.sqrt(2.0)))
+    x, y = snap_45(0.0, 0.0, -0.1, -4.0)  # nearly straight up: straight up
+    assert (x, y) == pytest.approx((0.0, -np.hypot(0.1, 4.0)))
+    assert snap_45(2.0, 3.0, 2.0, 3.0) == pytest.approx((2.0, 3.0))  # no line: no turn
+
+
+def test_distance_to_segment_is_to_the_nearest_point_on_it():
+    assert distance_to_segment(5.0, 3.0, 0.0, 0.0, 10.0, 0.0) == pytest.approx(3.0)  # the side
+    assert distance_to_segment(13.0, 4.0, 0.0, 0.0, 10.0, 0.0) == pytest.approx(5.0)  # past b
+    assert distance_to_segment(-3.0, -4.0, 0.0, 0.0, 10.0, 0.0) == pytest.approx(5.0)  # before a
+    assert distance_to_segment(4.0, 5.0, 1.0, 1.0, 1.0, 1.0) == pytest.approx(5.0)  # a point

@@ -57,6 +57,7 @@ line): what the pixels show at the Mach band, without the sampling.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -187,6 +188,33 @@ def scanline(size: tuple[int, int], row: int) -> tuple[tuple[float, float], tupl
     if not 0 <= row < h:
         raise ValueError(f"scanline: row = {row!r}: must be in [0, {h})")
     return (0.5, row + 0.5), (w - 0.5, row + 0.5)
+
+
+def snap_45(x0: float, y0: float, x1: float, y1: float) -> tuple[float, float]:
+    r"""(x1, y1) turned about (x0, y0) onto the nearest multiple of 45°, its length kept.
+
+    With :math:`d = (x_1 - x_0, y_1 - y_0)` at angle :math:`\alpha`, the end
+    becomes :math:`(x_0, y_0) + |d| (\cos\alpha', \sin\alpha')`,
+    :math:`\alpha' = \tfrac{\pi}{4} \operatorname{round}(4 \alpha / \pi)`
+    (the profile tool's Shift: a horizontal, vertical or diagonal line).
+    """
+    dx, dy = x1 - x0, y1 - y0
+    length = math.hypot(dx, dy)
+    a = round(math.atan2(dy, dx) / (math.pi / 4)) * (math.pi / 4)
+    return x0 + length * math.cos(a), y0 + length * math.sin(a)
+
+
+def distance_to_segment(px: float, py: float, x0: float, y0: float, x1: float, y1: float) -> float:
+    r"""Distance from (px, py) to the segment (x0, y0)-(x1, y1).
+
+    The nearest point is :math:`a + t (b - a)` with
+    :math:`t = \operatorname{clamp}((p - a) \cdot (b - a) / |b - a|^2, 0, 1)`;
+    a segment of length 0 is its end point.
+    """
+    dx, dy = x1 - x0, y1 - y0
+    den = dx * dx + dy * dy
+    t = 0.0 if den == 0 else min(max(((px - x0) * dx + (py - y0) * dy) / den, 0.0), 1.0)
+    return math.hypot(px - (x0 + t * dx), py - (y0 + t * dy))
 
 
 def _clip_segment(p0, p1, w, h) -> tuple[float, float] | None:

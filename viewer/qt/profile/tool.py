@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 from PySide6.QtCore import QLineF, QPointF, Qt
 from PySide6.QtGui import QColor, QPainter, QPen
 
+from ...analysis.profile import distance_to_segment, snap_45
 from .. import theme
 
 if TYPE_CHECKING:
@@ -33,21 +34,6 @@ GRAB_LINE_PX = 6.0  # from the line that grab the whole line
 LINE = QColor(255, 255, 255)
 HALO = QColor(0, 0, 0, 190)
 TICK = theme.ACCENT
-
-
-def _snap45(x0: float, y0: float, x1: float, y1: float) -> tuple[float, float]:
-    """(x1, y1) moved so that the direction from (x0, y0) is a multiple of 45°."""
-    dx, dy = x1 - x0, y1 - y0
-    length = math.hypot(dx, dy)
-    a = round(math.atan2(dy, dx) / (math.pi / 4)) * (math.pi / 4)
-    return x0 + length * math.cos(a), y0 + length * math.sin(a)
-
-
-def _distance_to_segment(px, py, x0, y0, x1, y1) -> float:
-    dx, dy = x1 - x0, y1 - y0
-    den = dx * dx + dy * dy
-    t = 0.0 if den == 0 else min(max(((px - x0) * dx + (py - y0) * dy) / den, 0.0), 1.0)
-    return math.hypot(px - (x0 + t * dx), py - (y0 + t * dy))
 
 
 def widget_scale(vp) -> float:
@@ -92,7 +78,7 @@ class ProfileLineTool:
         d0, d1 = math.hypot(x - x0, y - y0), math.hypot(x - x1, y - y1)
         if min(d0, d1) <= GRAB_END_PX * s:
             return "p0" if d0 <= d1 else "p1"
-        if _distance_to_segment(x, y, *line) <= GRAB_LINE_PX * s:
+        if distance_to_segment(x, y, *line) <= GRAB_LINE_PX * s:
             return "move"
         return "new"
 
@@ -126,7 +112,7 @@ class ProfileLineTool:
         px, py = self._press
         if self._grab == "new":
             if shift:
-                x, y = _snap45(px, py, x, y)
+                x, y = snap_45(px, py, x, y)
             line = (px, py, x, y)
         elif self._grab == "move":
             x0, y0, x1, y1 = self._line0
@@ -137,11 +123,11 @@ class ProfileLineTool:
             x0, y0, x1, y1 = self._line0
             if self._grab == "p0":
                 if shift:
-                    x, y = _snap45(x1, y1, x, y)
+                    x, y = snap_45(x1, y1, x, y)
                 line = (x, y, x1, y1)
             else:
                 if shift:
-                    x, y = _snap45(x0, y0, x, y)
+                    x, y = snap_45(x0, y0, x, y)
                 line = (x0, y0, x, y)
         self.tools.line.place(*line)
         return True
