@@ -20,13 +20,14 @@ Grid coordinates are the renderer's screen space: x right, y down, pixel
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QFontMetricsF, QImage, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
+from ...analysis.stepper_context import StepContext, step_context
+from ...render.illumination import to_8bit
 from ...scene.schema import Shading
 from .. import theme
 from ..viewport import qimage_to_array
@@ -42,46 +43,9 @@ HIT_RADIUS = 0.6  # cells: how near a press must be to grab a vertex
 ARROW = 1.8  # cells per unit of a normal's image-plane length
 
 
-def to_u8(c) -> np.ndarray:
-    """A colour in [0, 1] as the renderer writes it: round(255 I), halves up."""
-    return np.floor(np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0) * 255.0 + 0.5).astype(int)
-
-
 def qcolor(c) -> QColor:
-    r, g, b = to_u8(c).tolist()
+    r, g, b = to_8bit(c).tolist()
     return QColor(r, g, b)
-
-
-@dataclass(frozen=True)
-class StepContext:
-    """Where step k is in the algorithm: the steps it builds on (indices, -1: none)."""
-
-    k: int
-    row: int  # the current scanline, -1 during the vertex steps
-    p: int  # this scanline's P step
-    q: int
-    span: int
-    pixel: int  # the pixel being written (this step), or -1
-    vertex: int  # the vertex shown (vertex steps), or -1
-
-
-def step_context(conv, k: int) -> StepContext:
-    """The context of step ``k`` of ``conv``."""
-    s = conv.steps[k]
-    if s.kind == "vertex":
-        return StepContext(k, -1, -1, -1, -1, -1, s.col)
-    p = q = span = -1
-    j = k
-    while j >= 0 and conv.steps[j].row == s.row:
-        t = conv.steps[j]
-        if t.kind == "edge" and t.side == "P":
-            p = j
-        elif t.kind == "edge" and t.side == "Q":
-            q = j
-        elif t.kind == "span":
-            span = j
-        j -= 1
-    return StepContext(k, s.row, p, q, span, k if s.kind == "pixel" else -1, -1)
 
 
 class StepperCanvas(QWidget):
@@ -158,7 +122,7 @@ class StepperCanvas(QWidget):
         out = np.full((h, w, 3), -1, dtype=int)
         img = self.conv.image_at(self.k)
         done = ~np.isnan(img[..., 0])
-        out[done] = to_u8(img[done])
+        out[done] = to_8bit(img[done])
         return out
 
     def vertex_at(self, pos: QPointF) -> int | None:

@@ -50,10 +50,11 @@ from PySide6.QtWidgets import (
 
 from ...analysis.stepper import ScanConversion, SceneLighting
 from ...analysis.stepper_setup import GRID, START, highlight_normals, same_place, stepper_lighting
+from ...render.illumination import to_8bit
 from ...scene.schema import Shading
 from .. import theme
 from ..views import ViewMode, ViewPage
-from .canvas import P_COLOR, Q_COLOR, X_COLOR, StepperCanvas, qcolor, to_u8
+from .canvas import P_COLOR, Q_COLOR, X_COLOR, StepperCanvas, qcolor
 
 SPEEDS = (1, 2, 4, 8, 16, 32, 64)  # steps per second when playing
 DEFAULT_SPEED = 3  # index into SPEEDS: 8 steps per second
@@ -554,7 +555,7 @@ class StepperPage(ViewPage):
         if ctx is None or ctx.pixel < 0:
             return ""
         s = self.conv.steps[ctx.pixel]
-        r, g, b = to_u8(s.color).tolist()
+        r, g, b = to_8bit(s.color).tolist()
         text = f"X is written as <b>({r}, {g}, {b})</b> = round(255 I)"
         if self.conv.shading is Shading.PHONG:
             length = float(np.linalg.norm(s.value[:3]))
