@@ -72,8 +72,7 @@ def make_window(qtbot, errors, settings_path, user_folder):
 
     yield make
     for w in made:
-        w.scheduler._timer.stop()
-        w.scheduler._deferred.stop()
+        w.scheduler.stop()
         w.close()
         w.deleteLater()
     made.clear()

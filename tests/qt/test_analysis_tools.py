@@ -235,7 +235,7 @@ def test_the_slope_break_map_is_computed_after_the_frame_not_during_a_drag(make_
         # dates the move now, so a slow frame on a loaded machine cannot make the
         # hand look at rest
         w.scheduler.touch()
-        w.tools._settled()
+        w.tools.settle_if_at_rest()
         assert layer.last_ms == computed
 
     drag(vp, c, c + QPoint(40, 0), steps=3, modifiers=Qt.ControlModifier, each=each)

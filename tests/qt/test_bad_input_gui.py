@@ -120,8 +120,7 @@ def run_main(monkeypatch, settings_path, errors):
 
     yield run
     for w in made:
-        w.scheduler._timer.stop()
-        w.scheduler._deferred.stop()
+        w.scheduler.stop()
         w.close()
         w.deleteLater()
 

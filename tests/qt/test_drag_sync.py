@@ -63,8 +63,7 @@ def pair(qtbot, clock):
     made = []
     yield make
     for s in made:
-        s._timer.stop()
-        s._deferred.stop()
+        s.stop()
 
 
 def drag_frames(r, s, clock, n):
@@ -105,10 +104,10 @@ def test_the_full_reference_waits_until_the_hand_rests(pair, clock):
     drag_frames(r, s, clock, 3)
     assert s.deferred_runs == 0
     clock[0] += 0.5 * sched.SETTLE_MS / 1e3  # the hand rests, still down, not long enough
-    s._tick_deferred()
+    s.tick_deferred()
     assert s.deferred_runs == 0
     clock[0] += sched.SETTLE_MS / 1e3
-    s._tick_deferred()
+    s.tick_deferred()
     assert s.deferred_runs == 1 and r.calls[-1] == "full"
     r.calls.clear()
     s.request()
@@ -124,9 +123,9 @@ def test_a_paused_hand_gets_its_preview_from_the_timer(pair, clock):
     s.request()
     s.flush_frame()  # the first frame: the preview does not fit, and it is not behind
     assert r.calls == ["frame"]
-    assert s._deferred.isActive() and s._deferred.interval() <= round(sched.FRAME_MS)
+    assert s.deferred_wait_ms is not None and s.deferred_wait_ms <= round(sched.FRAME_MS)
     clock[0] += INTERVAL
-    s._tick_deferred()  # no frame followed within an interval: the preview alone
+    s.tick_deferred()  # no frame followed within an interval: the preview alone
     assert r.calls == ["frame", "preview"]
 
 
@@ -138,18 +137,18 @@ def test_the_full_reference_waits_for_the_frame_to_be_painted(pair, clock):
     s.painted = lambda: painted[0]
     s.request()
     s.flush_frame()
-    s._tick_deferred()  # the frame is not on screen yet: the slow part waits
-    assert r.calls == ["frame"] and s._deferred.isActive()
+    s.tick_deferred()  # the frame is not on screen yet: the slow part waits
+    assert r.calls == ["frame"] and s.deferred_wait_ms is not None
     painted[0] = True
-    s._tick_deferred()
+    s.tick_deferred()
     assert r.calls == ["frame", "full"]
     painted[0] = False  # a frame that is never painted (a hidden page) waits a bounded time
     s.request()
     s.flush_frame()
-    s._tick_deferred()
+    s.tick_deferred()
     assert r.calls[-1] == "frame"
     clock[0] += sched.PAINT_WAIT_MS / 1e3
-    s._tick_deferred()
+    s.tick_deferred()
     assert r.calls[-1] == "full"
 
 

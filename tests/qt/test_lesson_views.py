@@ -62,7 +62,7 @@ def test_preset_01_opens_the_triptych_every_way(make_window, settings_path):
     try:
         assert cli.mode == "triptych"
     finally:
-        cli.scheduler._timer.stop()
+        cli.scheduler.stop()
         cli.close()
         cli.deleteLater()
 

@@ -186,6 +186,6 @@ def test_a_light_outside_the_view_has_its_handle_in_it_and_can_be_grabbed(make_w
     cfg = w.controller.scene.config
     s1, z1 = nav.project(cfg.camera, cfg.render.size, [cfg.lights[0].position])
     # a point light's handle slides it in the view plane, as Ctrl+drag does
-    scale = w.view_context.handles._scale(vp)
+    scale = vp.image_px_per_widget_px()
     assert s1[0] == pytest.approx(s0[0] + scale * np.array([30, -20]), abs=1.0)
     assert z1[0] == pytest.approx(z0[0])

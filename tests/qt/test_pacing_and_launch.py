@@ -27,13 +27,12 @@ def clock(monkeypatch):
 def scheduler(qtbot, clock):
     s = sched.FrameScheduler(lambda: False, lambda: None)
     yield s
-    s._timer.stop()
-    s._deferred.stop()
+    s.stop()
 
 
 def test_the_first_change_after_idle_renders_at_once(scheduler, clock):
     scheduler.request()
-    assert scheduler._timer.isActive() and scheduler._timer.interval() == 0
+    assert scheduler.frame_wait_ms == 0
 
 
 def test_late_wake_ups_keep_the_cadence(scheduler, clock):
@@ -43,15 +42,15 @@ def test_late_wake_ups_keep_the_cadence(scheduler, clock):
     for k in range(1, 200):
         # every timer fires 0.9 ms late; the next change comes 2 ms after the frame
         clock[0] = start + k * INTERVAL + 0.0009
-        scheduler.flush_frame() if scheduler._timer.isActive() else scheduler._tick()
+        scheduler.flush_frame() or scheduler.tick()
         clock[0] += 0.002
         scheduler.request()
-        wait_ms = scheduler._timer.interval()
+        wait_ms = scheduler.frame_wait_ms
         # the next frame is due at start + (k + 1) intervals, whole ms rounded down
         due_ms = 1e3 * (start + (k + 1) * INTERVAL - clock[0])
         assert wait_ms == int(due_ms)
     # 200 frames in 199 intervals: 60 per second, not 1000 / (16.67 + 0.9) = 56.9
-    assert scheduler._slot == pytest.approx(start + 199 * INTERVAL)
+    assert scheduler.slot == pytest.approx(start + 199 * INTERVAL)
 
 
 def test_a_frame_more_than_an_interval_late_starts_a_new_cadence(scheduler, clock):
@@ -59,12 +58,12 @@ def test_a_frame_more_than_an_interval_late_starts_a_new_cadence(scheduler, cloc
     scheduler.flush_frame()
     clock[0] += 0.5  # idle for half a second
     scheduler.request()
-    assert scheduler._timer.interval() == 0
+    assert scheduler.frame_wait_ms == 0
     scheduler.flush_frame()
-    assert scheduler._slot == clock[0]
+    assert scheduler.slot == clock[0]
     clock[0] += 0.004
     scheduler.request()
-    assert scheduler._timer.interval() == int(sched.FRAME_MS - 4.0)
+    assert scheduler.frame_wait_ms == int(sched.FRAME_MS - 4.0)
 
 
 def test_startup_objects_are_frozen_after_the_first_frame(make_window, monkeypatch, qtbot):

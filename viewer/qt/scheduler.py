@@ -91,9 +91,9 @@ class FrameScheduler(QObject):
         self.render_frame = render_frame
         self._render_deferred = render_deferred
         self._timer = QTimer(self, singleShot=True, timerType=Qt.PreciseTimer)
-        self._timer.timeout.connect(self._tick)
+        self._timer.timeout.connect(self.tick)
         self._deferred = QTimer(self, singleShot=True)
-        self._deferred.timeout.connect(self._tick_deferred)
+        self._deferred.timeout.connect(self.tick_deferred)
         self._in_tick = False
         self._slot = -1e9  # when the last frame was due, in perf_counter seconds
         self.frame_ms = FRAME_MS  # the cadence (the drag benchmark's capacity run sets 0)
@@ -178,7 +178,7 @@ class FrameScheduler(QObject):
         if not self._timer.isActive():
             return False
         self._timer.stop()
-        self._tick()
+        self.tick()
         return True
 
     def flush(self) -> None:
@@ -188,6 +188,27 @@ class FrameScheduler(QObject):
             self._deferred.stop()
             self._run_deferred()
 
+    def stop(self) -> None:
+        """Stop both timers: no frame and no deferred work runs until the next request."""
+        self._timer.stop()
+        self._deferred.stop()
+
+    @property
+    def frame_wait_ms(self) -> int | None:
+        """The wait the pending software frame was scheduled with, in ms; None if none is."""
+        return self._timer.interval() if self._timer.isActive() else None
+
+    @property
+    def deferred_wait_ms(self) -> int | None:
+        """The wait the deferred work was armed with, in ms; None if it is not armed."""
+        return self._deferred.interval() if self._deferred.isActive() else None
+
+    @property
+    def slot(self) -> float:
+        """When the last software frame was due (``time.perf_counter`` seconds): the
+        cadence counts the next interval from here."""
+        return self._slot
+
     def fps(self, window_s: float = 1.0) -> float | None:
         """Frames per second over the last ``window_s``; None when idle."""
         now = time.perf_counter()
@@ -196,8 +217,10 @@ class FrameScheduler(QObject):
             return None
         return (len(recent) - 1) / max(recent[-1] - recent[0], 1e-9)
 
-    # ------------------------------------------------------------ internals
-    def _tick(self) -> None:
+    # ------------------------------------------------------------ the timers
+    def tick(self) -> None:
+        """Render one software frame now: what the frame timer does when it fires
+        (:meth:`flush_frame` does it only for a frame that is pending)."""
         # the interval is counted from the *slot* a frame was due in, not from when
         # it rendered or finished: a frame that takes 8 ms still allows 60 frames per
         # second, not 1000 / (16 + 8), and timer latency does not add up
@@ -243,7 +266,9 @@ class FrameScheduler(QObject):
             wait = min(wait, self.frame_ms)
         self._deferred.start(int(wait + 0.5))
 
-    def _tick_deferred(self) -> None:
+    def tick_deferred(self) -> None:
+        """What the deferred timer does when it fires: a preview while the hand moves,
+        the full slow part once it rests and the frame is painted, else wait again."""
         if self._timer.isActive():  # a newer frame is coming; it re-arms the slow work
             return
         wait = self.settle_left_ms()

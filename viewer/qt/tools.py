@@ -64,7 +64,7 @@ class AnalysisTools(QObject):
         self._pages: weakref.WeakSet = weakref.WeakSet()
         self._first_page = True
         self._settle = QTimer(self, singleShot=True, interval=SETTLE_MS)
-        self._settle.timeout.connect(self._settled)
+        self._settle.timeout.connect(self.settle_if_at_rest)
         # the right-hand docks run the full height; the profile dock sits under the views
         window.setCorner(Qt.BottomRightCorner, Qt.RightDockWidgetArea)
         window.setCorner(Qt.TopRightCorner, Qt.RightDockWidgetArea)
@@ -176,7 +176,8 @@ class AnalysisTools(QObject):
         """Do the settled work :data:`SETTLE_MS` from now (again), once the hand rests."""
         self._settle.start()
 
-    def _settled(self) -> None:
+    def settle_if_at_rest(self) -> None:
+        """The settle timer's work: :meth:`flush` if the hand rests, else wait again."""
         left = self.scheduler.settle_left_ms()  # the scheduler's own "the hand rests"
         if left > 0.0 or self.scheduler.frame_due:  # moving, or a frame is on its way
             self._settle.start(max(10, int(left)))

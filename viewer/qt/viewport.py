@@ -150,6 +150,11 @@ class ImageViewport(QWidget):
         size = self.image_size() or (max(1, self.width()), max(1, self.height()))
         return QTransform(r.width() / size[0], 0, 0, r.height() / size[1], r.x(), r.y())
 
+    def image_px_per_widget_px(self) -> float:
+        """Image pixels per widget pixel: how much larger, in image pixels, a mark must be
+        drawn to keep its size on screen (1 at 1:1, 2 in a panel shown at half size)."""
+        return 1.0 / max(self.image_transform().m11(), 1e-9)
+
     def to_image(self, pos: QPointF) -> tuple[float, float]:
         """A widget position as (x, y) in image pixel coordinates."""
         inv, _ = self.image_transform().inverted()

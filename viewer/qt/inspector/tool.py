@@ -32,7 +32,6 @@ from ...render.transform import camera_basis
 from ...scene import navigation as nav
 from ...scene.schema import Shading
 from .. import theme
-from ..profile.tool import widget_scale
 
 if TYPE_CHECKING:
     from ..tools import AnalysisTools
@@ -66,7 +65,10 @@ class InspectTool:
         ):
             return False
         x, y = vp.to_image(event.position())
-        return self.tools.window.view_context.handles.hit(x, y, widget_scale(vp)) is not None
+        return (
+            self.tools.window.view_context.handles.hit(x, y, vp.image_px_per_widget_px())
+            is not None
+        )
 
     def press(self, vp, event) -> bool:
         if (
@@ -113,7 +115,7 @@ class InspectTool:
         insp = self.tools.inspector.inspection
         if insp is None or vp.image_size() != self.tools.size():
             return
-        s = widget_scale(vp)
+        s = vp.image_px_per_widget_px()
         c = QPointF(insp.x + 0.5, insp.y + 0.5)
         for pen in (_cosmetic(HALO, 4.0), _cosmetic(theme.ACCENT, 1.8)):
             p.setPen(pen)

@@ -117,7 +117,7 @@ class LessonOverlays:
     def _draw(self, p: QPainter, vp, names: set[str]) -> None:
         if not names or vp.image_size() != self._size():
             return  # off, or the image on show is not this frame's (a resize in flight)
-        s = 1.0 / max(vp.image_transform().m11(), 1e-9)  # image pixels per widget pixel
+        s = vp.image_px_per_widget_px()
         if HALFWAY in names:
             hw = self.geometry(HALFWAY)
             if hw is not None:

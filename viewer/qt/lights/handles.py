@@ -133,7 +133,7 @@ class LightHandles:
         if not self.controller.display.light_handles:
             return False
         x, y = vp.to_image(event.position())
-        hit = self.hit(x, y, self._scale(vp))
+        hit = self.hit(x, y, vp.image_px_per_widget_px())
         if hit is None:
             return False
         self._grab, self._last = hit, (x, y)
@@ -168,17 +168,11 @@ class LightHandles:
         if not self.controller.display.light_handles:
             return False
         x, y = vp.to_image(event.position())
-        if self.hit(x, y, self._scale(vp)) is not None:
+        if self.hit(x, y, vp.image_px_per_widget_px()) is not None:
             vp.setCursor(Qt.OpenHandCursor)
         else:
             vp.unsetCursor()
         return False
-
-    @staticmethod
-    def _scale(vp) -> float:
-        """Image pixels per widget pixel (handles keep their on-screen size)."""
-        t = vp.image_transform()
-        return 1.0 / max(t.m11(), 1e-9)
 
     # ------------------------------------------------------------ draw
     def draw(self, p: QPainter, vp) -> None:
@@ -187,7 +181,7 @@ class LightHandles:
         if self.controller.renderer.frame.view is None:
             return
         cfg = self.controller.scene.config
-        s = self._scale(vp)
+        s = vp.image_px_per_widget_px()
         r = HANDLE_RADIUS_PX * s
         font = QFont(vp.font())
         font.setPointSizeF(font.pointSizeF() * 0.95)

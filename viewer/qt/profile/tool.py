@@ -36,11 +36,6 @@ HALO = QColor(0, 0, 0, 190)
 TICK = theme.ACCENT
 
 
-def widget_scale(vp) -> float:
-    """Image pixels per widget pixel of a viewport."""
-    return 1.0 / max(vp.image_transform().m11(), 1e-9)
-
-
 class ProfileLineTool:
     """Mouse handler (Profile tool) and painter of the profile line, for any scene viewport."""
 
@@ -66,14 +61,14 @@ class ProfileLineTool:
             or not self.tools.controller.display.light_handles
         ):
             return False
-        return handles.hit(x, y, widget_scale(vp)) is not None
+        return handles.hit(x, y, vp.image_px_per_widget_px()) is not None
 
     def _what(self, vp, x, y) -> str:
         """What a press at image point (x, y) grabs."""
         line = self.tools.line.pixels()
         if line is None:
             return "new"
-        s = widget_scale(vp)
+        s = vp.image_px_per_widget_px()
         x0, y0, x1, y1 = line
         d0, d1 = math.hypot(x - x0, y - y0), math.hypot(x - x1, y - y1)
         if min(d0, d1) <= GRAB_END_PX * s:
@@ -163,7 +158,7 @@ class ProfileLineTool:
         line = self.tools.line.pixels()
         if line is None or vp.image_size() != self.tools.size():
             return
-        s = widget_scale(vp)
+        s = vp.image_px_per_widget_px()
         x0, y0, x1, y1 = line
         a, b = QPointF(x0, y0), QPointF(x1, y1)
         halo = QPen(HALO, theme.line_width(5.0), Qt.SolidLine, Qt.RoundCap)
