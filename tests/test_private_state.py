@@ -53,6 +53,15 @@ def test_viewer_qt_reads_no_private_state_across_objects():
     assert not found, "private reads:\n" + "\n".join(found)
 
 
+def test_the_gui_tests_read_no_private_state_either():
+    """The GUI tests use the objects' public API, so a private name can change freely."""
+    found = []
+    for path in sorted((ROOT / "tests" / "qt").rglob("*.py")):
+        rel = path.relative_to(ROOT)
+        found += [f"{rel}:{n}: {t}" for n, t in private_reads(path.read_text(encoding="utf-8"))]
+    assert not found, "private reads:\n" + "\n".join(found)
+
+
 def test_the_check_sees_a_private_read():
     src = (
         "class A:\n"

@@ -72,10 +72,10 @@ def test_the_profile_opens_placed_and_follows_a_light_drag(make_window, qtbot):
     # frames faster than that skip the plot, and it catches up once they stop
     drag(vp, c, c + QPoint(60, -10), steps=4, modifiers=Qt.ControlModifier,
          each=w.scheduler.flush_frame)  # fmt: skip
-    qtbot.waitUntil(lambda: not w.scheduler.pending and not panel._catch_up.isActive())
+    qtbot.waitUntil(lambda: not w.scheduler.pending and not panel.catching_up)
     settle(w)
     np.testing.assert_array_equal(curve_data(panel), panel.profile.curves[p.shading].luminance)
-    assert panel._key[0] == scene_key(w.controller.scene.config)
+    assert panel.sampled_scene_key == scene_key(w.controller.scene.config)
 
 
 def test_the_profile_tool_draws_the_line_and_a_click_picks_a_scanline(make_window):
@@ -137,8 +137,8 @@ def test_the_inspector_reproduces_the_rendered_pixel(make_window, shading):
     assert ", ".join(str(int(v)) for v in image[y, x]) in sw_text
     assert ", ".join(str(int(v)) for v in insp.reference_pixel) in panel.swatches["VTK"][1].text()
     assert "✓" in panel.notes.text()
-    assert len(panel._items) == len(insp.as_rows())
-    assert any(item.text(1) == f"{x}, {y}" for item in panel._items)
+    assert len(panel.value_items) == len(insp.as_rows())
+    assert any(item.text(1) == f"{x}, {y}" for item in panel.value_items)
     if shading == "gouraud":
         how = panel.how.text()
         assert "Gouraud" in how and f"{insp.gouraud.weights[0]:.3f}" in how

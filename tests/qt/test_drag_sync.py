@@ -203,9 +203,9 @@ def test_both_panels_show_one_camera_during_a_drag(make_window, monkeypatch):
 
     def check():
         # drawn in the same tick as the software frame: the state both panels show
-        assert w.page._shown_version == w.controller.reference_version
+        assert w.page.shown_version == w.controller.reference_version
         assert w.page.preview_size == pv.preview_size(size, 2)
-        assert rr._image.shape[:2] == pv.preview_size(size, 2)[::-1]  # VTK drew it small
+        assert rr.last_image.shape[:2] == pv.preview_size(size, 2)[::-1]  # VTK drew it small
         assert ref_vp.image_array().shape[:2] == size[::-1]  # and it fills the panel
         assert ref_vp.label.endswith("preview at 1/2 resolution")
         assert w.page.reference_stale()  # the tools wait for the full image
@@ -232,7 +232,7 @@ def test_the_difference_follows_a_drag_marked_preliminary(make_window, monkeypat
 
     def check():
         seen.append(page.preliminary)
-        assert page._shown_version == w.controller.reference_version
+        assert page.shown_version == w.controller.reference_version
         assert "Preliminary" in page.figures.text()
         assert page.heat.label.endswith("preview at 1/2 resolution")
 

@@ -86,7 +86,7 @@ def test_a_burst_of_slider_events_renders_once(make_window):
     frames = w.scheduler.frames
     ka = w.panel(ShadingPanel).sliders["ambient"]
     for v in np.linspace(0.1, 0.6, 25):  # 25 events before the event loop runs
-        ka.slider.setValue(ka._to_pos(v))
+        ka.slider.setValue(ka.position_of(v))
     settle(w)
     assert w.scheduler.frames == frames + 1
     assert w.controller.scene.config.material.ambient == pytest.approx(0.6, abs=1e-3)

@@ -81,6 +81,12 @@ class ViewPage(QWidget):
         self.preview_size: tuple[int, int] | None = None
         self.marked_stale = False  # the reference on show is marked stale (no preview)
 
+    @property
+    def shown_version(self) -> int:
+        """The controller's ``reference_version`` last drawn here, in full or as a preview
+        (-1 before the first)."""
+        return self._shown_version
+
     def reference_stale(self) -> bool:
         """Whether the VTK reference on show is not the current scene in full resolution."""
         return self._ref_version != self.controller.reference_version

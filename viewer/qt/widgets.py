@@ -73,7 +73,8 @@ class LabeledSlider(QWidget):
         self.spin.valueChanged.connect(self._from_spin)
 
     # slider position <-> value
-    def _to_pos(self, v: float) -> int:
+    def position_of(self, v: float) -> int:
+        """The slider position that stands for value ``v`` (clamped to the range)."""
         if self.integer:
             return round(v - self.lo)
         if self.log:
@@ -99,7 +100,7 @@ class LabeledSlider(QWidget):
 
     def _from_spin(self, v: float) -> None:
         self.slider.blockSignals(True)
-        self.slider.setValue(self._to_pos(v))
+        self.slider.setValue(self.position_of(v))
         self.slider.blockSignals(False)
         self.valueChanged.emit(self.value())
 
@@ -108,7 +109,7 @@ class LabeledSlider(QWidget):
         return float(round(v)) if self.integer else float(v)
 
     def set_value(self, v: float) -> None:
-        for w, val in ((self.spin, v), (self.slider, self._to_pos(v))):
+        for w, val in ((self.spin, v), (self.slider, self.position_of(v))):
             w.blockSignals(True)
             w.setValue(val)
             w.blockSignals(False)

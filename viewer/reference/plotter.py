@@ -141,6 +141,11 @@ class ReferenceRenderer:
             raise RuntimeError("the scene of this ReferenceRenderer no longer exists")
         return s
 
+    @property
+    def last_image(self) -> np.ndarray | None:
+        """The image the last :meth:`render` returned (at the size it drew); None before it."""
+        return self._image
+
     def render(
         self, model: str | RefModel | None = None, size: tuple[int, int] | None = None
     ) -> np.ndarray:

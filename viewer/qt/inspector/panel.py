@@ -278,6 +278,11 @@ class InspectorPanel(Panel):
             f"{swatch_html(insp.pixel.color_8bit)}"
         )
 
+    @property
+    def value_items(self) -> tuple[QTreeWidgetItem, ...]:
+        """The tree's rows of values, one per row of ``Inspection.as_rows()``, in order."""
+        return tuple(self._items)
+
     def _fill_tree(self, insp) -> None:
         rows = insp.as_rows(4)
         structure = [(g, q) for g, q, _v in rows]

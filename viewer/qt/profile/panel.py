@@ -354,6 +354,17 @@ class ProfilePanel(BottomPanel):
         cur = self.controller.scene.config.render.shading
         return [m for m, b in self.models.items() if m is not cur and b.isChecked()]
 
+    @property
+    def catching_up(self) -> bool:
+        """An update a fast frame skipped is waiting for its time (see :meth:`on_frame`)."""
+        return self._catch_up.isActive()
+
+    @property
+    def sampled_scene_key(self) -> tuple | None:
+        """The :func:`~viewer.analysis.keys.scene_key` the curves on show were sampled
+        for; None when nothing is (the dock hidden or never filled)."""
+        return None if self._key is None else self._key[0]
+
     def refresh(self, force: bool = False) -> bool:
         """Sample the line again if anything it shows changed; True if it did."""
         from ...analysis.keys import scene_key
