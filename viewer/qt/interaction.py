@@ -32,6 +32,44 @@ from PySide6.QtCore import Qt
 from ..scene import navigation as nav
 
 
+class ImageDrag:
+    """One drag in a viewport, measured in image pixels, that the scheduler knows lasts.
+
+    Shared by every gesture that follows the mouse: the camera's and the
+    light handles'. :meth:`step` gives how far the cursor went since the
+    last move, in the renderer's screen space.
+    """
+
+    def __init__(self, scheduler):
+        self.scheduler = scheduler
+        self._last: tuple[float, float] | None = None  # the cursor at the last move
+
+    def begin(self, vp, event, cursor) -> None:
+        self._last = vp.to_image(event.position())
+        self.scheduler.begin_interaction()
+        vp.setCursor(cursor)
+
+    def step(self, vp, event) -> tuple[float, float]:
+        """(dx, dy) in image pixels since the last step: (0, 0) if the cursor stayed."""
+        assert self._last is not None, "step() outside a drag"
+        x, y = vp.to_image(event.position())
+        dx, dy = x - self._last[0], y - self._last[1]
+        self._last = (x, y)
+        return dx, dy
+
+    def end(self, vp) -> None:
+        self._last = None
+        vp.unsetCursor()
+        self.scheduler.end_interaction()
+
+
+def move_light(controller, index: int, dx: float, dy: float) -> None:
+    """Ctrl+drag or a handle drag: a directional light turns, a point light slides."""
+    cfg = controller.scene.config
+    size = tuple(cfg.render.size)
+    controller.apply(nav.rotate_light(index, cfg.lights[index], cfg.camera, dx, dy, size))
+
+
 class NavigationHandler:
     """Camera orbit / pan / dolly / reset and Ctrl+drag lights, for any scene viewport."""
 
@@ -39,7 +77,7 @@ class NavigationHandler:
         self.controller = controller
         self.scheduler = scheduler
         self._mode: str | None = None
-        self._last = (0.0, 0.0)
+        self._drag = ImageDrag(scheduler)
 
     def press(self, vp, event) -> bool:
         button, mods = event.button(), event.modifiers()
@@ -54,37 +92,31 @@ class NavigationHandler:
         else:
             return False
         self._mode = mode
-        self._last = vp.to_image(event.position())
-        self.scheduler.begin_interaction()
-        vp.setCursor(Qt.ClosedHandCursor if mode != "light" else Qt.CrossCursor)
+        self._drag.begin(vp, event, Qt.ClosedHandCursor if mode != "light" else Qt.CrossCursor)
         return True
 
     def move(self, vp, event) -> bool:
         if self._mode is None:
             return False
-        x, y = vp.to_image(event.position())
-        dx, dy = x - self._last[0], y - self._last[1]
-        self._last = (x, y)
+        dx, dy = self._drag.step(vp, event)
         if dx == 0.0 and dy == 0.0:
+            return True
+        if self._mode == "light":
+            move_light(self.controller, self.controller.selected_light, dx, dy)
             return True
         cfg = self.controller.scene.config
         size = tuple(cfg.render.size)
         if self._mode == "orbit":
-            partial = nav.orbit_pixels(cfg.camera, dx, dy, size)
-        elif self._mode == "pan":
-            partial = nav.pan(cfg.camera, dx, dy, size)
+            self.controller.apply(nav.orbit_pixels(cfg.camera, dx, dy, size))
         else:
-            i = self.controller.selected_light
-            partial = nav.rotate_light(i, cfg.lights[i], cfg.camera, dx, dy, size)
-        self.controller.apply(partial)
+            self.controller.apply(nav.pan(cfg.camera, dx, dy, size))
         return True
 
     def release(self, vp, _event) -> bool:
         if self._mode is None:
             return False
         self._mode = None
-        vp.unsetCursor()
-        self.scheduler.end_interaction()
+        self._drag.end(vp)
         return True
 
     def wheel(self, _vp, event) -> bool:

@@ -26,6 +26,7 @@ from ...analysis import handle_layout as layout
 from ...scene import navigation as nav
 from ...scene.schema import LightKind
 from .. import theme
+from ..interaction import ImageDrag, move_light
 
 HANDLE_RADIUS_PX = 11.0
 
@@ -59,7 +60,7 @@ class LightHandles:
         self.scheduler = scheduler
         self.overlays = overlays  # FrameOverlays (kept for the tools that reach the handles)
         self._grab: int | None = None  # the light being dragged
-        self._last = (0.0, 0.0)  # the cursor at the last move, image pixels
+        self._drag = ImageDrag(scheduler)
         self._centre_key: tuple | None = None
         self._centre = (0.0, 0.0)
 
@@ -136,32 +137,24 @@ class LightHandles:
         hit = self.hit(x, y, vp.image_px_per_widget_px())
         if hit is None:
             return False
-        self._grab, self._last = hit, (x, y)
+        self._grab = hit
         self.controller.select_light(hit)
-        self.scheduler.begin_interaction()
-        vp.setCursor(Qt.ClosedHandCursor)
+        self._drag.begin(vp, event, Qt.ClosedHandCursor)
         return True
 
     def move(self, vp, event) -> bool:
         if self._grab is None:
             return False
-        x, y = vp.to_image(event.position())
-        dx, dy = x - self._last[0], y - self._last[1]
-        self._last = (x, y)
-        if dx == 0.0 and dy == 0.0:
-            return True
-        cfg = self.controller.scene.config
-        i = self._grab
-        size = tuple(cfg.render.size)
-        self.controller.apply(nav.rotate_light(i, cfg.lights[i], cfg.camera, dx, dy, size))
+        dx, dy = self._drag.step(vp, event)
+        if dx != 0.0 or dy != 0.0:
+            move_light(self.controller, self._grab, dx, dy)
         return True
 
     def release(self, vp, _event) -> bool:
         if self._grab is None:
             return False
         self._grab = None
-        vp.unsetCursor()
-        self.scheduler.end_interaction()
+        self._drag.end(vp)
         return True
 
     def hover(self, vp, event) -> bool:
