@@ -76,3 +76,13 @@ def make_window(qtbot, errors, settings_path, user_folder):
         w.close()
         w.deleteLater()
     made.clear()
+
+
+@pytest.fixture
+def clock(monkeypatch):
+    """The scheduler's clock, stopped at t = 100 s: a test moves it (``clock[0] += dt``)."""
+    from viewer.qt import scheduler as sched
+
+    now = [100.0]
+    monkeypatch.setattr(sched.time, "perf_counter", lambda: now[0])
+    return now

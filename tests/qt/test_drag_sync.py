@@ -24,13 +24,6 @@ INTERVAL = sched.FRAME_MS / 1e3
 
 
 # ------------------------------------------------------- the scheduler
-@pytest.fixture
-def clock(monkeypatch):
-    now = [100.0]
-    monkeypatch.setattr(sched.time, "perf_counter", lambda: now[0])
-    return now
-
-
 class Recorder:
     """The two render functions of a page with a reference, and how long each takes."""
 

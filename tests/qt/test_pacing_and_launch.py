@@ -17,13 +17,6 @@ INTERVAL = sched.FRAME_MS / 1e3
 
 
 @pytest.fixture
-def clock(monkeypatch):
-    now = [100.0]
-    monkeypatch.setattr(sched.time, "perf_counter", lambda: now[0])
-    return now
-
-
-@pytest.fixture
 def scheduler(qtbot, clock):
     s = sched.FrameScheduler(lambda: False, lambda: None)
     yield s
