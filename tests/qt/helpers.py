@@ -1,11 +1,14 @@
-"""Helpers for the Qt tests: settling the scheduler, mouse drags in image coordinates."""
+"""Helpers for the Qt tests: settling the scheduler, mouse drags in image coordinates, drops."""
 
 from __future__ import annotations
 
 import math
+import warnings
+from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
+from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
@@ -65,3 +68,17 @@ def drag(vp, start, end, steps=6, button=Qt.LeftButton, modifiers=Qt.NoModifier,
 
 def background_fraction(img: np.ndarray, background=(0, 0, 0)) -> float:
     return float(np.mean(np.all(img == np.asarray(background, np.uint8), axis=-1)))
+
+
+def drop_file(window, path: Path) -> None:
+    """Drag ``path`` from a file manager onto ``window`` and drop it (the enter is accepted)."""
+    data = QMimeData()
+    data.setUrls([QUrl.fromLocalFile(str(path))])
+    with warnings.catch_warnings():  # Qt 6 marks the QPoint constructor deprecated
+        warnings.simplefilter("ignore", DeprecationWarning)
+        enter = QDragEnterEvent(QPoint(50, 50), Qt.CopyAction, data, Qt.LeftButton,
+                                Qt.NoModifier)  # fmt: skip
+    QApplication.sendEvent(window, enter)
+    assert enter.isAccepted()
+    drop = QDropEvent(QPointF(50, 50), Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)
+    QApplication.sendEvent(window, drop)

@@ -12,17 +12,14 @@ leave no file, not even a temporary one.
 from __future__ import annotations
 
 import errno
-import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
-from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication, QFileDialog
 
 import viewer.render.pipeline as pipeline
-from tests.qt.helpers import settle, software
+from tests.qt.helpers import drop_file, settle, software
 from viewer.qt.app import open_argument
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -36,19 +33,6 @@ def _file_dialog(monkeypatch, path: Path) -> None:
     )
 
 
-def _drop(window, path: Path) -> None:
-    data = QMimeData()
-    data.setUrls([QUrl.fromLocalFile(str(path))])
-    with warnings.catch_warnings():  # Qt 6 marks the QPoint constructor deprecated
-        warnings.simplefilter("ignore", DeprecationWarning)
-        enter = QDragEnterEvent(QPoint(50, 50), Qt.CopyAction, data, Qt.LeftButton,
-                                Qt.NoModifier)  # fmt: skip
-    QApplication.sendEvent(window, enter)
-    assert enter.isAccepted()
-    drop = QDropEvent(QPointF(50, 50), Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)
-    QApplication.sendEvent(window, drop)
-
-
 def _open_by(how: str, window, path: Path, monkeypatch) -> str | None:
     """Open ``path`` the way ``how`` says; the command line's message, if any."""
     if how == "file-open":
@@ -58,7 +42,7 @@ def _open_by(how: str, window, path: Path, monkeypatch) -> str | None:
         _file_dialog(monkeypatch, path)
         window.open_mesh_dialog()
     elif how == "drop":
-        _drop(window, path)
+        drop_file(window, path)
     else:
         return open_argument(window, str(path))
     return None

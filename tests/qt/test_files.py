@@ -1,15 +1,11 @@
 """Files: export, opening bad files, Save then Open, settings across a restart, drops."""
 
-import warnings
-
 import numpy as np
 import pytest
 from PIL import Image
-from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
-from PySide6.QtGui import QDragEnterEvent, QDropEvent
-from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QPoint
 
-from tests.qt.helpers import drag, settle, software
+from tests.qt.helpers import drag, drop_file, settle, software
 from viewer.qt.lesson.panel import LessonPanel
 from viewer.qt.panels import LightsPanel
 from viewer.qt.settings import Settings
@@ -187,16 +183,7 @@ def test_settings_survive_a_restart(make_window, settings_path, tmp_path, lesson
 
 def test_dropping_a_file_opens_it(make_window, lesson):
     w = make_window()
-    data = QMimeData()
-    data.setUrls([QUrl.fromLocalFile(str(lesson))])
-    with warnings.catch_warnings():  # Qt 6 marks the QPoint constructor deprecated
-        warnings.simplefilter("ignore", DeprecationWarning)
-        enter = QDragEnterEvent(QPoint(100, 100), Qt.CopyAction, data, Qt.LeftButton,
-                                Qt.NoModifier)  # fmt: skip
-    QApplication.sendEvent(w, enter)
-    assert enter.isAccepted()
-    ev = QDropEvent(QPointF(100, 100), Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)
-    QApplication.sendEvent(w, ev)
+    drop_file(w, lesson)
     settle(w)
     assert w.controller.scene.config.mesh.source == "cylinder"
     assert "A lesson" in w.panel(LessonPanel).text.toPlainText()

@@ -12,17 +12,15 @@ it, also after a restart that reopens the scene as it was left.
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, QPointF, Qt, QUrl
-from PySide6.QtGui import QDragEnterEvent, QDropEvent
+from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
-from PySide6.QtWidgets import QApplication, QFileDialog
+from PySide6.QtWidgets import QFileDialog
 
 import viewer.qt.large_mesh as lm
-from tests.qt.helpers import settle, software
+from tests.qt.helpers import drop_file, settle, software
 from tests.scene.test_framing import CENTRE, RADIUS, far_sphere
 from viewer.qt.app import open_argument
 from viewer.qt.settings import Settings
@@ -61,18 +59,7 @@ def test_file_open_frames_the_mesh(make_window, far, monkeypatch):
 
 def test_dropping_a_mesh_file_frames_it(make_window, far):
     w = make_window()
-    from PySide6.QtCore import QMimeData
-
-    data = QMimeData()
-    data.setUrls([QUrl.fromLocalFile(str(far))])
-    with warnings.catch_warnings():  # Qt 6 marks the QPoint constructor deprecated
-        warnings.simplefilter("ignore", DeprecationWarning)
-        enter = QDragEnterEvent(QPoint(100, 100), Qt.CopyAction, data, Qt.LeftButton,
-                                Qt.NoModifier)  # fmt: skip
-    QApplication.sendEvent(w, enter)
-    QApplication.sendEvent(
-        w, QDropEvent(QPointF(100, 100), Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)
-    )
+    drop_file(w, far)
     assert_framed(w)
 
 
