@@ -40,6 +40,14 @@ def line_scale() -> float:
     return _line_scale
 
 
+def label_font(base: QFont, pixels: float, bold: bool = True) -> QFont:
+    """``base`` at ``pixels`` high (at least 1), bold or not: an overlay's painted label."""
+    font = QFont(base)
+    font.setPixelSize(max(1, round(pixels)))
+    font.setWeight(QFont.Bold if bold else QFont.Normal)
+    return font
+
+
 ACCENT = QColor(255, 176, 59)  # amber: active, ran, selected
 MUTED = QColor(140, 146, 156)  # skipped, secondary text
 WINDOW = QColor(46, 48, 52)

@@ -128,10 +128,7 @@ class LessonOverlays:
                 self._draw_clip(p, vp, cv, s)
 
     def _font(self, vp, s: float, bold: bool = True) -> QFont:
-        font = QFont(vp.font())
-        font.setPixelSize(max(1, round(15 * s)))  # 15 widget pixels, in image units
-        font.setWeight(QFont.Bold if bold else QFont.Normal)
-        return font
+        return theme.label_font(vp.font(), 15 * s, bold)  # 15 widget pixels, in image units
 
     def _tag(
         self,

@@ -199,10 +199,7 @@ class StepperCanvas(QWidget):
 
     def _font(self, c: float, scale: float = 0.34, bold: bool = True) -> QFont:
         """A font ``scale`` cells high, in grid units (the painter is scaled by the cell)."""
-        f = QFont(self.font())
-        f.setPixelSize(max(1, round(min(max(scale * c, 11.0), 30.0))))
-        f.setWeight(QFont.Bold if bold else QFont.Normal)
-        return f
+        return theme.label_font(self.font(), min(max(scale * c, 11.0), 30.0), bold)
 
     def _text(
         self,
