@@ -45,20 +45,23 @@ def private_reads(source: str) -> list[tuple[int, str]]:
     return out
 
 
-def test_viewer_qt_reads_no_private_state_across_objects():
+def reads_under(folder: Path) -> list[str]:
+    """Every private read in the Python files under ``folder``, as ``path:line: code``."""
     found = []
-    for path in sorted((ROOT / "viewer" / "qt").rglob("*.py")):
+    for path in sorted(folder.rglob("*.py")):
         rel = path.relative_to(ROOT)
         found += [f"{rel}:{n}: {t}" for n, t in private_reads(path.read_text(encoding="utf-8"))]
+    return found
+
+
+def test_viewer_qt_reads_no_private_state_across_objects():
+    found = reads_under(ROOT / "viewer" / "qt")
     assert not found, "private reads:\n" + "\n".join(found)
 
 
 def test_the_gui_tests_read_no_private_state_either():
     """The GUI tests use the objects' public API, so a private name can change freely."""
-    found = []
-    for path in sorted((ROOT / "tests" / "qt").rglob("*.py")):
-        rel = path.relative_to(ROOT)
-        found += [f"{rel}:{n}: {t}" for n, t in private_reads(path.read_text(encoding="utf-8"))]
+    found = reads_under(ROOT / "tests" / "qt")
     assert not found, "private reads:\n" + "\n".join(found)
 
 
