@@ -53,7 +53,10 @@ def test_every_builtin_loads_clean(name):
     assert not mesh.positions.flags.writeable
     assert mesh.triangles.min() >= 0 and mesh.triangles.max() < mesh.n_vertices
     radius = np.linalg.norm(mesh.positions, axis=1).max()
-    assert 0.9 < radius < 1.75  # about the unit sphere (the cube: sqrt 3)
+    if name == "floor":  # large by design: objects stand on it
+        assert radius == pytest.approx(sources.FLOOR_HALF * 2**0.5)
+    else:
+        assert 0.9 < radius < 1.75  # about the unit sphere (the cube: sqrt 3)
     assert (mesh.corner_normals is not None) == (name in ANALYTIC)
     if mesh.corner_normals is not None:
         lengths = np.linalg.norm(mesh.corner_normals, axis=-1)
@@ -415,3 +418,15 @@ def test_resolution_is_clamped_not_exploding():
     ]
     assert sources.MAX_RESOLUTION["teapot"] == 128
     assert sources._clamp("plane", 4096) == 1024
+
+
+def test_the_floor_is_a_large_plane_at_y_0_facing_up():
+    mesh = load_mesh(config("floor", resolution=6))
+    p, t = mesh.positions, mesh.triangles
+    assert mesh.n_triangles == 2 * 6 * 6 and not mesh.closed
+    assert np.all(p[:, 1] == 0.0)
+    assert p[:, 0].min() == p[:, 2].min() == -sources.FLOOR_HALF
+    assert p[:, 0].max() == p[:, 2].max() == sources.FLOOR_HALF
+    n = np.cross(p[t[:, 1]] - p[t[:, 0]], p[t[:, 2]] - p[t[:, 0]])
+    assert np.all(n[:, 1] > 0.0) and np.all(n[:, [0, 2]] == 0.0)  # counter-clockwise from above
+    np.testing.assert_array_equal(mesh.corner_normals, np.broadcast_to([0, 1, 0], (72, 3, 3)))

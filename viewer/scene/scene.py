@@ -13,7 +13,15 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .schema import SceneConfig, SceneError, diff, parse_scene, replace_lights, to_dict
+from .schema import (
+    SceneConfig,
+    SceneError,
+    diff,
+    parse_scene,
+    replace_lights,
+    replace_objects,
+    to_dict,
+)
 
 Listener = Callable[[set[str]], None]
 
@@ -68,6 +76,35 @@ class Scene:
         """Replace the whole light list (to add or remove lights)."""
         return self._replace(replace_lights(self._config, lights))
 
+    def set_objects(self, objects: list) -> set[str]:
+        """Replace the whole object list (to add or remove objects): dicts in the schema.
+
+        Each element is an object table (or an ``ObjectConfig``), built from
+        the defaults and the top-level ``material``, not merged with the
+        object that was at its index. A scene without objects gets them.
+        """
+        return self._replace(replace_objects(self._config, objects))
+
+    def add_object(self, obj: dict | None = None) -> int:
+        """Append an object (a table in the schema; {} gives the defaults); its index."""
+        from .schema import to_dict as plain
+
+        objects = [plain(o) for o in self._config.effective_objects]
+        self.set_objects([*objects, obj or {}])
+        return len(objects)
+
+    def remove_object(self, index: int) -> set[str]:
+        """Remove object ``index`` (the last one cannot be removed: a scene draws one)."""
+        from .schema import to_dict as plain
+
+        objects = [plain(o) for o in self._config.effective_objects]
+        if not -len(objects) <= index < len(objects):
+            raise SceneError(f"objects[{index}]: no such object (the scene has {len(objects)})")
+        if len(objects) == 1:
+            raise SceneError(f"objects[{index}]: the scene needs at least one object")
+        del objects[index]
+        return self.set_objects(objects)
+
     def set_config(self, config: SceneConfig, base_dir: str | Path | None = None) -> set[str]:
         """Replace everything (opening another scene into the same Scene object)."""
         old_base = self.base_dir
@@ -80,7 +117,8 @@ class Scene:
             raise
 
     def _replace(self, new: SceneConfig) -> set[str]:
-        if new.mesh != self._config.mesh:
+        old_meshes = {o.mesh for o in self._config.effective_objects}
+        if any(o.mesh not in old_meshes for o in new.effective_objects):
             self._check_mesh(new)
         changed = diff(self._config, new)
         self._config = new
@@ -93,7 +131,17 @@ class Scene:
         # imported here: sources pulls in pyvista lazily only for files
         from .sources import load_mesh
 
-        load_mesh(config.mesh, self.base_dir)
+        for i, obj in enumerate(config.effective_objects):
+            try:
+                load_mesh(obj.mesh, self.base_dir)
+            except SceneError as e:
+                if not config.objects:
+                    raise
+                # name the object: "objects[1].mesh.source = ..." rather than "mesh.source"
+                msg = str(e)
+                raise SceneError(
+                    f"objects[{i}].{msg}" if msg.startswith("mesh.") else msg
+                ) from None
 
     def connect(self, listener: Listener) -> None:
         """Call ``listener(changed_keys)`` after every change."""
@@ -116,7 +164,9 @@ class Scene:
         return s
 
     def __repr__(self) -> str:
-        return f"Scene(mesh={self._config.mesh.source!r}, shading={self._config.render.shading})"
+        c = self._config
+        what = f"objects={len(c.objects)}" if c.objects else f"mesh={c.mesh.source!r}"
+        return f"Scene({what}, shading={c.render.shading})"
 
 
 def load_scene(source: str | Path | dict | Scene) -> Scene:
@@ -156,7 +206,11 @@ def _toml_value(v: Any) -> str:
 
 
 def dumps_toml(data: dict) -> str:
-    """Write the schema's shape of dict (scalars, then tables, then arrays of tables)."""
+    """Write the schema's shape of dict (scalars, then tables, then arrays of tables).
+
+    An element of an array of tables writes its own scalars, then its tables
+    as ``[name.key]`` (an object's ``[objects.mesh]``).
+    """
     lines: list[str] = []
     for k, v in data.items():
         if not isinstance(v, dict | list) or (
@@ -169,5 +223,15 @@ def dumps_toml(data: dict) -> str:
     for k, v in data.items():
         if isinstance(v, list) and v and isinstance(v[0], dict):
             for item in v:
-                lines += ["", f"[[{k}]]"] + [f"{kk} = {_toml_value(vv)}" for kk, vv in item.items()]
+                lines += ["", f"[[{k}]]"]
+                lines += [
+                    f"{kk} = {_toml_value(vv)}"
+                    for kk, vv in item.items()
+                    if not isinstance(vv, dict)
+                ]
+                for kk, vv in item.items():
+                    if isinstance(vv, dict):
+                        lines += [f"[{k}.{kk}]"] + [
+                            f"{a} = {_toml_value(b)}" for a, b in vv.items()
+                        ]
     return "\n".join(lines) + "\n"

@@ -7,6 +7,14 @@ optional ``title`` and ``description``. Every key is optional; the defaults
 are the ones written in ``docs/ARCHITECTURE.md``, "Contract: the scene
 schema".
 
+A scene of several objects lists them in ``objects`` (``[[objects]]`` in
+TOML), each with its own ``name``, ``visible``, ``mesh``, ``transform`` and
+``material``; the top-level ``material`` is then what each new object's
+material starts from, and a top-level ``mesh`` or ``transform`` is refused.
+Without ``objects`` the scene is one object made of the top-level sections,
+exactly as before. Whoever draws or inspects objects reads
+:attr:`SceneConfig.effective_objects`, which is the same in both cases.
+
 Validation turns the dict into frozen dataclasses (hashable, so the
 renderer can key its stage caches on them). Every rejection raises
 :class:`SceneError` with one line that names the key, the value and what is
@@ -15,6 +23,7 @@ allowed, e.g. ``camera.view_angle = 200.0: must be in (0, 180)``.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, fields
 from enum import Enum
@@ -203,6 +212,21 @@ class ViewConfig:
 
 
 @dataclass(frozen=True)
+class ObjectConfig:
+    """One object of a scene: a mesh placed by its transform, in its own material."""
+
+    name: str = ""  # unique in the scene; "object N" (N counts from 1) when not given
+    visible: bool = True
+    mesh: MeshConfig = MeshConfig()
+    transform: TransformConfig = TransformConfig()
+    material: MaterialConfig = MaterialConfig()
+
+
+#: the name of the one object a scene without ``objects`` is made of
+SINGLE_OBJECT_NAME = "object 1"
+
+
+@dataclass(frozen=True)
 class SceneConfig:
     title: str = ""
     description: str = ""
@@ -213,6 +237,27 @@ class SceneConfig:
     material: MaterialConfig = MaterialConfig()
     render: RenderConfig = RenderConfig()
     view: ViewConfig = ViewConfig()
+    #: the scene's objects in draw order; empty: the classic single object, made of
+    #: ``mesh``, ``transform`` and ``material`` (read ``effective_objects`` either way)
+    objects: tuple[ObjectConfig, ...] = ()
+
+    @functools.cached_property
+    def effective_objects(self) -> tuple[ObjectConfig, ...]:
+        """The objects to draw, inspect and save: ``objects``, or the single classic object.
+
+        Every caller that knows about several objects reads this, never
+        ``objects`` or the top-level ``mesh`` directly, so a classic scene
+        and its one-element ``[[objects]]`` twin are handled the same way.
+        """
+        if self.objects:
+            return self.objects
+        single = ObjectConfig(SINGLE_OBJECT_NAME, True, self.mesh, self.transform, self.material)
+        return (single,)
+
+    @property
+    def has_objects(self) -> bool:
+        """True when the scene lists ``[[objects]]`` (even just one)."""
+        return bool(self.objects)
 
 
 SECTIONS = {
@@ -425,24 +470,133 @@ def _check_section(section: str, obj: Any) -> None:
 def parse_scene(data: Any, base: SceneConfig | None = None) -> SceneConfig:
     """Validate a scene dict, merging it over ``base`` (default: the schema defaults).
 
-    Lists (``lights``) merge by index: element i updates light i; extra
-    elements are new lights built from the defaults.
+    Lists (``lights``, ``objects``) merge by index: element i updates light
+    (object) i; extra elements are new lights built from the defaults (new
+    objects from the defaults and the top-level ``material``). Merging
+    ``objects`` into a scene without them starts from its single object, so
+    ``{"objects": [{}, {...}]}`` keeps what was drawn and adds a second one.
     """
     base = base or SceneConfig()
     if not isinstance(data, dict):
         raise SceneError(f"scene = {data!r}: must be a table of sections")
-    known = {"title", "description", "lights", *SECTIONS}
-    values: dict[str, Any] = {f.name: getattr(base, f.name) for f in fields(SceneConfig)}
+    known = {"title", "description", "lights", "objects", *SECTIONS}
     for k, v in data.items():
         if k not in known:
             raise SceneError(f"{k} = {v!r}: unknown key; allowed keys: {', '.join(sorted(known))}")
+    values: dict[str, Any] = {f.name: getattr(base, f.name) for f in fields(SceneConfig)}
+    # the material first: it is what new objects start from, wherever the file puts it
+    for k in sorted(data, key=lambda k: k != "material"):
+        v = data[k]
         if k in ("title", "description"):
             values[k] = _string(k, v)
         elif k == "lights":
             values[k] = _parse_lights(v, base.lights)
+        elif k == "objects":
+            # a scene without objects merges over its single object, whose material
+            # is the top-level one (as merged just now): what it drew, or the template
+            single = ObjectConfig("", True, base.mesh, base.transform, values["material"])
+            values[k] = _parse_objects(v, base.objects or (single,), values["material"])
         else:
             values[k] = _parse_section(k, SECTIONS[k], v, getattr(base, k))
+    if values["objects"]:
+        for k in ("mesh", "transform"):
+            if k in data:
+                raise SceneError(
+                    f"{k} = {data[k]!r}: a scene with [[objects]] has no top-level [{k}]; "
+                    f"give each object its own [objects.{k}]"
+                )
+        # the single object's sections moved into objects[0]; kept at their defaults
+        values["mesh"], values["transform"] = MeshConfig(), TransformConfig()
     return SceneConfig(**values)
+
+
+OBJECT_KEYS = {f.name for f in fields(ObjectConfig)}
+OBJECT_SECTIONS = {"mesh": MeshConfig, "transform": TransformConfig, "material": MaterialConfig}
+
+
+def _parse_objects(
+    data: Any, base: tuple[ObjectConfig, ...], material: MaterialConfig
+) -> tuple[ObjectConfig, ...]:
+    """Merge a list of object tables by index over ``base``; new ones start from
+    the schema defaults and ``material``. Names are filled in and checked unique."""
+    if isinstance(data, dict) or isinstance(data, str) or not hasattr(data, "__iter__"):
+        raise SceneError(f"objects = {data!r}: must be a list of object tables")
+    data = list(data)
+    if not data:  # merging nothing would quietly keep the old objects: say what is wrong
+        raise SceneError("objects = []: the scene needs at least one object")
+    objects = list(base)
+    for i, item in enumerate(data):
+        prior = objects[i] if i < len(objects) else ObjectConfig(material=material)
+        obj = _parse_object(i, item, prior)
+        if i < len(objects):
+            objects[i] = obj
+        else:
+            objects.append(obj)
+    return _named(objects)
+
+
+def _parse_object(i: int, item: Any, prior: ObjectConfig) -> ObjectConfig:
+    key = f"objects[{i}]"
+    if isinstance(item, ObjectConfig):
+        item = to_dict(item)  # validated again: it may have been built by hand
+    if not isinstance(item, dict):
+        raise SceneError(f"{key} = {item!r}: must be a table of keys")
+    values = {n: getattr(prior, n) for n in OBJECT_KEYS}
+    for k, v in item.items():
+        if k not in OBJECT_KEYS:
+            allowed = ", ".join(sorted(OBJECT_KEYS))
+            raise SceneError(f"{key}.{k} = {v!r}: unknown key; allowed keys: {allowed}")
+        if k == "name":
+            name = _string(f"{key}.name", v)
+            _require(bool(name.strip()), f"{key}.name", v, "must not be empty")
+            values[k] = name
+        elif k == "visible":
+            values[k] = _boolean(f"{key}.visible", v)
+        else:
+            values[k] = _parse_section(f"{key}.{k}", OBJECT_SECTIONS[k], v, values[k])
+    return ObjectConfig(**values)
+
+
+def _named(objects: list[ObjectConfig]) -> tuple[ObjectConfig, ...]:
+    """The objects with "object N" for every missing name; a name used twice is refused."""
+    seen: dict[str, int] = {}
+    for i, obj in enumerate(objects):
+        if obj.name:
+            if obj.name in seen:
+                raise SceneError(
+                    f"objects[{i}].name = {obj.name!r}: must be unique "
+                    f"(objects[{seen[obj.name]}] is called that)"
+                )
+            seen[obj.name] = i
+    out = []
+    for i, obj in enumerate(objects):
+        if not obj.name:
+            n = i + 1
+            while f"object {n}" in seen:
+                n += 1
+            obj = ObjectConfig(f"object {n}", obj.visible, obj.mesh, obj.transform, obj.material)
+            seen[obj.name] = i
+        out.append(obj)
+    return tuple(out)
+
+
+def replace_objects(config: SceneConfig, data: list) -> SceneConfig:
+    """A new config whose objects are exactly ``data`` (no merge): add and remove.
+
+    Each new object starts from the schema defaults and the top-level
+    ``material``; the list may not be empty.
+    """
+    if not isinstance(data, list | tuple) or not data:
+        raise SceneError(f"objects = {data!r}: the scene needs at least one object")
+    objects = _parse_objects(data, (), config.material)
+    return SceneConfig(
+        **{
+            **{f.name: getattr(config, f.name) for f in fields(config)},
+            "objects": objects,
+            "mesh": MeshConfig(),
+            "transform": TransformConfig(),
+        }
+    )
 
 
 def _parse_lights(data: Any, base: tuple[LightConfig, ...]) -> tuple[LightConfig, ...]:
@@ -474,8 +628,12 @@ def replace_lights(config: SceneConfig, data: list) -> SceneConfig:
     )
 
 
-def to_dict(config: SceneConfig) -> dict:
-    """The config as a plain dict in the schema (enums as strings, tuples as lists)."""
+def to_dict(config: Any) -> dict:
+    """The config as a plain dict in the schema (enums as strings, tuples as lists).
+
+    A scene without objects has no ``objects`` key (it writes what it always
+    wrote); a scene with them has no top-level ``mesh`` or ``transform``.
+    """
 
     def plain(v: Any) -> Any:
         if isinstance(v, Choice):
@@ -486,7 +644,13 @@ def to_dict(config: SceneConfig) -> dict:
             return {f.name: plain(getattr(v, f.name)) for f in fields(v)}
         return v
 
-    return plain(config)
+    out = plain(config)
+    if isinstance(config, SceneConfig):
+        if config.objects:
+            del out["mesh"], out["transform"]
+        else:
+            del out["objects"]
+    return out
 
 
 def diff(old: SceneConfig, new: SceneConfig) -> set[str]:
@@ -496,7 +660,9 @@ def diff(old: SceneConfig, new: SceneConfig) -> set[str]:
         a, b = getattr(old, f.name), getattr(new, f.name)
         if a == b:
             continue
-        if f.name == "lights":
+        if f.name == "objects":
+            changed |= _diff_objects(a, b)
+        elif f.name == "lights":
             for i in range(max(len(a), len(b))):
                 if i >= len(a) or i >= len(b):
                     changed.add(f"lights[{i}]")
@@ -510,4 +676,26 @@ def diff(old: SceneConfig, new: SceneConfig) -> set[str]:
                     changed.add(f"{f.name}.{g.name}")
         else:
             changed.add(f.name)
+    return changed
+
+
+def _diff_objects(a: tuple[ObjectConfig, ...], b: tuple[ObjectConfig, ...]) -> set[str]:
+    """ "objects[i]" for an object added or removed, else "objects[i].material.color" etc."""
+    changed: set[str] = set()
+    for i in range(max(len(a), len(b))):
+        if i >= len(a) or i >= len(b):
+            changed.add(f"objects[{i}]")
+            continue
+        for g in fields(ObjectConfig):
+            x, y = getattr(a[i], g.name), getattr(b[i], g.name)
+            if x == y:
+                continue
+            if hasattr(x, "__dataclass_fields__"):
+                changed |= {
+                    f"objects[{i}].{g.name}.{h.name}"
+                    for h in fields(x)
+                    if getattr(x, h.name) != getattr(y, h.name)
+                }
+            else:
+                changed.add(f"objects[{i}].{g.name}")
     return changed

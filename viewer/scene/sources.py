@@ -48,6 +48,7 @@ TORUS_R = 1.0  # ring (major) radius: the y axis to the centre of the tube
 TORUS_r = 0.4  # tube (minor) radius
 CORRUGATION_ANGLE = 30.0  # degrees between each facet of "corrugated" and the x-z plane
 TEAPOT_RADIUS = 1.25  # the teapot's farthest vertex from its bounding-box centre
+FLOOR_HALF = 5.0  # the floor spans x, z in [-5, 5]: large beside the unit-sized built-ins
 
 BUILTINS: tuple[str, ...] = (
     "sphere",
@@ -58,6 +59,7 @@ BUILTINS: tuple[str, ...] = (
     "torus",
     "cube",
     "plane",
+    "floor",
     "teapot",
     "corrugated",
     "airplane",
@@ -72,6 +74,7 @@ PARAMETRIC: tuple[str, ...] = (
     "cone",
     "torus",
     "plane",
+    "floor",
     "teapot",
     "corrugated",
 )
@@ -84,6 +87,7 @@ ANALYTIC: tuple[str, ...] = (
     "torus",
     "cube",
     "plane",
+    "floor",
     "teapot",
     "corrugated",
 )
@@ -94,6 +98,7 @@ MAX_RESOLUTION = {
     "sphere": 2048,
     "torus": 2048,
     "plane": 1024,
+    "floor": 1024,
     "corrugated": 1024,
     "teapot": 128,
     "icosphere": 4096,  # its level is clamped to ICOSPHERE_MAX_LEVEL instead
@@ -440,6 +445,28 @@ def plane(resolution: int = 16) -> Mesh:
         triangles,
         corner_normals=np.broadcast_to([0.0, 0.0, 1.0], (len(triangles), 3, 3)),
         name="plane",
+    )
+
+
+def floor(resolution: int = 16) -> Mesh:
+    """A large square floor in the x-z plane at y = 0, facing up (+y), of side 10.
+
+    ``resolution`` x ``resolution`` quads (clamped to 1024), two triangles
+    each: a point light near it needs them (Gouraud lights the vertices
+    only), and so do textures and shadows seen in perspective. Not a
+    solid: both of its sides can be seen.
+    """
+    n = _clamp("floor", resolution)
+    s = np.linspace(-FLOOR_HALF, FLOOR_HALF, n + 1)
+    z, x = np.meshgrid(s, s, indexing="ij")  # vertex (i, j) at x = s[j], z = s[i]
+    positions = np.stack([x, np.zeros_like(x), z], -1).reshape(-1, 3)
+    # (i, j) -> (i+1, j) is +z and (i, j) -> (i, j+1) is +x: z x x = +y, outward as it is
+    triangles = _grid_triangles(n + 1, n + 1, False, False)
+    return Mesh(
+        positions,
+        triangles,
+        corner_normals=np.broadcast_to([0.0, 1.0, 0.0], (len(triangles), 3, 3)),
+        name="floor",
     )
 
 
@@ -999,6 +1026,7 @@ _GENERATORS: dict[str, Callable[..., Mesh]] = {
     "cone": cone,
     "torus": torus,
     "plane": plane,
+    "floor": floor,
     "teapot": teapot,
     "corrugated": corrugated,
 }
