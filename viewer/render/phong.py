@@ -296,6 +296,38 @@ def _light_row(cnt, px, py, pz, nx, ny, nz, lk, lv, unit, lc, mat, n_int, bits, 
     return n_spec
 
 
+@nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
+def _light_runs(cnt, r, at, first, tri_buf, tri_mat, mats, n_ints, px, py, pz, nx, ny, nz,
+                lk, lv, unit, lc, blinn, vx, vy, vz, s, pw, ar, ag, ab):  # fmt: skip
+    """``_light_row`` for a row whose pixels belong to objects of different materials.
+
+    The packed pixels are in column order, so each object's pixels form runs
+    (a few per row); each run is lit with its own material, row ``tri_mat[t]``
+    of ``mats`` for the pixel's triangle t (and its exponent in ``n_ints``).
+    The arithmetic per pixel is ``_light_row``'s.
+
+    Textbook: :func:`viewer.render.textbook.shade`. Differs for speed: the material is looked
+    up once per run of pixels of one object, not once per triangle.
+    """
+    n_spec = 0
+    k0 = 0
+    while k0 < cnt:
+        m = tri_mat[tri_buf[r, at[first + k0]]]
+        k1 = k0 + 1
+        while k1 < cnt and tri_mat[tri_buf[r, at[first + k1]]] == m:
+            k1 += 1
+        n_int = n_ints[m]
+        bits = 0
+        while n_int >= 0 and (n_int >> bits) > 0:
+            bits += 1
+        n_spec += _light_row(k1 - k0, px[k0:k1], py[k0:k1], pz[k0:k1], nx[k0:k1], ny[k0:k1],
+                             nz[k0:k1], lk, lv, unit, lc, mats[m], n_int, bits, blinn,
+                             vx[k0:k1], vy[k0:k1], vz[k0:k1], s[k0:k1], pw[k0:k1],
+                             ar[k0:k1], ag[k0:k1], ab[k0:k1])  # fmt: skip
+        k0 = k1
+    return n_spec
+
+
 @nb.njit(cache=True, inline="always")
 def _byte(x):
     """Textbook: :func:`viewer.render.textbook.to_8bit`. Differs for speed: float32, branch-free,
@@ -331,7 +363,7 @@ def row_starts(tri_buf, extent):
 
 @parallel(error_model="numpy", fastmath=_FAST)
 def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_int,
-                blinn, background, geometry, starts, pix, cols):  # fmt: skip
+                blinn, background, geometry, starts, pix, cols, tri_mat, mats, n_ints):  # fmt: skip
     """Phong shading of the G-buffer: (H, W, 3) uint8 and the specular evaluations.
 
     planes: the float32 table of ``triangle_planes``, (t, 23), or (t, 14)
@@ -341,6 +373,10 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
     pixel's view position follows from its ray and its 1/w alone; zeros otherwise.
     lk, lv, lc: the lights' kinds, vectors and colours (``ViewLights``); point
     light positions are divided by ``unit``, the table's unit of length.
+    mat, n_int: the material (``material_vector``) of every pixel, when
+    ``tri_mat`` is empty; in a scene of several objects ``tri_mat`` (t,) gives
+    each triangle's row of the table ``mats`` (n, 10) and ``n_ints`` (n,)
+    (``_light_runs``).
 
     ``geometry`` says what happens to the per-pixel P and N of pass 1, which a
     light, material or shading change leaves as they are:
@@ -396,8 +432,14 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
                         pix[3, a + k], pix[4, a + k], pix[5, a + k] = nx[k], ny[k], nz[k]
                 qx, qy, qz, mx, my, mz = px, py, pz, nx, ny, nz
                 at, first = col, 0
-            spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat,
-                                     n_int, bits, blinn, vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
+            if tri_mat.shape[0] == 0:  # one material
+                spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc,
+                                         mat, n_int, bits, blinn, vx, vy, vz, s, pw,
+                                         ar, ag, ab)  # fmt: skip
+            else:
+                spec[band] += _light_runs(cnt, r, at, first, tri_buf, tri_mat, mats, n_ints,
+                                          qx, qy, qz, mx, my, mz, lk, lv, unit, lc, blinn,
+                                          vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
             for k in range(cnt):  # pass 3: the bytes in a SIMD loop, then stored in place
                 br[k] = _byte(ar[k])
                 bg[k] = _byte(ag[k])

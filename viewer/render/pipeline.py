@@ -18,6 +18,14 @@ key of the stage before it, so one rule invalidates every cache: a stage
 re-runs exactly when its key differs from the one it last ran with. A light
 drag changes only the shade key (no re-rasterization); a camera orbit
 changes the transform key but not the normals key.
+
+A scene of several objects (``[[objects]]``) runs geometry, normals and
+transform per object, each result kept under the values it was made from:
+when a stage runs, an object whose own inputs did not change reuses its
+result (``stats["objects"][i]["stages_run"]`` says which ran). The visible
+objects' view geometries are then concatenated (:mod:`viewer.render.objects`)
+and rasterized into one G-buffer; the shade stage lights each object's
+pixels with its own material.
 """
 
 from __future__ import annotations
@@ -25,17 +33,18 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from ..scene.mesh import Mesh, NormalMesh
-from ..scene.schema import Illumination, SceneError, Shading
+from ..scene.schema import Illumination, MaterialConfig, ObjectConfig, SceneError, Shading
 from . import geometry as geo
 from .clip import Clipped, clip_triangles, extend, guard_factor
 from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly, readonly_view
+from .objects import SceneObjects, combine, combine_meshes, scene_objects
 from .phong import (
     INTERPOLATE,
     KEEP,
@@ -122,6 +131,10 @@ _NO_STARTS = np.zeros(1, np.int64)
 _NO_PIX = np.zeros((KEPT_ROWS, 0), np.float32)
 _NO_COLS = np.zeros(0, np.int32)
 _NO_RAYS = np.zeros(RAY_SIZE, np.float32)  # the kernel interpolates P instead of following rays
+# what shade_phong is handed in a scene of one object: no material table (never read)
+_NO_TRI_MAT = np.zeros(0, np.int32)
+_NO_MATS = np.zeros((0, 10))
+_NO_N_INTS = np.zeros(0, np.int64)
 GEOMETRY_NAMES = {INTERPOLATE: "interpolated", KEEP: "interpolated, kept", REUSE: "reused"}
 # what shade_colors is handed for the model it does not draw (never read)
 _NO_PLANES = np.zeros((0, COLOR_COLUMNS))
@@ -158,6 +171,7 @@ class Raster:
     # that is never drawn, (almost) in the eye plane, cannot overflow it
     inv_w_top: float  # max |1/w| over the corners of the drawn triangles (0: none)
     extent: float  # max |P| (L-inf norm, view space)
+    objects: SceneObjects | None = None  # which object owns each triangle
 
     def __post_init__(self) -> None:
         # the per-pixel Phong kernel computes in float32, as a GPU does. It squares
@@ -170,6 +184,29 @@ class Raster:
         self._rays: dict[bool, np.ndarray] = {}
         self._phong_shaded: set[Any] = set()
         self._phong_kept: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._owners: dict[str, np.ndarray] = {}
+
+    # Which object each clipped triangle and each pixel belongs to (scene indices)
+
+    def triangle_objects(self) -> np.ndarray:
+        """(t,) int32: the scene index of each clipped triangle's object."""
+        if "tri" not in self._owners:
+            so = _need(self.objects, "transform")
+            out = so.triangle_object[self.clipped.source]
+            readonly(out)
+            self._owners["tri"] = out
+        return self._owners["tri"]
+
+    def pixel_objects(self) -> np.ndarray:
+        """(H, W) int32: the scene index of the object each pixel shows; -1 background."""
+        if "pixel" not in self._owners:
+            tri = self.gbuffer.tri
+            out = np.full(tri.shape, -1, np.int32)
+            covered = tri >= 0
+            out[covered] = self.triangle_objects()[tri[covered]]
+            readonly(out)
+            self._owners["pixel"] = out
+        return self._owners["pixel"]
 
     # What flat and Gouraud shading light depends on the G-buffer only, not on the
     # lights: worked out once per G-buffer, so a light drag only evaluates the equation
@@ -272,6 +309,22 @@ class _Stages:
     view: ViewGeometry | None = None
     raster: Raster | None = None
     geometry_serial: int = 0  # names the raster stage's last G-buffer (see Frame)
+    objects: SceneObjects | None = None  # who owns the view geometry's triangles
+
+
+@dataclass
+class _ObjectStages:
+    """One object's results of the first three stages, in the renderer's caches.
+
+    The renderer keeps these per scene object, keyed by the values each was
+    made from, so a stage that runs because one object changed reuses the
+    others' results.
+    """
+
+    mesh: Mesh
+    normal_mesh: NormalMesh | None = None
+    face_planes: np.ndarray | None = None  # object-space planes: facing in one product
+    view: ViewGeometry | None = None  # None: not drawn (invisible)
 
 
 @dataclass(frozen=True)
@@ -284,6 +337,8 @@ class _Shaded:
     counts: dict[str, Any]
     vertex_colors: tuple[np.ndarray, np.ndarray] | None = None
     tri_colors: np.ndarray | None = None
+    names: tuple[str, ...] = ()  # per scene object, as shaded
+    materials: tuple[MaterialConfig, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)  # frames are compared by identity (or serial)
@@ -311,6 +366,20 @@ class Frame:
     tri_colors: np.ndarray | None = None  # flat, per clipped triangle
     image: np.ndarray | None = None
     shade_counts: dict[str, Any] = field(default_factory=dict)  # the shade stage's stats
+    #: who owns each triangle (scene object indices; see ``object_at``)
+    objects: SceneObjects | None = None
+    object_names: tuple[str, ...] = ()  # per scene object, as drawn
+    object_materials: tuple[MaterialConfig, ...] = ()  # per scene object, as shaded
+
+    def object_at(self, row: int, col: int) -> int:
+        """The scene index of the object pixel (row, col) shows, or -1 (background)."""
+        ras = _need(self.raster, "raster")
+        t = int(ras.gbuffer.tri[row, col])
+        return -1 if t < 0 else int(ras.triangle_objects()[t])
+
+    def pixel_objects(self) -> np.ndarray:
+        """(H, W) int32 the object each pixel shows (scene index; -1 background)."""
+        return _need(self.raster, "raster").pixel_objects()
 
 
 def _snapshot(work: _Stages, shaded: _Shaded) -> Frame:
@@ -320,7 +389,7 @@ def _snapshot(work: _Stages, shaded: _Shaded) -> Frame:
     return Frame(
         next(_SERIALS), work.geometry_serial, shaded.shading, work.mesh, work.normal_mesh,
         work.view, work.raster, shaded.lights, shaded.vertex_colors, shaded.tri_colors,
-        shaded.image, shaded.counts,
+        shaded.image, shaded.counts, work.objects, shaded.names, shaded.materials,
     )  # fmt: skip
 
 
@@ -360,20 +429,40 @@ class Renderer:
         self._memory_checked: tuple[int, int] | None = None
         self._shaded: _Shaded | None = None
         self._n_hidden = 0
-        self._face_planes: np.ndarray | None = None
+        # per scene object (index in effective_objects): its stage results, and which
+        # of geometry, normals and transform it ran in the last render
+        self._objects: list[_ObjectStages] = []
+        self._object_runs: list[list[str]] = []
+        self._object_hidden: list[int] = []
+        # the same results by the values they were made from (pruned every run)
+        self._meshes: dict[Any, Mesh] = {}
+        self._normal_meshes: dict[Any, tuple[NormalMesh, np.ndarray]] = {}
+        self._views: dict[Any, ViewGeometry] = {}
+        self._world: tuple[Any, tuple[Mesh, NormalMesh]] | None = None
 
     # ------------------------------------------------------------ keys
+    def _object_keys(self, obj: ObjectConfig) -> tuple[Any, Any, Any]:
+        """One object's geometry, normals and transform keys (what each result depends on)."""
+        r = self.scene.config.render
+        k_geo = (obj.mesh.source, obj.mesh.resolution, str(self.scene.base_dir))
+        k_nrm = (k_geo, obj.mesh)
+        k_xf = (k_nrm, obj.transform, self.scene.config.camera, r.size, r.normal_matrix,
+                r.renormalize)  # fmt: skip
+        return k_geo, k_nrm, k_xf
+
     def _stage_keys(self, shading: Shading | None = None) -> dict[str, Any]:
         c = self.scene.config
         r = c.render
-        k_geo = (c.mesh.source, c.mesh.resolution, str(self.scene.base_dir))
-        k_nrm = (k_geo, c.mesh)
-        k_xf = (k_nrm, c.transform, c.camera, r.size, r.normal_matrix, r.renormalize)
+        objects = c.effective_objects
+        per = [self._object_keys(o) for o in objects]
+        k_geo = tuple(k[0] for k in per)
+        k_nrm = (k_geo, tuple(k[1] for k in per))
+        k_xf = (k_nrm, tuple(k[2] for k in per), tuple(o.visible for o in objects))
         k_ras = (k_xf, r.cull_backfaces, self.count_writes, self.occlusion_culling)
         k_sh = (
             k_ras,
             c.lights,
-            c.material,
+            tuple((o.name, o.material) for o in objects),
             shading or r.shading,
             r.illumination,
             r.perspective_correct,
@@ -392,6 +481,8 @@ class Renderer:
         self._shading_arg = model
         keys = self._stage_keys(model)
         run, ms = [], {}
+        for runs in self._object_runs:  # which of its own stages each object runs now
+            runs.clear()
         dirty = False
         t_all = time.perf_counter()
         for stage in STAGES:
@@ -428,38 +519,118 @@ class Renderer:
 
     # ---------------------------------------------------------- stages
     def _run_geometry(self, _shading) -> None:
-        self._work.mesh = geo.geometry(self.scene.config.mesh, self.scene.base_dir)
+        objects = self.scene.config.effective_objects
+        kept: dict[Any, Mesh] = {}
+        self._objects, self._object_runs = [], []
+        for obj in objects:
+            key = self._object_keys(obj)[0]
+            runs = []
+            mesh = kept.get(key) or self._meshes.get(key)
+            if mesh is None:
+                mesh = geo.geometry(obj.mesh, self.scene.base_dir)
+                runs.append("geometry")
+            kept[key] = mesh
+            self._objects.append(_ObjectStages(mesh))
+            self._object_runs.append(runs)
+        self._meshes = kept
+        self._work.mesh = self._objects[0].mesh
 
     def _run_normals(self, _shading) -> None:
-        nm = geo.normals(_need(self._work.mesh, "geometry"), self.scene.config.mesh)
-        self._work.normal_mesh = nm
-        # once per mesh, so that a camera move tells each triangle's facing in one product
-        self._face_planes = object_face_planes(nm.positions, nm.triangles)
+        objects = self.scene.config.effective_objects
+        kept: dict[Any, tuple[NormalMesh, np.ndarray]] = {}
+        for obj, work, runs in zip(objects, self._objects, self._object_runs, strict=True):
+            key = self._object_keys(obj)[1]
+            made = kept.get(key) or self._normal_meshes.get(key)
+            if made is None:
+                nm = geo.normals(work.mesh, obj.mesh)
+                # once per mesh, so that a camera move tells each triangle's facing in one
+                # product
+                made = (nm, object_face_planes(nm.positions, nm.triangles))
+                runs.append("normals")
+            kept[key] = made
+            work.normal_mesh, work.face_planes = made
+        self._normal_meshes = kept
+        self._work.normal_mesh = self._objects[0].normal_mesh
 
     def _run_transform(self, _shading) -> None:
         c = self.scene.config
-        nm: NormalMesh = _need(self._work.normal_mesh, "normals")
         w, h = c.render.size
-        self._work.view = transform_vertices(
-            nm.positions, nm.normals, nm.triangles, c.transform, c.camera, w / h,
-            c.render.normal_matrix, c.render.renormalize, self._face_planes, guard_factor(w, h),
+        objects = c.effective_objects
+        kept: dict[Any, ViewGeometry] = {}
+        drawn = []
+        for i, (obj, work) in enumerate(zip(objects, self._objects, strict=True)):
+            work.view = None
+            if not obj.visible:
+                continue
+            key = self._object_keys(obj)[2]
+            view = kept.get(key) or self._views.get(key)
+            if view is None:
+                nm: NormalMesh = _need(work.normal_mesh, "normals")
+                view = transform_vertices(
+                    nm.positions, nm.normals, nm.triangles, obj.transform, c.camera, w / h,
+                    c.render.normal_matrix, c.render.renormalize, work.face_planes,
+                    guard_factor(w, h),
+                )  # fmt: skip
+                self._object_runs[i].append("transform")
+            kept[key] = work.view = view
+            drawn.append(i)
+        self._views = kept
+        views = [self._objects[i].view for i in drawn] or [self._nothing(c, w / h)]
+        if not drawn:
+            drawn = [0]  # nothing visible: an empty geometry, owned by no triangle
+        self._work.objects = scene_objects(drawn, views)
+        self._work.view = combine(views)
+        if len(drawn) == 1:  # the object's own mesh, in its own object space
+            self._work.mesh = self._objects[drawn[0]].mesh
+            self._work.normal_mesh = self._objects[drawn[0]].normal_mesh
+        else:  # the analysis tools' one mesh: the objects placed in world space
+            self._work.mesh, self._work.normal_mesh = self._world_meshes(objects, drawn)
+
+    @staticmethod
+    def _nothing(c, aspect: float) -> ViewGeometry:
+        """The view geometry of no triangles (every object hidden)."""
+        none = np.zeros((0, 3))
+        return transform_vertices(
+            none, none, np.zeros((0, 3), np.int32), c.effective_objects[0].transform, c.camera,
+            aspect, c.render.normal_matrix, c.render.renormalize, np.zeros((0, 4)),
         )  # fmt: skip
+
+    def _world_meshes(self, objects, drawn: list[int]) -> tuple[Mesh, NormalMesh]:
+        """The drawn objects as one world-space mesh (kept while no object moves)."""
+        key = tuple((i, self._object_keys(objects[i])[1], objects[i].transform) for i in drawn)
+        if self._world is None or self._world[0] != key:
+            meshes = [self._objects[i].mesh for i in drawn]
+            nms = [_need(self._objects[i].normal_mesh, "normals") for i in drawn]
+            self._world = (key, combine_meshes(objects, drawn, meshes, nms))
+        return self._world[1]
 
     def _run_raster(self, _shading) -> None:
         c = self.scene.config
         v: ViewGeometry = _need(self._work.view, "transform")
+        so: SceneObjects = _need(self._work.objects, "transform")
         tri = v.triangles
         w, h = c.render.size
         if self._memory_checked != (w, h):  # once per size, not on every camera move
             check_frame_memory(w, h)
             self._memory_checked = (w, h)
-        hidden = self.hidden_side()
-        if hidden is not None:
-            facing = 1 if hidden is False else -1  # draw the side that can be seen
-        else:
-            facing = 1 if c.render.cull_backfaces else 0
-        cl = clip_triangles(v.clip, v.codes, tri, v.front, facing, w, h)
-        self._n_hidden = int(tri.shape[0] - cl.n_kept) if hidden is not None else 0
+        # per object: the side that can be seen of a closed solid, else what culling asks
+        hidden = [self.hidden_side(i) for i in so.drawn]
+        facings = [
+            (1 if side is False else -1) if side is not None else int(c.render.cull_backfaces)
+            for side in hidden
+        ]
+        if len(set(facings)) == 1:  # the same for every triangle (one object: always)
+            cl = clip_triangles(v.clip, v.codes, tri, v.front, facings[0], w, h)
+            self._n_hidden = int(tri.shape[0] - cl.n_kept) if hidden[0] is not None else 0
+        else:  # objects differ: keep each triangle by its own object's facing
+            cl = self._clip_per_object(v, so, facings, w, h)
+            self._n_hidden = int(tri.shape[0] - cl.n_kept)
+        self._object_hidden = [
+            int(np.count_nonzero(v.front[a:b] == side)) if side is not None else 0
+            for side, a, b in zip(
+                hidden, so.triangle_start[:-1], so.triangle_start[1:], strict=True
+            )
+        ]
         clip = np.concatenate([v.clip, cl.new_clip]) if cl.new_clip.size else v.clip
         P = extend(v.P, tri, cl)
         N = extend(v.N, tri, cl)
@@ -472,11 +643,27 @@ class Renderer:
             clip, P, cl.triangles, v.parallel, w, h, self.count_writes
         )
         self._work.raster = Raster(
-            cl, P, N, inv_w, cl.front, gb, _need(gb.visible, "raster"), screen, inv_w_top, extent
+            cl, P, N, inv_w, cl.front, gb, _need(gb.visible, "raster"), screen, inv_w_top, extent,
+            so,
+        )  # fmt: skip
+
+    @staticmethod
+    def _clip_per_object(v: ViewGeometry, so: SceneObjects, facings, w: int, h: int) -> Clipped:
+        """``clip_triangles`` where each object keeps its own facing (1, -1 or 0).
+
+        The kept triangles are clipped as one list, and the result's triangle
+        ids (``source``, ``new_source``) are mapped back to the whole list.
+        """
+        f = np.repeat(np.asarray(facings, np.int8), np.diff(so.triangle_start))
+        keep = np.flatnonzero((f == 0) | (v.front == (f > 0))).astype(np.int32)
+        cl = clip_triangles(v.clip, v.codes, v.triangles[keep], v.front[keep], 0, w, h)
+        return replace(
+            cl, source=keep[cl.source], new_source=keep[cl.new_source], n_kept=int(keep.size)
         )
 
-    def hidden_side(self) -> bool | None:
-        """Which facing (``front`` True or False) is certainly hidden, or None to draw both.
+    def hidden_side(self, index: int = 0) -> bool | None:
+        """Which facing (``front`` True or False) of object ``index`` is certainly hidden,
+        or None to draw both (also for an object that is not drawn).
 
         Lighting is two-sided, so back faces are drawn by default. But the
         inside of a closed solid cannot be seen from outside it: seen from
@@ -502,17 +689,22 @@ class Renderer:
           determinant) turns the winding, so the hidden side is then the
           faces the winding calls front;
         * back faces are not being culled anyway.
+
+        In a scene of several objects each object is judged on its own: the
+        faces of a closed solid turned away from the eye are hidden by its
+        own front faces, whatever else is in the scene.
         """
         c = self.scene.config
-        mesh: Mesh = _need(self._work.mesh, "geometry")
-        if not self.occlusion_culling or c.render.cull_backfaces or not mesh.closed:
+        obj = c.effective_objects[index]
+        work = _need(self._objects[index] if index < len(self._objects) else None, "geometry")
+        if not self.occlusion_culling or c.render.cull_backfaces or not work.mesh.closed:
             return None
-        sx, sy, sz = c.transform.scale
+        sx, sy, sz = obj.transform.scale
         det = sx * sy * sz  # of the model's linear part: rotations have determinant 1
         if not (det != 0.0 and math.isfinite(det)):
             return None
-        view: ViewGeometry = _need(self._work.view, "transform")
-        if view.clip.shape[0] == 0 or not view.near > 0.0:
+        view = work.view
+        if view is None or view.clip.shape[0] == 0 or not view.near > 0.0:
             return None  # some vertex at or before the near plane
         return det < 0.0  # outward winding: back faces (front False) are hidden
 
@@ -530,22 +722,30 @@ class Renderer:
         r = c.render
         ras: Raster = _need(self._work.raster, "raster")
         view: ViewGeometry = _need(self._work.view, "transform")
+        so: SceneObjects = _need(ras.objects, "transform")
         lights = view_lights(c.lights, c.camera, extent=ras.extent)
-        mat, n_int = material_vector(c.material, r.illumination)
+        # each object's material, packed (scene index i: row i); one: every drawn pixel's
+        materials = tuple(o.material for o in c.effective_objects)
+        names = tuple(o.name for o in c.effective_objects)
+        mats = [material_vector(m, r.illumination) for m in materials]
+        one = len({materials[i] for i in so.drawn}) == 1
+        mats_one = (mats, one)
         blinn = r.illumination is Illumination.BLINN_PHONG
         bg = _background_bytes(tuple(r.background))
         persp = r.perspective_correct and not view.parallel
-        args = (lights.kind, lights.vec, lights.color, mat, n_int, blinn)
+        light_args = (lights.kind, lights.vec, lights.color)
         if shading is Shading.PHONG:
-            img, counts = self._shade_phong(ras, view, lights, mat, n_int, blinn, bg, persp, record)
-            return _Shaded(shading, img, lights, counts)
+            img, counts = self._shade_phong(ras, view, lights, mats_one, blinn, bg, persp, record)
+            return _Shaded(shading, img, lights, counts, names=names, materials=materials)
         if shading is Shading.FLAT:
-            img, counts, tri_colors = self._shade_flat(ras, view, args, bg)
-            return _Shaded(shading, img, lights, counts, tri_colors=tri_colors)
-        img, counts, vertex_colors = self._shade_gouraud(ras, args, bg, persp)
-        return _Shaded(shading, img, lights, counts, vertex_colors=vertex_colors)
+            img, counts, tri_colors = self._shade_flat(ras, view, light_args, mats_one, blinn, bg)
+            return _Shaded(shading, img, lights, counts, None, tri_colors, names, materials)
+        img, counts, vertex_colors = self._shade_gouraud(
+            ras, light_args, mats_one, blinn, bg, persp
+        )
+        return _Shaded(shading, img, lights, counts, vertex_colors, None, names, materials)
 
-    def _shade_phong(self, ras: Raster, view: ViewGeometry, lights: ViewLights, mat, n_int,
+    def _shade_phong(self, ras: Raster, view: ViewGeometry, lights: ViewLights, mats_one,
                      blinn, bg, persp, record: bool):  # fmt: skip
         # the per-pixel kernel: P and N interpolated (or reused) at every covered pixel
         r = self.scene.config.render
@@ -557,9 +757,19 @@ class Renderer:
             geometry, *kept = ras.phong_geometry(key)
         else:  # interpolate, and remember nothing
             geometry, kept = INTERPOLATE, [_NO_STARTS, _NO_PIX, _NO_COLS]
+        so: SceneObjects = _need(ras.objects, "transform")
+        mats, one = mats_one
+        mat, n_int = mats[so.drawn[0]]
+        table: tuple[np.ndarray, np.ndarray, np.ndarray] = (_NO_TRI_MAT, _NO_MATS, _NO_N_INTS)
+        if not one:  # the kernel's material table
+            table = (
+                np.ascontiguousarray(ras.triangle_objects(), np.int32),
+                np.stack([m for m, _ in mats]),
+                np.array([n for _, n in mats], np.int64),
+            )
         img, n = shade_phong(
             gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
-            lights.color, mat, n_int, blinn, bg, geometry, *kept,
+            lights.color, mat, n_int, blinn, bg, geometry, *kept, *table,
         )  # fmt: skip
         if geometry == KEEP:
             ras.keep_phong_geometry(key, *kept)
@@ -570,21 +780,46 @@ class Renderer:
         }
         return img, counts
 
-    def _shade_flat(self, ras: Raster, v: ViewGeometry, args, bg):
+    @staticmethod
+    def _light_points(ras: Raster, owners, P, N, flip, light_args, mats_one, blinn):
+        """``shade_points`` with each point's object's material: colours (n, 3), evaluations.
+
+        ``owners`` is None when every point belongs to the one drawn object,
+        else each point's scene object index: the points are lit object by
+        object (flat and Gouraud light points, not pixels, so grouping is cheap).
+        """
+        so: SceneObjects = _need(ras.objects, "transform")
+        mats, one = mats_one
+        if owners is None or one:
+            return shade_points(P, N, flip, *light_args, *mats[so.drawn[0]], blinn)
+        out = np.empty((P.shape[0], 3), np.float32)
+        n = 0
+        for i in np.unique(owners):
+            sel = np.flatnonzero(owners == i)
+            out[sel], k = shade_points(P[sel], N[sel], flip[sel], *light_args, *mats[i], blinn)
+            n += k
+        return out, n
+
+    def _shade_flat(self, ras: Raster, v: ViewGeometry, light_args, mats_one, blinn, bg):
         # one evaluation per visible original triangle: centroid and face normal
         src = ras.clipped.source
+        so: SceneObjects = _need(ras.objects, "transform")
         orig, centroids, normals, flip = ras.flat_points(v)
         colors = np.zeros((v.front.shape[0], 3), np.float32)
         n = 0
         if orig.size:
-            colors[orig], n = shade_points(centroids, normals, flip, *args)
+            owners = None if so.single else so.triangle_object[orig]
+            colors[orig], n = self._light_points(
+                ras, owners, centroids, normals, flip, light_args, mats_one, blinn
+            )
         tri_color = colors[src] if src.size else np.zeros((0, 3), np.float32)
         img = shade_colors(ras.gbuffer.tri, ras.gbuffer.extent, FLAT, tri_color, _NO_PLANES, bg)
         return img, _point_counts(n, orig.size), tri_color
 
-    def _shade_gouraud(self, ras: Raster, args, bg, persp):
+    def _shade_gouraud(self, ras: Raster, light_args, mats_one, blinn, bg, persp):
         # light only the vertices of visible triangles, once per facing they are seen with
         gb = ras.gbuffer
+        so: SceneObjects = _need(ras.objects, "transform")
         k = ras.P.shape[0]
         vc_front = np.zeros((k, 3), np.float32)
         vc_back = np.zeros((k, 3), np.float32)
@@ -592,7 +827,10 @@ class Renderer:
         for facing, out in ((True, vc_front), (False, vc_back)):
             ids, P, N, flip = ras.gouraud_points(facing)
             if ids.size:
-                out[ids], n = shade_points(P, N, flip, *args)
+                owners = None if so.single else so.of_vertices(ids, ras.clipped.new_source)
+                out[ids], n = self._light_points(
+                    ras, owners, P, N, flip, light_args, mats_one, blinn
+                )
                 n_spec += n
                 n_lit += ids.size
         colors = color_planes(
@@ -611,6 +849,9 @@ class Renderer:
         view: ViewGeometry = _need(f.view, "transform")
         shaded: _Shaded = _need(self._shaded, "shade")
         culled_back = int(np.count_nonzero(~view.front)) if c.render.cull_backfaces else 0
+        materials = [o.material for i, o in enumerate(c.effective_objects) if o.visible] or [
+            c.effective_objects[0].material
+        ]
         self.stats = {
             "stages_run": run,
             "stages_skipped": [s for s in STAGES if s not in run],
@@ -624,13 +865,50 @@ class Renderer:
             "triangles_visible": ras.gbuffer.n_visible,
             "covered_pixels": ras.gbuffer.covered,
             "terms": {
-                "ambient": c.material.ambient > 0,
-                "diffuse": c.material.diffuse > 0,
-                "specular": c.material.specular > 0,
+                "ambient": any(m.ambient > 0 for m in materials),
+                "diffuse": any(m.diffuse > 0 for m in materials),
+                "specular": any(m.specular > 0 for m in materials),
             },
             "shading": shaded.shading.value,
             **shaded.counts,
+            "objects": self._object_stats(ras),
         }
+
+    def _object_stats(self, ras: Raster) -> list[dict[str, Any]]:
+        """Per scene object: its name, whether drawn, which of its own stages ran, counts.
+
+        ``triangles`` counts the object's mesh (drawn or not); the others count
+        what was drawn of it (0 when it is hidden).
+        """
+        c = self.scene.config
+        so: SceneObjects = _need(ras.objects, "transform")
+        n = len(c.effective_objects)
+        visible = np.zeros(n, np.int64)
+        covered = np.zeros(n, np.int64)
+        if so.single:  # the totals are the one object's
+            i = so.drawn[0]
+            visible[i], covered[i] = ras.gbuffer.n_visible, ras.gbuffer.covered
+        else:
+            owners = ras.triangle_objects()
+            visible = np.bincount(owners[ras.visible], minlength=n)
+            pix = ras.pixel_objects()
+            covered = np.bincount(pix[pix >= 0], minlength=n)
+        hidden = dict(zip(so.drawn, self._object_hidden, strict=False))
+        drawn = set(so.drawn) if c.effective_objects[so.drawn[0]].visible else set()
+        return [
+            {
+                "name": obj.name,
+                "drawn": i in drawn,
+                "stages_run": list(runs),
+                "triangles": int(work.mesh.n_triangles),
+                "triangles_culled_hidden": hidden.get(i, 0) if i in drawn else 0,
+                "triangles_visible": int(visible[i]) if i in drawn else 0,
+                "covered_pixels": int(covered[i]) if i in drawn else 0,
+            }
+            for i, (obj, work, runs) in enumerate(
+                zip(c.effective_objects, self._objects, self._object_runs, strict=True)
+            )
+        ]
 
 
 def render(scene, shading: Shading | str | None = None) -> np.ndarray:

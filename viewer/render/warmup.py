@@ -97,6 +97,7 @@ class _TinyFrame:
         v = r._work.view
         assert v is not None  # transform() ran first
         raster = _standin_raster(v.P, v.N, v.triangles)
+        raster.objects = r._work.objects  # the one object owns the stand-in's triangle
         for key in ((True, True), (True, False), (False, True), (False, False)):
             raster._planes[key] = np.zeros((1, PLANE_COLUMNS), np.float32)
         r._work.raster = raster
