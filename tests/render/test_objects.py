@@ -235,3 +235,25 @@ def test_a_classic_scene_reports_one_object():
     (obj,) = r.stats["objects"]
     assert obj["name"] == "object 1" and obj["covered_pixels"] == r.stats["covered_pixels"]
     assert r.frame.object_names == ("object 1",)
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("hide", [None, 0])
+def test_the_fast_renderer_draws_the_textbooks_scene_of_objects(model, hide):
+    from tests.render.test_textbook import compare
+    from viewer.render import textbook as tb
+
+    s = two_objects(size=[64, 48], shading=model)
+    s.add_object({"mesh": {"source": "floor", "resolution": 3},
+                  "transform": {"translate": [0.0, -1.0, 0.0]},
+                  "material": {"color": [0.7, 0.7, 0.6]}})  # fmt: skip
+    if hide is not None:
+        s.update({"objects": [{"visible": i != hide} for i in range(3)]})
+    counts = compare(s)  # same pixels, same triangle per pixel, colours within one level
+    assert counts["covered"] > 500
+    pic = tb.draw(s)
+    r = Renderer(s)
+    r.render()
+    same = pic.source == np.append(r.frame.raster.clipped.source, -1)[r.frame.raster.gbuffer.tri]
+    assert np.array_equal(pic.object[same], r.frame.pixel_objects()[same])
+    assert set(np.unique(pic.object)) == ({-1, 1, 2} if hide == 0 else {-1, 0, 1, 2})

@@ -19,6 +19,10 @@ is the lecture, one short function per stage:
    the scanline algorithm (:func:`scanline`), in screen space or
    perspective-correct (:func:`varyings`).
 
+A scene of several objects (:func:`draw`) runs stages 1 and 2 for each
+object, with its own model matrix, into one list of triangles that share
+one z-buffer; each triangle remembers its object, whose material lights it.
+
 Screen coordinates are pixels, x right and y down, pixel (c, r) centred at
 (c + 0.5, r + 0.5); row 0 of the image is the top. Everything is float64.
 
@@ -196,6 +200,8 @@ class Triangle:
     inv_w: np.ndarray  # (3,) 1 / w per corner, for perspective-correct interpolation
     P: np.ndarray  # (3, 3) view positions of the corners
     N: np.ndarray  # (3, 3) view normals of the corners
+    obj: int = 0  # the scene object it belongs to (its material lights it)
+    corners: np.ndarray | None = None  # (3, 3) view positions of the whole mesh triangle
 
 
 def viewport(clip: np.ndarray, width: int, height: int) -> np.ndarray:
@@ -447,10 +453,16 @@ class Picture:
     ids: np.ndarray  # (H, W) int64 index into ``triangles``, -1 for the background
     depth: np.ndarray  # (H, W) float64 the z-buffer (larger is nearer), -inf for the background
     triangles: list[Triangle]  # the clipped triangles, in the order they were drawn
+    object: np.ndarray | None = None  # (H, W) int64 scene object at each pixel, -1: background
 
 
-def assemble(mesh, P, N, clip, config) -> list[Triangle]:
-    """Primitive assembly: each mesh triangle culled, clipped and put on the screen."""
+def assemble(mesh, P, N, clip, config, obj: int = 0, first: int = 0) -> list[Triangle]:
+    """Primitive assembly: each mesh triangle culled, clipped and put on the screen.
+
+    ``obj`` is the scene object the mesh belongs to; ``first`` the number of
+    the mesh's first triangle among all the scene's (the objects before it
+    hold the numbers below).
+    """
     r = config.render
     parallel = config.camera.projection is Projection.PARALLEL
     out = []
@@ -465,23 +477,29 @@ def assemble(mesh, P, N, clip, config) -> list[Triangle]:
             # the z-buffer's key: 1/w in perspective (the divide makes it linear on the
             # screen, view z is not); in parallel projection (w = 1) view z itself
             depth = P3[:, 2] if parallel else inv_w
-            out.append(Triangle(t, front, screen, depth, inv_w, P3, N3))
+            out.append(
+                Triangle(first + t, front, screen, depth, inv_w, P3, N3, obj, P[corners])
+            )
     return out
 
 
-def shade(triangles, ids, P, mesh, config) -> np.ndarray:
-    """The shading pass: each triangle that won a pixel, shaded with the scene's model."""
+def shade(triangles, ids, config) -> np.ndarray:
+    """The shading pass: each triangle that won a pixel, shaded with the scene's model
+    and lit with its own object's material."""
     c, r = config, config.render
     width, height = r.size
     image = np.empty((height, width, 3), np.uint8)
     image[:] = to_8bit(np.asarray(r.background))
     lights = lights_in_view(c.lights, *look_at(c.camera))
-    light = partial(illuminate, lights=lights, material=c.material, illumination=r.illumination)
+    materials = [obj.material for obj in c.effective_objects]
     perspective = r.perspective_correct
     for k in np.unique(ids[ids >= 0]):  # after the z-buffer: a hidden triangle is never lit
         tri = triangles[k]
+        light = partial(
+            illuminate, lights=lights, material=materials[tri.obj], illumination=r.illumination
+        )
         if r.shading is Shading.FLAT:
-            flat(image, ids, k, tri, light, P[mesh.triangles[tri.source]])
+            flat(image, ids, k, tri, light, tri.corners)
         elif r.shading is Shading.GOURAUD:
             gouraud(image, ids, k, tri, light, perspective)
         else:
@@ -490,20 +508,30 @@ def shade(triangles, ids, P, mesh, config) -> np.ndarray:
 
 
 def draw(scene) -> Picture:
-    """The whole pipeline, stage by stage, for a :class:`~viewer.scene.Scene`."""
+    """The whole pipeline, stage by stage, for a :class:`~viewer.scene.Scene`.
+
+    For each visible object (a scene without ``[[objects]]`` is one), for each
+    of its triangles: into one list, rasterized into one z-buffer.
+    """
     c = scene.config
-    mesh = normals(geometry(c.mesh, scene.base_dir), c.mesh)  # object space, split at creases
     width, height = c.render.size
-    mv, normal_matrix = model_view(c.transform, c.camera, c.render.normal_matrix)
-    P, N, clip = vertex_stage(
-        mesh, mv, normal_matrix, projection(c.camera, width / height), c.render.renormalize
-    )
-    triangles = assemble(mesh, P, N, clip, c)
+    proj = projection(c.camera, width / height)
+    triangles: list[Triangle] = []
+    first = 0  # the scene's triangle numbers: each object's after the ones before it
+    for i, obj in enumerate(c.effective_objects):
+        if not obj.visible:
+            continue
+        mesh = normals(geometry(obj.mesh, scene.base_dir), obj.mesh)  # object space, creased
+        mv, normal_matrix = model_view(obj.transform, c.camera, c.render.normal_matrix)
+        P, N, clip = vertex_stage(mesh, mv, normal_matrix, proj, c.render.renormalize)
+        triangles += assemble(mesh, P, N, clip, c, i, first)
+        first += len(mesh.triangles)
     ids, depth = rasterize(triangles, (height, width))
-    image = shade(triangles, ids, P, mesh, c)
+    image = shade(triangles, ids, c)
     # index -1 (the background) picks the -1 appended at the end
     source = np.array([t.source for t in triangles] + [-1], dtype=np.int64)[ids]
-    return Picture(image, source, ids, depth, triangles)
+    owner = np.array([t.obj for t in triangles] + [-1], dtype=np.int64)[ids]
+    return Picture(image, source, ids, depth, triangles, owner)
 
 
 def render_textbook(scene) -> np.ndarray:
