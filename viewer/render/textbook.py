@@ -477,9 +477,7 @@ def assemble(mesh, P, N, clip, config, obj: int = 0, first: int = 0) -> list[Tri
             # the z-buffer's key: 1/w in perspective (the divide makes it linear on the
             # screen, view z is not); in parallel projection (w = 1) view z itself
             depth = P3[:, 2] if parallel else inv_w
-            out.append(
-                Triangle(first + t, front, screen, depth, inv_w, P3, N3, obj, P[corners])
-            )
+            out.append(Triangle(first + t, front, screen, depth, inv_w, P3, N3, obj, P[corners]))
     return out
 
 
