@@ -42,6 +42,7 @@ from ..scene.schema import (
     Choice,
     Illumination,
     LightKind,
+    MaterialConfig,
     NormalMatrix,
     Projection,
     SceneConfig,
@@ -140,11 +141,14 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
     parts = [f"{setup.label}: {setup.note}"]
     if scene_or_config is not None:
         cfg = _config(scene_or_config)
-        specular = cfg.material.specular > 0.0
+        # every object's material counts (a scene without objects has one)
+        shiny = [o.material for o in cfg.effective_objects if o.material.specular > 0.0]
+        specular = bool(shiny)
         if setup.lit and cfg.render.illumination is Illumination.BLINN_PHONG and specular:
             parts.append("VTK has no Blinn-Phong: this shows Phong (R.V) highlights")
-        if setup.lit and specular and cfg.material.shininess > VTK_MAX_SPECULAR_POWER:
-            parts.append(f"VTK clamps shininess {cfg.material.shininess:g} to 128")
+        top = max((mat.shininess for mat in shiny), default=0.0)
+        if setup.lit and specular and top > VTK_MAX_SPECULAR_POWER:
+            parts.append(f"VTK clamps shininess {top:g} to 128")
         point = any(light.kind is LightKind.POINT for light in cfg.lights)
         if m is RefModel.FLAT and (specular or point):
             parts.append("not comparable here: VTK's L and V vary across each face")
@@ -159,7 +163,10 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
 
 
 def gouraud_vertex_colors(
-    positions: np.ndarray, normals: np.ndarray, config: SceneConfig
+    positions: np.ndarray,
+    normals: np.ndarray,
+    config: SceneConfig,
+    material: MaterialConfig | None = None,
 ) -> np.ndarray:
     """Our Gouraud vertex colours, (k, 3) uint8, for the ``true-gouraud`` reference.
 
@@ -183,10 +190,13 @@ def gouraud_vertex_colors(
         (k, 3) float64 world-space unit vertex normals.
     config
         The scene configuration (camera, lights, material, illumination).
+    material
+        The object's material (default: the scene's ``[material]``).
     """
     cam = config.camera
     rot, _eye = camera_basis(cam)
     P = to_view(positions, cam)  # (k, 3) view space
     N = np.asarray(normals, dtype=np.float64) @ rot.T  # rotation only: no eye offset
     lights = view_lights(config.lights, cam)
-    return to_8bit(shade(P, N, lights, config.material, config.render.illumination))
+    mat = config.material if material is None else material
+    return to_8bit(shade(P, N, lights, mat, config.render.illumination))

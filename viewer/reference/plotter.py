@@ -22,6 +22,11 @@ have nothing to do with shading is switched off or set explicitly (see
 
 The mapping from our shading models to VTK's lives in :mod:`.mapping`.
 
+A scene of several objects gets one actor (and its unlit twin, for our
+Gouraud colours) per object, each with its own mesh in world space and its
+own material; an object that is not visible has its actors hidden. Each
+object's mesh is rebuilt only when its own ``mesh`` or ``transform`` changed.
+
 The app asks for the reference image after every change VTK can see
 (deferred until a drag settles), so the renderer keeps its Plotter, actors
 and lights and only updates what changed; it rebuilds the mesh only when
@@ -61,10 +66,30 @@ def _world_mesh(scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return world_mesh(scene, true_normals=True)  # VTK maps normals by the inverse transpose
 
 
-def _geometry_key(scene) -> tuple:
-    """Everything :func:`world_mesh` reads: a change of any of it rebuilds the mesh."""
-    c = scene.config
-    return (c.mesh, c.transform, str(scene.base_dir))
+def _object_world_mesh(scene, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_world_mesh` of object ``index`` in a scene of several objects."""
+    if not scene.config.objects:
+        return _world_mesh(scene)  # the one object: the hook tests replace
+    from ..render.geometry import object_world_mesh
+
+    return object_world_mesh(scene, index, true_normals=True)
+
+
+def _geometry_key(scene, index: int = 0) -> tuple:
+    """Everything an object's world mesh reads: a change of any of it rebuilds the mesh."""
+    obj = scene.config.effective_objects[index]
+    return (obj.mesh, obj.transform, str(scene.base_dir))
+
+
+class _ObjectActors:
+    """One object's VTK mesh and its two actors (lit by VTK; our vertex colours)."""
+
+    def __init__(self, mesh: pv.PolyData, lit: pv.Actor, unlit: pv.Actor):
+        self.mesh = mesh
+        self.lit = lit
+        self.unlit = unlit
+        self.geometry_key: tuple | None = None
+        self.colors_key: tuple | None = None
 
 
 def _light_world(light: LightConfig, config: SceneConfig) -> tuple[np.ndarray, np.ndarray]:
@@ -120,12 +145,10 @@ class ReferenceRenderer:
         self._grab.SetInputBufferTypeToRGB()
         self._grab.ReadFrontBufferOn()  # as pyvista's screenshot(): the displayed frame
         self._grab.ShouldRerenderOff()  # we render explicitly; the grab only reads
-        self._mesh: pv.PolyData | None = None
-        self._lit: pv.Actor | None = None  # lit by VTK: phong, flat, vtk-gouraud
-        self._unlit: pv.Actor | None = None  # our vertex colours: true-gouraud
+        # per scene object: its mesh, the actor lit by VTK (phong, flat, vtk-gouraud)
+        # and the unlit one showing our vertex colours (true-gouraud)
+        self._objects: list[_ObjectActors] = []
         self._lights: list[pv.Light] = []
-        self._geometry_key: tuple | None = None
-        self._colors_key: tuple | None = None
         self._image_key: tuple | None = None
         self._image: np.ndarray | None = None
         self.stats: dict[str, Any] = {"renders": 0, "rebuilds": 0, "cache_hits": 0, "ms": 0.0}
@@ -171,8 +194,8 @@ class ReferenceRenderer:
         # what the picture depends on: not the title, the description or the app's
         # [view] settings, so toggling an overlay never makes VTK draw again
         key = (
-            cfg.mesh, cfg.transform, cfg.camera, cfg.lights, cfg.material, cfg.render,
-            str(scene.base_dir), m, size,
+            cfg.effective_objects, cfg.camera, cfg.lights, cfg.render, str(scene.base_dir), m,
+            size,
         )  # fmt: skip
         if self._image is not None and key == self._image_key:
             self.stats["cache_hits"] += 1
@@ -194,25 +217,32 @@ class ReferenceRenderer:
 
     # --------------------------------------------------------------- stages
     def _sync_geometry(self, scene) -> None:
-        key = _geometry_key(scene)
-        if key == self._geometry_key:
-            return
-        positions, triangles, normals = _world_mesh(scene)
-        mesh = pv.PolyData.from_regular_faces(
-            np.asarray(positions, dtype=np.float64), np.asarray(triangles, dtype=np.int64)
-        )
-        mesh.point_data["Normals"] = np.asarray(normals, dtype=np.float64)
-        mesh.point_data.active_normals_name = "Normals"
-        mesh.point_data[COLORS] = np.zeros((mesh.n_points, 3), dtype=np.uint8)
-        self._mesh = mesh
-        if self._lit is None:
-            self._lit, self._unlit = self._make_actors(mesh)
-        else:
-            self._lit.mapper.SetInputData(mesh)
-            self._unlit.mapper.SetInputData(mesh)
-        self._geometry_key = key
-        self._colors_key = None  # new vertices: the colours must be recomputed
-        self.stats["rebuilds"] += 1
+        objects = scene.config.effective_objects
+        while len(self._objects) > len(objects):  # objects removed: their actors go
+            gone = self._objects.pop()
+            for actor in (gone.lit, gone.unlit):
+                self.plotter.remove_actor(actor, render=False)
+        for i in range(len(objects)):
+            key = _geometry_key(scene, i)
+            if i < len(self._objects) and key == self._objects[i].geometry_key:
+                continue
+            positions, triangles, normals = _object_world_mesh(scene, i)
+            mesh = pv.PolyData.from_regular_faces(
+                np.asarray(positions, dtype=np.float64), np.asarray(triangles, dtype=np.int64)
+            )
+            mesh.point_data["Normals"] = np.asarray(normals, dtype=np.float64)
+            mesh.point_data.active_normals_name = "Normals"
+            mesh.point_data[COLORS] = np.zeros((mesh.n_points, 3), dtype=np.uint8)
+            if i == len(self._objects):
+                self._objects.append(_ObjectActors(mesh, *self._make_actors(mesh)))
+            else:
+                o = self._objects[i]
+                o.mesh = mesh
+                o.lit.mapper.SetInputData(mesh)
+                o.unlit.mapper.SetInputData(mesh)
+            self._objects[i].geometry_key = key
+            self._objects[i].colors_key = None  # new vertices: the colours are recomputed
+            self.stats["rebuilds"] += 1
 
     def _make_actors(self, mesh: pv.PolyData) -> tuple[pv.Actor, pv.Actor]:
         lit_mapper = vtkPolyDataMapper()  # polydata straight in: no surface filter
@@ -239,30 +269,37 @@ class ReferenceRenderer:
         return lit, unlit
 
     def _sync_model(self, cfg: SceneConfig, m: RefModel) -> None:
+        for obj, actors in zip(cfg.effective_objects, self._objects, strict=True):
+            self._sync_object(cfg, m, obj, actors)
+
+    def _sync_object(self, cfg: SceneConfig, m: RefModel, obj, actors: _ObjectActors) -> None:
+        """One object's actors: which is shown, and its material (or our vertex colours)."""
         setup = MAPPING[m]
-        self._lit.SetVisibility(setup.lit)
-        self._unlit.SetVisibility(not setup.lit)
-        for actor in (self._lit, self._unlit):
+        actors.lit.SetVisibility(obj.visible and setup.lit)
+        actors.unlit.SetVisibility(obj.visible and not setup.lit)
+        for actor in (actors.lit, actors.unlit):
             # GL's rule, as ours: counter-clockwise on screen is the front
             actor.prop.SetBackfaceCulling(cfg.render.cull_backfaces)
+        mat = obj.material
         if setup.vertex_colors:
             ckey = (
-                self._geometry_key,
+                actors.geometry_key,
                 cfg.camera,
                 cfg.lights,
-                cfg.material,
+                mat,
                 cfg.render.illumination,
             )
-            if ckey != self._colors_key:
-                mesh = self._mesh
-                colors = gouraud_vertex_colors(mesh.points, mesh.point_data["Normals"], cfg)
+            if ckey != actors.colors_key:
+                mesh = actors.mesh
+                colors = gouraud_vertex_colors(
+                    mesh.points, mesh.point_data["Normals"], cfg, material=mat
+                )
                 mesh.point_data[COLORS][:] = colors
                 mesh.point_data.GetArray(COLORS).Modified()
                 mesh.Modified()
-                self._colors_key = ckey
+                actors.colors_key = ckey
             return
-        mat = cfg.material
-        prop = self._lit.prop
+        prop = actors.lit.prop
         {
             "flat": prop.SetInterpolationToFlat,
             "gouraud": prop.SetInterpolationToGouraud,

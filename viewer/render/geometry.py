@@ -53,10 +53,18 @@ def world_mesh(scene, true_normals: bool = False) -> tuple[np.ndarray, np.ndarra
     transpose to unit length: the reference shows the right answer beside
     the software panel's mistake (lessons 10 and 17).
     """
+    return object_world_mesh(scene, 0, true_normals)
+
+
+def object_world_mesh(
+    scene, index: int, true_normals: bool = False
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`world_mesh` of object ``index`` of the scene (``effective_objects``)."""
     cfg = scene.config
-    nm = normals(geometry(cfg.mesh, scene.base_dir), cfg.mesh)
+    obj = cfg.effective_objects[index]
+    nm = normals(geometry(obj.mesh, scene.base_dir), obj.mesh)
     if true_normals:
-        p, n = to_world(nm, cfg.transform)
+        p, n = to_world(nm, obj.transform)
     else:
-        p, n = to_world(nm, cfg.transform, cfg.render.normal_matrix, cfg.render.renormalize)
+        p, n = to_world(nm, obj.transform, cfg.render.normal_matrix, cfg.render.renormalize)
     return p, nm.triangles, n
