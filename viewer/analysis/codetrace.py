@@ -30,7 +30,7 @@ from __future__ import annotations
 import ast
 import inspect
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cache, partial
 from types import SimpleNamespace
 from typing import TypeGuard
@@ -39,6 +39,7 @@ import numpy as np
 
 from ..render import textbook as tb
 from ..render.geometry import geometry, normals
+from ..scene.scene import Scene
 from ..scene.schema import Illumination, Shading
 
 MAX_NAMES = 5  # values shown per line: the names written on it, the first few
@@ -326,6 +327,36 @@ def _covering(mesh, P, N, clip, config, x, y, source):
     return pieces, -1
 
 
+def _owner(scene, x: int, y: int, source: int | None):
+    """A scene of several objects as the one object that owns the pixel's triangle.
+
+    Returns (a scene of that object alone, its own number of the triangle,
+    the number of the object's first triangle in the scene), or None for the
+    background. The textbook draws one object the same way whatever else is
+    in the scene (each object has its own vertex stage), so tracing the
+    pixel's object alone runs exactly the lines the whole scene runs for it.
+    A scene without objects is returned as it is.
+    """
+    c = scene.config
+    if not c.objects:
+        return scene, source, 0
+    if source is None:  # the textbook's z-buffer over every object decides
+        source = int(tb.draw(scene).source[y, x])
+        if source < 0:
+            return None
+    first = 0
+    for obj in c.objects:
+        if not obj.visible:
+            continue
+        n = geometry(obj.mesh, scene.base_dir).triangles.shape[0]
+        if source < first + n:
+            config = replace(c, objects=(), mesh=obj.mesh, transform=obj.transform,
+                             material=obj.material)  # fmt: skip
+            return Scene(config, scene.base_dir), source - first, first
+        first += n
+    return None
+
+
 def trace(scene, x: int, y: int, source: int | None = None, shading=None) -> PixelTrace:
     """Run the textbook for pixel (column ``x``, row ``y``) of ``scene`` and record its lines.
 
@@ -341,12 +372,17 @@ def trace(scene, x: int, y: int, source: int | None = None, shading=None) -> Pix
         raise ValueError(f"trace: pixel ({x}, {y}) is outside the {width}x{height} image")
     model = r.shading if shading is None else Shading.parse("shading", shading)
     out = PixelTrace(x, y, model, r.illumination, covered=False)
+    owner = _owner(scene, x, y, source)
+    if owner is None:
+        return out
+    scene, source, first = owner
+    c = scene.config
     mesh, P, N, clip = _setup(scene)
     pieces, i = _covering(mesh, P, N, clip, c, x, y, source)
     if i < 0:
         return out
     tri = pieces[i]
-    out.covered, out.source, out.front = True, tri.source, tri.front
+    out.covered, out.source, out.front = True, first + tri.source, tri.front
     out.piece, out.pieces = i, len(pieces)
     shape = (height, width)
     ids = np.full(shape, -1, dtype=np.int64)

@@ -34,6 +34,11 @@ Phong computes in float32). The vectorised half (:func:`pixels`,
 :func:`model_colors`, :func:`exact_image`) serves the profile and the
 slope-break map too: it gives the colour *before* rounding to 8 bits.
 
+In a scene of several objects each pixel belongs to the object of its
+triangle (``Frame.pixel_objects``), and is evaluated with that object's
+material; :attr:`Inspection.object` and :attr:`Inspection.object_name` say
+which.
+
 Preconditions: the renderer has rendered the scene as it is now (the G-buffer
 is read from ``renderer.frame``); :func:`inspect` and :func:`render_models`
 make sure of it themselves. Other models are shaded with
@@ -199,25 +204,40 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _shade_setup(renderer):
+    """The lights in view space, each scene object's material, the illumination model."""
     cfg = renderer.scene.config
     # as the shade stage does: a point light beyond FAR_LIGHT scene extents is directional
     lights = view_lights(cfg.lights, cfg.camera, extent=renderer.frame.raster.extent)
-    return lights, cfg.material, cfg.render.illumination
+    materials = tuple(o.material for o in cfg.effective_objects)
+    return lights, materials, cfg.render.illumination
 
 
 def _clamped(P, N, lights, material, illumination) -> np.ndarray:
     return np.clip(terms(P, N, lights, material, illumination).total, 0.0, 1.0)
 
 
+def _clamped_by_object(P, N, owners, lights, materials, illumination) -> np.ndarray:
+    """``_clamped`` at points whose objects are ``owners`` (scene indices): each with
+    its own object's material."""
+    if len(set(materials)) == 1:  # one material (one object): in one call
+        return _clamped(P, N, lights, materials[0], illumination)
+    out = np.zeros((P.shape[0], 3))
+    for i in np.unique(owners):
+        sel = owners == i
+        out[sel] = _clamped(P[sel], N[sel], lights, materials[i], illumination)
+    return out
+
+
 def model_colors(renderer, px: PixelSet, shading) -> np.ndarray:
     """(p, 3) float64 intensity in [0, 1] of ``shading`` at the pixels, before rounding."""
     f = renderer.frame
-    lights, mat, illum = _shade_setup(renderer)
+    lights, mats, illum = _shade_setup(renderer)
     shading = _model(shading, renderer)
     if px.tri.size == 0:
         return np.zeros((0, 3))
     if shading is Shading.PHONG:
-        return _clamped(px.P, px.N, lights, mat, illum)
+        owners = f.raster.triangle_objects()[px.tri]
+        return _clamped_by_object(px.P, px.N, owners, lights, mats, illum)
     if shading is Shading.FLAT:
         return flat_colors(renderer, px.tri)
     ras = f.raster
@@ -229,21 +249,24 @@ def model_colors(renderer, px: PixelSet, shading) -> np.ndarray:
     vid, back = todo // 2, (todo % 2).astype(bool)
     table = np.zeros((need.size, 3))
     normals = np.where(back[:, None], -ras.N[vid], ras.N[vid])
-    table[todo] = _clamped(ras.P[vid], normals, lights, mat, illum)
+    owners = f.objects.of_vertices(vid, ras.clipped.new_source)
+    table[todo] = _clamped_by_object(ras.P[vid], normals, owners, lights, mats, illum)
     return np.einsum("pi,pic->pc", px.weights, table[key])
 
 
 def flat_colors(renderer, tri) -> np.ndarray:
     """(p, 3) flat colour of clipped triangles ``tri``: one evaluation per original triangle."""
     f = _frame(renderer)
-    lights, mat, illum = _shade_setup(renderer)
+    lights, mats, illum = _shade_setup(renderer)
     tri = np.asarray(tri, dtype=np.int64).ravel()
     src = f.raster.clipped.source[tri]
     uniq, inv = np.unique(src, return_inverse=True)
     sign = np.where(f.view.front[uniq], 1.0, -1.0)
-    c = _clamped(
-        f.view.centroids[uniq], f.view.face_normals[uniq] * sign[:, None], lights, mat, illum
-    )
+    owners = f.objects.triangle_object[uniq]
+    c = _clamped_by_object(
+        f.view.centroids[uniq], f.view.face_normals[uniq] * sign[:, None], owners, lights,
+        mats, illum,
+    )  # fmt: skip
     return c[inv.reshape(-1)]
 
 
@@ -362,9 +385,11 @@ class Inspection:
     rendered: np.ndarray  # (3,) uint8: the software image's pixel
     color: np.ndarray  # (3,) float64 in [0, 1]: this module's value for ``shading``
     color_8bit: np.ndarray  # (3,) uint8
-    material: MaterialConfig | None = None
+    material: MaterialConfig | None = None  # the pixel's object's (the scene's on background)
+    object: int | None = None  # the scene object the pixel shows (index in effective_objects)
+    object_name: str | None = None
     triangle: int | None = None  # clipped triangle id (into Raster.clipped.triangles)
-    source: int | None = None  # original mesh triangle
+    source: int | None = None  # original triangle (numbered over the drawn objects in order)
     front: bool | None = None
     vertex_ids: np.ndarray | None = None  # (3,) extended vertex ids
     clip_vertex: np.ndarray | None = None  # (3,) bool: made by the near-plane clipper
@@ -457,6 +482,8 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
     g = s.gouraud
     assert g is not None
     rows += [
+        ("object", "name", f"{s.object_name} (object {s.object})"),
+        ("object", "material colour", _vec(s.material.color, d) if s.material else ""),
         ("triangle", "clipped id", str(s.triangle)),
         ("triangle", "original id", str(s.source)),
         ("triangle", "facing", "front" if s.front else "back (N flipped)"),
@@ -515,7 +542,9 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
         persp = bool(cfg.render.perspective_correct and not f.view.parallel)
         return Inspection(c, r, False, cur, illum, persp, rendered, bg, to_8bit(bg), cfg.material)
     px = pixels(renderer, [r], [c])
-    lights, mat, _ = _shade_setup(renderer)
+    lights, mats, _ = _shade_setup(renderer)
+    obj = int(f.raster.triangle_objects()[tri])
+    mat = mats[obj]
     ras, view = f.raster, f.view
     src = int(px.source[0])
     sign = 1.0 if px.front[0] else -1.0
@@ -542,6 +571,8 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
         color=chosen.color.copy(),
         color_8bit=chosen.color_8bit.copy(),
         material=mat,
+        object=obj,
+        object_name=cfg.effective_objects[obj].name,
         triangle=tri,
         source=src,
         front=bool(px.front[0]),

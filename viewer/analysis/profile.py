@@ -59,7 +59,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -147,6 +147,9 @@ class Profile:
     curves: dict[Shading, Curve]  # the current model and the overlays
     edges: EdgeCrossings
     model: LateralInhibition
+    #: (n,) int32 the scene object each sample shows (its index in ``effective_objects``),
+    #: -1 background: where the line passes from one object to another
+    object: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
 
     @property
     def n(self) -> int:
@@ -346,6 +349,8 @@ def sample_line(
     # indexed where covered only: with nothing in view the clipped arrays are empty
     source = np.full(tri.shape, -1, dtype=np.int32)
     source[covered] = renderer.frame.raster.clipped.source[tri[covered]]
+    owner = np.full(tri.shape, -1, dtype=np.int32)
+    owner[covered] = renderer.frame.raster.triangle_objects()[tri[covered]]
     px = pixels(renderer, row[covered], col[covered])
     bg = 255.0 * np.clip(np.asarray(cfg.render.background, dtype=np.float64), 0, 1)
     xy = screen_xy(renderer)
@@ -376,10 +381,10 @@ def sample_line(
         _frozen(c.rgb, c.luminance, c.exact_rgb, c.exact_luminance, c.derivative, c.perceived)
         _frozen(c.edge_value_jump, c.edge_slope_break)
         curves[m] = c
-    _frozen(distance, x, y, col, row, covered, tri, source)
+    _frozen(distance, x, y, col, row, covered, tri, source, owner)
     return Profile(
         a0, a1, start, end, (w, h), step, distance, x, y, col, row, covered, tri, source,
-        cur, curves, edges, model,
+        cur, curves, edges, model, owner,
     )  # fmt: skip
 
 

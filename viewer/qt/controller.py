@@ -264,7 +264,8 @@ class SceneController(QObject):
             "transform": {"scale": [1.0] * 3, "rotate": [0.0] * 3, "translate": [0.0] * 3},
             "camera": _framed(mesh, identity, cfg.camera),
         }
-        new = parse_scene(partial, base=cfg)
+        # a scene of several objects becomes the file's one object (lights, render kept)
+        new = parse_scene(partial, base=replace(cfg, objects=()))
         self._swap(new, self.scene.base_dir)  # the framed camera is home: R comes back to it
         self.path = None
 
@@ -294,6 +295,16 @@ class SceneController(QObject):
                 return parse_scene(tomllib.loads(self.path.read_text(encoding="utf-8"))).camera
             except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, SceneError):
                 return cfg.camera  # the file changed since: the camera as it was left
+        if cfg.objects:  # a scene of several objects: framed on all, if one is a file
+            if all(o.mesh.source in BUILTINS for o in cfg.objects):
+                return cfg.camera
+            from ..render.geometry import scene_world_mesh
+
+            try:
+                camera = frame_camera(*scene_world_mesh(self.scene), cfg.camera)
+            except SceneError:
+                return cfg.camera
+            return parse_scene({"camera": camera}, base=cfg).camera
         if cfg.mesh.source in BUILTINS:
             return cfg.camera
         try:
@@ -330,17 +341,21 @@ class SceneController(QObject):
     def scene_toml(self, folder: Path | None = None) -> str:
         """The scene as TOML; a mesh file inside ``folder`` is written relative to it."""
         data = self.scene.to_dict()
-        src = data["mesh"]["source"]
         from ..scene.sources import BUILTINS
 
-        if src not in BUILTINS:
+        # the top-level mesh, or each object's
+        meshes = [o["mesh"] for o in data["objects"]] if "objects" in data else [data["mesh"]]
+        for mesh in meshes:
+            src = mesh["source"]
+            if src in BUILTINS:
+                continue
             mesh_path = Path(src)
             if not mesh_path.is_absolute():
                 mesh_path = (self.scene.base_dir / mesh_path).resolve()
             if folder is not None and mesh_path.is_relative_to(folder.resolve()):
-                data["mesh"]["source"] = mesh_path.relative_to(folder.resolve()).as_posix()
+                mesh["source"] = mesh_path.relative_to(folder.resolve()).as_posix()
             else:
-                data["mesh"]["source"] = str(mesh_path)
+                mesh["source"] = str(mesh_path)
         from ..scene.scene import dumps_toml
 
         return dumps_toml(data)

@@ -389,6 +389,11 @@ def ray_cast(scene) -> RayHits:
     from the translation before anything else (``to_view``), so a scene and
     camera moved together render the same.
     """
+    if getattr(scene, "objects", ()):  # a Scene reads through to its config
+        raise SceneError(
+            "objects: render_analytic draws the ideal surface of one built-in; "
+            "a scene of several objects has none yet"
+        )
     kind = _kind(scene.mesh.source)
     cam = scene.camera
     width, height = scene.render.size

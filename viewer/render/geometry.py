@@ -68,3 +68,21 @@ def object_world_mesh(
     else:
         p, n = to_world(nm, obj.transform, cfg.render.normal_matrix, cfg.render.renormalize)
     return p, nm.triangles, n
+
+
+def scene_world_mesh(scene) -> tuple[np.ndarray, np.ndarray]:
+    """Every visible object's positions (k, 3) and triangles (m, 3) in world space, as one.
+
+    What framing the camera on a whole scene needs
+    (``viewer.scene.camera.frame_camera(*scene_world_mesh(scene))``): the
+    objects as their transforms place them. No object visible: the first one.
+    """
+    objects = scene.config.effective_objects
+    drawn = [i for i, o in enumerate(objects) if o.visible] or [0]
+    positions, triangles, start = [], [], 0
+    for i in drawn:
+        p, t, _ = object_world_mesh(scene, i, true_normals=True)
+        positions.append(p)
+        triangles.append(t + start)
+        start += p.shape[0]
+    return np.concatenate(positions), np.concatenate(triangles)

@@ -575,7 +575,8 @@ class Renderer:
             kept[key] = work.view = view
             drawn.append(i)
         self._views = kept
-        views = [self._objects[i].view for i in drawn] or [self._nothing(c, w / h)]
+        views = [_need(self._objects[i].view, "transform") for i in drawn]
+        views = views or [self._nothing(c, w / h)]
         if not drawn:
             drawn = [0]  # nothing visible: an empty geometry, owned by no triangle
         self._work.objects = scene_objects(drawn, views)
