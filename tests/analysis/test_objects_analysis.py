@@ -45,7 +45,7 @@ def test_the_inspector_names_the_object_and_uses_its_material(model):
         assert ins.material == s.config.objects[i].material
         assert np.abs(ins.color_8bit.astype(int) - img[rows[k], cols[k]]).max() <= 1
         table = dict(((g, q), v) for g, q, v in ins.as_rows())
-        assert table[("object", "name")] == f"{name} (object {i})"
+        assert table[("pixel", "object")] == f"{name} (object {i})"
     assert inspect(r, 0, 0, model).object is None  # the background
 
 

@@ -481,9 +481,8 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
     assert s.vertex_normals is not None and s.pixel is not None and s.flat is not None
     g = s.gouraud
     assert g is not None
+    rows.insert(2, ("pixel", "object", f"{s.object_name} (object {s.object})"))
     rows += [
-        ("object", "name", f"{s.object_name} (object {s.object})"),
-        ("object", "material colour", _vec(s.material.color, d) if s.material else ""),
         ("triangle", "clipped id", str(s.triangle)),
         ("triangle", "original id", str(s.source)),
         ("triangle", "facing", "front" if s.front else "back (N flipped)"),

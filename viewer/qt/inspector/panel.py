@@ -21,6 +21,7 @@ or material change; the CSV export writes the same rows
 
 from __future__ import annotations
 
+import html
 import re
 from pathlib import Path
 
@@ -200,8 +201,12 @@ class InspectorPanel(Panel):
         illum = "Blinn-Phong (N·H)" if insp.R_or_H_label == "H" else "Phong (R·V)"
         if not insp.covered:
             return f"<b>Pixel ({insp.x}, {insp.y})</b> · background · {model}"
+        # in a scene of several objects, whose pixel it is
+        several = self.controller.scene.config.objects and insp.object_name
         return (
-            f"<b>Pixel ({insp.x}, {insp.y})</b> · triangle {insp.source}"
+            f"<b>Pixel ({insp.x}, {insp.y})</b>"
+            + (f" · <b>{html.escape(insp.object_name)}</b>" if several else "")
+            + f" · triangle {insp.source}"
             + (f" (clipped piece {insp.triangle})" if insp.triangle != insp.source else "")
             + f" · {'front' if insp.front else 'back'} face"
             + f"<br>{model} shading · {illum} illumination"
