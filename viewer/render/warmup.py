@@ -397,6 +397,8 @@ def _rest_frames() -> list[tuple[Scene, tuple[str, ...]]]:
         (Scene(), every),
         (load_scene(SCENES / "14_near_clipping.toml"), every),  # the near plane cuts it
         (Scene({"mesh": {"source": "torus"}}), ("phong",)),
+        # several objects, several materials: Phong's per-object material runs
+        (load_scene(SCENES / "cornell-box.toml"), every),
     ]
 
 
