@@ -31,7 +31,8 @@ def _frames(scene: Scene) -> list[np.ndarray]:
             out.append(r.render(model).copy())
     gb = r.frame.raster.gbuffer
     out += [gb.tri.copy(), gb.depth.copy(), gb.b1.copy(), gb.b2.copy()]
-    if scene.config.mesh.source in ("sphere", "torus", "plane", "cylinder"):
+    single = not scene.config.objects  # a scene of several objects has no ideal surface
+    if single and scene.config.mesh.source in ("sphere", "torus", "plane", "cylinder"):
         out += list(render_analytic(scene.config))
     return out
 
