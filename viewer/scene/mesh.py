@@ -74,6 +74,11 @@ class Mesh:
         carries several (an OBJ's ``vn``, or copies of a position that
         welding merged; see :mod:`viewer.scene.weld`). At most one of the
         two ``file_*`` attributes is set.
+    file_corner_uv : (m, 3, 2) float64 or None
+        Texture coordinates stored in the file, per triangle corner (an
+        OBJ's ``vt``, the VTK tcoords of a PLY, VTP or VTK file), so a UV
+        seam needs no vertex of its own. None when the file has none (and
+        for the built-ins, whose parametrisation is :mod:`viewer.scene.uv`).
     corner_normals : (m, 3, 3) float64 or None
         The exact normal of the ideal surface at each corner of each
         triangle, for built-in parametric surfaces; corners of one vertex
@@ -95,6 +100,7 @@ class Mesh:
     name: str = ""
     closed: bool = False
     file_corner_normals: np.ndarray | None = None
+    file_corner_uv: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         p = _as_array("positions", self.positions, np.float64, (-1, 3))
@@ -115,6 +121,9 @@ class Mesh:
             fc = _as_array("file_corner_normals", self.file_corner_normals, np.float64,
                            (len(t), 3, 3))  # fmt: skip
             object.__setattr__(self, "file_corner_normals", fc)
+        if self.file_corner_uv is not None:
+            uv = _as_array("file_corner_uv", self.file_corner_uv, np.float64, (len(t), 3, 2))
+            object.__setattr__(self, "file_corner_uv", uv)
         object.__setattr__(self, "closed", bool(self.closed))
 
     @property

@@ -12,10 +12,11 @@ Statements read::
 
     v x y z [w]      a position (a w, or r g b vertex colours, are ignored)
     vn x y z         a normal
+    vt u [v [w]]     a texture coordinate (v defaults to 0; a w is ignored)
     f c1 c2 c3 ...   a face; each corner is v, v/vt, v//vn or v/vt/vn
     l ..., p ...     lines and points: counted for the "no faces" message
 
-Everything else (``vt``, ``o``, ``g``, ``s``, ``usemtl``, ``mtllib``,
+Everything else (``o``, ``g``, ``s``, ``usemtl``, ``mtllib``,
 comments) is skipped; a line ending in a backslash continues on the next.
 
 Indices are 1-based; a negative index counts back from the latest ``v``
@@ -71,6 +72,10 @@ class ObjData:
     n_lines, n_points : int
         How many ``l`` and ``p`` statements a file without faces has (for
         its error message; not counted when there are faces).
+    corner_uv : (m, 3, 2) float64 or None
+        The ``vt`` (u, v) of each triangle corner, when every corner of
+        every face names one; None otherwise. Per corner, so a UV seam
+        (one position, two ``vt``) needs no vertex of its own.
     """
 
     positions: np.ndarray
@@ -78,6 +83,7 @@ class ObjData:
     corner_normals: np.ndarray | None
     n_lines: int
     n_points: int
+    corner_uv: np.ndarray | None = None
 
 
 def _clean(raw: bytes) -> bytes:
@@ -167,10 +173,13 @@ def _quote(keyword: bytes, payload: bytes) -> str:
     return repr(line if len(line) <= 60 else line[:57] + "...")
 
 
-def _corners(data: bytes, payloads: list[bytes]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The corners of the faces: (counts (f,), v (c,), vn (c,)), raw file indices.
+def _corners(
+    data: bytes, payloads: list[bytes]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The corners of the faces: (counts (f,), v (c,), vn (c,), vt (c,)), raw file indices.
 
-    ``vn`` is 0 where a corner names no normal (0 is no valid OBJ index).
+    ``vn`` (``vt``) is 0 where a corner names no normal (texture
+    coordinate): 0 is no valid OBJ index.
     """
     lines = _Lines(payloads)
     counts = lines.words()
@@ -200,10 +209,12 @@ def _corners(data: bytes, payloads: list[bytes]) -> tuple[np.ndarray, np.ndarray
             if parts is not None and parts.size == (k + 1) * counts.sum():
                 parts = parts.reshape(-1, k + 1)
                 vn = parts[:, 2] if k == 2 else np.zeros(len(parts), dtype=np.int64)
-                return counts, parts[:, 0], vn
+                vt = parts[:, 1] if k >= 1 else np.zeros(len(parts), dtype=np.int64)
+                return counts, parts[:, 0], vn, vt
     # mixed forms, or something unreadable: corner by corner, to name the line
     v_ids: list[int] = []
     vn_ids: list[int] = []
+    vt_ids: list[int] = []
     for f, payload in enumerate(payloads):
         for word in payload.split():
             fields = word.split(b"/")
@@ -212,15 +223,17 @@ def _corners(data: bytes, payloads: list[bytes]) -> tuple[np.ndarray, np.ndarray
                     raise ValueError
                 v_ids.append(int(fields[0]))
                 vn_ids.append(int(fields[2]) if len(fields) == 3 and fields[2] else 0)
+                vt_ids.append(int(fields[1]) if len(fields) >= 2 and fields[1] else 0)
             except ValueError:
                 raise ObjError(
                     f"line {_line_of(data, b'f', f)}: cannot read the face corner "
                     f"{word.decode('latin-1')!r} (v, v/vt, v//vn or v/vt/vn, whole numbers)"
                 ) from None
-    return counts, np.array(v_ids, dtype=np.int64), np.array(vn_ids, dtype=np.int64)
+    v, vn, vt = (np.array(a, dtype=np.int64) for a in (v_ids, vn_ids, vt_ids))
+    return counts, v, vn, vt
 
 
-_PLURAL = {"vertex": "vertices", "normal": "normals"}
+_PLURAL = {"vertex": "vertices", "normal": "normals", "texture coordinate": "texture coordinates"}
 
 
 def _defined_before(data: bytes, keyword: bytes, n_faces: int) -> np.ndarray:
@@ -294,11 +307,40 @@ def read_obj(path: str | Path) -> ObjData:
         empty = np.zeros((0, 3), dtype=np.int64)
         return ObjData(positions, empty, None, data.count(b"\nl "), data.count(b"\np "))
 
-    counts, v_raw, vn_raw = _corners(data, faces)
+    counts, v_raw, vn_raw, vt_raw = _corners(data, faces)
     v_index = _resolve(v_raw, data, b"v", counts, len(positions), "vertex")
     triangles = fan(counts, v_index)
     corner_normals = None
     if len(normals) and np.all(vn_raw != 0):
         vn_index = _resolve(vn_raw, data, b"vn", counts, len(normals), "normal")
         corner_normals = normals[fan(counts, vn_index)]
-    return ObjData(positions, triangles, corner_normals, 0, 0)
+    return ObjData(positions, triangles, corner_normals, 0, 0, _corner_uv(data, counts, vt_raw))
+
+
+def _corner_uv(data: bytes, counts: np.ndarray, vt_raw: np.ndarray) -> np.ndarray | None:
+    """(m, 3, 2) the ``vt`` of every triangle corner, or None.
+
+    None unless every corner names a ``vt`` and every ``vt`` line reads as
+    one to three numbers: texture coordinates are extra, so a file whose
+    ``vt`` are missing or malformed still loads exactly as it did before
+    this reader knew them, only without coordinates.
+    """
+    payloads = _payloads(data, b"vt")
+    if not payloads or not np.all(vt_raw != 0):
+        return None
+    lines = _Lines(payloads)
+    per_line = lines.words()
+    try:
+        numbers = np.fromstring(lines.joined, dtype=np.float64, sep=" ")
+    except ValueError:
+        return None
+    if numbers.size != per_line.sum() or per_line.min() < 1 or not np.isfinite(numbers).all():
+        return None
+    first = np.cumsum(per_line) - per_line
+    u = numbers[first]
+    v = np.where(per_line >= 2, numbers[np.minimum(first + 1, numbers.size - 1)], 0.0)
+    try:
+        index = _resolve(vt_raw, data, b"vt", counts, len(u), "texture coordinate")
+    except ObjError:
+        return None
+    return np.stack([u, v], axis=-1)[fan(counts, index)]

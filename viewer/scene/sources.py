@@ -844,11 +844,36 @@ def _dataset_to_mesh(data, label: str, name: str, strips: np.ndarray | None = No
     file_normals = None
     if normals is not None and np.shape(normals) == (len(points), 3):
         file_normals = np.asarray(normals, dtype=np.float64)
-    return _welded_mesh(points, triangles, name, normals=file_normals)
+    return _welded_mesh(
+        points, triangles, name, normals=file_normals, corner_uv=_tcoords(surface, triangles)
+    )
 
 
-def _welded_mesh(points, triangles, name: str, normals=None, corner_normals=None) -> Mesh:
-    """A Mesh of a file's arrays, coincident vertices welded (:mod:`viewer.scene.weld`)."""
+def _tcoords(surface, triangles: np.ndarray) -> np.ndarray | None:
+    """(m, 3, 2) the dataset's texture coordinates at each triangle corner, or None.
+
+    VTK's readers put a file's texture coordinates in the active tcoords of
+    the point data (a PLY's u, v / s, t / texture_u, texture_v; a VTP's or
+    legacy VTK file's TCoords). Taken per corner before welding, so the
+    copies of a position that a UV seam made keep their own coordinates.
+    """
+    tc = surface.point_data.active_texture_coordinates
+    if tc is None or np.shape(tc) != (surface.n_points, 2):
+        return None
+    tc = np.asarray(tc, dtype=np.float64)
+    if not np.isfinite(tc).all():
+        return None
+    return tc[triangles]
+
+
+def _welded_mesh(
+    points, triangles, name: str, normals=None, corner_normals=None, corner_uv=None
+) -> Mesh:
+    """A Mesh of a file's arrays, coincident vertices welded (:mod:`viewer.scene.weld`).
+
+    ``corner_uv`` (m, 3, 2): per corner, so welding (which keeps the
+    triangles' order) leaves it as it is.
+    """
     w = weld(points, triangles, normals, corner_normals)
     return Mesh(
         w.positions,
@@ -857,6 +882,7 @@ def _welded_mesh(points, triangles, name: str, normals=None, corner_normals=None
         name=name,
         closed=is_solid(w.positions, w.triangles),
         file_corner_normals=w.corner_normals,
+        file_corner_uv=corner_uv,
     )
 
 
@@ -897,7 +923,13 @@ def _load_obj(path: Path, label: str) -> Mesh:
             "no polygons)",
             _ALLOWED_SURFACE,
         )
-    return _welded_mesh(obj.positions, obj.triangles, path.name, corner_normals=obj.corner_normals)
+    return _welded_mesh(
+        obj.positions,
+        obj.triangles,
+        path.name,
+        corner_normals=obj.corner_normals,
+        corner_uv=obj.corner_uv,
+    )
 
 
 def _check_dataset(ds, label: str) -> None:
@@ -935,6 +967,8 @@ def load_file(path, label: str | None = None) -> Mesh:
         normals, if any: ``file_normals`` (per vertex: the point data
         "Normals", or the active normals) or ``file_corner_normals`` (an
         OBJ's ``vn``, or per-vertex normals that differ between welded copies).
+        Its texture coordinates, if any, per corner: ``file_corner_uv`` (an
+        OBJ's ``vt``, VTK's tcoords: a PLY's u v, s t or texture_u texture_v).
 
     Raises
     ------
@@ -987,6 +1021,7 @@ def _example(name: str) -> Mesh:
         name=name,
         closed=mesh.closed,
         file_corner_normals=mesh.file_corner_normals,
+        file_corner_uv=mesh.file_corner_uv,
     )
 
 
