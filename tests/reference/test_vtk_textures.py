@@ -25,14 +25,15 @@ QUAD_P = np.array([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [1.0, 1.0, 0.0], [-1.0, 
 QUAD_T = np.array([[0, 1, 2], [0, 2, 3]])
 
 
-def draw(mesh, texture, size, *, perspective=None, lit=None, anisotropy=None):
+def draw(mesh, texture, size, *, perspective=None, lit=None, anisotropy=None, light=None):
     """One off-screen frame of ``mesh`` with ``texture``; (H, W, 3) uint8.
 
     perspective : (position, view_angle) of a camera looking at the origin
         (None: parallel, the square filling the window).
     lit : None (lighting off: the pixel is diffuse * colour * texel) or a
         dict of ambient, diffuse, specular, color, specular_color, with a
-        scene light at the camera.
+        directional scene light from ``light`` (default: the camera) to the origin.
+    texture : a ``pv.Texture``, or None for none.
     """
     w, h = size
     pl = pv.Plotter(off_screen=True, lighting="none", window_size=(w, h))
@@ -42,7 +43,8 @@ def draw(mesh, texture, size, *, perspective=None, lit=None, anisotropy=None):
         pl.set_background((0.0, 0.0, 0.0))
         if anisotropy is not None:
             texture.SetMaximumAnisotropicFiltering(anisotropy)
-        actor = pl.add_mesh(mesh, texture=texture, lighting=lit is not None)
+        actor = pl.add_mesh(mesh, texture=texture, lighting=lit is not None)  # None: untextured
+        actor.mapper.SetScalarVisibility(False)  # the material colour, never a data array
         prop = actor.GetProperty()
         lit_ = lit or {}
         prop.SetColor(*lit_.get("color", (1.0, 1.0, 1.0)))
@@ -54,9 +56,8 @@ def draw(mesh, texture, size, *, perspective=None, lit=None, anisotropy=None):
         cam = pl.camera
         position = (0.0, 0.0, 5.0) if perspective is None else perspective[0]
         if lit is not None:
-            pl.add_light(
-                pv.Light(position=position, focal_point=(0, 0, 0), light_type="scene light")
-            )
+            source = position if light is None else light
+            pl.add_light(pv.Light(position=source, focal_point=(0, 0, 0), light_type="scene light"))
         cam.SetPosition(*position)
         cam.SetFocalPoint(0.0, 0.0, 0.0)
         cam.SetViewUp(0.0, 1.0, 0.0)
@@ -299,3 +300,42 @@ def test_split_corners_keeps_every_corner_and_checks_shapes():
     with pytest.raises(ValueError, match="allowed: nearest, bilinear, mipmap"):
         vtk_texture(TEX, "trilinear")
     assert set(VTK_FILTER) == set(filtering.FILTERS)
+
+
+def test_two_passes_summed_draw_our_textured_phong():
+    """The recipe of VTK_TEXTURES.md: textured ambient + diffuse in white, then the specular
+    untextured, summed; against the exact answer (render_analytic_textured, same filter)."""
+    import viewer
+    from viewer.render.analytic_texture import render_analytic_textured
+    from viewer.render.texture import Texture
+
+    w, h = 96, 72
+    eye, light = [0.8, -2.2, 2.6], [-0.6, 2.3, 2.6]  # the mirror image of the eye: a highlight
+    ka, kd, ks, n = 0.15, 0.6, 0.5, 20.0
+    tex = Texture("checker", procedural.checker(8, 4))  # 32 x 32, magnified: bilinear is smooth
+    mesh = sources.plane(6)
+    poly = split_corners(mesh.positions, mesh.triangles, uv.builtin_uv("plane", 6),
+                         np.tile([0.0, 0.0, 1.0], (49, 1)))  # fmt: skip
+    view = {"perspective": (eye, 40.0), "light": light}
+    textured = draw(poly, vtk_texture(tex.image, "bilinear"), (w, h),
+                    lit={"ambient": ka, "diffuse": kd}, **view)  # fmt: skip
+    highlight = draw(poly, None, (w, h), lit={"ambient": 0.0, "diffuse": 0.0, "specular": ks,
+                                              "power": n}, **view)  # fmt: skip
+    vtk = np.minimum(textured.astype(int) + highlight, 255)
+    scene = viewer.load_scene({
+        "mesh": {"source": "plane"},
+        "camera": {"position": eye, "focal_point": [0, 0, 0], "view_up": [0, 1, 0],
+                   "view_angle": 40.0, "clipping_range": [0.1, 100.0]},
+        "lights": [{"kind": "directional", "position": light}],
+        "material": {"color": [1, 1, 1], "ambient": ka, "diffuse": kd, "specular": ks,
+                     "shininess": n},
+        "render": {"size": [w, h], "background": [0, 0, 0]},
+    })  # fmt: skip
+    ours, mask = render_analytic_textured(scene, tex, "bilinear")
+    inner = mask.copy()
+    inner[1:-1, 1:-1] &= mask[:-2, 1:-1] & mask[2:, 1:-1] & mask[1:-1, :-2] & mask[1:-1, 2:]
+    inner[[0, -1]] = False
+    inner[:, [0, -1]] = False
+    off = np.abs(vtk.astype(float) - ours)[inner]
+    assert inner.sum() > 2000 and highlight.max() > 100  # a highlight to get right
+    assert off.max() <= 2 and off.mean() <= 0.5
