@@ -62,8 +62,10 @@ surface the interpolated shading normal stands in for n, and
 
 How it plugs in: ``material.bump`` names a field (:func:`field`), and
 the shading stage evaluates :func:`height` at each pixel's (u, v) (Phong)
-or each vertex's (Gouraud), then lights with :func:`perturb`'s normal;
-``displace = true`` instead moves the vertices by :func:`displace`.
+or each vertex's (Gouraud), then lights with :func:`perturb`'s normal
+(inside a numba kernel: the same functions of one point in
+:mod:`viewer.render.bumpkernels`); ``displace = true`` instead moves the
+vertices by :func:`displace`.
 """
 
 from __future__ import annotations
