@@ -150,3 +150,21 @@ def test_too_large_an_image_is_refused_before_decoding(tmp_path, monkeypatch):
     Image.fromarray(np.zeros((2, 5, 3), np.uint8)).save(tmp_path / "wide.png")
     with pytest.raises(SceneError, match=r"wide.png is 5 x 2 pixels"):
         images.read_image(tmp_path / "wide.png")
+
+
+def test_textures_and_uv_load_neither_numba_nor_vtk_nor_pillow_until_a_file_is_read():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = (
+        "import sys; from viewer.render.texture import load_texture; "
+        "from viewer.render import bumpfield; from viewer.scene import uv, sources; "
+        "t = load_texture('uv-grid'); t.levels; uv.builtin_uv('teapot', 8); "
+        "bumpfield.height(bumpfield.field('noise'), 0.3, 0.4, 0.02); "
+        "bad = [m for m in sys.modules if m.split('.')[0] in "
+        "('numba', 'pyvista', 'vtk', 'vtkmodules', 'PIL', 'PySide6')]; "
+        "assert not bad, bad"
+    )
+    root = Path(__file__).resolve().parents[2]
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=root, timeout=120)
