@@ -168,3 +168,15 @@ def test_textures_and_uv_load_neither_numba_nor_vtk_nor_pillow_until_a_file_is_r
     )
     root = Path(__file__).resolve().parents[2]
     subprocess.run([sys.executable, "-c", code], check=True, cwd=root, timeout=120)
+
+
+def test_a_texture_made_by_hand_is_a_read_only_float32_copy():
+    mine = np.zeros((2, 3, 3))
+    tex = Texture("mine", mine)
+    assert tex.image.dtype == np.float32 and not tex.image.flags.writeable
+    mine[0, 0, 0] = 1.0
+    assert tex.image[0, 0, 0] == 0.0
+    shipped = load_texture("checker")
+    assert Texture("again", shipped.image).image is shipped.image  # read-only float32: no copy
+    with pytest.raises(ValueError, match=r"a texture is \(h, w, 3\)"):
+        Texture("grey", np.zeros((2, 2)))

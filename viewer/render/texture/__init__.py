@@ -65,6 +65,15 @@ class Texture:
     image: np.ndarray
     _derived: dict = field(default_factory=dict, repr=False)
 
+    def __post_init__(self) -> None:
+        image = self.image
+        if image.dtype != np.float32 or image.flags.writeable or not image.flags.c_contiguous:
+            image = np.array(image, dtype=np.float32, order="C")  # a copy the caller cannot edit
+            image.flags.writeable = False
+        if image.ndim != 3 or image.shape[2] != 3 or 0 in image.shape:
+            raise ValueError(f"a texture is (h, w, 3) with h, w >= 1, got {image.shape}")
+        object.__setattr__(self, "image", image)
+
     @property
     def levels(self) -> tuple[np.ndarray, ...]:
         """Every mip level, level 0 first (:mod:`.mipmap`); built on first use, then kept."""
