@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from viewer.render import bumpfield, bumpkernels
@@ -46,6 +46,7 @@ def test_every_field_equals_the_numpy_form(kind):
 
 @settings(max_examples=80, deadline=None)
 @given(st.floats(-50, 50), st.floats(-50, 50), st.sampled_from(KINDS))
+@example(1.5, 0.25, bumpkernels.IMAGE)  # a texel centre: once off by float32 rounding
 def test_any_point(u, v, kind):
     got = numba_fields(kind, [u], [v])[0]
     want = np.array([a[()] for a in numpy_field(kind)(np.float64(u), np.float64(v))])

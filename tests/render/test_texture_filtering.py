@@ -202,3 +202,15 @@ def test_unknown_filter_and_missing_lod():
         filtering.sample(TEX, 0.5, 0.5, "anisotropic")
     with pytest.raises(ValueError, match="needs the level"):
         filtering.sample(TEX, 0.5, 0.5, "mipmap")
+
+
+def test_the_numba_samplers_compute_in_float64():
+    """Called one point at a time they return float64 equal to the numpy form to 1e-15
+    (numba would keep float(float32) a float32: the texels are read as np.float64)."""
+    texels, dims = packed(TEX)
+    levels = mipmap.mip_levels(TEX)
+    for u, v in RNG.uniform(-2, 2, (40, 2)):
+        got = np.array(sampling.sample_bilinear(texels, dims, 0, u, v))
+        np.testing.assert_allclose(got, filtering.bilinear(TEX, u, v), rtol=0, atol=1e-15)
+        got = np.array(sampling.sample_trilinear(texels, dims, u, v, 1.3))
+        np.testing.assert_allclose(got, filtering.trilinear(levels, u, v, 1.3), rtol=0, atol=1e-15)

@@ -170,10 +170,11 @@ def image_at(texels, dims, u, v):
     fx, fy = x - x0, y - y0
     c0, r0 = x0 % cols, y0 % rows
     c1, r1 = (c0 + 1) % cols, (r0 + 1) % rows
-    t00 = float(texels[start + r0 * cols + c0, 0])
-    t01 = float(texels[start + r0 * cols + c1, 0])
-    t10 = float(texels[start + r1 * cols + c0, 0])
-    t11 = float(texels[start + r1 * cols + c1, 0])
+    # np.float64, not float(): numba keeps float(float32) a float32
+    t00 = np.float64(texels[start + r0 * cols + c0, 0])
+    t01 = np.float64(texels[start + r0 * cols + c1, 0])
+    t10 = np.float64(texels[start + r1 * cols + c0, 0])
+    t11 = np.float64(texels[start + r1 * cols + c1, 0])
     top = (1.0 - fx) * t00 + fx * t01
     bottom = (1.0 - fx) * t10 + fx * t11
     f = (1.0 - fy) * top + fy * bottom

@@ -38,7 +38,8 @@ def texel(texels, dims, level, row, col):
     """Texel (row, col) of ``level``, both wrapped (repeat addressing); three floats."""
     start, h, w = dims[level, 0], dims[level, 1], dims[level, 2]
     k = start + (row % h) * w + (col % w)  # numba's % on integers is Python's: never negative
-    return float(texels[k, 0]), float(texels[k, 1]), float(texels[k, 2])
+    # np.float64, not float(): numba keeps float(float32) a float32
+    return np.float64(texels[k, 0]), np.float64(texels[k, 1]), np.float64(texels[k, 2])
 
 
 @nb.njit(cache=True)
