@@ -18,6 +18,18 @@ view of that section (plus ``light_handles``, an app preference that is
 not part of a scene). A change of only ``view.*`` keys re-renders
 nothing: it repaints the overlays, or switches the page.
 
+Objects
+    A scene of several objects (``[[objects]]``) has a *selected object*,
+    as it has a selected light: the Geometry and Shading panels show and
+    edit its mesh, transform and material, because :meth:`apply` sends
+    those sections to it (:func:`viewer.qt.object_edit.route`). A classic
+    scene, without ``[[objects]]``, gets every partial unchanged.
+
+Undo
+    Every edit that goes through the controller is a step of
+    :class:`~viewer.qt.history.History` (Ctrl+Z, Ctrl+Shift+Z); the camera
+    and the window's size are not edits. Opening a scene starts a new history.
+
 Render size
     The viewports own ``render.size``: the primary viewport renders at its
     own size in device pixels and reports it through :meth:`request_size`,
@@ -42,7 +54,16 @@ from ..render.transform import model_matrix
 from ..scene import Scene, SceneError, load_scene
 from ..scene.camera import frame_camera
 from ..scene.opening import SCENE_SUFFIXES
-from ..scene.schema import CameraConfig, NormalsMode, TransformConfig, parse_scene
+from ..scene.schema import (
+    CameraConfig,
+    NormalsMode,
+    ObjectConfig,
+    TransformConfig,
+    parse_scene,
+    replace_objects,
+)
+from . import object_edit
+from .history import History
 
 #: Display attributes stored as names in ``view.overlays``.
 OVERLAY_NAMES = {
@@ -96,6 +117,10 @@ class SceneController(QObject):
         The name of the display option that changed.
     light_selected(int)
         The light that drags and the Lights panel act on.
+    object_selected(int)
+        The object the Geometry, Shading and Objects panels edit.
+    history_changed()
+        The undo or redo stack changed (the Edit menu's actions follow).
     error(str, str)
         A title and the one-line message of a rejected change or a failed load.
     """
@@ -104,6 +129,8 @@ class SceneController(QObject):
     replaced = Signal()
     display_changed = Signal(str)
     light_selected = Signal(int)
+    object_selected = Signal(int)
+    history_changed = Signal()
     error = Signal(str, str)
 
     def __init__(self, scene: Scene | None = None, path: str | Path | None = None):
@@ -113,6 +140,8 @@ class SceneController(QObject):
         self.path: Path | None = Path(path).resolve() if path else None
         self.home: CameraConfig = self.scene.config.camera
         self.selected_light = 0
+        self.selected_object = 0
+        self.history = History()
         self._light_handles = True
         self._display = Display.of(self.scene.config.view)
         self._pending_size: tuple[int, int] | None = None
@@ -125,6 +154,9 @@ class SceneController(QObject):
         n_lights = len(self.scene.config.lights)
         if self.selected_light >= n_lights:  # a scene with fewer lights: drags must not index past
             self.select_light(n_lights - 1)
+        n_objects = len(self.scene.config.effective_objects)
+        if self.selected_object >= n_objects:  # an object removed (or undone): stay in range
+            self.select_object(n_objects - 1)
         if any(not k.startswith("view.") or k == "view.reference_model" for k in changed):
             self.reference_version += 1
         self.changed.emit(changed)
@@ -142,24 +174,155 @@ class SceneController(QObject):
 
     # ------------------------------------------------------------- changes
     def apply(self, partial: dict, title: str = "Invalid value") -> bool:
-        """``scene.update(partial)``; on a SceneError emit ``error`` and change nothing."""
+        """``scene.update(partial)``; on a SceneError emit ``error`` and change nothing.
+
+        A scene with ``[[objects]]`` gets the partial's ``mesh``, ``transform``
+        and ``material`` in its selected object's table instead.
+        """
         if not partial:
             return True
+        partial = object_edit.route(partial, self.scene.config, self.selected_object)
+        return self._edit(lambda: self.scene.update(partial), title)
+
+    def _edit(self, change, title: str) -> bool:
+        """Run ``change()`` (a Scene method returning the changed keys) as an undo step."""
+        before = self.scene.config
         try:
-            self.scene.update(partial)
+            changed = change()
         except SceneError as e:
             self.error.emit(title, str(e))
             return False
+        if changed:
+            self.history.record(before, changed)
+            self.history_changed.emit()
         return True
 
     def set_lights(self, lights: list[dict]) -> bool:
         """Replace the whole light list (add / remove)."""
-        try:
-            self.scene.set_lights(lights)
-        except SceneError as e:
-            self.error.emit("Invalid lights", str(e))
+        if not self._edit(lambda: self.scene.set_lights(lights), "Invalid lights"):
             return False
         self.select_light(min(self.selected_light, len(self.scene.config.lights) - 1))
+        return True
+
+    # -------------------------------------------------------------- objects
+    @property
+    def object(self) -> ObjectConfig:
+        """The selected object (a classic scene's single object is "object 1")."""
+        objects = self.scene.config.effective_objects
+        return objects[min(self.selected_object, len(objects) - 1)]
+
+    def select_object(self, index: int) -> None:
+        index = max(0, min(int(index), len(self.scene.config.effective_objects) - 1))
+        if index != self.selected_object:
+            self.selected_object = index
+            self.object_selected.emit(index)
+
+    def step_object(self, step: int) -> None:
+        """Select the next (+1) or previous (-1) object, round the list."""
+        n = len(self.scene.config.effective_objects)
+        self.select_object((self.selected_object + step) % n)
+
+    def next_object(self) -> None:
+        self.step_object(+1)
+
+    def previous_object(self) -> None:
+        self.step_object(-1)
+
+    def toggle_object_visible(self) -> bool:
+        """Hide the selected object, or show it again (V)."""
+        return self.set_object_visible(self.selected_object, not self.object.visible)
+
+    def set_objects(self, objects: list[dict], select: int | None = None) -> bool:
+        """Replace the whole object list (add, duplicate, remove); select ``select``."""
+        if not self._edit(lambda: self.scene.set_objects(objects), "Invalid objects"):
+            return False
+        n = len(self.scene.config.effective_objects)
+        self.select_object(min(self.selected_object if select is None else select, n - 1))
+        return True
+
+    def add_object(self, source: str) -> bool:
+        """Append a built-in ``source`` where it is seen (beside the scene; a floor under
+        it) and select it; the camera steps back if the scene no longer fits. One undo step."""
+        cfg = self.scene.config
+        tables = object_edit.object_tables(cfg)
+        table = {
+            "name": object_edit.unique_name(source, {t["name"] for t in tables}),
+            "mesh": {"source": source},
+            "transform": object_edit.placement(source, cfg, self.scene.base_dir),
+        }
+        tables.append(table)
+        try:
+            camera = {}
+            if source != "floor":  # the floor is large: the camera keeps its view of the rest
+                camera = object_edit.fit_camera(replace_objects(cfg, tables), self.scene.base_dir)
+        except SceneError as e:
+            self.error.emit("Cannot add the object", str(e))
+            return False
+
+        def change() -> set[str]:
+            changed = self.scene.set_objects(tables)
+            return changed | (self.scene.update({"camera": camera}) if camera else set())
+
+        if not self._edit(change, "Cannot add the object"):
+            return False
+        self.select_object(len(tables) - 1)
+        return True
+
+    def duplicate_object(self, index: int | None = None) -> bool:
+        """A copy of object ``index`` (default: the selected one), right after it in the
+        list and beside it in the scene, selected."""
+        i = self.selected_object if index is None else index
+        cfg = self.scene.config
+        tables = object_edit.object_tables(cfg)
+        copy = dict(tables[i])
+        copy["transform"] = object_edit.beside(i, cfg, self.scene.base_dir)
+        taken = {t["name"] for t in tables}
+        copy["name"] = object_edit.unique_name(f"{tables[i]['name']} copy", taken)
+        tables.insert(i + 1, copy)
+        return self.set_objects(tables, select=i + 1)
+
+    def remove_object(self, index: int | None = None) -> bool:
+        """Remove object ``index`` (default: the selected one); never the last one."""
+        i = self.selected_object if index is None else index
+        tables = object_edit.object_tables(self.scene.config)
+        if len(tables) <= 1:
+            self.error.emit("Cannot remove the object", "A scene draws at least one object.")
+            return False
+        del tables[i]
+        return self.set_objects(tables, select=min(i, len(tables) - 1))
+
+    def rename_object(self, index: int, name: str) -> bool:
+        """Rename object ``index``; a name in use or an empty one is refused with a message."""
+        name = str(name).strip()
+        return self._edit_object(index, {"name": name}, "Cannot rename the object")
+
+    def set_object_visible(self, index: int, visible: bool) -> bool:
+        return self._edit_object(index, {"visible": bool(visible)}, "Cannot hide the object")
+
+    def _edit_object(self, index: int, table: dict, title: str) -> bool:
+        objects = [{} for _ in range(index)] + [table]
+        return self._edit(lambda: self.scene.update({"objects": objects}), title)
+
+    # ------------------------------------------------------------------ undo
+    def undo(self) -> bool:
+        """Go back one edit (False: nothing to undo)."""
+        return self._travel(self.history.undo)
+
+    def redo(self) -> bool:
+        """Do again the edit undone last (False: nothing to redo)."""
+        return self._travel(self.history.redo)
+
+    def _travel(self, move) -> bool:
+        config = move(self.scene.config)
+        if config is None:
+            return False
+        try:
+            self.scene.set_config(config)
+        except SceneError as e:  # a mesh file deleted since: say so, keep the scene
+            self.error.emit("Cannot undo", str(e))
+            return False
+        finally:
+            self.history_changed.emit()
         return True
 
     def select_light(self, index: int) -> None:
@@ -240,6 +403,9 @@ class SceneController(QObject):
         config = parse_scene({"render": {"size": size}}, base=config)  # the viewport's size
         self.scene.set_config(config, base_dir)
         self.home = config.camera
+        self.history.clear()
+        self.history_changed.emit()
+        self.select_object(0)
 
     def _open_scene(self, path: Path) -> None:
         loaded = load_scene(path)  # validates everything, mesh included, before we touch ours
@@ -253,8 +419,8 @@ class SceneController(QObject):
             raise SceneError(f"{str(path)!r}: no such scene or mesh file")
         source = str(path.resolve())
         cfg = self.scene.config
-        normals = cfg.mesh.normals
-        mesh_cfg = replace(cfg.mesh, source=source, normals=NormalsMode.COMPUTED)
+        normals = self.object.mesh.normals
+        mesh_cfg = replace(self.object.mesh, source=source, normals=NormalsMode.COMPUTED)
         mesh = load_mesh(mesh_cfg, self.scene.base_dir)
         if normals is NormalsMode.FILE and mesh.has_file_normals:
             mesh_cfg = replace(mesh_cfg, normals=normals)
@@ -264,6 +430,12 @@ class SceneController(QObject):
             "transform": {"scale": [1.0] * 3, "rotate": [0.0] * 3, "translate": [0.0] * 3},
             "camera": _framed(mesh, identity, cfg.camera),
         }
+        if cfg.has_objects:  # into the selected object: the others stay, and so does the file
+            routed = object_edit.route(partial, cfg, self.selected_object)
+            self.history.record(cfg, self.scene.update(routed))  # a SceneError: open() says it
+            self.history_changed.emit()
+            self.home = self.scene.config.camera
+            return
         new = parse_scene(partial, base=cfg)
         self._swap(new, self.scene.base_dir)  # the framed camera is home: R comes back to it
         self.path = None
@@ -294,7 +466,7 @@ class SceneController(QObject):
                 return parse_scene(tomllib.loads(self.path.read_text(encoding="utf-8"))).camera
             except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, SceneError):
                 return cfg.camera  # the file changed since: the camera as it was left
-        if cfg.mesh.source in BUILTINS:
+        if cfg.has_objects or cfg.mesh.source in BUILTINS:
             return cfg.camera
         try:
             mesh = load_mesh(cfg.mesh, self.scene.base_dir)  # a cache hit: the probe loaded it
@@ -310,17 +482,18 @@ class SceneController(QObject):
         """
         from ..scene.sources import ANALYTIC, BUILTINS, load_mesh
 
-        cfg = self.scene.config
+        cfg, obj = self.scene.config, self.object
         mesh = {"source": name}
-        if cfg.mesh.normals is NormalsMode.ANALYTIC and name not in ANALYTIC:
+        if obj.mesh.normals is NormalsMode.ANALYTIC and name not in ANALYTIC:
             mesh["normals"] = "computed"
-        if cfg.mesh.normals is NormalsMode.FILE:
+        if obj.mesh.normals is NormalsMode.FILE:
             mesh["normals"] = "computed"
         partial: dict = {"mesh": mesh}
-        leaving_file = cfg.mesh.source not in BUILTINS and name in BUILTINS
+        # leaving a file (of a classic scene; several objects keep the camera on all of them)
+        leaving_file = not cfg.has_objects and obj.mesh.source not in BUILTINS and name in BUILTINS
         if leaving_file:
-            builtin = load_mesh(replace(cfg.mesh, source=name, normals=NormalsMode.COMPUTED))
-            partial["camera"] = _framed(builtin, cfg.transform, cfg.camera)
+            builtin = load_mesh(replace(obj.mesh, source=name, normals=NormalsMode.COMPUTED))
+            partial["camera"] = _framed(builtin, obj.transform, cfg.camera)
         if not self.apply(partial, title=f"Cannot use {name}"):
             return False
         if leaving_file:
@@ -329,19 +502,21 @@ class SceneController(QObject):
 
     def scene_toml(self, folder: Path | None = None) -> str:
         """The scene as TOML; a mesh file inside ``folder`` is written relative to it."""
-        data = self.scene.to_dict()
-        src = data["mesh"]["source"]
+        from ..scene.scene import dumps_toml
         from ..scene.sources import BUILTINS
 
-        if src not in BUILTINS:
-            mesh_path = Path(src)
+        data = self.scene.to_dict()
+        meshes = [o["mesh"] for o in data["objects"]] if "objects" in data else [data["mesh"]]
+        for mesh in meshes:
+            if mesh["source"] in BUILTINS:
+                continue
+            mesh_path = Path(mesh["source"])
             if not mesh_path.is_absolute():
                 mesh_path = (self.scene.base_dir / mesh_path).resolve()
             if folder is not None and mesh_path.is_relative_to(folder.resolve()):
-                data["mesh"]["source"] = mesh_path.relative_to(folder.resolve()).as_posix()
+                mesh["source"] = mesh_path.relative_to(folder.resolve()).as_posix()
             else:
-                data["mesh"]["source"] = str(mesh_path)
-        from ..scene.scene import dumps_toml
+                mesh["source"] = str(mesh_path)
 
         return dumps_toml(data)
 

@@ -74,9 +74,12 @@ class FrameScheduler(QObject):
         A preview of the slow part was drawn (during an interaction).
     deferred_done
         The slow part was drawn in full.
+    interaction_started
+        A drag began (a slider, the camera, a light): undo counts it as a new step.
     """
 
     frame_done = Signal()
+    interaction_started = Signal()
     preview_done = Signal()
     deferred_done = Signal()
 
@@ -132,6 +135,7 @@ class FrameScheduler(QObject):
         """A drag started: the deferred work is previewed until it settles."""
         if not self.interacting:
             self.preview.choose()  # once per drag: the factor stays while it lasts
+            self.interaction_started.emit()
         self._drags += 1
 
     def end_interaction(self) -> None:

@@ -39,7 +39,7 @@ SOURCE = "viewer/render/textbook.py"
 def trace_key(renderer, insp) -> tuple:
     """Everything a trace depends on: the scene as rendered, the pixel and its model."""
     c = renderer.scene.config
-    scene = (c.mesh, c.transform, c.camera, c.lights, c.material, c.render)
+    scene = (c.mesh, c.transform, c.objects, c.camera, c.lights, c.material, c.render)
     return (*scene, insp.x, insp.y, insp.source, insp.shading)
 
 

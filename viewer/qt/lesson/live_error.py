@@ -75,7 +75,8 @@ class LiveError(QObject):
 
     # ---------------------------------------------------------- scheduling
     def supported(self) -> bool:
-        return self.controller.scene.config.mesh.source in SOURCES
+        c = self.controller.scene.config  # one ideal surface: not a scene of several objects
+        return not c.has_objects and c.mesh.source in SOURCES
 
     def _images(self) -> dict[str, np.ndarray]:
         """Shading model -> the software image on show, for the current page."""

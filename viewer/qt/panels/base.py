@@ -86,6 +86,8 @@ class Panel(QDockWidget):
         self.setWidget(scroll)
         self.controller.changed.connect(self._on_changed)
         self.controller.replaced.connect(lambda: self.sync(None))
+        # another object selected: the panels that show an object's sections follow it
+        self.controller.object_selected.connect(lambda _i: self._on_changed({"objects"}))
         # a rejected value: show the model's (unchanged) values again
         self.controller.error.connect(lambda *_: self.sync(None))
 
@@ -113,7 +115,7 @@ class Panel(QDockWidget):
 
     def drag_hooks(self, widget) -> None:
         """Tell the scheduler while a slider is held (the reference waits)."""
-        widget.pressed.connect(self.ctx.scheduler.begin_interaction)
+        widget.pressed.connect(self.ctx.scheduler.begin_interaction)  # also a new undo step
         widget.released.connect(self.ctx.scheduler.end_interaction)
 
 

@@ -15,7 +15,7 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
-from ...scene.schema import NormalMatrix, NormalsMode, NormalWeighting
+from ...scene.schema import NormalMatrix, NormalsMode, NormalWeighting, SceneError
 from ..widgets import LabeledSlider, Vec3Edit
 from .base import Panel, register_panel
 
@@ -42,14 +42,15 @@ class GeometryPanel(Panel):
     title = "Geometry and normals"
     tab_title = "Geometry"
     order = 20
-    watches = ("mesh", "transform", "render.normal_matrix", "render.renormalize")
+    # a scene of several objects: the selected object's (see SceneController.apply)
+    watches = ("mesh", "transform", "objects", "render.normal_matrix", "render.renormalize")
 
     def __init__(self, ctx):
         super().__init__(ctx)
         from ...scene.sources import BUILTINS
 
         c = self.controller
-        src = QGroupBox("Mesh")
+        src = self.mesh_box = QGroupBox("Mesh")
         form = QFormLayout(src)
         row = QHBoxLayout()
         self.source = QComboBox()
@@ -133,7 +134,7 @@ class GeometryPanel(Panel):
         nform.addRow("Length", self.length)
         self.body.addWidget(nrm)
 
-        xf = QGroupBox("Transform")
+        xf = self.transform_box = QGroupBox("Transform")
         xf.setToolTip("Applied to the mesh: scale, then rotate about x, y, z, then translate")
         col = QVBoxLayout(xf)
         tform = QFormLayout()
@@ -172,8 +173,12 @@ class GeometryPanel(Panel):
     def sync(self, _changed) -> None:
         from ...scene.sources import BUILTINS, PARAMETRIC
 
-        cfg = self.controller.scene.config
-        m = cfg.mesh
+        cfg, obj = self.controller.scene.config, self.controller.object
+        m = obj.mesh
+        # whose mesh and transform these are, when there are several
+        of = f" of {obj.name}" if len(cfg.effective_objects) > 1 else ""
+        self.mesh_box.setTitle(f"Mesh{of}")
+        self.transform_box.setTitle(f"Transform{of}")
         self.source.blockSignals(True)
         # a file source shows as its own entry at the end of the list
         for i in range(self.source.count() - 1, -1, -1):
@@ -196,13 +201,24 @@ class GeometryPanel(Panel):
         self.renormalize.blockSignals(True)
         self.renormalize.setChecked(r.renormalize)
         self.renormalize.blockSignals(False)
-        self.scale.set_value(cfg.transform.scale)
-        self.rotate.set_value(cfg.transform.rotate)
-        self.translate.set_value(cfg.transform.translate)
+        if cfg.has_objects:
+            self.on_frame({})  # the counts of the object now selected
+        self.scale.set_value(obj.transform.scale)
+        self.rotate.set_value(obj.transform.rotate)
+        self.translate.set_value(obj.transform.translate)
         self._sync_display()
 
     def on_frame(self, _stats: dict) -> None:
-        nm = self.controller.renderer.frame.normal_mesh
+        c = self.controller
+        if c.scene.config.has_objects:  # the selected object's mesh, as its source made it
+            from ...scene.sources import load_mesh
+
+            try:
+                nm = load_mesh(c.object.mesh, c.scene.base_dir)  # cached: no second read
+            except SceneError:
+                return
+        else:
+            nm = c.renderer.frame.normal_mesh
         if nm is not None:
             text = f"{nm.triangles.shape[0]:,} triangles · {len(nm.positions):,} vertices"
             if text != self.counts.text():

@@ -8,6 +8,8 @@ off).
 
 from __future__ import annotations
 
+import html
+
 from PySide6.QtWidgets import (
     QButtonGroup,
     QCheckBox,
@@ -38,7 +40,8 @@ REFERENCE_MODELS = (
 class ShadingPanel(Panel):
     title = "Shading"
     order = 10
-    watches = ("render", "material", "camera.projection")
+    # a scene of several objects: the selected object's material (see SceneController.apply)
+    watches = ("render", "material", "objects", "camera.projection")
 
     def __init__(self, ctx):
         super().__init__(ctx)
@@ -74,6 +77,11 @@ class ShadingPanel(Panel):
             lambda i: c.apply({"render": {"illumination": self.illumination.itemData(i)}})
         )
         form.addWidget(self.illumination)
+        # a scene of several objects: whose material the sliders and colours below set
+        self.material_of = QLabel("")
+        self.material_of.setWordWrap(True)
+        self.material_of.setToolTip("Choose another object in the Objects panel, or with . and ,")
+        form.addWidget(self.material_of)
         terms = QHBoxLayout()
         self.terms: dict[str, QCheckBox] = {}
         self._remembered = {name: getattr(MaterialConfig(), name) for name, _, _ in TERMS}
@@ -181,7 +189,7 @@ class ShadingPanel(Panel):
         return self.reference
 
     def _toggle_term(self, name: str, on: bool) -> None:
-        mat = self.controller.scene.config.material
+        mat = self.controller.object.material
         current = getattr(mat, name)
         if on:
             value = self._remembered[name] or getattr(MaterialConfig(), name)
@@ -192,8 +200,13 @@ class ShadingPanel(Panel):
         self.controller.apply({"material": {name: value}})
 
     def sync(self, _changed) -> None:
-        cfg = self.controller.scene.config
-        r, m, d = cfg.render, cfg.material, self.controller.display
+        cfg, obj = self.controller.scene.config, self.controller.object
+        r, m, d = cfg.render, obj.material, self.controller.display
+        several = len(cfg.effective_objects) > 1
+        self.material_of.setVisible(several)
+        if several:
+            name = html.escape(obj.name, quote=False)
+            self.material_of.setText(f"Material of <b>{name}</b>: ka, kd, ks, n, its colours")
         for s, b in self.shading_buttons.items():
             b.blockSignals(True)
             b.setChecked(s is r.shading)

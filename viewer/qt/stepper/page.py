@@ -204,7 +204,7 @@ class StepperPage(ViewPage):
 
     def _inputs_key(self):
         c = self.controller.scene.config
-        return (c.lights, c.camera, c.material, c.render.illumination, self.model())
+        return (c.lights, c.camera, c.material, c.objects, c.render.illumination, self.model())
 
     def rebuild(self, force: bool = False) -> None:
         """Rebuild the steps if what lights them changed, staying at the same place."""
