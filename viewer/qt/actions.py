@@ -70,6 +70,55 @@ ACTIONS: tuple[ActionSpec, ...] = (
         "File",
     ),
     ActionSpec("quit", "&Quit", "Ctrl+Q", "close", "File"),
+    ActionSpec(
+        "undo",
+        "&Undo",
+        "Ctrl+Z",
+        "controller.undo",
+        "Edit",
+        tip="Take back the last edit (a slider drag is one); the camera is not an edit",
+    ),
+    ActionSpec("redo", "&Redo", "Ctrl+Shift+Z", "controller.redo", "Edit"),
+    ActionSpec(
+        "next_object",
+        "&Next object",
+        ".",
+        "controller.next_object",
+        "Edit",
+        tip="Select the next object: the Geometry and Shading panels edit it",
+    ),
+    ActionSpec(
+        "previous_object",
+        "&Previous object",
+        ",",
+        "controller.previous_object",
+        "Edit",
+        tip="Select the previous object: the Geometry and Shading panels edit it",
+    ),
+    ActionSpec(
+        "object_visible",
+        "&Show or hide the object",
+        "V",
+        "controller.toggle_object_visible",
+        "Edit",
+        tip="Hide the selected object (it stays in the scene and is saved), or show it",
+    ),
+    ActionSpec(
+        "duplicate_object",
+        "&Duplicate the object",
+        "Ctrl+D",
+        "controller.duplicate_object",
+        "Edit",
+        tip="A copy of the selected object, beside it",
+    ),
+    ActionSpec(
+        "remove_object",
+        "Re&move the object",
+        "Del",
+        "controller.remove_object",
+        "Edit",
+        tip="Remove the selected object (not the last one; Ctrl+Z brings it back)",
+    ),
     ActionSpec("reset", "&Reset camera", "R", "reset_camera", "View"),
     ActionSpec(
         "presentation",
@@ -184,7 +233,8 @@ MOUSE = (
 def build_menus(window) -> dict[str, QAction]:
     """Create every action and menu of ``window``; return the actions by key."""
     bar = window.menuBar()
-    menus = {name: bar.addMenu(f"&{name}") for name in ("File", "View", "Shading", "Tools", "Help")}
+    names = ("File", "Edit", "View", "Shading", "Tools", "Help")
+    menus = {name: bar.addMenu(f"&{name}") for name in names}
     actions: dict[str, QAction] = {}
     shading_group = QActionGroup(window)
     for spec in ACTIONS:
@@ -211,6 +261,15 @@ def build_menus(window) -> dict[str, QAction]:
         menu.addAction(actions[key])
     menu.addSeparator()
     menu.addAction(actions["quit"])
+
+    menu = menus["Edit"]
+    menu.addAction(actions["undo"])
+    menu.addAction(actions["redo"])
+    menu.addSeparator()
+    window.add_object_menu = menu.addMenu("&Add object")  # filled by the Objects panel
+    for key in ("next_object", "previous_object", "object_visible", "duplicate_object"):
+        menu.addAction(actions[key])
+    menu.addAction(actions["remove_object"])
 
     menu = menus["View"]
     modes = menu.addMenu("&Mode")

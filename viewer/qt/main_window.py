@@ -133,6 +133,9 @@ class MainWindow(QMainWindow):
         controller.replaced.connect(self._on_replaced)
         controller.error.connect(self.show_error)
         controller.light_selected.connect(lambda _i: self._repaint())
+        controller.object_selected.connect(lambda _i: self._show_object())
+        controller.history_changed.connect(self._sync_history)
+        self.scheduler.interaction_started.connect(controller.history.seal)  # a new undo step
         screen = self.screen().availableGeometry()
         self.resize(min(1500, int(0.96 * screen.width())), min(940, int(0.94 * screen.height())))
         self.presentation = Presentation(self)
@@ -141,7 +144,8 @@ class MainWindow(QMainWindow):
         self._restore_settings()
         self.rebuild_recent()
         self._sync_actions()
-        self._update_title()
+        self._sync_history()
+        self._show_object()
 
     # ------------------------------------------------------------ building
     def _build_panels(self) -> None:
@@ -264,6 +268,8 @@ class MainWindow(QMainWindow):
         if any(k.startswith("render.") or k in ("title", "camera.projection") for k in changed):
             self._sync_actions()
             self._update_title()
+        if any(k.startswith("objects") for k in changed):
+            self._show_object()
 
     def _on_display(self, name: str) -> None:
         self._sync_actions()
@@ -274,7 +280,7 @@ class MainWindow(QMainWindow):
 
     def _on_replaced(self) -> None:
         self._show_mode(self.controller.scene.config.view.mode.value)
-        self._update_title()
+        self._show_object()
         self._sync_actions()
         self.scheduler.request()
 
@@ -301,10 +307,29 @@ class MainWindow(QMainWindow):
             a.blockSignals(False)
 
     def _update_title(self) -> None:
-        cfg = self.controller.scene.config
-        name = cfg.title or Path(cfg.mesh.source).name
-        path = self.controller.path
+        c = self.controller
+        cfg = c.scene.config
+        objects = cfg.effective_objects
+        name = cfg.title or (Path(cfg.mesh.source).name if not cfg.has_objects else "scene")
+        if len(objects) > 1:  # which object the panels edit
+            name += f" · {c.object.name} ({c.selected_object + 1} of {len(objects)})"
+        path = c.path
         self.setWindowTitle(f"Shading Viewer — {name}" + (f"  [{path.name}]" if path else ""))
+
+    def _show_object(self) -> None:
+        """The selected object in the title and the status bar; the object actions' state."""
+        c = self.controller
+        objects = c.scene.config.effective_objects
+        self.status.show_object(c.object, c.selected_object, len(objects))
+        several = len(objects) > 1
+        for key in ("next_object", "previous_object", "remove_object"):
+            self.actions_[key].setEnabled(several)
+        self._update_title()
+
+    def _sync_history(self) -> None:
+        h = self.controller.history
+        self.actions_["undo"].setEnabled(bool(h.undo_steps))
+        self.actions_["redo"].setEnabled(bool(h.redo_steps))
 
     # ---------------------------------------------------------- action slots
     def set_flat(self, on=True):

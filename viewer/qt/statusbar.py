@@ -22,6 +22,7 @@ nobody can read.
 
 from __future__ import annotations
 
+import html
 import re
 
 from PySide6.QtCore import QSize, Qt, QTimer
@@ -202,6 +203,19 @@ def counts_text(stats: dict) -> str:
     return counts_variants(stats)[0]
 
 
+def object_variants(obj, index: int, count: int) -> list[str]:
+    """The selected object's label, fullest first ("" for a scene of one object)."""
+    if count <= 1:
+        return [""]
+    hidden = " (hidden)" if not obj.visible else ""
+    name = html.escape(obj.name, quote=False)  # a name is the user's text, not markup
+    return [
+        f"object <b>{name}</b>{hidden} · {index + 1} of {count}",
+        f"<b>{name}</b>{hidden} {index + 1}/{count}",
+        f"<b>{index + 1}/{count}</b>",
+    ]
+
+
 class StatusPanel:
     """The labels of the main window's status bar, updated after each frame."""
 
@@ -220,11 +234,18 @@ class StatusPanel:
             "closed solid seen from outside, never rasterized because its own front faces "
             "cover it"
         )
+        self.object = FitLabel()
+        self.object.setToolTip(
+            "The selected object: the Geometry and Shading panels edit it "
+            "(the Objects panel, or . and , to choose another)"
+        )
+        self.object.hide()
         self.reference = QLabel("")
         self.fps = QLabel("idle")
         self.fps.setMinimumWidth(QFontMetrics(self.fps.font()).horizontalAdvance("000 fps") + 16)
         self.fps.setAlignment(Qt.AlignRight | Qt.AlignVCenter)
         bar.addWidget(self.stages, 1)
+        bar.addPermanentWidget(self.object)
         bar.addPermanentWidget(self.counts)
         bar.addPermanentWidget(self.reference)
         bar.addPermanentWidget(self.fps)
@@ -243,6 +264,11 @@ class StatusPanel:
             self.frames += 1
         self._show_fps()
         self._idle.start()  # one check after the motion stops, to say "idle"
+
+    def show_object(self, obj, index: int, count: int) -> None:
+        """Name the selected object (``index`` of ``count``); nothing for a single object."""
+        self.object.setVisible(count > 1)
+        self.object.set_variants(object_variants(obj, index, count))
 
     def show_reference(self, stats: dict | None) -> None:
         if stats:

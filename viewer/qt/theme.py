@@ -10,7 +10,8 @@ the overlays take their widths from :func:`line_width`.
 
 Checked controls are unmistakable in both themes: a checked check box is
 an amber square with a dark tick, a checked radio button an amber ring
-around an amber dot; unchecked ones are a grey outline on the dark field.
+around an amber dot; unchecked ones are a grey outline on the dark field
+(the boxes in a list too: the Objects panel's show and hide).
 The indicators are sized from the type, so they grow in presentation
 mode with the text beside them.
 """
@@ -135,6 +136,10 @@ def stylesheet(scale: float = 1.0, indicator_px: int = 16) -> str:
                                     stop: 0 {on}, stop: 0.5 {on}, stop: 0.62 {field},
                                     stop: 1 {field}); }}
     QRadioButton::indicator:disabled {{ border-color: {dim}; }}
+    QListView::indicator {{ width: {ind}px; height: {ind}px; border: {border}px solid {off};
+                            border-radius: 3px; background: {field}; }}
+    QListView::indicator:checked {{ border-color: {on}; background: {on};
+                                    image: url({check}); }}
     """
 
 
