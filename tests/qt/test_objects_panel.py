@@ -74,6 +74,10 @@ def test_a_classic_scene_gets_exactly_the_partials_it_always_got(make_window):
     assert panel.list.count() == 1 and not panel.remove_button.isEnabled()
     assert not shading.material_of.isVisible() and geometry.mesh_box.title() == "Mesh"
     assert w.status.object.isHidden() and "·" not in w.windowTitle().split("—")[1]
+    # its one object is always shown: no box to hide it, V does nothing, the file stays classic
+    assert panel.list.item(0).data(Qt.CheckStateRole) is None
+    assert not w.actions_["object_visible"].isEnabled()
+    assert not c.toggle_object_visible() and not c.scene.config.has_objects
 
 
 def test_selecting_object_2_makes_the_panels_edit_only_it(make_window):

@@ -229,7 +229,9 @@ class SceneController(QObject):
         self.step_object(-1)
 
     def toggle_object_visible(self) -> bool:
-        """Hide the selected object, or show it again (V)."""
+        """Hide the selected object, or show it again (V); a classic scene's is always shown."""
+        if not self.scene.config.has_objects:
+            return False
         return self.set_object_visible(self.selected_object, not self.object.visible)
 
     def set_objects(self, objects: list[dict], select: int | None = None) -> bool:

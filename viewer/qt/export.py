@@ -74,7 +74,7 @@ def grab_window(window, scale: int = 1) -> np.ndarray:
 
 def default_name(controller, panel: str, scale: int) -> str:
     cfg = controller.scene.config
-    stem = controller.path.stem if controller.path else Path(cfg.mesh.source).stem
+    stem = controller.path.stem if controller.path else Path(controller.object.mesh.source).stem
     stem = re.sub(r"[^A-Za-z0-9_.-]+", "-", stem) or "scene"
     w, h = cfg.render.size
     model = "" if panel in ("triptych", "window") else f"-{cfg.render.shading.value}"

@@ -324,6 +324,8 @@ class MainWindow(QMainWindow):
         several = len(objects) > 1
         for key in ("next_object", "previous_object", "remove_object"):
             self.actions_[key].setEnabled(several)
+        # a classic scene's one object is always shown (hiding it would leave nothing)
+        self.actions_["object_visible"].setEnabled(c.scene.config.has_objects)
         self._update_title()
 
     def _sync_history(self) -> None:

@@ -358,7 +358,7 @@ class InspectorPanel(Panel):
     def export_csv_dialog(self) -> None:
         insp = self.tools.inspector.inspection
         c = self.controller
-        stem = c.path.stem if c.path else Path(c.scene.config.mesh.source).stem
+        stem = c.path.stem if c.path else Path(c.object.mesh.source).stem
         name = f"{stem}-pixel-{insp.x}-{insp.y}.csv" if insp is not None else f"{stem}-pixel.csv"
         path, _ = QFileDialog.getSaveFileName(
             self,

@@ -4,8 +4,9 @@ The selected object is the one the Geometry and Shading panels show and
 edit (its mesh, transform and material): selecting here sets
 :attr:`SceneController.selected_object`, and every edit goes through the
 controller, so Ctrl+Z takes it back. A classic scene (no ``[[objects]]``)
-lists its single object, "object 1"; adding a second one turns it into a
-scene of objects, the first keeping everything it had.
+lists its single object, "object 1", always shown; adding a second one
+(or renaming it) turns it into a scene of objects, the first keeping
+everything it had.
 """
 
 from __future__ import annotations
@@ -118,7 +119,7 @@ class ObjectsPanel(Panel):
         if not 0 <= row < len(objects):
             return
         obj = objects[row]
-        visible = item.checkState() == Qt.Checked
+        visible = item.checkState() == Qt.Checked if c.scene.config.has_objects else True
         if visible != obj.visible:
             c.set_object_visible(row, visible)
         elif item.text().strip() != obj.name:
@@ -141,13 +142,20 @@ class ObjectsPanel(Panel):
             self.list.clear()
             for _ in objects:
                 item = QListWidgetItem()
-                item.setFlags(item.flags() | Qt.ItemIsUserCheckable | Qt.ItemIsEditable)
+                item.setFlags(item.flags() | Qt.ItemIsEditable)
                 self.list.addItem(item)
+        # a classic scene's one object is always shown: no box (hiding it would leave nothing)
+        checkable = c.scene.config.has_objects
         for k, obj in enumerate(objects):
             item = self.list.item(k)
+            box = Qt.ItemIsUserCheckable
+            item.setFlags(item.flags() | box if checkable else item.flags() & ~box)
             if item.text() != obj.name:
                 item.setText(obj.name)
-            item.setCheckState(Qt.Checked if obj.visible else Qt.Unchecked)
+            if checkable:
+                item.setCheckState(Qt.Checked if obj.visible else Qt.Unchecked)
+            else:
+                item.setData(Qt.CheckStateRole, None)  # no box at all
             hidden = "" if obj.visible else " (hidden)"
             item.setToolTip(f"{obj.name}: {describe_source(obj.mesh.source)}{hidden}")
             font = item.font()

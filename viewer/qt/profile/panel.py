@@ -596,7 +596,7 @@ class ProfilePanel(BottomPanel):
     # --------------------------------------------------------------- export
     def _default_path(self, suffix: str) -> Path:
         c = self.controller
-        stem = c.path.stem if c.path else Path(c.scene.config.mesh.source).stem
+        stem = c.path.stem if c.path else Path(c.object.mesh.source).stem
         shading = c.scene.config.render.shading.value
         return self.ctx.window.export_folder() / f"{stem}-profile-{shading}.{suffix}"
 
