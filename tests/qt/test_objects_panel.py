@@ -126,6 +126,7 @@ def test_the_visibility_box_hides_and_shows_an_object(make_window):
     assert panel.list.item(1).font().italic()  # a hidden one reads as such
     assert c.selected_object == 0  # ticking a box does not select
     c.select_object(1)
+    settle(w)  # the status bar lays out its labels again
     assert "(hidden)" in w.status.object.shown_text()
     w.actions_["object_visible"].trigger()  # V shows it again
     assert c.scene.config.objects[1].visible
@@ -360,6 +361,8 @@ def test_the_status_bar_names_the_selected_object_and_is_not_cut(make_window, si
     assert "3" in lab.shown_text()
     for other in (w.status.stages, w.status.counts):
         assert other.fits(), (other.shown_text(), other.width())
+    if size[0] >= 1280:  # the object's name gives way: the stage line still names what ran
+        assert "shade" in w.status.stages.shown_text()
     assert "the big teapot from Utah (3 of 3)" in w.windowTitle()
     c.select_object(0)
     assert "floor (1 of 3)" in w.windowTitle()

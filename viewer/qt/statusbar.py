@@ -55,6 +55,10 @@ class FitLabel(QLabel):
     then picks what fits: a label is shortened by whole phrases, never cut.
     """
 
+    #: the variant whose width is the preferred one (0: the fullest); a label that should
+    #: give way to its neighbours when the bar is tight asks for less
+    hint_variant = 0
+
     def __init__(self, parent=None):
         super().__init__(parent)
         self.setTextFormat(Qt.RichText)
@@ -102,7 +106,8 @@ class FitLabel(QLabel):
             self.setText(choice)
 
     def sizeHint(self) -> QSize:
-        return QSize(self._widths[0], super().sizeHint().height())
+        k = min(self.hint_variant, len(self._widths) - 1)
+        return QSize(self._widths[k], super().sizeHint().height())
 
     def minimumSizeHint(self) -> QSize:
         return QSize(min(self._widths), super().minimumSizeHint().height())
@@ -211,6 +216,7 @@ def object_variants(obj, index: int, count: int) -> list[str]:
     name = html.escape(obj.name, quote=False)  # a name is the user's text, not markup
     return [
         f"object <b>{name}</b>{hidden} · {index + 1} of {count}",
+        f"<b>{name}</b>{hidden} · {index + 1} of {count}",
         f"<b>{name}</b>{hidden} {index + 1}/{count}",
         f"<b>{index + 1}/{count}</b>",
     ]
@@ -235,6 +241,7 @@ class StatusPanel:
             "cover it"
         )
         self.object = FitLabel()
+        self.object.hint_variant = 1  # "teapot · 2 of 3": the stage times keep their room
         self.object.setToolTip(
             "The selected object: the Geometry and Shading panels edit it "
             "(the Objects panel, or . and , to choose another)"
