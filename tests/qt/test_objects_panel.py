@@ -7,6 +7,7 @@ partials they always sent in a classic scene.
 """
 
 import tomllib
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -337,8 +338,18 @@ def test_a_mesh_file_of_an_object_is_saved_relative_to_the_scene(make_window, us
     w = make_window(TWO)
     c = w.controller
     c.select_object(1)
-    assert c.open(mesh)  # a mesh file into a scene of objects: the selected object's mesh
-    assert [o.mesh.source for o in c.scene.config.objects] == ["floor", str(mesh.resolve())]
+    ball = c.object
+    assert c.open_object_mesh(mesh)  # Geometry's Open... among objects: this object's mesh
+    cfg = c.scene.config
+    assert [o.mesh.source for o in cfg.objects] == ["floor", str(mesh.resolve())]
+    # where the ball was, as large: the triangle's bounding sphere onto the ball's
+    from viewer.scene.camera import bounding_sphere
+
+    centre, radius = bounding_sphere(object_points(cfg, 1))
+    was_centre, was_radius = bounding_sphere(
+        object_points(replace(cfg, objects=(cfg.objects[0], ball)), 1)
+    )
+    assert radius == pytest.approx(was_radius) and centre == pytest.approx(was_centre)
     path = user_folder / "with-file.toml"
     assert w.save_scene(path)
     data = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -378,3 +389,32 @@ def test_help_lists_the_object_keys(make_window):
     assert rows["."] == "Next object" and rows[","] == "Previous object"
     assert rows["Ctrl+Z"] == "Undo" and rows["Ctrl+Shift+Z"] == "Redo"
     assert rows["V"].startswith("Show or hide")
+
+
+def test_open_mesh_replaces_the_scene_but_geometry_open_replaces_the_object(
+    make_window, tmp_path, monkeypatch
+):
+    from PySide6.QtWidgets import QFileDialog
+
+    mesh = tmp_path / "tri.obj"
+    mesh.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", encoding="utf-8")
+    w = make_window(TWO)
+    c = w.controller
+    c.select_object(1)
+    asked = []
+
+    def choose(_parent, title, *_args):
+        asked.append(title)
+        return str(mesh), ""
+
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(choose))
+    w.panel(GeometryPanel).open_button.click()  # among objects: the selected one's mesh
+    assert asked == ["A mesh for ball"]
+    assert [o.name for o in c.scene.config.objects] == ["floor", "ball"]
+    assert c.scene.config.objects[1].mesh.source == str(mesh.resolve())
+    assert w.panel(GeometryPanel).source.currentText() == "File: tri.obj"
+    c.undo()
+    assert c.scene.config.objects[1].mesh.source == "sphere"
+    assert w.open_path(mesh)  # File > Open: the file is the scene's one object
+    assert not c.scene.config.has_objects and c.selected_object == 0
+    assert w.panel(ObjectsPanel).list.count() == 1

@@ -46,6 +46,7 @@ import tomllib
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
+import numpy as np
 from PySide6.QtCore import QObject, Signal
 
 from ..imageio import ExportError, write_text
@@ -293,6 +294,41 @@ class SceneController(QObject):
         del tables[i]
         return self.set_objects(tables, select=min(i, len(tables) - 1))
 
+    def open_object_mesh(self, path: str | Path) -> bool:
+        """A mesh file as the selected object's mesh, where the old one was and as large.
+
+        A file comes in its own units, anywhere (module docstring of
+        :mod:`viewer.scene.camera`); in a scene of objects the camera stays,
+        so the object's transform takes the new mesh's bounding sphere (centre
+        c', radius r') onto the old one's (c, r): with s = r / r', the new
+        model matrix is M T(c) S(s) T(-c'), i.e. scale k s and translate
+        t + R k (c - s c') for the old scale k, rotation R and translation t.
+        """
+        from ..scene.camera import bounding_sphere
+        from ..scene.sources import load_mesh
+
+        path, obj = Path(path), self.object
+        source = str(path.resolve())
+        try:
+            if not path.exists():
+                raise SceneError(f"{str(path)!r}: no such mesh file")
+            new = load_mesh(replace(obj.mesh, source=source, normals=NormalsMode.COMPUTED))
+            old = load_mesh(obj.mesh, self.scene.base_dir)
+        except SceneError as e:
+            self.error.emit(f"Cannot open {path.name}", str(e))
+            return False
+        c_new, r_new = bounding_sphere(new.positions, new.triangles)
+        c_old, r_old = bounding_sphere(old.positions, old.triangles)
+        s = r_old / r_new
+        k = np.asarray(obj.transform.scale)
+        rot = model_matrix(TransformConfig(rotate=obj.transform.rotate))[:3, :3]
+        translate = np.asarray(obj.transform.translate) + rot @ (k * (c_old - s * c_new))
+        partial = {
+            "mesh": {"source": source, "normals": NormalsMode.COMPUTED.value},
+            "transform": {"scale": (k * s).tolist(), "translate": translate.tolist()},
+        }
+        return self.apply(partial, title=f"Cannot open {path.name}")
+
     def rename_object(self, index: int, name: str) -> bool:
         """Rename object ``index``; a name in use or an empty one is refused with a message."""
         name = str(name).strip()
@@ -421,8 +457,8 @@ class SceneController(QObject):
             raise SceneError(f"{str(path)!r}: no such scene or mesh file")
         source = str(path.resolve())
         cfg = self.scene.config
-        normals = self.object.mesh.normals
-        mesh_cfg = replace(self.object.mesh, source=source, normals=NormalsMode.COMPUTED)
+        normals = cfg.mesh.normals
+        mesh_cfg = replace(cfg.mesh, source=source, normals=NormalsMode.COMPUTED)
         mesh = load_mesh(mesh_cfg, self.scene.base_dir)
         if normals is NormalsMode.FILE and mesh.has_file_normals:
             mesh_cfg = replace(mesh_cfg, normals=normals)
@@ -432,13 +468,8 @@ class SceneController(QObject):
             "transform": {"scale": [1.0] * 3, "rotate": [0.0] * 3, "translate": [0.0] * 3},
             "camera": _framed(mesh, identity, cfg.camera),
         }
-        if cfg.has_objects:  # into the selected object: the others stay, and so does the file
-            routed = object_edit.route(partial, cfg, self.selected_object)
-            self.history.record(cfg, self.scene.update(routed))  # a SceneError: open() says it
-            self.history_changed.emit()
-            self.home = self.scene.config.camera
-            return
-        new = parse_scene(partial, base=cfg)
+        # a scene of several objects becomes the file's one object (lights, render kept)
+        new = parse_scene(partial, base=replace(cfg, objects=()))
         self._swap(new, self.scene.base_dir)  # the framed camera is home: R comes back to it
         self.path = None
 
@@ -468,7 +499,15 @@ class SceneController(QObject):
                 return parse_scene(tomllib.loads(self.path.read_text(encoding="utf-8"))).camera
             except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, SceneError):
                 return cfg.camera  # the file changed since: the camera as it was left
-        if cfg.has_objects or cfg.mesh.source in BUILTINS:
+        if cfg.objects:  # a scene of several objects: framed on all, if one is a file
+            if all(o.mesh.source in BUILTINS for o in cfg.objects):
+                return cfg.camera
+            try:
+                camera = frame_camera(object_edit.world_positions(cfg, self.scene.base_dir))
+            except SceneError:
+                return cfg.camera
+            return parse_scene({"camera": camera}, base=cfg).camera
+        if cfg.mesh.source in BUILTINS:
             return cfg.camera
         try:
             mesh = load_mesh(cfg.mesh, self.scene.base_dir)  # a cache hit: the probe loaded it
@@ -504,21 +543,23 @@ class SceneController(QObject):
 
     def scene_toml(self, folder: Path | None = None) -> str:
         """The scene as TOML; a mesh file inside ``folder`` is written relative to it."""
-        from ..scene.scene import dumps_toml
+        data = self.scene.to_dict()
         from ..scene.sources import BUILTINS
 
-        data = self.scene.to_dict()
+        # the top-level mesh, or each object's
         meshes = [o["mesh"] for o in data["objects"]] if "objects" in data else [data["mesh"]]
         for mesh in meshes:
-            if mesh["source"] in BUILTINS:
+            src = mesh["source"]
+            if src in BUILTINS:
                 continue
-            mesh_path = Path(mesh["source"])
+            mesh_path = Path(src)
             if not mesh_path.is_absolute():
                 mesh_path = (self.scene.base_dir / mesh_path).resolve()
             if folder is not None and mesh_path.is_relative_to(folder.resolve()):
                 mesh["source"] = mesh_path.relative_to(folder.resolve()).as_posix()
             else:
                 mesh["source"] = str(mesh_path)
+        from ..scene.scene import dumps_toml
 
         return dumps_toml(data)
 

@@ -7,6 +7,7 @@ from pathlib import Path
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
+    QFileDialog,
     QFormLayout,
     QGroupBox,
     QHBoxLayout,
@@ -59,7 +60,7 @@ class GeometryPanel(Panel):
         self.source.activated.connect(self._source_chosen)
         self.open_button = QPushButton("Open...")
         self.open_button.setToolTip("A mesh file: OBJ, PLY, STL, VTK, VTP, VTU, glTF or 3DS")
-        self.open_button.clicked.connect(lambda: ctx.window.open_mesh_dialog())
+        self.open_button.clicked.connect(self._open_clicked)
         row.addWidget(self.source, 1)
         row.addWidget(self.open_button)
         form.addRow("Source", row)
@@ -158,6 +159,24 @@ class GeometryPanel(Panel):
         self.body.addWidget(xf)
         c.display_changed.connect(lambda _n: self._sync_display())
         self.finish()
+
+    def _open_clicked(self) -> None:
+        """A mesh file: the scene's (File > Open mesh), or, among several objects, the
+        selected object's, placed and sized as the mesh it replaces."""
+        if not self.controller.scene.config.has_objects:
+            self.ctx.window.open_mesh_dialog()
+            return
+        from ...assets import ASSETS
+        from ..main_window import OPEN_FILTER
+
+        path, _ = QFileDialog.getOpenFileName(
+            self,
+            f"A mesh for {self.controller.object.name}",
+            str(ASSETS / "meshes"),
+            OPEN_FILTER.split(";;", 1)[0] + ";;All files (*)",
+        )
+        if path:
+            self.controller.open_object_mesh(path)
 
     def _source_chosen(self, i: int) -> None:
         name = self.source.itemData(i)
