@@ -503,7 +503,8 @@ class SceneController(QObject):
             if all(o.mesh.source in BUILTINS for o in cfg.objects):
                 return cfg.camera
             try:
-                camera = frame_camera(object_edit.world_positions(cfg, self.scene.base_dir))
+                world = object_edit.world_positions(cfg, self.scene.base_dir)
+                camera = frame_camera(world, cfg.camera)
             except SceneError:
                 return cfg.camera
             return parse_scene({"camera": camera}, base=cfg).camera
