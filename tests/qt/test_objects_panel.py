@@ -418,3 +418,19 @@ def test_open_mesh_replaces_the_scene_but_geometry_open_replaces_the_object(
     assert w.open_path(mesh)  # File > Open: the file is the scene's one object
     assert not c.scene.config.has_objects and c.selected_object == 0
     assert w.panel(ObjectsPanel).list.count() == 1
+
+
+def test_the_list_shows_seven_objects_whole_and_scrolls_past_ten(make_window):
+    w = make_window({"objects": [{"name": f"wall {k}", "mesh": {"source": "plane"}}
+                                 for k in range(7)]})  # fmt: skip
+    panel = w.panel(ObjectsPanel)
+    panel.raise_()
+    settle(w)
+    rows = [panel.list.visualItemRect(panel.list.item(k)) for k in range(7)]
+    view = panel.list.viewport().rect()
+    assert all(view.contains(r) for r in rows)  # the Cornell box's seven: every name whole
+    for _ in range(5):
+        w.controller.add_object("cube")
+    settle(w)
+    assert panel.list.count() == 12
+    assert panel.list.height() < 12 * panel.list.sizeHintForRow(0)  # ten rows, then it scrolls

@@ -30,6 +30,9 @@ from .. import theme
 from ..object_edit import ADDABLE
 from .base import Panel, register_panel
 
+#: the most rows the list shows before it scrolls (the Cornell box has seven objects)
+LIST_ROWS = 10
+
 HINT = (
     "The Geometry and Shading panels edit the selected object: its mesh, transform "
     "and material. Double-click a name to rename it; the box shows or hides it."
@@ -57,7 +60,6 @@ class ObjectsPanel(Panel):
         box = QGroupBox("Objects in the scene")
         col = QVBoxLayout(box)
         self.list = QListWidget()
-        self.list.setMaximumHeight(180)
         self.list.setToolTip(
             "Click to select (. next, , previous); the box shows or hides (V); "
             "double-click or F2 renames"
@@ -174,3 +176,16 @@ class ObjectsPanel(Panel):
         self.where.setText(f"({t[0]:.3g}, {t[1]:.3g}, {t[2]:.3g}){hidden}")
         several = len(objects) > 1
         self.remove_button.setEnabled(several)
+        self._fit_list()
+
+    def _fit_list(self) -> None:
+        """As tall as its rows (3 at least, :data:`LIST_ROWS` at most: then it scrolls);
+        measured again when the type size changes (presentation mode)."""
+        row = max(self.list.sizeHintForRow(0), self.list.fontMetrics().height() + 8)
+        rows = max(3, min(self.list.count(), LIST_ROWS))
+        self.list.setFixedHeight(rows * row + 2 * self.list.frameWidth() + 2)
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() == event.Type.FontChange:
+            self._fit_list()

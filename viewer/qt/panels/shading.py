@@ -80,7 +80,10 @@ class ShadingPanel(Panel):
         # a scene of several objects: whose material the sliders and colours below set
         self.material_of = QLabel("")
         self.material_of.setWordWrap(True)
-        self.material_of.setToolTip("Choose another object in the Objects panel, or with . and ,")
+        self.material_of.setToolTip(
+            "ka, kd, ks, n and the colours below are this object's; choose another in the "
+            "Objects panel, or with . and ,"
+        )
         form.addWidget(self.material_of)
         terms = QHBoxLayout()
         self.terms: dict[str, QCheckBox] = {}
@@ -206,7 +209,7 @@ class ShadingPanel(Panel):
         self.material_of.setVisible(several)
         if several:
             name = html.escape(obj.name, quote=False)
-            self.material_of.setText(f"Material of <b>{name}</b>: ka, kd, ks, n, its colours")
+            self.material_of.setText(f"Material of <b>{name}</b>")
         for s, b in self.shading_buttons.items():
             b.blockSignals(True)
             b.setChecked(s is r.shading)
