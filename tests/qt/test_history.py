@@ -77,3 +77,29 @@ def test_an_edit_that_moved_the_camera_puts_it_back():
     assert keep_view(moved, scene.config, frozenset({"material.color"})).camera == (
         scene.config.camera
     )
+
+
+def test_refit_puts_a_new_mesh_where_the_old_one_was_and_as_large():
+    import numpy as np
+
+    from viewer.qt.object_edit import refit
+    from viewer.render.transform import model_matrix
+    from viewer.scene.camera import bounding_sphere
+    from viewer.scene.mesh import Mesh
+    from viewer.scene.schema import TransformConfig
+
+    cube = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    tris = np.array([[0, 1, 2], [5, 6, 7]])
+    old = Mesh(cube, tris)
+    new = Mesh(cube * 40.0 + [100.0, -7.0, 3.0], tris)  # a file in millimetres, far away
+    t = TransformConfig(scale=(2.0, 1.0, 0.5), rotate=(0.0, 90.0, 30.0), translate=(1.0, 2.0, 3.0))
+    fitted = TransformConfig(**{**{"rotate": t.rotate}, **refit(t, old, new)})
+
+    def world(mesh, transform):
+        m = model_matrix(transform)
+        return mesh.positions @ m[:3, :3].T + m[:3, 3]
+
+    assert np.allclose(world(new, fitted), world(old, t))  # the same box: uniform s = 1/40
+    c_old, r_old = bounding_sphere(world(old, t))
+    c_new, r_new = bounding_sphere(world(new, fitted))
+    assert np.allclose(c_old, c_new) and np.isclose(r_old, r_new)

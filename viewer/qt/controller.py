@@ -46,7 +46,6 @@ import tomllib
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
-import numpy as np
 from PySide6.QtCore import QObject, Signal
 
 from ..imageio import ExportError, write_text
@@ -295,16 +294,8 @@ class SceneController(QObject):
         return self.set_objects(tables, select=min(i, len(tables) - 1))
 
     def open_object_mesh(self, path: str | Path) -> bool:
-        """A mesh file as the selected object's mesh, where the old one was and as large.
-
-        A file comes in its own units, anywhere (module docstring of
-        :mod:`viewer.scene.camera`); in a scene of objects the camera stays,
-        so the object's transform takes the new mesh's bounding sphere (centre
-        c', radius r') onto the old one's (c, r): with s = r / r', the new
-        model matrix is M T(c) S(s) T(-c'), i.e. scale k s and translate
-        t + R k (c - s c') for the old scale k, rotation R and translation t.
-        """
-        from ..scene.camera import bounding_sphere
+        """A mesh file as the selected object's mesh, where the old one was and as large
+        (:func:`viewer.qt.object_edit.refit`): in a scene of objects the camera stays."""
         from ..scene.sources import load_mesh
 
         path, obj = Path(path), self.object
@@ -317,15 +308,9 @@ class SceneController(QObject):
         except SceneError as e:
             self.error.emit(f"Cannot open {path.name}", str(e))
             return False
-        c_new, r_new = bounding_sphere(new.positions, new.triangles)
-        c_old, r_old = bounding_sphere(old.positions, old.triangles)
-        s = r_old / r_new
-        k = np.asarray(obj.transform.scale)
-        rot = model_matrix(TransformConfig(rotate=obj.transform.rotate))[:3, :3]
-        translate = np.asarray(obj.transform.translate) + rot @ (k * (c_old - s * c_new))
         partial = {
             "mesh": {"source": source, "normals": NormalsMode.COMPUTED.value},
-            "transform": {"scale": (k * s).tolist(), "translate": translate.tolist()},
+            "transform": object_edit.refit(obj.transform, old, new),
         }
         return self.apply(partial, title=f"Cannot open {path.name}")
 

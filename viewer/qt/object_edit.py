@@ -25,7 +25,7 @@ import numpy as np
 from ..render.transform import model_matrix
 from ..scene.camera import FILL, bounding_sphere
 from ..scene.navigation import basis
-from ..scene.schema import SceneConfig, to_dict
+from ..scene.schema import SceneConfig, TransformConfig, to_dict
 
 #: the sections of a partial that belong to an object
 OBJECT_SECTIONS = ("mesh", "transform", "material")
@@ -165,3 +165,22 @@ def fit_camera(config: SceneConfig, base_dir) -> dict:
         "clipping_range": [near, dist + 4.0 * radius],
         "parallel_scale": max(radius / FILL, cam.parallel_scale),
     }
+
+
+def refit(transform: TransformConfig, old, new) -> dict:
+    """The ``transform`` that shows mesh ``new`` where ``transform`` showed ``old``, as large.
+
+    A file comes in its own units, anywhere (see :mod:`viewer.scene.camera`).
+    The new mesh's bounding sphere (centre c', radius r') is mapped onto the
+    old one's (c, r): with s = r / r', the model matrix becomes
+    M T(c) S(s) T(-c'), which is again scale, rotate, translate: scale
+    k s, the same rotation R, translate t + R (k (c - s c')) for the old
+    scale k and translation t.
+    """
+    c_new, r_new = bounding_sphere(new.positions, new.triangles)
+    c_old, r_old = bounding_sphere(old.positions, old.triangles)
+    s = r_old / r_new
+    k = np.asarray(transform.scale)
+    rot = model_matrix(TransformConfig(rotate=transform.rotate))[:3, :3]
+    translate = np.asarray(transform.translate) + rot @ (k * (c_old - s * c_new))
+    return {"scale": (k * s).tolist(), "translate": translate.tolist()}
