@@ -329,20 +329,20 @@ class SceneController(QObject):
     # ------------------------------------------------------------------ undo
     def undo(self) -> bool:
         """Go back one edit (False: nothing to undo)."""
-        return self._travel(self.history.undo)
+        return self._travel(self.history.undo, "Cannot undo")
 
     def redo(self) -> bool:
         """Do again the edit undone last (False: nothing to redo)."""
-        return self._travel(self.history.redo)
+        return self._travel(self.history.redo, "Cannot redo")
 
-    def _travel(self, move) -> bool:
+    def _travel(self, move, title: str) -> bool:
         config = move(self.scene.config)
         if config is None:
             return False
         try:
             self.scene.set_config(config)
         except SceneError as e:  # a mesh file deleted since: say so, keep the scene
-            self.error.emit("Cannot undo", str(e))
+            self.error.emit(title, str(e))
             return False
         finally:
             self.history_changed.emit()
