@@ -75,8 +75,9 @@ class LiveError(QObject):
 
     # ---------------------------------------------------------- scheduling
     def supported(self) -> bool:
-        c = self.controller.scene.config  # one ideal surface: not a scene of several objects
-        return not c.has_objects and c.mesh.source in SOURCES
+        cfg = self.controller.scene.config
+        # the ideal surface is one built-in's: a scene of several objects has none yet
+        return not cfg.objects and cfg.mesh.source in SOURCES
 
     def _images(self) -> dict[str, np.ndarray]:
         """Shading model -> the software image on show, for the current page."""
