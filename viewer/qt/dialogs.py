@@ -15,6 +15,12 @@ from PySide6.QtWidgets import (
 
 from .actions import shortcut_rows
 
+#: the file dialog's filter for File > Open and a panel's Open...: what the readers read
+OPEN_FILTER = (
+    "Scenes and meshes (*.toml *.obj *.ply *.stl *.vtk *.vtp *.vtu *.gltf *.glb *.3ds);;"
+    "Scenes (*.toml);;All files (*)"
+)
+
 ABOUT = """<h2>Shading Viewer</h2>
 <p>A teaching viewer for the classic lecture on shading: the Phong illumination
 model (ambient, diffuse, specular) and the three shading algorithms that apply it,

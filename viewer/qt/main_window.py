@@ -44,7 +44,7 @@ from ..imageio import ExportError, write_png
 from ..scene.schema import Illumination, Projection, SceneError, Shading
 from ..scene.schema import ViewMode as SchemaViewMode
 from .actions import build_menus
-from .dialogs import ShortcutsDialog, show_about
+from .dialogs import OPEN_FILTER, ShortcutsDialog, show_about
 from .docks import PANELS, CodePanel, LessonPanel, Panel, PanelContext, ProfilePanel
 from .export import ExportDialog, render_panel
 from .interaction import NavigationHandler
@@ -67,10 +67,6 @@ P = TypeVar("P", bound=Panel)
 
 DEFAULT_MODE = "side-by-side"
 SCHEMA_MODES = {m.value for m in SchemaViewMode}
-OPEN_FILTER = (
-    "Scenes and meshes (*.toml *.obj *.ply *.stl *.vtk *.vtp *.vtu *.gltf *.glb *.3ds);;"
-    "Scenes (*.toml);;All files (*)"
-)
 
 
 def is_shipped(path) -> bool:

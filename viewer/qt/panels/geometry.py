@@ -167,7 +167,7 @@ class GeometryPanel(Panel):
             self.ctx.window.open_mesh_dialog()
             return
         from ...assets import ASSETS
-        from ..main_window import OPEN_FILTER
+        from ..dialogs import OPEN_FILTER
 
         path, _ = QFileDialog.getOpenFileName(
             self,
