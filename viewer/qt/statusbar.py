@@ -22,6 +22,7 @@ nobody can read.
 
 from __future__ import annotations
 
+import html
 import re
 
 from PySide6.QtCore import QSize, Qt, QTimer
@@ -53,6 +54,10 @@ class FitLabel(QLabel):
     fullest's, so the status bar's layout shares the room and each label
     then picks what fits: a label is shortened by whole phrases, never cut.
     """
+
+    #: the variant whose width is the preferred one (0: the fullest); a label that should
+    #: give way to its neighbours when the bar is tight asks for less
+    hint_variant = 0
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -101,7 +106,8 @@ class FitLabel(QLabel):
             self.setText(choice)
 
     def sizeHint(self) -> QSize:
-        return QSize(self._widths[0], super().sizeHint().height())
+        k = min(self.hint_variant, len(self._widths) - 1)
+        return QSize(self._widths[k], super().sizeHint().height())
 
     def minimumSizeHint(self) -> QSize:
         return QSize(min(self._widths), super().minimumSizeHint().height())
@@ -202,6 +208,20 @@ def counts_text(stats: dict) -> str:
     return counts_variants(stats)[0]
 
 
+def object_variants(obj, index: int, count: int) -> list[str]:
+    """The selected object's label, fullest first ("" for a scene of one object)."""
+    if count <= 1:
+        return [""]
+    hidden = " (hidden)" if not obj.visible else ""
+    name = html.escape(obj.name, quote=False)  # a name is the user's text, not markup
+    return [
+        f"object <b>{name}</b>{hidden} · {index + 1} of {count}",
+        f"<b>{name}</b>{hidden} · {index + 1} of {count}",
+        f"<b>{name}</b>{hidden} {index + 1}/{count}",
+        f"<b>{index + 1}/{count}</b>",
+    ]
+
+
 class StatusPanel:
     """The labels of the main window's status bar, updated after each frame."""
 
@@ -220,11 +240,19 @@ class StatusPanel:
             "closed solid seen from outside, never rasterized because its own front faces "
             "cover it"
         )
+        self.object = FitLabel()
+        self.object.hint_variant = 1  # "teapot · 2 of 3": the stage times keep their room
+        self.object.setToolTip(
+            "The selected object: the Geometry and Shading panels edit it "
+            "(the Objects panel, or . and , to choose another)"
+        )
+        self.object.hide()
         self.reference = QLabel("")
         self.fps = QLabel("idle")
         self.fps.setMinimumWidth(QFontMetrics(self.fps.font()).horizontalAdvance("000 fps") + 16)
         self.fps.setAlignment(Qt.AlignRight | Qt.AlignVCenter)
         bar.addWidget(self.stages, 1)
+        bar.addPermanentWidget(self.object)
         bar.addPermanentWidget(self.counts)
         bar.addPermanentWidget(self.reference)
         bar.addPermanentWidget(self.fps)
@@ -243,6 +271,11 @@ class StatusPanel:
             self.frames += 1
         self._show_fps()
         self._idle.start()  # one check after the motion stops, to say "idle"
+
+    def show_object(self, obj, index: int, count: int) -> None:
+        """Name the selected object (``index`` of ``count``); nothing for a single object."""
+        self.object.setVisible(count > 1)
+        self.object.set_variants(object_variants(obj, index, count))
 
     def show_reference(self, stats: dict | None) -> None:
         if stats:
