@@ -1,0 +1,144 @@
+"""Hybrid shading (issue 20): the departure bound is conservative, the picture is Phong's.
+
+``test_the_bound_is_never_below_the_departure`` generates triangles (normals
+in a cone, positions in front of the eye, directional and point lights,
+exponents 1..200, both illumination models) and measures the departure of
+the exact colour from the interpolated corner colours on a dense grid of
+barycentric weights: it must never exceed the bound.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+from tests.conftest import make_scene
+from viewer.render import textbook as tb
+from viewer.render.hybrid import THRESHOLD, departure_bound, draw_hybrid
+from viewer.scene.schema import Illumination, LightKind, MaterialConfig
+
+
+def grid(k: int) -> np.ndarray:
+    """Barycentric weights (m, 3) on a grid of step 1/k over the triangle, corners included."""
+    return np.array(
+        [(i / k, j / k, 1 - (i + j) / k) for i in range(k + 1) for j in range(k + 1 - i)]
+    )
+
+
+def departure(P, N, lights, material, illumination, k=40) -> float:
+    """The largest departure (levels) of the exact colour from the interpolated corners."""
+    lam = grid(k)
+    light = [tb.illuminate(P[i], N[i], lights, material, illumination) for i in range(3)]
+    exact = np.array(
+        [tb.illuminate(w @ P, tb.unit(w @ N), lights, material, illumination) for w in lam]
+    )
+    return float(255.0 * np.max(np.abs(exact - lam @ np.array(light))))
+
+
+def unit(v) -> np.ndarray:
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
+@st.composite
+def triangles(draw):
+    """A triangle, its lights and its material, generated."""
+    f = st.floats(-1.0, 1.0)
+    axis = unit([draw(f), draw(f), draw(st.floats(0.2, 1.0))])  # faces the eye, roughly
+    cone = draw(st.floats(0.0, 0.4))  # half-angle, radians
+    N = np.array([unit(axis + cone * np.array([draw(f), draw(f), draw(f)])) for _ in range(3)])
+    centre = np.array([draw(f), draw(f), -draw(st.floats(2.0, 10.0))])
+    size = draw(st.floats(0.01, 1.0))
+    P = centre + size * np.array([[draw(f), draw(f), draw(f)] for _ in range(3)])
+    lights = []
+    for _ in range(draw(st.integers(1, 2))):
+        Il = np.array([draw(st.floats(0.0, 1.0)) for _ in range(3)])
+        if draw(st.booleans()):
+            lights.append((LightKind.DIRECTIONAL, unit([draw(f), draw(f), draw(f) + 1.5]), Il))
+        else:
+            lights.append((LightKind.POINT, 5.0 * np.array([draw(f), draw(f), draw(f)]), Il))
+    material = MaterialConfig(
+        color=(draw(st.floats(0, 1)), draw(st.floats(0, 1)), draw(st.floats(0, 1))),
+        ambient=draw(st.floats(0.0, 0.2)),
+        diffuse=draw(st.floats(0.0, 0.6)),
+        specular=draw(st.floats(0.0, 0.4)),
+        shininess=float(draw(st.integers(1, 200))),
+    )
+    illumination = draw(st.sampled_from([Illumination.PHONG, Illumination.BLINN_PHONG]))
+    return P, N, lights, material, illumination
+
+
+@settings(
+    max_examples=300,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(triangles())
+def test_the_bound_is_never_below_the_departure(case):
+    P, N, lights, material, illumination = case
+    bound = departure_bound(P, N, lights, material, illumination)
+    event(bound.reason)
+    if math.isfinite(bound.levels):
+        event("under half a level" if bound.levels < THRESHOLD else "over half a level")
+        assert departure(P, N, lights, material, illumination) <= bound.levels + 1e-9
+
+
+def test_the_bound_is_finite_and_small_on_a_gentle_triangle():
+    """A small triangle with nearly equal normals, lit from the front: interpolation is fine."""
+    P = np.array([[0.0, 0.0, -5.0], [0.05, 0.0, -5.0], [0.0, 0.05, -5.0]])
+    N = np.array([unit([0, 0, 1]), unit([0.01, 0, 1]), unit([0, 0.01, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([1.0, 1.0, 1.0]), np.ones(3))]
+    bound = departure_bound(P, N, lights, MaterialConfig(), Illumination.PHONG)
+    assert bound.reason == "bounded"
+    assert departure(P, N, lights, MaterialConfig(), Illumination.PHONG) <= bound.levels
+    assert bound.levels < THRESHOLD
+
+
+def test_a_highlight_inside_makes_the_bound_large():
+    """Gouraud's miss (lesson 2): a highlight between the corners is a large departure."""
+    P = np.array([[-0.5, -0.5, -3.0], [0.5, -0.5, -3.0], [0.0, 0.5, -3.0]])
+    N = np.array([unit([-0.5, -0.5, 1]), unit([0.5, -0.5, 1]), unit([0, 0.5, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([0.0, 0.0, 1.0]), np.ones(3))]
+    material = MaterialConfig(shininess=50.0)
+    real = departure(P, N, lights, material, Illumination.PHONG)
+    bound = departure_bound(P, N, lights, material, Illumination.PHONG)
+    assert real > 10.0  # the highlight is missed by interpolation
+    assert bound.levels >= real
+
+
+def test_no_bound_where_the_light_crosses_the_terminator():
+    P = np.array([[0.0, 0.0, -5.0], [0.1, 0.0, -5.0], [0.0, 0.1, -5.0]])
+    N = np.array([unit([1, 0, 0.1]), unit([-1, 0, 0.1]), unit([0, 0, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([1.0, 0.0, 0.0]), np.ones(3))]
+    bound = departure_bound(P, N, lights, MaterialConfig(), Illumination.PHONG)
+    assert bound.levels == math.inf and "sign" in bound.reason
+
+
+def rmse(a: np.ndarray, b: np.ndarray, covered: np.ndarray) -> float:
+    d = a.astype(float) - b.astype(float)
+    return float(np.sqrt(np.mean(d[covered] ** 2)))
+
+
+@pytest.mark.parametrize(
+    ("kind", "resolution"), [("sphere", 24), ("sphere", 48), ("torus", 24), ("torus", 48)]
+)
+def test_the_hybrid_picture_is_phong_within_half_a_level(kind, resolution):
+    """Sphere and torus: hybrid within 0.5 levels RMSE of exact (textbook) Phong."""
+    scene = make_scene(
+        mesh={"source": kind, "resolution": resolution},
+        render={"size": [64, 64], "shading": "phong"},
+    )
+    phong = tb.draw(scene)
+    hybrid = draw_hybrid(scene)
+    covered = phong.ids >= 0
+    assert np.array_equal(hybrid.picture.ids, phong.ids)
+    assert rmse(hybrid.picture.image, phong.image, covered) <= 0.5
+    drawn = np.unique(phong.ids[covered])
+    # both methods are used on these meshes: the choice is not all-or-nothing
+    assert 0 < hybrid.interpolated[drawn].sum() < drawn.size
