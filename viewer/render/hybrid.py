@@ -150,7 +150,7 @@ def departure_bound(P, N, lights, material, illumination, renormalize: bool = Tr
     if not math.isfinite(n2 + v2):
         return Bound(math.inf, "the normals or the eye too close to a zero length")
     V = tb.unit(-P)
-    G = np.zeros(3)  # per channel
+    G = np.zeros(3)  # the departure bound per channel, in [0, 1] units
     hi = np.full(3, material.ambient) * C  # an upper bound of the unclamped colour
     lo = hi.copy()  # and a lower bound
     for kind, vec, Il in lights:
@@ -193,13 +193,22 @@ def departure_bound(P, N, lights, material, illumination, renormalize: bool = Tr
         S2 = _power_rates(e, s_lo, s_hi, s1, s2) if material.specular > 0.0 else 0.0
         if not math.isfinite(S2):  # an exponent below 2 with s reaching 0
             return Bound(math.inf, "the highlight's power has no bounded curvature")
-        G = G + Il * (material.diffuse * C * a2 + material.specular * Cs * S2)
+        if kind is LightKind.DIRECTIONAL:
+            # n.L = (u.L) / |u| and u.L = sum lambda_i N_i.L is linear: the departure is
+            # exactly (u.L)(1/|u| - 1) >= 0, and 1 - |u|^2 = (1/2) sum_ij lambda_i lambda_j
+            # |N_i - N_j|^2 <= D^2 / 3 (as in the module docstring)
+            if D * D >= 3.0:
+                return Bound(math.inf, "the normals too far apart")
+            diffuse = float(a.max()) * (1.0 / math.sqrt(1.0 - D * D / 3.0) - 1.0)
+        else:
+            diffuse = 2.0 / 9.0 * a2
+        G = G + Il * (material.diffuse * C * diffuse + material.specular * Cs * 2.0 / 9.0 * S2)
         hi = hi + Il * (material.diffuse * C * a_hi + material.specular * Cs * _power(s_hi, e))
         lo = lo + Il * (material.diffuse * C * a_lo + material.specular * Cs * _power(s_lo, e))
     if np.any((hi > 1.0) & (lo < 1.0)):
         return Bound(math.inf, "the colour may clamp at 1 inside")
     G = np.where(lo >= 1.0, 0.0, G)  # white throughout: interpolation is exact
-    levels = 255.0 * 2.0 / 9.0 * float(G.max())
+    levels = 255.0 * float(G.max())
     return Bound(levels, "bounded")
 
 
