@@ -39,26 +39,43 @@ because :math:`\lambda (1 - \lambda)^2 \le 4/27` on [0, 1] (its maximum, at
     |g(x) - \sum_i \lambda_i g(e_i)| \le \tfrac12 \cdot 3 \cdot \tfrac{4}{27}\, G
     = \tfrac{2}{9}\, G.
 
-The pieces of G (:func:`_unit_rates`): a unit vector :math:`w/|w|` of a
+The pieces of G (:func:`_unit_rates`): a unit vector :math:`h = w/|w|` of a
 vector moving with speed :math:`|w'|` and acceleration :math:`|w''|`, with
-:math:`|w| \ge m` on the segment, turns with speed at most :math:`|w'|/m`
-and acceleration at most :math:`|w''|/m + 3 |w'|^2 / m^2`. So n (w = u,
-linear: :math:`w'' = 0`), V = normalize(-P) and a point light's
-L = normalize(Lp - P) (both linear in P) have rates (n1, n2), (v1, v2),
-(l1, l2); the lower bounds m of |u|, |P| and |Lp - P| come from a
-direction c: :math:`|w| \ge w \cdot c \ge \min_i w_i \cdot c` (w is a
-convex combination of its corner values). Then, with all vectors unit,
-products of unit-bounded factors by the product rule:
+:math:`|w| \ge m` on the segment, turns with speed :math:`|h'| \le |w'|/m`
+and acceleration :math:`|h''| \le |w''|/m + 2 |w'|^2 / m^2` (the part of
+:math:`h''` along h, :math:`-h |w'_\perp|^2/|w|^2`, is orthogonal to the
+tangent part :math:`-2 h' (h \cdot w')/|w|`, and
+:math:`a^2 (4 b^2 + a^2) \le 4 (a^2 + b^2)^2`). So n (w = u, linear),
+V = normalize(-P) and a point light's L = normalize(Lp - P) (both linear
+in P) have rates (n1, n2), (v1, v2), (l1, l2); the lower bounds m of |u|,
+|P| and |Lp - P| come from a direction c:
+:math:`|w| \ge w \cdot c \ge \min_i w_i \cdot c` (w is a convex combination
+of its corner values). Then, by the product rule with unit-bounded factors:
 
 * diffuse :math:`a = n \cdot L`: :math:`|a'| \le n_1 + l_1`,
-  :math:`|a''| \le n_2 + 2 n_1 l_1 + l_2`;
-* Phong :math:`s = R \cdot V = 2 (n\cdot L)(n \cdot V) - L \cdot V`, and
-  Blinn :math:`s = n \cdot H`, H = normalize(L + V) with
-  :math:`|L + V| \ge \sqrt{2 + 2 \min L\cdot V}`: the same rules;
+  :math:`|a''| \le n_2 + 2 n_1 l_1 + l_2`. For a directional light it is
+  sharper: :math:`u \cdot L` is linear in the weights, so the departure is
+  exactly :math:`(u \cdot L)(1/|u| - 1)`, and
+  :math:`1 - |u|^2 = \tfrac12 \sum_{ij} \lambda_i \lambda_j |N_i - N_j|^2
+  \le D^2/3`: at most :math:`\max_i (N_i\cdot L)\,(1/\sqrt{1 - D^2/3} - 1)`;
+* Phong :math:`s = R \cdot V`, R = 2 (n.L) n - L, the reflection of L:
+  :math:`|R'| \le 2 n_1 + l_1` (the two parts of
+  :math:`n'(n\cdot L) + n(n' \cdot L)` are orthogonal),
+  :math:`|R''| \le 4 n_2 + 4 n_1^2 + 4 n_1 l_1 + l_2`, then
+  :math:`|s'| \le |R'| + v_1`, :math:`|s''| \le |R''| + 2 |R'| v_1 + v_2`;
+* Blinn :math:`s = n \cdot H`, H = normalize(L + V), w = L + V with
+  :math:`|L + V| = \sqrt{2 + 2 L \cdot V}`: :math:`|s'| \le n_1 + h_1`,
+  :math:`|s''| \le n_2 + 2 n_1 h_1 + h_2`;
 * the highlight :math:`S = s^e`:
-  :math:`|S''| \le e (e - 1)\, s^{e-2} |s'|^2 + e\, s^{e-1} |s''|`, with s in
-  its range over the triangle: each corner's value plus or minus
-  :math:`\sup |s'|` (a first-order bound over the triangle's diameter).
+  :math:`|S''| \le e |e - 1|\, s^{e-2} |s'|^2 + e\, s^{e-1} |s''|`, with s in
+  its range over the triangle (:func:`_range`: within :math:`\sup|s'|` of
+  every corner value, and within (2/9) :math:`\sup|s''|` of the
+  interpolated ones, this very bound applied to s).
+
+The per-channel bound is the sum over lights of kd C Il times the diffuse
+departure and ks Cs Il (2/9) sup|S''|, times 255 for levels. On the
+default sphere it is 1.3 to 1.6 times the departure measured on a dense
+grid for most lit triangles (``docs/ISSUE20_PROGRESS.md``).
 
 Where the bound cannot be made (a light's N.L changes sign inside the
 triangle, so S jumps to 0; the colour may clamp at 1 in part of it; an
@@ -143,8 +160,8 @@ def departure_bound(P, N, lights, material, illumination, renormalize: bool = Tr
     blinn = Illumination(illumination) is Illumination.BLINN_PHONG
     e = float(material.exponent(illumination))
     C, Cs = np.asarray(material.color), np.asarray(material.specular_color)
-    D = max(np.linalg.norm(N[i] - N[j]) for i, j in ((0, 1), (1, 2), (2, 0)))
-    DP = max(np.linalg.norm(P[i] - P[j]) for i, j in ((0, 1), (1, 2), (2, 0)))
+    D = max(float(np.linalg.norm(N[i] - N[j])) for i, j in ((0, 1), (1, 2), (2, 0)))
+    DP = max(float(np.linalg.norm(P[i] - P[j])) for i, j in ((0, 1), (1, 2), (2, 0)))
     n1, n2 = _unit_rates(D, 0.0, _min_length(N))
     v1, v2 = _unit_rates(DP, 0.0, _min_length(-P))
     if not math.isfinite(n2 + v2):
