@@ -3,6 +3,7 @@
     PYTHONPATH=$PWD python docs/issue20_measure.py hybrid 160
     PYTHONPATH=$PWD python docs/issue20_measure.py tightness
     PYTHONPATH=$PWD python docs/issue20_measure.py fast-phong 96
+    PYTHONPATH=$PWD python docs/issue20_measure.py composite 512 512
 
 To be replaced by the benchmark's sweep (``python -m viewer.bench``) once the
 two models are in the fast renderer (docs/ISSUE20_PROGRESS.md).
@@ -11,14 +12,18 @@ two models are in the fast renderer (docs/ISSUE20_PROGRESS.md).
 from __future__ import annotations
 
 import sys
+import time
 
 import numpy as np
 
 from tests.conftest import make_scene
 from tests.render.test_hybrid import departure
 from viewer.render import textbook as tb
+from viewer.render.bounds import departure_bounds
 from viewer.render.fastphong import draw_fast_phong
-from viewer.render.hybrid import draw_hybrid
+from viewer.render.hybrid import THRESHOLD, draw_hybrid
+from viewer.render.pipeline import Renderer
+from viewer.scene.schema import LightKind
 
 
 def levels(a: np.ndarray, b: np.ndarray, covered: np.ndarray) -> tuple[float, float]:
@@ -89,6 +94,54 @@ def fast_phong(size: int) -> None:
                     )
 
 
+def composite(width: int, height: int) -> None:
+    """Hybrid's picture on the fast renderer, composed from its Gouraud and Phong shades.
+
+    The vectorised bound picks, per clipped triangle, Gouraud's picture (the
+    exact model at the corners, interpolated) or Phong's: the picture the
+    fast hybrid will draw, without its speed. Times are one run each, on a
+    shared machine: indicative only.
+    """
+    for kind in ("sphere", "torus"):
+        for res in (4, 8, 16, 32, 64, 128, 316):
+            s = make_scene(
+                mesh={"source": kind, "resolution": res}, render={"size": [width, height]}
+            )
+            r = Renderer(s)
+            gouraud = r.render("gouraud")
+            t0 = time.perf_counter()
+            phong = r.shade_as("phong").image
+            ms_phong = (time.perf_counter() - t0) * 1e3
+            ras, fl = r.frame.raster, r.frame.lights
+            lights = [
+                (LightKind.DIRECTIONAL if k == 0 else LightKind.POINT, v, c)
+                for k, v, c in zip(fl.kind, fl.vec, fl.color, strict=True)
+            ]
+            tris = ras.clipped.triangles
+            sign = np.where(ras.front, 1.0, -1.0)[:, None, None]
+            t0 = time.perf_counter()
+            bound, _ = departure_bounds(
+                ras.P[tris], sign * ras.N[tris], lights, s.config.material,
+                s.config.render.illumination,
+            )  # fmt: skip
+            ms_bound = (time.perf_counter() - t0) * 1e3
+            interp = bound < THRESHOLD
+            tri = ras.gbuffer.tri
+            cov = tri >= 0
+            use = np.zeros_like(cov)
+            use[cov] = interp[tri[cov]]
+            rmse, worst = levels(np.where(use[..., None], gouraud, phong), phong, cov)
+            vis = ras.visible
+            print(
+                f"{kind:6s} res {res:3d}: {r.stats['triangles']:6d} tris, "
+                f"px/tri {cov.sum() / max(vis.sum(), 1):7.1f}, interpolated "
+                f"{interp[vis].mean():6.1%} of tris {use[cov].mean():6.1%} of px, "
+                f"RMSE {rmse:.3f} max {worst:.0f}; bound {ms_bound:6.1f} ms (numpy), "
+                f"Phong shade {ms_phong:6.1f} ms",
+                flush=True,
+            )
+
+
 if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else "hybrid"
     size = int(sys.argv[2]) if len(sys.argv) > 2 else 96
@@ -96,5 +149,7 @@ if __name__ == "__main__":
         hybrid(size)
     elif what == "tightness":
         tightness()
+    elif what == "composite":
+        composite(size, int(sys.argv[3]) if len(sys.argv) > 3 else size)
     else:
         fast_phong(size)

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 from tests.conftest import make_scene
 from viewer.render import textbook as tb
+from viewer.render.bounds import REASONS, departure_bounds
 from viewer.render.hybrid import THRESHOLD, departure_bound, draw_hybrid
 from viewer.scene.schema import Illumination, LightKind, MaterialConfig
 
@@ -142,3 +143,31 @@ def test_the_hybrid_picture_is_phong_within_half_a_level(kind, resolution):
     drawn = np.unique(phong.ids[covered])
     # both methods are used on these meshes: the choice is not all-or-nothing
     assert 0 < hybrid.interpolated[drawn].sum() < drawn.size
+
+
+@settings(
+    max_examples=150,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(triangles(), st.integers(0, 3))
+def test_the_vectorised_bound_is_the_textbook_bound(case, shift):
+    """bounds.departure_bounds on a batch: per triangle, hybrid.departure_bound's value and reason.
+
+    The batch is the generated triangle beside copies of it moved and turned
+    (``shift``), so that one array holds triangles of different outcomes.
+    """
+    P, N, lights, material, illumination = case
+    Ps = [P, P + shift * 0.3, P * (1.0 + shift)]
+    Ns = [N, N[::-1], np.array([N[0], N[0], N[1]])]
+    levels, reasons = departure_bounds(np.array(Ps), np.array(Ns), lights, material, illumination)
+    for i in range(3):
+        one = departure_bound(Ps[i], Ns[i], lights, material, illumination)
+        event(one.reason)
+        assert REASONS[reasons[i]] == one.reason
+        if math.isfinite(one.levels):
+            assert levels[i] == pytest.approx(one.levels, rel=1e-9, abs=1e-12)
+        else:
+            assert levels[i] == math.inf
