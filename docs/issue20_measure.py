@@ -19,11 +19,10 @@ import numpy as np
 from tests.conftest import make_scene
 from tests.render.test_hybrid import departure
 from viewer.render import textbook as tb
-from viewer.render.bounds import departure_bounds
+from viewer.render.bounds import frame_bounds
 from viewer.render.fastphong import draw_fast_phong
 from viewer.render.hybrid import THRESHOLD, draw_hybrid
 from viewer.render.pipeline import Renderer
-from viewer.scene.schema import LightKind
 
 
 def levels(a: np.ndarray, b: np.ndarray, covered: np.ndarray) -> tuple[float, float]:
@@ -112,18 +111,9 @@ def composite(width: int, height: int) -> None:
             t0 = time.perf_counter()
             phong = r.shade_as("phong").image
             ms_phong = (time.perf_counter() - t0) * 1e3
-            ras, fl = r.frame.raster, r.frame.lights
-            lights = [
-                (LightKind.DIRECTIONAL if k == 0 else LightKind.POINT, v, c)
-                for k, v, c in zip(fl.kind, fl.vec, fl.color, strict=True)
-            ]
-            tris = ras.clipped.triangles
-            sign = np.where(ras.front, 1.0, -1.0)[:, None, None]
+            ras = r.frame.raster
             t0 = time.perf_counter()
-            bound, _ = departure_bounds(
-                ras.P[tris], sign * ras.N[tris], lights, s.config.material,
-                s.config.render.illumination,
-            )  # fmt: skip
+            bound, _ = frame_bounds(r.frame, s.config)
             ms_bound = (time.perf_counter() - t0) * 1e3
             interp = bound < THRESHOLD
             tri = ras.gbuffer.tri

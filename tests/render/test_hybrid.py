@@ -18,8 +18,9 @@ from hypothesis import strategies as st
 
 from tests.conftest import make_scene
 from viewer.render import textbook as tb
-from viewer.render.bounds import REASONS, departure_bounds
+from viewer.render.bounds import REASONS, departure_bounds, frame_bounds
 from viewer.render.hybrid import THRESHOLD, departure_bound, draw_hybrid
+from viewer.render.pipeline import Renderer
 from viewer.scene.schema import Illumination, LightKind, MaterialConfig
 
 
@@ -171,3 +172,20 @@ def test_the_vectorised_bound_is_the_textbook_bound(case, shift):
             assert levels[i] == pytest.approx(one.levels, rel=1e-9, abs=1e-12)
         else:
             assert levels[i] == math.inf
+
+
+@pytest.mark.parametrize(("kind", "resolution"), [("sphere", 64), ("torus", 128)])
+def test_hybrid_on_the_fast_renderer_is_phong_within_half_a_level(kind, resolution):
+    """The fast renderer's Gouraud and Phong pictures, chosen per triangle by the bound."""
+    scene = make_scene(mesh={"source": kind, "resolution": resolution}, render={"size": [256, 256]})
+    r = Renderer(scene)
+    gouraud = r.render("gouraud")
+    phong = r.shade_as("phong").image
+    levels, _ = frame_bounds(r.frame, scene.config)
+    tri = r.frame.raster.gbuffer.tri
+    covered = tri >= 0
+    interpolated = np.zeros(covered.shape, bool)
+    interpolated[covered] = levels[tri[covered]] < THRESHOLD
+    hybrid = np.where(interpolated[..., None], gouraud, phong)
+    assert rmse(hybrid, phong, covered) <= 0.5
+    assert interpolated[covered].mean() > 0.5  # most of the picture skips per-pixel Phong

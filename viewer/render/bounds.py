@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene.schema import Illumination, LightKind
+from .illumination import DIRECTIONAL
 
 # the reasons, in the words of hybrid.departure_bound; the first that applies is kept
 REASONS = (
@@ -170,3 +171,23 @@ def departure_bounds(P, N, lights, material, illumination, renormalize: bool = T
     G = np.where(lo >= 1.0, 0.0, G)
     levels = np.where(reason == BOUNDED, 255.0 * G.max(axis=1), np.inf)
     return levels, reason
+
+
+def frame_bounds(frame, config) -> tuple[np.ndarray, np.ndarray]:
+    """The bound and reason (t,) of every clipped triangle of a renderer's ``Frame``.
+
+    ``frame``: :attr:`viewer.render.pipeline.Renderer.frame` (its raster and
+    its view-space lights); ``config``: the scene's config it was drawn with.
+    Back faces are lit with the flipped normal, as two-sided lighting does.
+    """
+    ras, fl = frame.raster, frame.lights
+    lights = [
+        (LightKind.DIRECTIONAL if k == DIRECTIONAL else LightKind.POINT, v, c)
+        for k, v, c in zip(fl.kind, fl.vec, fl.color, strict=True)
+    ]
+    tris = ras.clipped.triangles
+    sign = np.where(ras.front, 1.0, -1.0)[:, None, None]
+    r = config.render
+    return departure_bounds(
+        ras.P[tris], sign * ras.N[tris], lights, config.material, r.illumination, r.renormalize
+    )
