@@ -58,7 +58,7 @@ def triangles(draw):
     P = centre + size * np.array([[draw(f), draw(f), draw(f)] for _ in range(3)])
     lights = []
     for _ in range(draw(st.integers(1, 2))):
-        Il = np.array([draw(st.floats(0.0, 1.0)) for _ in range(3)])
+        Il = np.array([draw(st.floats(0.0, 2.0)) for _ in range(3)])  # over 1: clamping
         if draw(st.booleans()):
             lights.append((LightKind.DIRECTIONAL, unit([draw(f), draw(f), draw(f) + 1.5]), Il))
         else:
@@ -112,6 +112,26 @@ def test_a_highlight_inside_makes_the_bound_large():
     bound = departure_bound(P, N, lights, material, Illumination.PHONG)
     assert real > 10.0  # the highlight is missed by interpolation
     assert bound.levels >= real
+
+
+def test_a_triangle_white_throughout_interpolates_exactly():
+    """Clamped at 1 everywhere (a bright light on a pale surface): the departure is 0."""
+    P = np.array([[0.0, 0.0, -5.0], [0.2, 0.0, -5.0], [0.0, 0.2, -5.0]])
+    N = np.array([unit([0, 0, 1]), unit([0.1, 0, 1]), unit([0, 0.1, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([0.0, 0.0, 1.0]), np.full(3, 5.0))]
+    material = MaterialConfig(color=(1.0, 1.0, 1.0), diffuse=0.9)
+    bound = departure_bound(P, N, lights, material, Illumination.PHONG)
+    assert (bound.levels, bound.reason) == (0.0, "bounded")
+    assert departure(P, N, lights, material, Illumination.PHONG) <= 1e-9  # weights round
+
+
+def test_no_bound_where_the_colour_may_clamp_inside():
+    P = np.array([[0.0, 0.0, -5.0], [0.2, 0.0, -5.0], [0.0, 0.2, -5.0]])
+    N = np.array([unit([0, 0, 1]), unit([0.1, 0, 1]), unit([0, 0.1, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([0.0, 0.0, 1.0]), np.full(3, 1.0))]
+    material = MaterialConfig(color=(1.0, 1.0, 1.0), ambient=0.0, diffuse=0.6, specular=0.5)
+    bound = departure_bound(P, N, lights, material, Illumination.PHONG)
+    assert bound.levels == math.inf and "clamp" in bound.reason
 
 
 def test_no_bound_where_the_light_crosses_the_terminator():
