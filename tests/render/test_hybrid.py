@@ -18,9 +18,11 @@ from hypothesis import strategies as st
 
 from tests.conftest import make_scene
 from viewer.render import textbook as tb
+from viewer.render.boundkernel import departure_bounds_kernel
 from viewer.render.bounds import REASONS, departure_bounds, frame_bounds
 from viewer.render.hybrid import THRESHOLD, departure_bound, draw_hybrid
 from viewer.render.pipeline import Renderer
+from viewer.render.shading import material_vector
 from viewer.scene.schema import Illumination, LightKind, MaterialConfig
 
 
@@ -209,3 +211,29 @@ def test_hybrid_on_the_fast_renderer_is_phong_within_half_a_level(kind, resoluti
     hybrid = np.where(interpolated[..., None], gouraud, phong)
     assert rmse(hybrid, phong, covered) <= 0.5
     assert interpolated[covered].mean() > 0.5  # most of the picture skips per-pixel Phong
+
+
+@settings(
+    max_examples=150,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(triangles(), st.integers(0, 3))
+def test_the_bound_kernel_is_the_numpy_bound(case, shift):
+    """boundkernel.departure_bounds_kernel: bounds.departure_bounds' values and reasons."""
+    P, N, lights, material, illumination = case
+    Ps = np.array([P, P + shift * 0.3, P * (1.0 + shift)])
+    Ns = np.array([N, N[::-1], np.array([N[0], N[0], N[1]])])
+    want, why = departure_bounds(Ps, Ns, lights, material, illumination)
+    lk = np.array([0 if k is LightKind.DIRECTIONAL else 1 for k, _, _ in lights], np.int32)
+    lv = np.array([v for _, v, _ in lights], float)
+    lc = np.array([c for _, _, c in lights], float)
+    mat, _ = material_vector(material, illumination)
+    blinn = illumination is Illumination.BLINN_PHONG
+    got, reasons = departure_bounds_kernel(Ps, Ns, lk, lv, lc, mat, blinn, True)
+    assert list(reasons) == list(why)
+    finite = np.isfinite(want)
+    assert np.array_equal(np.isfinite(got), finite)
+    np.testing.assert_allclose(got[finite], want[finite], rtol=1e-9, atol=1e-12)

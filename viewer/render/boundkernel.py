@@ -1,0 +1,201 @@
+"""Hybrid's departure bound as a numba kernel: the step towards hybrid in the fast renderer.
+
+The arithmetic of :func:`viewer.render.hybrid.departure_bound` (the maths is
+in that module's docstring), one triangle per loop iteration, in float64
+scalars; :func:`viewer.render.bounds.departure_bounds` is the numpy version
+it is tested equal to. Serial for now (no ``prange``, so no serial twin is
+needed): the fast hybrid will decide whether it pays to run it in parallel.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from .bounds import (
+    APART,
+    BOUNDED,
+    CLAMP,
+    HALFWAY,
+    LIGHT_CLOSE,
+    MAY_SIGN,
+    NOT_RENORMALISED,
+    POWER,
+    SIGN,
+    ZERO_LENGTH,
+)
+from .shading import MAT_CR, MAT_KA, MAT_KD, MAT_KS, MAT_N, MAT_SR
+
+
+@nb.njit(cache=True, inline="always")
+def _min_length(W):
+    """A lower bound of |w| over a triangle with corner values W (3, 3): min_i w_i . c."""
+    cx, cy, cz = (
+        W[0, 0] + W[1, 0] + W[2, 0],
+        W[0, 1] + W[1, 1] + W[2, 1],
+        W[0, 2] + W[1, 2] + W[2, 2],
+    )
+    n = math.sqrt(cx * cx + cy * cy + cz * cz)
+    if n == 0.0:
+        return 0.0
+    m = math.inf
+    for i in range(3):
+        m = min(m, (W[i, 0] * cx + W[i, 1] * cy + W[i, 2] * cz) / n)
+    return m
+
+
+@nb.njit(cache=True, inline="always")
+def _rates(speed, accel, m):
+    if m <= 0.0:
+        return math.inf, math.inf
+    return speed / m, accel / m + 2.0 * speed * speed / (m * m)
+
+
+@nb.njit(cache=True, inline="always")
+def _range(g0, g1v, g2v, g1, g2):
+    top, bot = max(g0, g1v, g2v), min(g0, g1v, g2v)
+    lo = max(top - g1, bot - 2.0 / 9.0 * g2)
+    hi = min(bot + g1, top + 2.0 / 9.0 * g2)
+    return lo, hi
+
+
+@nb.njit(cache=True, inline="always")
+def _power(s, e):
+    return min(s, 1.0) ** e if s > 0.0 else 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def _power_rates(e, s_lo, s_hi, s1, s2):
+    s_lo, s_hi = max(s_lo, 0.0), min(s_hi, 1.0)
+    if s_hi <= 0.0:
+        return 0.0
+    if e == 0.0:
+        return 0.0 if s_lo > 0.0 else math.inf
+    if e < 2.0 and s_lo <= 0.0:
+        return math.inf
+    low = s_hi if e >= 2.0 else s_lo
+    hi1 = s_hi if e >= 1.0 else s_lo
+    return e * abs(e - 1.0) * low ** (e - 2.0) * s1 * s1 + e * hi1 ** (e - 1.0) * s2
+
+
+@nb.njit(cache=True)
+def _one(P, N, lk, lv, lc, mat, blinn, out):
+    """The bound (levels) and reason of one triangle; ``out`` (15, 3) is scratch (one
+    allocation for all the triangles, not seven per triangle)."""
+    e = mat[MAT_N]
+    D, DP = 0.0, 0.0
+    for i in range(3):
+        j = (i + 1) % 3
+        dn = math.sqrt(
+            (N[i, 0] - N[j, 0]) ** 2 + (N[i, 1] - N[j, 1]) ** 2 + (N[i, 2] - N[j, 2]) ** 2
+        )
+        dp = math.sqrt(
+            (P[i, 0] - P[j, 0]) ** 2 + (P[i, 1] - P[j, 1]) ** 2 + (P[i, 2] - P[j, 2]) ** 2
+        )
+        D, DP = max(D, dn), max(DP, dp)
+    n1, n2 = _rates(D, 0.0, _min_length(N))
+    v1, v2 = _rates(DP, 0.0, _min_length(-P))
+    if not math.isfinite(n2 + v2):
+        return math.inf, ZERO_LENGTH
+    V, L, W = out[0:3], out[3:6], out[6:9]  # per corner: V, L, a point light's offset
+    a, s, c = out[9], out[10], out[11]  # per corner: N.L, R.V or N.H, L.V
+    G, hi, lo = out[12], out[13], out[14]  # per channel: the bound, the colour's range
+    for i in range(3):
+        d = math.sqrt(P[i, 0] ** 2 + P[i, 1] ** 2 + P[i, 2] ** 2)
+        for k in range(3):
+            V[i, k] = -P[i, k] / d if d > 0.0 else 0.0
+    for k in range(3):
+        G[k] = 0.0
+        hi[k] = lo[k] = mat[MAT_KA] * mat[MAT_CR + k]
+    kd, ks = mat[MAT_KD], mat[MAT_KS]
+    for j in range(lk.shape[0]):
+        if not (lc[j, 0] > 0.0 or lc[j, 1] > 0.0 or lc[j, 2] > 0.0):
+            continue
+        if lk[j] == 0:
+            for i in range(3):
+                L[i, 0], L[i, 1], L[i, 2] = lv[j, 0], lv[j, 1], lv[j, 2]
+            l1 = l2 = 0.0
+        else:
+            for i in range(3):
+                for k in range(3):
+                    W[i, k] = lv[j, k] - P[i, k]
+                d = math.sqrt(W[i, 0] ** 2 + W[i, 1] ** 2 + W[i, 2] ** 2)
+                for k in range(3):
+                    L[i, k] = W[i, k] / d if d > 0.0 else 0.0
+            l1, l2 = _rates(DP, 0.0, _min_length(W))
+            if not math.isfinite(l2):
+                return math.inf, LIGHT_CLOSE
+        for i in range(3):
+            a[i] = N[i, 0] * L[i, 0] + N[i, 1] * L[i, 1] + N[i, 2] * L[i, 2]
+            c[i] = L[i, 0] * V[i, 0] + L[i, 1] * V[i, 1] + L[i, 2] * V[i, 2]
+        a1, a2 = n1 + l1, n2 + 2.0 * n1 * l1 + l2
+        a_lo, a_hi = _range(a[0], a[1], a[2], a1, a2)
+        if lk[j] == 0:
+            if a[0] <= 0.0 and a[1] <= 0.0 and a[2] <= 0.0:
+                continue
+            if not (a[0] > 0.0 and a[1] > 0.0 and a[2] > 0.0):
+                return math.inf, SIGN
+        elif a_hi <= 0.0:
+            continue
+        elif a_lo <= 0.0:
+            return math.inf, MAY_SIGN
+        a_lo, a_hi = max(a_lo, 0.0), min(a_hi, 1.0)
+        if blinn:
+            c_lo, _ = _range(c[0], c[1], c[2], l1 + v1, l2 + 2.0 * l1 * v1 + v2)
+            h1, h2 = _rates(l1 + v1, l2 + v2, math.sqrt(max(2.0 + 2.0 * c_lo, 0.0)))
+            if not math.isfinite(h2):
+                return math.inf, HALFWAY
+            for i in range(3):
+                hx, hy, hz = L[i, 0] + V[i, 0], L[i, 1] + V[i, 1], L[i, 2] + V[i, 2]
+                h = math.sqrt(hx * hx + hy * hy + hz * hz)
+                s[i] = (N[i, 0] * hx + N[i, 1] * hy + N[i, 2] * hz) / h if h > 0.0 else 0.0
+            s1, s2 = n1 + h1, n2 + 2.0 * n1 * h1 + h2
+        else:
+            R1, R2 = 2.0 * n1 + l1, 4.0 * n2 + 4.0 * n1 * n1 + 4.0 * n1 * l1 + l2
+            for i in range(3):
+                nv = N[i, 0] * V[i, 0] + N[i, 1] * V[i, 1] + N[i, 2] * V[i, 2]
+                s[i] = 2.0 * a[i] * nv - c[i]
+            s1, s2 = R1 + v1, R2 + 2.0 * R1 * v1 + v2
+        s_lo, s_hi = _range(s[0], s[1], s[2], s1, s2)
+        S2 = _power_rates(e, s_lo, s_hi, s1, s2) if ks > 0.0 else 0.0
+        if not math.isfinite(S2):
+            return math.inf, POWER
+        if lk[j] == 0:
+            if D * D >= 3.0:
+                return math.inf, APART
+            diffuse = max(a[0], a[1], a[2]) * (1.0 / math.sqrt(1.0 - D * D / 3.0) - 1.0)
+        else:
+            diffuse = 2.0 / 9.0 * a2
+        for k in range(3):
+            C, Cs, Il = mat[MAT_CR + k], mat[MAT_SR + k], lc[j, k]
+            G[k] += Il * (kd * C * diffuse + ks * Cs * 2.0 / 9.0 * S2)
+            hi[k] += Il * (kd * C * a_hi + ks * Cs * _power(s_hi, e))
+            lo[k] += Il * (kd * C * a_lo + ks * Cs * _power(s_lo, e))
+    worst = 0.0
+    for k in range(3):
+        if hi[k] > 1.0 and lo[k] < 1.0:
+            return math.inf, CLAMP
+        if lo[k] < 1.0:  # white throughout: interpolation is exact
+            worst = max(worst, G[k])
+    return 255.0 * worst, BOUNDED
+
+
+@nb.njit(cache=True)
+def departure_bounds_kernel(P, N, lk, lv, lc, mat, blinn, renormalize):
+    """Levels (t,) and reason codes (t,) for triangles P, N (t, 3, 3), N facing the viewer.
+
+    Lights as :class:`viewer.render.illumination.ViewLights` holds them (kind,
+    vec, colour); ``mat`` as :func:`viewer.render.shading.material_vector`.
+    """
+    t = P.shape[0]
+    levels = np.empty(t)
+    reasons = np.empty(t, np.int64)
+    scratch = np.empty((15, 3))
+    for i in range(t):
+        if not renormalize:
+            levels[i], reasons[i] = math.inf, NOT_RENORMALISED
+        else:
+            levels[i], reasons[i] = _one(P[i], N[i], lk, lv, lc, mat, blinn, scratch)
+    return levels, reasons
