@@ -18,6 +18,19 @@ def test_screenshot_writes_a_png_of_the_requested_size(tmp_path):
     assert (img.sum(axis=2) > 0).sum() > 1000
 
 
+@pytest.mark.parametrize("model", ["hybrid", "fast-phong"])
+def test_issue_20s_models_from_the_command_line(tmp_path, model):
+    """Every shading model is a --shading choice; hybrid and fast Phong draw near Phong."""
+    shots = {}
+    for m in (model, "phong"):
+        out = tmp_path / f"{m}.png"
+        assert main(["--screenshot", str(out), "--size", "96x72", "--shading", m]) == 0
+        shots[m] = np.asarray(Image.open(out)).astype(int)
+    d = np.abs(shots[model] - shots["phong"])
+    assert (shots["phong"].sum(axis=2) > 0).sum() > 1000
+    assert d.max() <= (1 if model == "hybrid" else 40) and d.mean() < 1.0
+
+
 def test_a_mesh_file_is_framed_by_the_camera(tmp_path):
     from tests.conftest import write_obj
 

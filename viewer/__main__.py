@@ -55,8 +55,8 @@ def build_parser() -> argparse.ArgumentParser:
         "their signed difference, both side by side, or flat, Gouraud and Phong side by side",
     )
     p.add_argument(
-        "--shading", choices=("flat", "gouraud", "phong"), help="the shading model (default: "
-        "the scene's)"
+        "--shading", choices=("flat", "gouraud", "phong", "hybrid", "fast-phong"),
+        help="the shading model (default: the scene's)",
     )  # fmt: skip
     p.add_argument(
         "--size", type=_size, metavar="WxH", help="the image size in pixels (default: the scene's)"

@@ -14,7 +14,12 @@ from hypothesis import strategies as st
 
 from tests.conftest import make_scene
 from viewer.render import textbook as tb
+from viewer.render.fastkernel import TABLE_SIZE, power_table
+from viewer.render.fastphong import (
+    TABLE_SIZE as TEXTBOOK_TABLE_SIZE,
+)
 from viewer.render.fastphong import Jet, PowerTable, draw_fast_phong, linear_jet, span_values
+from viewer.render.pipeline import Renderer
 
 coef = st.floats(-2.0, 2.0)
 
@@ -87,3 +92,40 @@ def test_the_error_grows_with_the_triangles(kind):
     errors = [picture_error(kind, res, 32.0) for res in (12, 24, 96)]
     assert errors[0] > errors[1] > errors[2]
     assert errors[0] > 1.0  # large triangles: visibly off
+
+
+@pytest.mark.parametrize(
+    ("kind", "resolution", "illumination", "light"),
+    [
+        ("sphere", 12, "phong", "directional"),
+        ("sphere", 48, "blinn-phong", "directional"),
+        ("torus", 24, "phong", "point"),
+        ("torus", 48, "blinn-phong", "point"),
+    ],
+)
+def test_the_fast_kernel_is_the_textbook_fast_phong(kind, resolution, illumination, light):
+    """The fast renderer's fast Phong draws the textbook's (fastphong.py) within one level."""
+    lights = [{"kind": "directional", "position": [0.3, 0.5, 1.0]}]
+    if light == "point":
+        lights = [{"kind": "point", "position": [2.0, 2.0, 4.0], "color": [1.0, 0.9, 0.8]}]
+    scene = make_scene(
+        mesh={"source": kind, "resolution": resolution},
+        render={"size": [72, 64], "illumination": illumination},
+        lights=lights,
+    )
+    want = draw_fast_phong(scene)
+    r = Renderer(scene)
+    got = r.render("fast-phong")
+    tri = r.frame.raster.gbuffer.tri
+    # the same mesh triangle at the pixel (the two rasterizers agree but at depth ties)
+    same = r.frame.raster.clipped.source[np.maximum(tri, 0)] == want.source
+    same &= (tri >= 0) & (want.source >= 0)
+    assert same.mean() > 0.2
+    d = np.abs(got.astype(int) - want.image.astype(int))
+    assert d[same].max() <= 1
+    assert np.array_equal(got[tri < 0], want.image[tri < 0])
+
+
+def test_the_fast_power_table_is_the_textbook_table():
+    assert TABLE_SIZE == TEXTBOOK_TABLE_SIZE
+    np.testing.assert_array_equal(power_table(32.0), PowerTable.of(32.0).values)

@@ -196,21 +196,74 @@ def test_the_vectorised_bound_is_the_textbook_bound(case, shift):
             assert levels[i] == math.inf
 
 
-@pytest.mark.parametrize(("kind", "resolution"), [("sphere", 64), ("torus", 128)])
+@pytest.mark.parametrize(
+    ("kind", "resolution"),
+    [("sphere", 8), ("sphere", 24), ("sphere", 64), ("sphere", 160), ("torus", 12),
+     ("torus", 48), ("torus", 128)],
+)  # fmt: skip
 def test_hybrid_on_the_fast_renderer_is_phong_within_half_a_level(kind, resolution):
-    """The fast renderer's Gouraud and Phong pictures, chosen per triangle by the bound."""
+    """The fast renderer's hybrid: within 0.5 levels RMSE of its Phong, never 2 levels off."""
     scene = make_scene(mesh={"source": kind, "resolution": resolution}, render={"size": [256, 256]})
+    r = Renderer(scene)
+    phong = r.render("phong")
+    hybrid = r.render("hybrid")
+    covered = r.frame.raster.gbuffer.tri >= 0
+    assert rmse(hybrid, phong, covered) <= 0.5
+    d = np.abs(hybrid.astype(int) - phong.astype(int))
+    assert d[covered].max() <= 1
+    assert np.array_equal(hybrid[~covered], phong[~covered])  # the background
+
+
+@pytest.mark.parametrize(("kind", "resolution"), [("sphere", 64), ("torus", 128)])
+def test_hybrid_draws_each_pixel_with_its_triangles_method(kind, resolution):
+    """Each pixel is Gouraud's or Phong's, bit for bit, as its triangle's bound decides;
+    the bound is the numpy one, and it is computed for the visible triangles only."""
+    scene = make_scene(mesh={"source": kind, "resolution": resolution}, render={"size": [200, 160]})
     r = Renderer(scene)
     gouraud = r.render("gouraud")
     phong = r.shade_as("phong").image
-    levels, _ = frame_bounds(r.frame, scene.config)
-    tri = r.frame.raster.gbuffer.tri
+    hybrid = r.shade_as("hybrid")
+    levels, reasons = hybrid.bounds
+    ras = r.frame.raster
+    want, why = frame_bounds(r.frame, scene.config)
+    vis = ras.visible
+    np.testing.assert_allclose(levels[vis], want[vis], rtol=1e-9, atol=1e-12)
+    assert np.array_equal(reasons[vis], why[vis])
+    assert np.all(np.isnan(levels[~vis])) and np.all(reasons[~vis] == -1)
+    tri = ras.gbuffer.tri
     covered = tri >= 0
     interpolated = np.zeros(covered.shape, bool)
     interpolated[covered] = levels[tri[covered]] < THRESHOLD
-    hybrid = np.where(interpolated[..., None], gouraud, phong)
-    assert rmse(hybrid, phong, covered) <= 0.5
-    assert interpolated[covered].mean() > 0.5  # most of the picture skips per-pixel Phong
+    assert 0.2 < interpolated[covered].mean() < 1.0  # both methods are used
+    assert np.array_equal(hybrid.image, np.where(interpolated[..., None], gouraud, phong))
+    counts = hybrid.shade_counts
+    assert counts["pixels_interpolated"] == interpolated.sum()
+    # every covered pixel lit once: per pixel by Phong, or through its corners
+    assert counts["points_lit"] < ras.gbuffer.covered
+
+
+def test_a_light_drag_redoes_only_the_lights_part_of_the_bound():
+    """The geometry part of the bound is kept per G-buffer; the result follows the light."""
+    scene = make_scene(mesh={"source": "sphere", "resolution": 48}, render={"size": [128, 128]})
+    r = Renderer(scene)
+    r.render("hybrid")
+    kept = r.frame.raster.bound_corners()
+    first = r.frame.bounds[0].copy()
+    scene.update({"lights": [{"kind": "directional", "position": [1.0, 0.0, 1.0]}]})
+    r.render("hybrid")
+    assert r.stats["stages_run"] == ["shade"]
+    assert r.frame.raster.bound_corners() is kept
+    fresh = Renderer(scene)
+    fresh.render("hybrid")
+    np.testing.assert_array_equal(r.frame.bounds[0], fresh.frame.bounds[0])
+    assert not np.array_equal(np.nan_to_num(first), np.nan_to_num(r.frame.bounds[0]))
+
+
+def test_hybrid_without_renormalisation_is_phong():
+    """No bound without renormalised normals: every triangle per pixel."""
+    scene = make_scene(render={"size": [64, 64], "renormalize": False})
+    r = Renderer(scene)
+    assert np.array_equal(r.render("hybrid"), r.render("phong"))
 
 
 @settings(

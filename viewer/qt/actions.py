@@ -160,6 +160,10 @@ ACTIONS: tuple[ActionSpec, ...] = (
     ActionSpec("flat", "&Flat", "1", "set_flat", "Shading", True),
     ActionSpec("gouraud", "&Gouraud", "2", "set_gouraud", "Shading", True),
     ActionSpec("phong", "&Phong", "3", "set_phong", "Shading", True),
+    ActionSpec(
+        "hybrid", "H&ybrid (Gouraud or Phong per triangle)", "4", "set_hybrid", "Shading", True
+    ),
+    ActionSpec("fast-phong", "Fast Phong (Bishop-&Weimer)", "5", "set_fast_phong", "Shading", True),
     ActionSpec("blinn", "&Blinn-Phong illumination", "B", "toggle_blinn", "Shading", True),
     ActionSpec("shortcuts", "&Keyboard shortcuts", "F1", "show_shortcuts", "Help"),
     ActionSpec("about", "&About", "", "show_about", "Help"),

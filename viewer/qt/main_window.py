@@ -284,6 +284,8 @@ class MainWindow(QMainWindow):
             "flat": cfg.render.shading is Shading.FLAT,
             "gouraud": cfg.render.shading is Shading.GOURAUD,
             "phong": cfg.render.shading is Shading.PHONG,
+            "hybrid": cfg.render.shading is Shading.HYBRID,
+            "fast-phong": cfg.render.shading is Shading.FAST_PHONG,
             "blinn": cfg.render.illumination is Illumination.BLINN_PHONG,
             "parallel": cfg.camera.projection is Projection.PARALLEL,
             "wireframe": d.wireframe,
@@ -315,6 +317,12 @@ class MainWindow(QMainWindow):
 
     def set_phong(self, on=True):
         on and self.controller.apply({"render": {"shading": "phong"}})
+
+    def set_hybrid(self, on=True):
+        on and self.controller.apply({"render": {"shading": "hybrid"}})
+
+    def set_fast_phong(self, on=True):
+        on and self.controller.apply({"render": {"shading": "fast-phong"}})
 
     def toggle_blinn(self, on: bool) -> None:
         self.controller.apply({"render": {"illumination": "blinn-phong" if on else "phong"}})

@@ -29,6 +29,16 @@ MODEL_COLORS = {
     Shading.FLAT: QColor(100, 175, 255),
     Shading.GOURAUD: QColor(255, 170, 60),
     Shading.PHONG: QColor(110, 215, 120),
+    Shading.HYBRID: QColor(235, 215, 70),
+    Shading.FAST_PHONG: QColor(80, 210, 220),
+}
+#: What the panels, legends and curves call each shading model.
+MODEL_NAMES = {
+    Shading.FLAT: "Flat",
+    Shading.GOURAUD: "Gouraud",
+    Shading.PHONG: "Phong",
+    Shading.HYBRID: "Hybrid",
+    Shading.FAST_PHONG: "Fast Phong",
 }
 CHANNEL_COLORS = {"r": QColor(245, 90, 90), "g": QColor(95, 215, 95), "b": QColor(100, 150, 255)}
 PERCEIVED = QColor(240, 110, 240)

@@ -3,8 +3,9 @@
 The arithmetic of :func:`viewer.render.hybrid.departure_bound` (the maths is
 in that module's docstring), one triangle per loop iteration, in float64
 scalars; :func:`viewer.render.bounds.departure_bounds` is the numpy version
-it is tested equal to. Serial for now (no ``prange``, so no serial twin is
-needed): the fast hybrid will decide whether it pays to run it in parallel.
+it is tested equal to. It comes in two kernels: ``bound_geometry`` (what
+the corners alone decide, once per G-buffer) and ``light_bounds`` (the
+rest, on every light or material change), both parallel over triangles.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from .bounds import (
     SIGN,
     ZERO_LENGTH,
 )
+from .jit import parallel
 from .shading import MAT_CR, MAT_KA, MAT_KD, MAT_KS, MAT_N, MAT_SR
 
 
@@ -62,12 +64,32 @@ def _range(g0, g1v, g2v, g1, g2):
 
 
 @nb.njit(cache=True, inline="always")
-def _power(s, e):
-    return min(s, 1.0) ** e if s > 0.0 else 0.0
+def _ipow(x, k):
+    """x ** k for a whole k >= 0, by repeated squaring (as ``shading._spec_pow``)."""
+    result, base = 1.0, x
+    while k > 0:
+        if k & 1:
+            result *= base
+        base *= base
+        k >>= 1
+    return result
 
 
 @nb.njit(cache=True, inline="always")
-def _power_rates(e, s_lo, s_hi, s1, s2):
+def _pow(x, e, n_int, k):
+    """x ** (e - k): by squaring when the exponent e is whole (n_int >= k), else pow."""
+    if n_int >= k:
+        return _ipow(x, n_int - k)
+    return x ** (e - k)
+
+
+@nb.njit(cache=True, inline="always")
+def _power(s, e, n_int):
+    return _pow(min(s, 1.0), e, n_int, 0) if s > 0.0 else 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def _power_rates(e, n_int, s_lo, s_hi, s1, s2):
     s_lo, s_hi = max(s_lo, 0.0), min(s_hi, 1.0)
     if s_hi <= 0.0:
         return 0.0
@@ -77,14 +99,21 @@ def _power_rates(e, s_lo, s_hi, s1, s2):
         return math.inf
     low = s_hi if e >= 2.0 else s_lo
     hi1 = s_hi if e >= 1.0 else s_lo
-    return e * abs(e - 1.0) * low ** (e - 2.0) * s1 * s1 + e * hi1 ** (e - 1.0) * s2
+    return e * abs(e - 1.0) * _pow(low, e, n_int, 2) * s1 * s1 + e * _pow(hi1, e, n_int, 1) * s2
+
+
+# bound_geometry, (t, 18) float64: what the bound of a triangle takes from its corners
+# alone, kept per G-buffer so that a light drag redoes only the light's part
+#   column  0  1   2   3   4   5   6-14                 15-17
+#           D  DP  n1  n2  v1  v2  V of corner 0, 1, 2  N.V at corner 0, 1, 2
+G_D, G_DP, G_N1, G_N2, G_V1, G_V2, G_V, G_NV = 0, 1, 2, 3, 4, 5, 6, 15
+GEOMETRY_COLUMNS = 18
+CHUNK = 256  # triangles per parallel task: one scratch array each
 
 
 @nb.njit(cache=True)
-def _one(P, N, lk, lv, lc, mat, blinn, out):
-    """The bound (levels) and reason of one triangle; ``out`` (15, 3) is scratch (one
-    allocation for all the triangles, not seven per triangle)."""
-    e = mat[MAT_N]
+def _geometry(P, N, g):
+    """Fill g (18,) with triangle (P, N)'s corner-only quantities (the table above)."""
     D, DP = 0.0, 0.0
     for i in range(3):
         j = (i + 1) % 3
@@ -95,17 +124,49 @@ def _one(P, N, lk, lv, lc, mat, blinn, out):
             (P[i, 0] - P[j, 0]) ** 2 + (P[i, 1] - P[j, 1]) ** 2 + (P[i, 2] - P[j, 2]) ** 2
         )
         D, DP = max(D, dn), max(DP, dp)
-    n1, n2 = _rates(D, 0.0, _min_length(N))
-    v1, v2 = _rates(DP, 0.0, _min_length(-P))
+    g[G_D], g[G_DP] = D, DP
+    g[G_N1], g[G_N2] = _rates(D, 0.0, _min_length(N))
+    g[G_V1], g[G_V2] = _rates(DP, 0.0, _min_length(-P))
+    for i in range(3):
+        d = math.sqrt(P[i, 0] ** 2 + P[i, 1] ** 2 + P[i, 2] ** 2)
+        nv = 0.0
+        for k in range(3):
+            v = -P[i, k] / d if d > 0.0 else 0.0
+            g[G_V + 3 * i + k] = v
+            nv += N[i, k] * v
+        g[G_NV + i] = nv
+
+
+@parallel()
+def bound_geometry(P, N):
+    """(t, 18) float64: the light-independent part of the bound of triangles P, N (t, 3, 3).
+
+    Textbook: :func:`viewer.render.hybrid.departure_bound`. Differs for speed: the lengths
+    (D, D_P), the turning rates of n and V and the corners' V and N.V, worked out once per
+    G-buffer.
+    """
+    t = P.shape[0]
+    out = np.empty((t, 18))  # GEOMETRY_COLUMNS (a literal: see raster.py)
+    for i in nb.prange(t):
+        _geometry(P[i], N[i], out[i])
+    return out
+
+
+@nb.njit(cache=True)
+def _one(P, N, g, lk, lv, lc, mat, n_int, blinn, out):
+    """The bound (levels) and reason of one triangle from its geometry g (``bound_geometry``);
+    ``out`` (15, 3) is scratch (one allocation for many triangles, not seven per triangle)."""
+    e = mat[MAT_N]
+    D, DP = g[G_D], g[G_DP]
+    n1, n2, v1, v2 = g[G_N1], g[G_N2], g[G_V1], g[G_V2]
     if not math.isfinite(n2 + v2):
         return math.inf, ZERO_LENGTH
     V, L, W = out[0:3], out[3:6], out[6:9]  # per corner: V, L, a point light's offset
     a, s, c = out[9], out[10], out[11]  # per corner: N.L, R.V or N.H, L.V
     G, hi, lo = out[12], out[13], out[14]  # per channel: the bound, the colour's range
     for i in range(3):
-        d = math.sqrt(P[i, 0] ** 2 + P[i, 1] ** 2 + P[i, 2] ** 2)
         for k in range(3):
-            V[i, k] = -P[i, k] / d if d > 0.0 else 0.0
+            V[i, k] = g[G_V + 3 * i + k]
     for k in range(3):
         G[k] = 0.0
         hi[k] = lo[k] = mat[MAT_KA] * mat[MAT_CR + k]
@@ -155,11 +216,10 @@ def _one(P, N, lk, lv, lc, mat, blinn, out):
         else:
             R1, R2 = 2.0 * n1 + l1, 4.0 * n2 + 4.0 * n1 * n1 + 4.0 * n1 * l1 + l2
             for i in range(3):
-                nv = N[i, 0] * V[i, 0] + N[i, 1] * V[i, 1] + N[i, 2] * V[i, 2]
-                s[i] = 2.0 * a[i] * nv - c[i]
+                s[i] = 2.0 * a[i] * g[G_NV + i] - c[i]
             s1, s2 = R1 + v1, R2 + 2.0 * R1 * v1 + v2
         s_lo, s_hi = _range(s[0], s[1], s[2], s1, s2)
-        S2 = _power_rates(e, s_lo, s_hi, s1, s2) if ks > 0.0 else 0.0
+        S2 = _power_rates(e, n_int, s_lo, s_hi, s1, s2) if ks > 0.0 else 0.0
         if not math.isfinite(S2):
             return math.inf, POWER
         if lk[j] == 0:
@@ -171,8 +231,8 @@ def _one(P, N, lk, lv, lc, mat, blinn, out):
         for k in range(3):
             C, Cs, Il = mat[MAT_CR + k], mat[MAT_SR + k], lc[j, k]
             G[k] += Il * (kd * C * diffuse + ks * Cs * 2.0 / 9.0 * S2)
-            hi[k] += Il * (kd * C * a_hi + ks * Cs * _power(s_hi, e))
-            lo[k] += Il * (kd * C * a_lo + ks * Cs * _power(s_lo, e))
+            hi[k] += Il * (kd * C * a_hi + ks * Cs * _power(s_hi, e, n_int))
+            lo[k] += Il * (kd * C * a_lo + ks * Cs * _power(s_lo, e, n_int))
     worst = 0.0
     for k in range(3):
         if hi[k] > 1.0 and lo[k] < 1.0:
@@ -182,20 +242,37 @@ def _one(P, N, lk, lv, lc, mat, blinn, out):
     return 255.0 * worst, BOUNDED
 
 
-@nb.njit(cache=True)
-def departure_bounds_kernel(P, N, lk, lv, lc, mat, blinn, renormalize):
-    """Levels (t,) and reason codes (t,) for triangles P, N (t, 3, 3), N facing the viewer.
+@parallel()
+def light_bounds(P, N, geometry, lk, lv, lc, mat, n_int, blinn):
+    """Levels (t,) and reason codes (t,) of triangles P, N (t, 3, 3) with their
+    ``bound_geometry``, N facing the viewer: the part a light or material change redoes.
 
     Lights as :class:`viewer.render.illumination.ViewLights` holds them (kind,
-    vec, colour); ``mat`` as :func:`viewer.render.shading.material_vector`.
+    vec, colour); ``mat`` and ``n_int`` (>= 0: the whole exponent, powers by
+    squaring) as :func:`viewer.render.shading.material_vector`.
+
+    Textbook: :func:`viewer.render.hybrid.departure_bound`. Differs for speed: float64
+    scalars, one triangle per iteration, chunks of triangles in parallel, powers by squaring.
     """
     t = P.shape[0]
     levels = np.empty(t)
     reasons = np.empty(t, np.int64)
-    scratch = np.empty((15, 3))
-    for i in range(t):
-        if not renormalize:
-            levels[i], reasons[i] = math.inf, NOT_RENORMALISED
-        else:
-            levels[i], reasons[i] = _one(P[i], N[i], lk, lv, lc, mat, blinn, scratch)
+    n_chunks = (t + CHUNK - 1) // CHUNK
+    for chunk in nb.prange(n_chunks):
+        scratch = np.empty((15, 3))
+        for i in range(chunk * CHUNK, min(chunk * CHUNK + CHUNK, t)):
+            levels[i], reasons[i] = _one(
+                P[i], N[i], geometry[i], lk, lv, lc, mat, n_int, blinn, scratch
+            )
     return levels, reasons
+
+
+def departure_bounds_kernel(P, N, lk, lv, lc, mat, blinn, renormalize):
+    """Levels (t,) and reason codes (t,) for triangles P, N (t, 3, 3), N facing the viewer:
+    ``bound_geometry`` then ``light_bounds`` (what ``bounds.departure_bounds`` computes)."""
+    t = P.shape[0]
+    if not renormalize:
+        return np.full(t, math.inf), np.full(t, NOT_RENORMALISED, np.int64)
+    e = float(mat[MAT_N])
+    n_int = int(e) if e.is_integer() and 0.0 <= e < 2**31 else -1
+    return light_bounds(P, N, bound_geometry(P, N), lk, lv, lc, mat, n_int, blinn)

@@ -14,6 +14,8 @@ import numpy as np
 from ..scene.schema import Illumination, LightKind
 from .illumination import DIRECTIONAL
 
+THRESHOLD = 0.5  # levels: under half a level, interpolation cannot change a rounded byte by 2
+
 # the reasons, in the words of hybrid.departure_bound; the first that applies is kept
 REASONS = (
     "bounded",

@@ -95,8 +95,7 @@ import numpy as np
 
 from ..scene.schema import Illumination, LightKind
 from . import textbook as tb
-
-THRESHOLD = 0.5  # levels: under half a level, interpolation cannot change a rounded byte by 2
+from .bounds import THRESHOLD
 
 
 def _min_length(W: np.ndarray) -> float:

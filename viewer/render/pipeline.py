@@ -33,7 +33,11 @@ import numpy as np
 from ..scene.mesh import Mesh, NormalMesh
 from ..scene.schema import Illumination, SceneError, Shading
 from . import geometry as geo
+from .boundkernel import bound_geometry, light_bounds
+from .bounds import NOT_RENORMALISED, THRESHOLD
 from .clip import Clipped, clip_triangles, extend, guard_factor
+from .fastkernel import power_table, shade_fast_phong, triangle_jets
+from .hybridshade import fill_gouraud, hide_triangles
 from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly, readonly_view
 from .phong import (
@@ -53,6 +57,7 @@ from .shading import (
     COLOR_COLUMNS,
     FLAT,
     GOURAUD,
+    MAT_N,
     color_planes,
     material_vector,
     shade_colors,
@@ -170,6 +175,8 @@ class Raster:
         self._rays: dict[bool, np.ndarray] = {}
         self._phong_shaded: set[Any] = set()
         self._phong_kept: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._bound_corners: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._jets: dict[tuple[bool, bytes], np.ndarray] = {}
 
     # What flat and Gouraud shading light depends on the G-buffer only, not on the
     # lights: worked out once per G-buffer, so a light drag only evaluates the equation
@@ -193,6 +200,32 @@ class Raster:
             ids = np.flatnonzero(marks(self.clipped.triangles[sel].ravel(), k))
             self._points[facing] = (ids, self.P[ids], self.N[ids], np.full(ids.size, not facing))
         return self._points[facing]
+
+    def bound_corners(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Hybrid's bound's part that the G-buffer alone decides: the visible triangles
+        (ids), their corners' P and N (t, 3, 3), N facing the viewer, and their
+        ``bound_geometry``. A light drag then redoes only ``light_bounds``."""
+        if self._bound_corners is None:
+            ids = np.flatnonzero(self.visible)
+            corners = self.clipped.triangles[ids]
+            sign = np.where(self.front[ids], 1.0, -1.0)[:, None, None]
+            P = np.ascontiguousarray(self.P[corners])
+            N = np.ascontiguousarray(sign * self.N[corners])
+            self._bound_corners = (ids, P, N, bound_geometry(P, N))
+        return self._bound_corners
+
+    def jets(self, lights: ViewLights, blinn: bool) -> np.ndarray:
+        """Fast Phong's per-triangle expansions for these lights (the last few kept)."""
+        key = (blinn, lights.kind.tobytes() + lights.vec.tobytes())
+        if key not in self._jets:
+            if len(self._jets) >= 4:  # a light drag makes a new key every frame
+                self._jets.clear()
+            self._jets[key] = triangle_jets(
+                readonly_view(self.clipped.triangles), readonly_view(self.screen),
+                readonly_view(self.P), readonly_view(self.N), readonly_view(self.front),
+                readonly_view(self.visible), lights.kind, lights.vec, blinn,
+            )  # fmt: skip
+        return self._jets[key]
 
     def phong_geometry(self, key) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
         """What the Phong kernel does with each pixel's P and N this time, and the arrays.
@@ -284,6 +317,7 @@ class _Shaded:
     counts: dict[str, Any]
     vertex_colors: tuple[np.ndarray, np.ndarray] | None = None
     tri_colors: np.ndarray | None = None
+    bounds: tuple[np.ndarray, np.ndarray] | None = None
 
 
 @dataclass(frozen=True, eq=False)  # frames are compared by identity (or serial)
@@ -311,16 +345,19 @@ class Frame:
     tri_colors: np.ndarray | None = None  # flat, per clipped triangle
     image: np.ndarray | None = None
     shade_counts: dict[str, Any] = field(default_factory=dict)  # the shade stage's stats
+    # hybrid: per clipped triangle its departure bound (levels; NaN: not visible) and
+    # reason code (bounds.REASONS; -1: not visible). Interpolated where under THRESHOLD
+    bounds: tuple[np.ndarray, np.ndarray] | None = None
 
 
 def _snapshot(work: _Stages, shaded: _Shaded) -> Frame:
     """A new Frame of ``shaded`` on the G-buffer in ``work``, its own arrays read-only."""
-    own = [shaded.image, *(shaded.vertex_colors or ()), shaded.tri_colors]
+    own = [shaded.image, *(shaded.vertex_colors or ()), shaded.tri_colors, *(shaded.bounds or ())]
     readonly(*(a for a in own if a is not None))
     return Frame(
         next(_SERIALS), work.geometry_serial, shaded.shading, work.mesh, work.normal_mesh,
         work.view, work.raster, shaded.lights, shaded.vertex_colors, shaded.tri_colors,
-        shaded.image, shaded.counts,
+        shaded.image, shaded.counts, shaded.bounds,
     )  # fmt: skip
 
 
@@ -542,24 +579,35 @@ class Renderer:
         if shading is Shading.FLAT:
             img, counts, tri_colors = self._shade_flat(ras, view, args, bg)
             return _Shaded(shading, img, lights, counts, tri_colors=tri_colors)
-        img, counts, vertex_colors = self._shade_gouraud(ras, args, bg, persp)
-        return _Shaded(shading, img, lights, counts, vertex_colors=vertex_colors)
+        if shading is Shading.GOURAUD:
+            img, counts, vertex_colors = self._shade_gouraud(ras, args, bg, persp)
+            return _Shaded(shading, img, lights, counts, vertex_colors=vertex_colors)
+        if shading is Shading.HYBRID:
+            img, counts, vertex_colors, bounds = self._shade_hybrid(
+                ras, view, lights, args, bg, persp
+            )
+            return _Shaded(shading, img, lights, counts, vertex_colors, bounds=bounds)
+        if shading is Shading.FAST_PHONG:
+            img, counts = self._shade_fast_phong(ras, lights, mat, blinn, bg)
+            return _Shaded(shading, img, lights, counts)
+        raise ValueError(f"no shade stage for the shading model {shading!r}")
 
     def _shade_phong(self, ras: Raster, view: ViewGeometry, lights: ViewLights, mat, n_int,
-                     blinn, bg, persp, record: bool):  # fmt: skip
+                     blinn, bg, persp, record: bool, tri_buf=None):  # fmt: skip
         # the per-pixel kernel: P and N interpolated (or reused) at every covered pixel
+        # (of ``tri_buf``: hybrid hands it the G-buffer without its interpolated triangles)
         r = self.scene.config.render
         gb = ras.gbuffer
         ray = ras.rays(persp, view.proj, r.size)
         planes = ras.planes(persp, positions=bool(ray[RAY_KX] == 0.0))
         key = (persp, r.renormalize)
-        if record:
+        if record and tri_buf is None:
             geometry, *kept = ras.phong_geometry(key)
         else:  # interpolate, and remember nothing
             geometry, kept = INTERPOLATE, [_NO_STARTS, _NO_PIX, _NO_COLS]
         img, n = shade_phong(
-            gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
-            lights.color, mat, n_int, blinn, bg, geometry, *kept,
+            gb.tri if tri_buf is None else tri_buf, gb.extent, planes, r.renormalize, ray,
+            lights.kind, lights.vec, ras.unit, lights.color, mat, n_int, blinn, bg, geometry, *kept,
         )  # fmt: skip
         if geometry == KEEP:
             ras.keep_phong_geometry(key, *kept)
@@ -601,6 +649,63 @@ class Renderer:
         )  # fmt: skip
         img = shade_colors(gb.tri, gb.extent, GOURAUD, _NO_COLORS, colors, bg)
         return img, _point_counts(n_spec, n_lit), (vc_front, vc_back)
+
+    def _shade_hybrid(self, ras: Raster, view: ViewGeometry, lights: ViewLights, args, bg,
+                      persp):  # fmt: skip
+        # the bound for the visible triangles; those under THRESHOLD interpolate the colours
+        # of their corners, lit per vertex as Gouraud lights them, the rest go per pixel
+        r = self.scene.config.render
+        gb = ras.gbuffer
+        t = ras.front.shape[0]
+        kind, vec, color, mat, n_int, blinn = args
+        ids, P, N, geometry = ras.bound_corners()
+        levels = np.full(t, np.nan)
+        reasons = np.full(t, -1, np.int64)
+        if not r.renormalize:
+            levels[ids], reasons[ids] = np.inf, NOT_RENORMALISED
+        elif ids.size:
+            levels[ids], reasons[ids] = light_bounds(
+                P, N, geometry, kind, vec, color, mat, n_int, blinn
+            )
+        interpolated = levels < THRESHOLD  # (NaN, not visible: False)
+        k = ras.P.shape[0]
+        vc_front = np.zeros((k, 3), np.float32)
+        vc_back = np.zeros((k, 3), np.float32)
+        n_spec = n_lit = 0
+        for facing, out in ((True, vc_front), (False, vc_back)):
+            sel = interpolated & (ras.front == facing)
+            vid = np.flatnonzero(marks(ras.clipped.triangles[sel].ravel(), k))
+            if vid.size:
+                out[vid], n = shade_points(ras.P[vid], ras.N[vid], np.full(vid.size, not facing),
+                                           *args)  # fmt: skip
+                n_spec += n
+                n_lit += vid.size
+        colors = color_planes(
+            readonly_view(ras.clipped.triangles), gb.planes, ras.inv_w, ras.inv_w_top, persp,
+            ras.front, vc_front, vc_back,
+        )  # fmt: skip
+        phong_tri = hide_triangles(gb.tri, gb.extent, interpolated)
+        img, counts = self._shade_phong(ras, view, lights, mat, n_int, blinn, bg, persp, False,
+                                        phong_tri)  # fmt: skip
+        n_interpolated = int(fill_gouraud(img, gb.tri, gb.extent, interpolated, colors))
+        counts = {
+            "specular_evaluations": counts["specular_evaluations"] + int(n_spec),
+            "points_lit": gb.covered - n_interpolated + n_lit,
+            "phong_geometry": counts["phong_geometry"],
+            "triangles_interpolated": int(np.count_nonzero(interpolated)),
+            "pixels_interpolated": n_interpolated,
+        }
+        return img, counts, (vc_front, vc_back), (levels, reasons)
+
+    def _shade_fast_phong(self, ras: Raster, lights: ViewLights, mat, blinn, bg):
+        # per triangle the quadratics of d and s for each light; per pixel two additions each
+        gb = ras.gbuffer
+        table = power_table(float(mat[MAT_N]))
+        img, n = shade_fast_phong(
+            gb.tri, gb.extent, ras.jets(lights, blinn), lights.color, mat, table, bg
+        )
+        return img, {"specular_evaluations": int(n), "points_lit": gb.covered,
+                     "phong_geometry": None}  # fmt: skip
 
     # ----------------------------------------------------------- stats
     def _update_stats(self, run: list[str], ms: dict[str, float]) -> None:

@@ -295,18 +295,26 @@ def shade_colors(tri_buf, extent, mode, tri_color, colors, background):
                 for k in range(3):
                     img[r, c, k] = flat[t, k]
             else:
-                dc = c - colors[t, ORIGIN_C]
-                dr = r - colors[t, ORIGIN_R]
-                inv = 1.0 / (
-                    colors[t, COLOR_W]
-                    + colors[t, COLOR_W + PER_C] * dc
-                    + colors[t, COLOR_W + PER_R] * dr
-                )
-                for k in range(3):
-                    j = COLOR_R + PLANE * k
-                    x = (colors[t, j] + colors[t, j + PER_C] * dc + colors[t, j + PER_R] * dr) * inv
-                    img[r, c, k] = _to_byte(x)
+                resolve_gouraud(img, r, c, t, colors)
     return img
+
+
+@nb.njit(cache=True, inline="always")
+def resolve_gouraud(img, r, c, t, colors):
+    """img[r, c] = triangle t's interpolated colour at pixel (r, c), from its ``color_planes``.
+
+    Textbook: :func:`viewer.render.textbook.gouraud`. Differs for speed: the colour/w and 1/w
+    planes evaluated at the pixel, and their ratio.
+    """
+    dc = c - colors[t, ORIGIN_C]
+    dr = r - colors[t, ORIGIN_R]
+    inv = 1.0 / (
+        colors[t, COLOR_W] + colors[t, COLOR_W + PER_C] * dc + colors[t, COLOR_W + PER_R] * dr
+    )
+    for k in range(3):
+        j = COLOR_R + PLANE * k
+        x = (colors[t, j] + colors[t, j + PER_C] * dc + colors[t, j + PER_R] * dr) * inv
+        img[r, c, k] = _to_byte(x)
 
 
 @by_value()

@@ -478,13 +478,19 @@ def shade(triangles, ids, P, mesh, config) -> np.ndarray:
     lights = lights_in_view(c.lights, *look_at(c.camera))
     light = partial(illuminate, lights=lights, material=c.material, illumination=r.illumination)
     perspective = r.perspective_correct
+    if r.shading not in (Shading.FLAT, Shading.GOURAUD, Shading.PHONG):
+        # they build on this module, which therefore cannot call them
+        raise ValueError(
+            f"textbook.shade draws flat, Gouraud and Phong; {r.shading.value!r} is drawn by "
+            "viewer.render.hybrid.draw_hybrid or viewer.render.fastphong.draw_fast_phong"
+        )
     for k in np.unique(ids[ids >= 0]):  # after the z-buffer: a hidden triangle is never lit
         tri = triangles[k]
         if r.shading is Shading.FLAT:
             flat(image, ids, k, tri, light, P[mesh.triangles[tri.source]])
         elif r.shading is Shading.GOURAUD:
             gouraud(image, ids, k, tri, light, perspective)
-        else:
+        elif r.shading is Shading.PHONG:
             phong(image, ids, k, tri, light, perspective, r.renormalize)
     return image
 

@@ -46,6 +46,8 @@ class Shading(Choice):
     FLAT = "flat"
     GOURAUD = "gouraud"
     PHONG = "phong"
+    HYBRID = "hybrid"  # per triangle: interpolated where a bound allows it, else Phong
+    FAST_PHONG = "fast-phong"  # Bishop and Weimer 1986: second order, forward differences
 
 
 class Illumination(Choice):

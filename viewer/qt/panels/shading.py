@@ -13,6 +13,7 @@ from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
     QFormLayout,
+    QGridLayout,
     QGroupBox,
     QHBoxLayout,
     QLabel,
@@ -21,6 +22,7 @@ from PySide6.QtWidgets import (
 )
 
 from ...scene.schema import Illumination, MaterialConfig, Projection, Shading
+from ..plots import MODEL_NAMES
 from ..widgets import ColorButton, LabeledSlider
 from .base import Panel, register_panel
 
@@ -45,21 +47,25 @@ class ShadingPanel(Panel):
         c = self.controller
 
         model = QGroupBox("Shading model")
-        row = QHBoxLayout(model)
+        row = QGridLayout(model)  # the lecture's three, then issue 20's two below them
         self.shading = QButtonGroup(self)
         self.shading_buttons = {}
-        for i, (s, key) in enumerate(zip(Shading, "123", strict=True)):
-            b = QRadioButton(f"{s.value.capitalize()}  [{key}]")
+        for i, (s, key) in enumerate(zip(Shading, "12345", strict=True)):
+            b = QRadioButton(f"{MODEL_NAMES[s]}  [{key}]")
             b.setToolTip(
                 {
                     Shading.FLAT: "Once per polygon, at its centroid, with the face normal",
                     Shading.GOURAUD: "Once per vertex; colours interpolated along edges and spans",
                     Shading.PHONG: "Normals interpolated; illumination per pixel",
+                    Shading.HYBRID: "Per triangle: Gouraud where a proved bound says Phong "
+                    "would differ by under half a level, Phong per pixel elsewhere",
+                    Shading.FAST_PHONG: "Bishop and Weimer (1986): diffuse and specular expanded "
+                    "to second order over each triangle, two additions a pixel",
                 }[s]
             )
             self.shading.addButton(b, i)
             self.shading_buttons[s] = b
-            row.addWidget(b)
+            row.addWidget(b, i // 3, i % 3)
         self.shading.idClicked.connect(
             lambda i: c.apply({"render": {"shading": list(Shading)[i].value}})
         )
