@@ -12,12 +12,14 @@ import numpy as np
 import pytest
 
 import viewer
+from viewer.pictures import reference_label
 from viewer.reference import (
     RefModel,
     describe,
     gouraud_vertex_colors,
     reference_renderer,
     render_reference,
+    resolve_model,
 )
 from viewer.reference import plotter as ref_plotter
 from viewer.render.illumination import shade, to_8bit, view_lights
@@ -183,6 +185,18 @@ def test_model_names_and_default():
     assert np.array_equal(render_reference(s), render_reference(s, "true-gouraud"))
     with pytest.raises(SceneError, match="'true-gouraud'"):
         render_reference(s, "gooraud")
+
+
+@pytest.mark.parametrize(("shading", "words"), [("hybrid", "no hybrid"), ("fast-phong", "no fast")])
+def test_vtk_has_neither_of_issue_20s_models_so_the_reference_is_phong(shading, words):
+    s = scene(render={"shading": shading})
+    assert resolve_model(s) is RefModel.PHONG
+    assert np.array_equal(render_reference(s), render_reference(s, "phong"))
+    label, caption = reference_label(s.config, None)
+    assert "Phong" in label and words in caption and "exact per-pixel Phong" in caption
+    # a reference chosen by hand says so too; a non-Phong one has nothing to say about it
+    assert words in describe("phong", s.config) and words not in describe("flat", s.config)
+    assert words not in describe("phong", scene().config)
 
 
 def test_describe_says_what_vtk_computes():

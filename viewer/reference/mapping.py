@@ -108,6 +108,17 @@ DEFAULT_FOR_SHADING: dict[Shading, RefModel] = {
     Shading.FLAT: RefModel.FLAT,
     Shading.GOURAUD: RefModel.TRUE_GOURAUD,
     Shading.PHONG: RefModel.PHONG,
+    # VTK has neither of issue 20's models: the reference is the Phong they approximate
+    Shading.HYBRID: RefModel.PHONG,
+    Shading.FAST_PHONG: RefModel.PHONG,
+}
+
+#: What the caption says of a shading model VTK does not have (its reference is Phong).
+NOT_IN_VTK: dict[Shading, str] = {
+    Shading.HYBRID: "VTK has no hybrid shading: this is exact per-pixel Phong, which "
+    "hybrid stays within half a level of",
+    Shading.FAST_PHONG: "VTK has no fast Phong (Bishop-Weimer): this is exact per-pixel "
+    "Phong, which fast Phong approximates to second order",
 }
 
 
@@ -140,6 +151,8 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
     parts = [f"{setup.label}: {setup.note}"]
     if scene_or_config is not None:
         cfg = _config(scene_or_config)
+        if m is RefModel.PHONG and cfg.render.shading in NOT_IN_VTK:
+            parts.append(NOT_IN_VTK[cfg.render.shading])
         specular = cfg.material.specular > 0.0
         if setup.lit and cfg.render.illumination is Illumination.BLINN_PHONG and specular:
             parts.append("VTK has no Blinn-Phong: this shows Phong (R.V) highlights")
