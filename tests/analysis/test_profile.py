@@ -208,7 +208,8 @@ def test_overlays_come_from_one_gbuffer_and_leave_the_frame_alone():
     img = r.render().copy()
     frame, stats = r.frame, dict(r.stats)
     pr = sample_line(r, (0, 24), (64, 24), overlays=["flat", "phong", "gouraud"])
-    assert set(pr.curves) == set(Shading) and pr.shading is Shading.GOURAUD
+    assert set(pr.curves) == {Shading.FLAT, Shading.GOURAUD, Shading.PHONG}
+    assert pr.shading is Shading.GOURAUD
     assert set(pr.overlays) == {Shading.FLAT, Shading.PHONG}
     # the overlays are snapshots (Renderer.shade_as): the frame and the stats are untouched
     assert r.frame is frame and r.stats == stats and r.stats["shading"] == "gouraud"

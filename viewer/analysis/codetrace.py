@@ -39,6 +39,7 @@ import numpy as np
 
 from ..render import textbook as tb
 from ..render.geometry import geometry, normals
+from ..render.hybrid import THRESHOLD, departure_bound
 from ..scene.schema import Illumination, Shading
 
 MAX_NAMES = 5  # values shown per line: the names written on it, the first few
@@ -64,6 +65,17 @@ SHADING_TITLES = {
     Shading.FLAT: "flat shading: once per polygon",
     Shading.GOURAUD: "Gouraud shading: shades interpolated",
     Shading.PHONG: "Phong shading: normals interpolated",
+}
+#: Issue 20's models, shown through the textbook functions they choose or approximate
+#: (their own code: ``viewer/render/hybrid.py`` and ``viewer/render/fastphong.py``)
+VIA_TEXTBOOK: dict[Shading, tuple[tuple[str, str], ...]] = {
+    Shading.HYBRID: (
+        ("phong", "hybrid: Phong per pixel where its bound is half a level or more"),
+        ("gouraud", "hybrid: Gouraud's interpolation where the bound is under half a level"),
+    ),
+    Shading.FAST_PHONG: (
+        ("phong", "exact Phong, which fast Phong expands to second order (fastphong.py)"),
+    ),
 }
 SCANLINE = (
     ("scanline", "scan conversion: P and Q on the edges"),
@@ -94,7 +106,10 @@ def listings(shading, illumination) -> list[Listing]:
     """
     model = Shading.parse("shading", shading)
     illum = Illumination.parse("illumination", illumination)
-    names = [(model.value, SHADING_TITLES[model])]
+    if model in VIA_TEXTBOOK:
+        names = list(VIA_TEXTBOOK[model])
+    else:
+        names = [(model.value, SHADING_TITLES[model])]
     if model is not Shading.FLAT:
         names += list(SCANLINE)
     names += [
@@ -129,6 +144,9 @@ class PixelTrace:
     shading: Shading
     illumination: Illumination
     covered: bool  # False: background, nothing ran
+    # the textbook function that ran: flat, gouraud or phong (hybrid: the one its bound
+    # chose for the triangle; fast Phong: the exact Phong it approximates)
+    method: Shading | None = None
     source: int | None = None  # the mesh triangle
     piece: int = 0  # which piece of it the clipper made covers the pixel
     pieces: int = 0  # how many pieces it was cut into (1: not clipped)
@@ -347,12 +365,20 @@ def trace(scene, x: int, y: int, source: int | None = None, shading=None) -> Pix
         return out
     tri = pieces[i]
     out.covered, out.source, out.front = True, tri.source, tri.front
+    lights = tb.lights_in_view(c.lights, *tb.look_at(c.camera))
+    out.method = model
+    if model is Shading.HYBRID:
+        sign = 1.0 if tri.front else -1.0
+        bound = departure_bound(tri.P, sign * tri.N, lights, c.material, r.illumination,
+                                r.renormalize)  # fmt: skip
+        out.method = Shading.GOURAUD if bound.levels < THRESHOLD else Shading.PHONG
+    elif model is Shading.FAST_PHONG:
+        out.method = Shading.PHONG
     out.piece, out.pieces = i, len(pieces)
     shape = (height, width)
     ids = np.full(shape, -1, dtype=np.int64)
     ids[y, x] = 0  # the G-buffer of this one pixel: this triangle owns it
     image = np.zeros((height, width, 3), np.uint8)
-    lights = tb.lights_in_view(c.lights, *tb.look_at(c.camera))
     light = partial(tb.illuminate, lights=lights, material=c.material, illumination=r.illumination)
     perspective = r.perspective_correct
     recorder = _Recorder((y, x), shape)
@@ -360,11 +386,11 @@ def trace(scene, x: int, y: int, source: int | None = None, shading=None) -> Pix
     sys.settrace(recorder)
     try:
         tb.fragments(tri, shape)
-        if model is Shading.FLAT:
+        if out.method is Shading.FLAT:
             tb.flat(image, ids, 0, tri, light, P[mesh.triangles[tri.source]])
-        elif model is Shading.GOURAUD:
+        elif out.method is Shading.GOURAUD:
             tb.gouraud(image, ids, 0, tri, light, perspective)
-        else:
+        elif out.method is Shading.PHONG:
             tb.phong(image, ids, 0, tri, light, perspective, r.renormalize)
     finally:
         sys.settrace(before)

@@ -23,7 +23,11 @@ renderer's G-buffer, exactly as the shading kernels resolve it:
    * **flat** once per triangle, at its centroid with the face normal;
    * **Gouraud** at the three vertices with their vertex normals; the
      clamped vertex colours :math:`c_i` are mixed,
-     :math:`c = \sum \lambda_i c_i`.
+     :math:`c = \sum \lambda_i c_i`;
+   * **hybrid** as Gouraud or as Phong, as its bound decides for the
+     triangle (:attr:`Inspection.hybrid`: the bound, the reason, the method);
+   * **fast Phong** from its second-order expansion of d and s
+     (:attr:`Inspection.fast`, :mod:`viewer.analysis.fastmodels`).
 
    Each is clamped to [0, 1] and written as round(255 I).
 
@@ -51,6 +55,14 @@ from ..render.illumination import DIRECTIONAL, Terms, terms, to_8bit, view_light
 from ..render.raster import SUBPIXEL
 from ..render.transform import camera_basis, normalize
 from ..scene.schema import Illumination, MaterialConfig, Shading
+from .fastmodels import (
+    FastEval,
+    HybridEval,
+    fast_eval,
+    fast_phong_terms,
+    hybrid_choice,
+    hybrid_eval,
+)
 
 MODELS = (Shading.FLAT, Shading.GOURAUD, Shading.PHONG)
 
@@ -211,7 +223,6 @@ def _clamped(P, N, lights, material, illumination) -> np.ndarray:
 
 def model_colors(renderer, px: PixelSet, shading) -> np.ndarray:
     """(p, 3) float64 intensity in [0, 1] of ``shading`` at the pixels, before rounding."""
-    f = renderer.frame
     lights, mat, illum = _shade_setup(renderer)
     shading = _model(shading, renderer)
     if px.tri.size == 0:
@@ -220,7 +231,20 @@ def model_colors(renderer, px: PixelSet, shading) -> np.ndarray:
         return _clamped(px.P, px.N, lights, mat, illum)
     if shading is Shading.FLAT:
         return flat_colors(renderer, px.tri)
-    ras = f.raster
+    if shading is Shading.FAST_PHONG:
+        return fast_phong_terms(renderer, px.rows, px.cols, px.tri)[3]
+    if shading is Shading.HYBRID:  # Gouraud's colour or Phong's, as each triangle's bound says
+        interpolated = hybrid_choice(renderer, px.tri)[2]
+        return np.where(
+            interpolated[:, None],
+            _gouraud_colors(renderer, px, lights, mat, illum),
+            _clamped(px.P, px.N, lights, mat, illum),
+        )
+    return _gouraud_colors(renderer, px, lights, mat, illum)
+
+
+def _gouraud_colors(renderer, px: PixelSet, lights, mat, illum) -> np.ndarray:
+    ras = renderer.frame.raster
     # light each (vertex, facing) pair once, as the shade stage does, then gather
     key = px.ids * 2 + (~px.front)[:, None]  # (p, 3): 2 v + 1 on a back face
     need = np.zeros(2 * ras.P.shape[0], dtype=bool)
@@ -383,6 +407,8 @@ class Inspection:
     pixel: PointEval | None = None  # the equation at (P, N): Phong's evaluation
     flat: PointEval | None = None  # at the centroid with the face normal
     gouraud: GouraudEval | None = None
+    hybrid: HybridEval | None = None  # what hybrid decided for the triangle, and why
+    fast: FastEval | None = None  # fast Phong's expansion (when it is the model inspected)
     reference_pixel: np.ndarray | None = field(default=None)  # (3,) uint8, filled by the caller
 
     @property
@@ -392,7 +418,11 @@ class Inspection:
     def evaluation(self, shading=None) -> PointEval | GouraudEval | None:
         """The evaluation behind ``shading`` (default: the inspected model)."""
         m = self.shading if shading is None else Shading.parse("shading", shading)
+        if m is Shading.HYBRID and self.hybrid is not None:
+            m = Shading.GOURAUD if self.hybrid.interpolated else Shading.PHONG
         by_model = {Shading.FLAT: self.flat, Shading.GOURAUD: self.gouraud}
+        if m is Shading.FAST_PHONG and self.fast is not None:
+            return self.fast
         return by_model.get(m, self.pixel)
 
     def as_rows(self, digits: int = 4) -> list[tuple[str, str, str]]:
@@ -488,6 +518,34 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
         ("gouraud", "weights", _vec(g.weights, d)),
         ("gouraud", "colour", _col(g.color, g.color_8bit, d)),
     ]
+    return rows + _model_rows(s, d)
+
+
+def _model_rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
+    """Issue 20's rows: hybrid's choice for the triangle, fast Phong's expansion."""
+    rows = []
+    if s.hybrid is not None and s.shading is Shading.HYBRID:
+        h = s.hybrid
+        rows += [
+            ("hybrid", "method", h.method),
+            (
+                "hybrid",
+                "departure bound",
+                "none" if h.levels == np.inf else f"{h.levels:.4g} levels",
+            ),
+            ("hybrid", "why", h.why),
+        ]
+    if s.fast is not None:
+        dot = "R.V" if s.R_or_H_label == "R" else "N.H"
+        assert s.pixel is not None
+        for j, lt in enumerate(s.pixel.lights):
+            g = f"fast phong · light {j + 1} ({lt.kind})"
+            rows += [
+                (g, "N.L (2nd order)", f"{s.fast.d[j]:.{d}f}"),
+                (g, f"{dot} (2nd order)", f"{s.fast.s[j]:.{d}f}"),
+                (g, "S (table)", f"{s.fast.S[j]:.{d}f}"),
+            ]
+        rows.append(("fast phong", "colour", _col(s.fast.color, s.fast.color_8bit, d)))
     return rows
 
 
@@ -525,9 +583,14 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
     verts = tuple(_point(ras.P[i], sign * ras.N[i], lights, mat, illum) for i in ids)
     g_col = np.einsum("i,ic->c", px.weights[0], np.array([v.color for v in verts]))
     gouraud = GouraudEval(verts, px.weights[0].copy(), g_col, to_8bit(g_col))
-    by_model: dict[Shading, PointEval | GouraudEval] = {
-        Shading.FLAT: flat, Shading.GOURAUD: gouraud, Shading.PHONG: pixel
+    hybrid = hybrid_eval(renderer, tri)
+    fast = fast_eval(renderer, r, c, tri) if cur is Shading.FAST_PHONG else None
+    by_model: dict[Shading, PointEval | GouraudEval | FastEval] = {
+        Shading.FLAT: flat, Shading.GOURAUD: gouraud, Shading.PHONG: pixel,
+        Shading.HYBRID: gouraud if hybrid.interpolated else pixel,
     }  # fmt: skip
+    if fast is not None:
+        by_model[Shading.FAST_PHONG] = fast
     chosen = by_model[cur]
     rot, eye = camera_basis(cfg.camera)
     P = px.P[0].copy()
@@ -561,5 +624,7 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
         pixel=pixel,
         flat=flat,
         gouraud=gouraud,
+        hybrid=hybrid,
+        fast=fast,
     )
     return out

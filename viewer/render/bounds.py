@@ -175,6 +175,27 @@ def departure_bounds(P, N, lights, material, illumination, renormalize: bool = T
     return levels, reason
 
 
+def light_list(fl) -> list:
+    """:class:`viewer.render.illumination.ViewLights` as ``departure_bounds`` takes lights."""
+    return [
+        (LightKind.DIRECTIONAL if k == DIRECTIONAL else LightKind.POINT, v, c)
+        for k, v, c in zip(fl.kind, fl.vec, fl.color, strict=True)
+    ]
+
+
+def raster_bounds(ras, fl, config, ids=None) -> tuple[np.ndarray, np.ndarray]:
+    """The bound and reason of clipped triangles ``ids`` (default: all) of a ``Raster``
+    lit by the view-space lights ``fl``; back faces with the flipped normal (two-sided)."""
+    tris = ras.clipped.triangles if ids is None else ras.clipped.triangles[ids]
+    front = ras.front if ids is None else ras.front[ids]
+    sign = np.where(front, 1.0, -1.0)[:, None, None]
+    r = config.render
+    return departure_bounds(
+        ras.P[tris], sign * ras.N[tris], light_list(fl), config.material, r.illumination,
+        r.renormalize,
+    )  # fmt: skip
+
+
 def frame_bounds(frame, config) -> tuple[np.ndarray, np.ndarray]:
     """The bound and reason (t,) of every clipped triangle of a renderer's ``Frame``.
 
@@ -182,14 +203,4 @@ def frame_bounds(frame, config) -> tuple[np.ndarray, np.ndarray]:
     its view-space lights); ``config``: the scene's config it was drawn with.
     Back faces are lit with the flipped normal, as two-sided lighting does.
     """
-    ras, fl = frame.raster, frame.lights
-    lights = [
-        (LightKind.DIRECTIONAL if k == DIRECTIONAL else LightKind.POINT, v, c)
-        for k, v, c in zip(fl.kind, fl.vec, fl.color, strict=True)
-    ]
-    tris = ras.clipped.triangles
-    sign = np.where(ras.front, 1.0, -1.0)[:, None, None]
-    r = config.render
-    return departure_bounds(
-        ras.P[tris], sign * ras.N[tris], lights, config.material, r.illumination, r.renormalize
-    )
+    return raster_bounds(frame.raster, frame.lights, config)
