@@ -131,6 +131,16 @@ ACTIONS: tuple[ActionSpec, ...] = (
         "Where the intensity's slope jumps across a triangle edge: where Mach bands appear",
     ),
     ActionSpec(
+        "hybrid_methods",
+        "Hybrid's &methods",
+        "M",
+        "tools.hybrid_methods.toggle",
+        "View",
+        True,
+        "Each triangle tinted by the method hybrid shading gives it: interpolated (blue), "
+        "per pixel (orange), per pixel without a bound (red)",
+    ),
+    ActionSpec(
         "tool:navigate",
         "&Navigate",
         "Esc",
@@ -231,12 +241,13 @@ def build_menus(window) -> dict[str, QAction]:
     for key in ("reset", "parallel", "presentation", "lesson_sheet", "panels", "code"):
         menu.addAction(actions[key])
     menu.addSeparator()
-    for key in ("wireframe", "silhouette", "vertex_normals", "light_handles", "slope_breaks"):
+    for key in ("wireframe", "silhouette", "vertex_normals", "light_handles", "slope_breaks",
+                "hybrid_methods"):  # fmt: skip
         menu.addAction(actions[key])
     menu.addSeparator()
     window.panels_menu = menu.addMenu("&Panels")
 
-    for key in ("flat", "gouraud", "phong"):
+    for key in ("flat", "gouraud", "phong", "hybrid", "fast-phong"):
         menus["Shading"].addAction(actions[key])
     menus["Shading"].addSeparator()
     menus["Shading"].addAction(actions["blinn"])

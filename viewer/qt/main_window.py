@@ -125,6 +125,7 @@ class MainWindow(QMainWindow):
         self.actions_ = build_menus(self)
         self.tools.mode.build_toolbar(self.actions_)
         self.tools.slope_breaks.sync_action()
+        self.tools.hybrid_methods.sync_action()
         self._build_panels()
         self.live_error = LiveError(self)
         self.live_error.updated.connect(self.panel(LessonPanel).show_live_error)

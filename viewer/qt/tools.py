@@ -13,6 +13,8 @@ features' own state and tools, each in its package:
   :attr:`~AnalysisTools.inspect_tool` (:mod:`.inspector.tool`);
 - :attr:`~AnalysisTools.slope_breaks`, the slope-break map
   (:mod:`.slopebreak.overlay`);
+- :attr:`~AnalysisTools.hybrid_methods`, hybrid's method per triangle
+  (:mod:`.hybridmap`);
 - :attr:`~AnalysisTools.perception`, the lateral-inhibition parameters
   shared with the Mach-band view (:mod:`.machband.perception`).
 
@@ -30,6 +32,7 @@ from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QObject, Qt, QTimer
 
+from .hybridmap import HybridMethodLayer
 from .inspector.panel import InspectorPanel
 from .inspector.pixel import InspectedPixel
 from .inspector.tool import InspectTool
@@ -61,6 +64,7 @@ class AnalysisTools(QObject):
         self.line_tool = ProfileLineTool(self)
         self.inspect_tool = InspectTool(self)
         self.slope_breaks = SlopeBreakLayer(self)
+        self.hybrid_methods = HybridMethodLayer(self)
         self._pages: weakref.WeakSet = weakref.WeakSet()
         self._first_page = True
         self._settle = QTimer(self, singleShot=True, interval=SETTLE_MS)
@@ -112,6 +116,7 @@ class AnalysisTools(QObject):
             vp.add_mouse_handler(self.line_tool)  # asked first (newest): profile mode
             if role == "software":
                 vp.add_overlay("slope-breaks", self.slope_breaks.draw, z=12)
+                vp.add_overlay("hybrid-methods", self.hybrid_methods.draw, z=11)
             vp.add_overlay("profile-line", self.line_tool.draw, z=40)
             vp.add_overlay("inspector", self.inspect_tool.draw, z=45)
         if self._first_page:  # after the window restored its docks
@@ -193,6 +198,7 @@ class AnalysisTools(QObject):
     def _on_changed(self, changed: set[str]) -> None:
         if "view.overlays" in changed:
             self.slope_breaks.sync_action()
+            self.hybrid_methods.sync_action()
             self.slope_breaks.on_frame()
             self.repaint()
         if "view.profile" in changed:
@@ -200,6 +206,7 @@ class AnalysisTools(QObject):
 
     def _on_replaced(self) -> None:
         self.slope_breaks.sync_action()
+        self.hybrid_methods.sync_action()
         self.inspector.clear()
         if self.controller.scene.config.view.profile:
             self._show_panel(ProfilePanel)

@@ -11,6 +11,7 @@ from __future__ import annotations
 from .difference.page import DifferencePage
 from .stepper.page import STEPPER_MODE
 from .views import (
+    QuadPage,
     ReferencePage,
     SideBySidePage,
     SoftwarePage,
@@ -69,5 +70,12 @@ for _mode in (
         "The stepped strip and the ramp to a plateau, with perceived-brightness curves",
     ),
     STEPPER_MODE,
+    ViewMode(
+        "quad",
+        "Gouraud · Phong · Hybrid · Fast Phong",
+        "Ctrl+8",
+        QuadPage,
+        "Phong and the three ways to approximate it, from one G-buffer",
+    ),
 ):
     register_view_mode(_mode)

@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QRectF, Qt
 from PySide6.QtGui import QColor, QPen
-from PySide6.QtWidgets import QHBoxLayout, QSplitter, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QGridLayout, QHBoxLayout, QSplitter, QVBoxLayout, QWidget
 
 from ..analysis.panel import software_label  # the labels: one definition for the views
 from ..analysis.preview import STALE_NOTE, preview_note, preview_size, resample
@@ -332,3 +332,19 @@ class TriptychPage(ViewPage):
 
     def images(self):
         return {f"software-{vp.shading.value}": vp.image_array() for vp in self._viewports}
+
+
+class QuadPage(TriptychPage):
+    """Gouraud and Phong above, and issue 20's two models between them below, from one
+    G-buffer: what each approximation of Phong keeps and what it costs."""
+
+    MODELS = ((Shading.GOURAUD, Shading.PHONG), (Shading.HYBRID, Shading.FAST_PHONG))
+
+    def __init__(self, ctx):
+        ViewPage.__init__(self, ctx)
+        lay = QGridLayout(self)
+        lay.setContentsMargins(0, 0, 0, 0)
+        lay.setSpacing(3)
+        for i, row in enumerate(self.MODELS):
+            for j, s in enumerate(row):
+                lay.addWidget(self.software_viewport(s), i, j)

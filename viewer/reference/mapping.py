@@ -115,10 +115,8 @@ DEFAULT_FOR_SHADING: dict[Shading, RefModel] = {
 
 #: What the caption says of a shading model VTK does not have (its reference is Phong).
 NOT_IN_VTK: dict[Shading, str] = {
-    Shading.HYBRID: "VTK has no hybrid shading: this is exact per-pixel Phong, which "
-    "hybrid stays within half a level of",
-    Shading.FAST_PHONG: "VTK has no fast Phong (Bishop-Weimer): this is exact per-pixel "
-    "Phong, which fast Phong approximates to second order",
+    Shading.HYBRID: "VTK has no hybrid shading: this is exact per-pixel Phong",
+    Shading.FAST_PHONG: "VTK has no fast Phong: this is exact per-pixel Phong",
 }
 
 

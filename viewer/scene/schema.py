@@ -49,6 +49,11 @@ class Shading(Choice):
     HYBRID = "hybrid"  # per triangle: interpolated where a bound allows it, else Phong
     FAST_PHONG = "fast-phong"  # Bishop and Weimer 1986: second order, forward differences
 
+    @property
+    def title(self) -> str:
+        """The model's name in a label or a sentence: "Gouraud", "Fast Phong"."""
+        return "Fast Phong" if self is Shading.FAST_PHONG else self.value.capitalize()
+
 
 class Illumination(Choice):
     PHONG = "phong"
@@ -113,6 +118,7 @@ OVERLAYS = (
     "slope-breaks",
     "clip-vertices",
     "halfway",
+    "hybrid-methods",
 )
 
 Vec3 = tuple[float, float, float]

@@ -261,7 +261,10 @@ class CodePanel(BottomPanel):
         if t.pieces > 1:
             parts[-1] += f" (piece {t.piece + 1} of {t.pieces}: cut by the clipper)"
         parts.append("front face" if t.front else "back face: N flipped (two-sided)")
-        parts.append(f"{t.shading.value.capitalize()}, {t.illumination.value} illumination")
+        model = t.shading.title
+        if t.method is not None and t.method is not t.shading:
+            model += f" (this pixel: the textbook's {t.method.value})"
+        parts.append(f"{model}, {t.illumination.value} illumination")
         parts += self._light_words(t)
         rgb = ", ".join(str(int(v)) for v in t.color)
         return (
@@ -275,7 +278,7 @@ class CodePanel(BottomPanel):
             "flat": "at the centroid",
             "gouraud": "at the corners",
             "phong": "at the pixel",
-        }[t.shading.value]
+        }[(t.method or t.shading).value]
         out = []
         for j, light in enumerate(lights):
             nl = [ev[j][1] for ev in t.lights if j < len(ev)]

@@ -44,6 +44,7 @@ from PySide6.QtWidgets import (
 from ...scene.schema import Shading
 from .. import theme
 from ..panels.base import Panel, register_panel
+from ..plots import MODEL_NAMES
 
 MIN_WIDTH = 430  # the dock: room for the quantity names and three vectors' worth of values
 RGB8 = re.compile(r"\((\d+), (\d+), (\d+)\)$")
@@ -51,6 +52,8 @@ MODEL_GROUPS = {
     Shading.PHONG: "phong (pixel)",
     Shading.FLAT: "flat (centroid)",
     Shading.GOURAUD: "gouraud",
+    Shading.HYBRID: "hybrid",
+    Shading.FAST_PHONG: "fast phong",
 }
 
 
@@ -196,7 +199,7 @@ class InspectorPanel(Panel):
         self._fill_tree(insp)
 
     def _header(self, insp) -> str:
-        model = insp.shading.value.capitalize()
+        model = MODEL_NAMES[insp.shading]
         illum = "Blinn-Phong (N·H)" if insp.R_or_H_label == "H" else "Phong (R·V)"
         if not insp.covered:
             return f"<b>Pixel ({insp.x}, {insp.y})</b> · background · {model}"
@@ -258,6 +261,27 @@ class InspectorPanel(Panel):
     @staticmethod
     def _how_model(insp) -> str:
         m = insp.shading
+        if m is Shading.HYBRID and insp.hybrid is not None:
+            h = insp.hybrid
+            how = InspectorPanel._how_of(Shading.GOURAUD if h.interpolated else Shading.PHONG, insp)
+            return (
+                f"<b>Hybrid</b> drew this triangle <b>{h.method}</b>: {h.why} (the bound of "
+                "how far per-pixel Phong can depart from interpolating its exact corner "
+                f"colours).<br>{how}"
+            )
+        if m is Shading.FAST_PHONG and insp.fast is not None:
+            nl = ", ".join(f"{v:.3f}" for v in insp.fast.d)
+            exact = ", ".join(f"{lt.NdotL:.3f}" for lt in insp.pixel.lights)
+            return (
+                "<b>Fast Phong</b> (Bishop and Weimer): N·L and R·V (or N·H) as quadratics over "
+                "the triangle, stepped by forward differences, the power from a table: "
+                f"{swatch_html(insp.fast.color_8bit)}; N·L {nl} here, exactly {exact} "
+                f"(exact Phong {swatch_html(insp.pixel.color_8bit)})"
+            )
+        return InspectorPanel._how_of(m, insp)
+
+    @staticmethod
+    def _how_of(m, insp) -> str:
         if m is Shading.GOURAUD:
             g = insp.gouraud
             terms = " + ".join(
@@ -303,6 +327,9 @@ class InspectorPanel(Panel):
         bold = QFont(self.tree.font())
         bold.setWeight(QFont.DemiBold)
         open_groups = {"pixel", "triangle", "interpolation", MODEL_GROUPS[current]}
+        if current is Shading.HYBRID:  # and the group of the method it chose here
+            chosen = next((v for g, q, v in rows if g == "hybrid" and q == "method"), "")
+            open_groups.add("gouraud" if "Gouraud" in chosen else "phong (pixel)")
         for g, q, _v in rows:
             parent = groups.get(g)
             if parent is None:

@@ -170,6 +170,8 @@ class InspectTool:
         self._label(p, b + np.array([-16.0, 14.0]) * s, "V", V_COLOR, s)
 
     def _draw_where_evaluated(self, p: QPainter, s: float, insp, shading: Shading) -> None:
+        if shading is Shading.HYBRID and insp.hybrid is not None:  # as the method it chose
+            shading = Shading.GOURAUD if insp.hybrid.interpolated else Shading.PHONG
         if shading is Shading.FLAT:
             cen = np.asarray(insp.flat.P)
             pts = self._project(np.vstack([cen, cen + self._length() * np.asarray(insp.flat.N)]))

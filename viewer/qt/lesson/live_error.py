@@ -32,7 +32,7 @@ from PySide6.QtWidgets import QLabel
 
 from ...analysis.metrics import interior_mask, stats
 from ...render.analytic import SOURCES, render_analytic
-from ...scene.schema import SceneError
+from ...scene.schema import SceneError, Shading
 from .. import theme
 
 DELAY_MS = 150
@@ -176,7 +176,7 @@ class LiveError(QObject):
     def text(self, html: bool = True) -> str:
         if not self.figures:
             return ""
-        parts = [f"{m.capitalize()} <b>{v:.1f}</b>" for m, v in self.figures.items()]
+        parts = [f"{Shading(m).title} <b>{v:.1f}</b>" for m, v in self.figures.items()]
         text = "vs ideal: " + " · ".join(parts)
         return text if html else text.replace("<b>", "").replace("</b>", "")
 

@@ -26,6 +26,7 @@ from PySide6.QtWidgets import (
 )
 
 from ...assets import SCENES
+from ...scene.schema import Shading
 from ..panels.base import Panel, register_panel
 from .sheet import lesson_markdown
 
@@ -104,7 +105,7 @@ class LessonPanel(Panel):
         if not figures:
             self.error.hide()
             return
-        parts = ", ".join(f"{m.capitalize()} <b>{v:.1f}</b>" for m, v in figures.items())
+        parts = ", ".join(f"{Shading(m).title} <b>{v:.1f}</b>" for m, v in figures.items())
         self.error.setText(
             f"Error against the ideal surface: {parts} levels "
             "<span style='color:#a0a6ae'>(RMSE over the interior, 8-bit)</span>"

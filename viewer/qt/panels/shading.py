@@ -13,7 +13,6 @@ from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
     QFormLayout,
-    QGridLayout,
     QGroupBox,
     QHBoxLayout,
     QLabel,
@@ -47,7 +46,11 @@ class ShadingPanel(Panel):
         c = self.controller
 
         model = QGroupBox("Shading model")
-        row = QGridLayout(model)  # the lecture's three, then issue 20's two below them
+        rows = QVBoxLayout(model)  # the lecture's three, then the two between Gouraud and Phong
+        lines = (QHBoxLayout(), QHBoxLayout())
+        for line in lines:
+            line.addStretch(1)  # the buttons go in before it: each row keeps to the left
+            rows.addLayout(line)
         self.shading = QButtonGroup(self)
         self.shading_buttons = {}
         for i, (s, key) in enumerate(zip(Shading, "12345", strict=True)):
@@ -65,7 +68,8 @@ class ShadingPanel(Panel):
             )
             self.shading.addButton(b, i)
             self.shading_buttons[s] = b
-            row.addWidget(b, i // 3, i % 3)
+            line = lines[i // 3]
+            line.insertWidget(line.count() - 1, b)
         self.shading.idClicked.connect(
             lambda i: c.apply({"render": {"shading": list(Shading)[i].value}})
         )

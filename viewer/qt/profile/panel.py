@@ -142,13 +142,14 @@ class ProfilePanel(BottomPanel):
         grid.addWidget(self.channel, 0, 0, 1, 3)
         self.models: dict[Shading, QCheckBox] = {}
         for i, m in enumerate(Shading):
-            b = QCheckBox(m.value.capitalize())
-            b.setChecked(True)
+            b = QCheckBox(plots.MODEL_NAMES[m])
+            # the lecture's three by default; issue 20's two (below them) when asked
+            b.setChecked(m in (Shading.FLAT, Shading.GOURAUD, Shading.PHONG))
             b.setStyleSheet(
                 f"QCheckBox {{ color: {plots.MODEL_COLORS[m].name()}; font-weight: 600; }}"
             )
             b.toggled.connect(lambda _on: self._timer.start())
-            grid.addWidget(b, 1, i)
+            grid.addWidget(b, 1 + i // 3, i % 3)
             self.models[m] = b
         self.edges = QCheckBox("Edges")
         self.edges.setToolTip("Vertical lines where the line crosses a triangle edge")
@@ -165,7 +166,7 @@ class ProfilePanel(BottomPanel):
         for i, b in enumerate((self.edges, self.derivative, self.perceived)):
             b.setChecked(True)
             b.toggled.connect(lambda _on: self._replot())
-            grid.addWidget(b, 2, i)
+            grid.addWidget(b, 3, i)  # under the models' two rows
         col.addLayout(grid)
 
         inh = QGroupBox("Lateral inhibition")
@@ -474,7 +475,7 @@ class ProfilePanel(BottomPanel):
                 self.curves[m].setPen(plots.pen(plots.MODEL_COLORS[m], 3.5 if m is cur else 2.0))
                 self.curves[m].setZValue(10 if m is cur else 0)  # the current model on top
                 self.legend.addItem(
-                    self.curves[m], m.value.capitalize() + ("  (current)" if m is cur else "")
+                    self.curves[m], plots.MODEL_NAMES[m] + ("  (current)" if m is cur else "")
                 )
         if perceived:
             self.perceived_curve.setPen(plots.pen(plots.PERCEIVED, 2.2, Qt.DashLine))
@@ -528,7 +529,7 @@ class ProfilePanel(BottomPanel):
         n_inner = int(np.count_nonzero(inner))
         length = prof.distance[-1] - prof.distance[0]
         first = (
-            f"<b>{prof.shading.value.capitalize()}</b> · {prof.n} samples over {length:.0f} px"
+            f"<b>{plots.MODEL_NAMES[prof.shading]}</b> · {prof.n} samples over {length:.0f} px"
             f" · <b>{n_inner}</b> triangle edge{'' if n_inner == 1 else 's'} crossed"
         )
         if not n_inner:

@@ -93,7 +93,7 @@ def build_plot_area(panel):
     glw.ci.layout.setRowStretchFactor(3, 1)
     dplot.setXLink(plot)
     panel.style_axes()
-    panel.curves = {m: plot.plot(name=m.value.capitalize()) for m in Shading}
+    panel.curves = {m: plot.plot(name=plots.MODEL_NAMES[m]) for m in Shading}
     panel.dcurves = {m: dplot.plot() for m in Shading}
     panel.rgb = {ch: plot.plot(name=ch.upper()) for ch in "rgb"}
     panel.perceived_curve = plot.plot(name="perceived")
