@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from viewer import bench
+from viewer import bench, benchmodels
 
 
 def test_quick_benchmark_writes_json_plot_and_table(tmp_path, monkeypatch, capsys):
@@ -148,3 +148,53 @@ def test_the_first_start_is_reported_and_judged():
     assert "the rasterizer 7.5, the vertex stage 4.2" in table
     lines = ["python -m viewer: first start", "python -m viewer:   [2/5] the vertex stage (4.1 s)"]
     assert bench._step_seconds(lines) == {"the vertex stage": 4.1}
+
+
+def test_the_sweep_reports_hybrid_and_fast_phong_beside_phong(tmp_path, monkeypatch, capsys):
+    """Issue 20's models: timed in the sweep, each row beside Phong and VTK, both errors."""
+    monkeypatch.setattr(bench, "QUICK_RESOLUTIONS", (10, 40))
+    monkeypatch.setattr(bench, "QUICK_VIEWPORTS", ((96, 96),))
+    args = ["--quick", "--no-extras", "--repeats", "1", "--out", str(tmp_path)]
+    assert bench.main(args) == 0
+    section = json.loads((tmp_path / "bench.json").read_text())["fast_models"]
+    rows = section["rows"]
+    assert sorted((r["model"], r["resolution"]) for r in rows) == [
+        ("fast-phong", 10), ("fast-phong", 40), ("hybrid", 10), ("hybrid", 40)
+    ]  # fmt: skip
+    for r in rows:
+        assert r["full_vs_phong"] > 0 and r["relight_vs_phong"] > 0 and r["full_vs_vtk"] > 0
+        assert r["px_per_triangle"] > 1 and r["rmse"] > 0  # against the ideal surface too
+        if r["model"] == "hybrid":
+            assert r["phong_rmse"] <= 0.5 and r["phong_max"] <= 1
+            assert 0.0 <= r["interpolated"] <= 1.0
+        else:
+            assert r["phong_rmse"] > 0 and r["interpolated"] is None
+    f = section["findings"]
+    assert f["hybrid_worst_rmse_vs_phong"] <= 0.5
+    # the coarse fast Phong is further from Phong than the fine one: its expansion at work
+    fp = {r["resolution"]: r["phong_rmse"] for r in rows if r["model"] == "fast-phong"}
+    assert fp[10] > fp[40]
+    out = capsys.readouterr().out
+    assert "issue 20: hybrid and fast Phong beside Phong" in out
+    assert "hybrid against exact Phong: RMSE at most" in out and "fast Phong against" in out
+
+
+def test_the_findings_count_where_hybrid_beats_phong_and_fast_phong_breaks():
+    def row(model, px, full, relight, err, res):
+        return {"model": model, "px_per_triangle": px, "full_vs_phong": full,
+                "relight_vs_phong": relight, "phong_rmse": err, "phong_max": 1.0,
+                "source": "sphere", "resolution": res, "width": 512, "height": 512}  # fmt: skip
+
+    rows = [
+        row("hybrid", 300.0, 1.2, 1.5, 0.1, 24),
+        row("hybrid", 40.0, 0.8, 1.1, 0.2, 64),
+        row("hybrid", 5.0, 0.7, 0.9, 0.05, 200),
+        row("fast-phong", 300.0, 0.5, 0.5, 3.0, 24),
+        row("fast-phong", 5.0, 0.5, 0.5, 0.3, 200),
+    ]
+    f = benchmodels.findings(rows)
+    assert f["hybrid_configurations_over_20_px"] == 2
+    assert f["hybrid_full_faster_over_20_px"] == 1 and f["hybrid_relight_faster_over_20_px"] == 0
+    assert f["hybrid_worst_rmse_vs_phong"] == 0.2
+    assert f["fast_phong_broken"] == [("sphere", 24, "512x512", 300)]
+    assert f["fast_phong_rmse_vs_phong"] == [0.3, 3.0]

@@ -1,15 +1,17 @@
 """``python -m viewer.bench``: run time against error, beside VTK, in one run.
 
 The lecture's law: the cost of computation grows with appearance. For each
-shading model (flat, Gouraud, Phong, and Phong shading with Blinn-Phong
-illumination), tessellation (sphere and torus, ~50 to ~200k triangles) and
-viewport, the benchmark measures
+shading model (flat, Gouraud, Phong, Phong shading with Blinn-Phong
+illumination, and the two between Gouraud and Phong, hybrid and fast Phong),
+tessellation (sphere and torus, ~24 to ~200k triangles) and viewport, the
+benchmark measures
 
 * the **full frame**: the camera moved, so transform, raster and shade run;
 * the **relight**: a light moved, so only the shade stage runs;
 * the **error** against the ideal surface (``render_analytic``): RMSE and
   max in 8-bit levels over interior pixels, and the coverage error;
 
+(hybrid and fast Phong also against exact Phong, beside it: :mod:`viewer.benchmodels`)
 and the same scenes drawn by VTK (pyvista off screen, anti-aliasing off,
 render + read-back), whose Phong error is measured the same way. Times are
 medians over repeated runs with their spread (min and max); the renderers
@@ -52,6 +54,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import benchmodels
 from .analysis.metrics import compare
 from .render.analytic import render_analytic
 from .render.geometry import world_mesh
@@ -66,8 +69,14 @@ MODELS = {
     "phong": {"shading": "phong", "illumination": "phong"},
     "phong+blinn": {"shading": "phong", "illumination": "blinn-phong"},
 }
+# issue 20's models between Gouraud and Phong: timed in the same round robin, reported
+# beside Phong in their own section (benchmodels)
+FAST_MODELS = {
+    "hybrid": {"shading": "hybrid", "illumination": "phong"},
+    "fast-phong": {"shading": "fast-phong", "illumination": "phong"},
+}
 # resolution -> about res^2 triangles for both the UV sphere and the torus
-FULL_RESOLUTIONS = (6, 10, 16, 24, 40, 64, 100, 142, 200, 320)
+FULL_RESOLUTIONS = (4, 6, 10, 16, 24, 40, 64, 100, 142, 200, 320)
 QUICK_RESOLUTIONS = (10, 40, 142)
 FULL_VIEWPORTS = ((512, 512), (1280, 720))
 QUICK_VIEWPORTS = ((512, 512),)
@@ -93,6 +102,11 @@ class Point:
     rmse: float  # interior, 8-bit levels, against the ideal surface
     max_error: float
     coverage_error: float  # fraction of the union of both masks
+    # software only: against exact (per-pixel) Phong on the same G-buffer, covered pixels
+    phong_rmse: float | None = None
+    phong_max: float | None = None
+    px_per_triangle: float | None = None  # covered pixels per visible triangle
+    interpolated: float | None = None  # hybrid: the share of covered pixels interpolated
 
 
 def bench_scene(source: str, resolution: int, size: tuple[int, int], model: str) -> Scene:
@@ -106,7 +120,7 @@ def bench_scene(source: str, resolution: int, size: tuple[int, int], model: str)
                 {"kind": "point", "position": [-2.0, 2.0, 3.0], "color": [0.4, 0.4, 0.5]},
             ],
             "material": {"specular": 0.5, "shininess": 32.0},
-            "render": {"size": list(size), **MODELS[model]},
+            "render": {"size": list(size), **{**MODELS, **FAST_MODELS}[model]},
         }
     )
 
@@ -158,6 +172,7 @@ class _Contender:
     scene: Scene
     triangles: int
     error: tuple[float, float, float]  # RMSE, max, coverage error against the ideal
+    extra: tuple = (None, None, None, None)  # Point's phong_rmse ... interpolated
     software: Renderer | None = None
     reference: object = None  # the VTK reference renderer
 
@@ -180,8 +195,10 @@ def _contender(source: str, resolution: int, size, model: str) -> _Contender:
         error = _error(ref.render("phong").copy(), ideal, mask, bg)
         return _Contender(model, scene, int(world_mesh(scene)[1].shape[0]), error, reference=ref)
     r = Renderer(scene)
-    error = _error(r.render().copy(), ideal, mask, bg)
-    return _Contender(model, scene, r.stats["triangles"], error, software=r)
+    image = r.render().copy()
+    error = _error(image, ideal, mask, bg)
+    extra = benchmodels.against_phong(r, image)
+    return _Contender(model, scene, r.stats["triangles"], error, extra, software=r)
 
 
 def measure_group(source, resolution, size, models, repeats) -> list[Point]:
@@ -216,7 +233,7 @@ def measure_group(source, resolution, size, models, repeats) -> list[Point]:
             kind, model, source, resolution, c.triangles, *size,
             float(np.median(full)), float(full.min()), float(full.max()),
             float(np.median(relight)), float(relight.min()), float(relight.max()),
-            *c.error,
+            *c.error, *c.extra,
         )  # fmt: skip
         points.append(point)
     return points
@@ -554,7 +571,8 @@ def cheapest(points: list[Point], level: float = 1.0) -> dict:
     return best
 
 
-STYLES = {"flat": "o-", "gouraud": "s-", "phong": "^-", "phong+blinn": "v--", "vtk": "kx:"}
+STYLES = {"flat": "o-", "gouraud": "s-", "phong": "^-", "phong+blinn": "v--", "hybrid": "D-",
+          "fast-phong": "P-", "vtk": "kx:"}  # fmt: skip
 
 
 def plot(points: list[Point], path: Path) -> None:
@@ -744,6 +762,8 @@ def summary(report: dict) -> str:
         )
     if "textbook_speedup" in report:
         out.append(textbook_line(report["textbook_speedup"]))
+    if "fast_models" in report:
+        out += benchmodels.summary(report["fast_models"])
     for key, c in report["cheapest_at_1_level"].items():
         out.append(
             f"cheapest {key} at RMSE <= 1: {c['source']} res {c['resolution']} "
@@ -804,15 +824,17 @@ def main(argv: list[str] | None = None) -> int:
     viewports = QUICK_VIEWPORTS if args.quick else FULL_VIEWPORTS
     repeats = args.repeats or (5 if args.quick else 11)
     sources = ("sphere",) if args.quick else ("sphere", "torus")
-    models = (*MODELS, *(() if args.no_vtk else ("vtk",)))
+    models = (*MODELS, *FAST_MODELS, *(() if args.no_vtk else ("vtk",)))
     jobs = [(src, res, size) for size in viewports for src in sources for res in resolutions]
     # warm the numba kernels so the first point does not pay for compilation
-    for model in MODELS:
+    for model in (*MODELS, *FAST_MODELS):
         Renderer(bench_scene("sphere", 8, (64, 64), model)).render()
     points: list[Point] = []
+    between: list[Point] = []  # issue 20's models
     for i, (src, res, size) in enumerate(jobs):
         _progress(i, len(jobs), f"{src} res {res} {size[0]}x{size[1]}, {len(models)} renderers")
-        points.extend(measure_group(src, res, size, models, repeats))
+        for p in measure_group(src, res, size, models, repeats):
+            (between if p.model in FAST_MODELS else points).append(p)
     _progress(len(jobs), len(jobs), "done")
 
     report = {
@@ -822,6 +844,7 @@ def main(argv: list[str] | None = None) -> int:
         "points": [asdict(p) for p in points],
         "ratios_phong_20k": ratios(points),
         "cheapest_at_1_level": cheapest(points),
+        "fast_models": benchmodels.report(points, between),
     }
     if not args.no_extras:  # seconds of plain Python
         report["textbook_speedup"] = textbook_speedup()
@@ -846,9 +869,11 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     (out / "bench.json").write_text(json.dumps(report, indent=2))
     plot_path = Path(args.plot) if args.plot else out / "cost_of_appearance.png"
-    plot(points, plot_path)
+    plot(points + between, plot_path)
 
     print(table(points))
+    print()
+    print(benchmodels.table(report["fast_models"]))
     print()
     text = summary(report)
     print(text)
