@@ -57,9 +57,9 @@ def sentences(markdown: str) -> list[str]:
 
 
 # ------------------------------------------------------------------ all
-def test_seventeen_presets_in_lecture_order():
+def test_eighteen_presets_in_lecture_order():
     numbers = [int(p.name[:2]) for p in LECTURE]
-    assert numbers == list(range(1, 18))
+    assert numbers == list(range(1, 19))
 
 
 @pytest.mark.parametrize("path", LECTURE, ids=lambda p: p.stem)
@@ -773,6 +773,70 @@ def test_17_unrenormalised_normals_dim_the_shading():
     ratio, off, on = diffuse_ratio()
     assert (off <= on + 1).all()
     assert ratio.min() < 0.97
+
+
+def test_18_hybrid_interpolates_most_pixels_and_stays_phong():
+    """Resolution 64: 60-80% of the pixels interpolated (measured 71%), every pixel within
+    one level of Phong; the highlight per pixel (90% of the pixels its specular term adds 5
+    levels to), with no bound (the colour may clamp) at its white centre and a bound over
+    half a level around it; no bound along the terminator (N.L changes sign).
+    Resolution 12: under 10% interpolated (measured 7%). Fast Phong: within
+    one level RMSE of Phong at 64 (measured 0.5), 20 levels or more off at 12 (measured 23),
+    around the highlight."""
+    from viewer.render.bounds import CLAMP, SIGN
+
+    scene = load(one("18_*.toml"))
+    cfg = scene.config
+    assert cfg.render.shading is Shading.HYBRID and "hybrid-methods" in cfg.view.overlays
+    r = viewer.Renderer(scene)
+    hybrid = r.render().astype(int)
+    f = r.frame
+    assert 3900 <= r.stats["triangles"] <= 4100
+    tri = f.raster.gbuffer.tri
+    covered = tri >= 0
+    share = f.shade_counts["pixels_interpolated"] / covered.sum()
+    assert 0.6 < share < 0.8
+    phong = r.shade_as("phong").image.astype(int)
+    assert np.abs(hybrid - phong)[covered].max() <= 1
+    levels, reasons = f.bounds
+    # the highlight: its brightest pixel is white-hot and clamps; the ring around it is
+    # bounded but over half a level; both per pixel
+    lum = np.where(covered, phong.sum(axis=-1), -1)
+    peak = np.unravel_index(np.argmax(lum), lum.shape)
+    assert reasons[tri[peak]] == CLAMP
+    # the highlight's pixels: where the specular term adds 5 levels or more
+    dull = scene.copy()
+    dull.update({"material": {"specular": 0.0}})
+    spec = phong - viewer.Renderer(dull).render("phong").astype(int)
+    highlight = covered & (spec.max(axis=-1) >= 5)
+    per_pixel = ~(levels[tri[highlight]] < 0.5)
+    assert highlight.sum() > 500 and per_pixel.mean() > 0.9
+    # orange (a finite bound over half a level) lies around the highlight: nearer its peak
+    # than the interpolated (blue) pixels are, on average
+    at = levels[np.maximum(tri, 0)]
+    orange = covered & np.isfinite(at) & (at >= 0.5)
+    blue = covered & (at < 0.5)
+    rows, cols = np.indices(tri.shape)
+    dist = np.hypot(rows - peak[0], cols - peak[1])
+    assert orange.sum() > 500 and dist[orange].mean() < 0.6 * dist[blue].mean()
+    # the terminator: the lit triangles whose corners N.L disagree in sign
+    assert np.count_nonzero(reasons[f.raster.visible] == SIGN) >= 20
+    fast = r.shade_as("fast-phong").image.astype(int)
+    d = (fast - phong)[covered]
+    assert np.sqrt(np.mean(d**2.0)) <= 1.0
+    scene.update({"mesh": {"resolution": 12}})
+    coarse = r.render().astype(int)
+    covered = r.frame.raster.gbuffer.tri >= 0
+    assert r.frame.shade_counts["pixels_interpolated"] / covered.sum() < 0.1
+    phong = r.shade_as("phong").image.astype(int)
+    assert np.abs(coarse - phong)[covered].max() <= 1
+    fast = r.shade_as("fast-phong").image.astype(int)
+    err = np.abs(fast - phong).max(axis=-1)
+    assert err[covered].max() >= 20
+    near = np.unravel_index(np.argmax(np.where(covered, err, -1)), err.shape)
+    lum = np.where(covered, phong.sum(axis=-1), -1)
+    peak = np.array(np.unravel_index(np.argmax(lum), lum.shape))
+    assert np.hypot(*(np.array(near) - peak)) < 0.15 * covered.shape[1]  # at the highlight
 
 
 def test_one_preset_per_title():
