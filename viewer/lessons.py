@@ -41,6 +41,7 @@ from .imageio import write_text
 PROG = "python -m viewer.lessons"
 SECTION = "## Lessons"
 PANELS = ("software", "reference", "side-by-side", "triptych")
+TRIPTYCH_MODELS = {"flat", "gouraud", "phong"}
 
 
 class LessonsError(ValueError):
@@ -306,8 +307,9 @@ def run(args) -> int:
     t_all = time.perf_counter()
     entries = []
     # on a cold cache the kernels are compiled first, with progress on stderr (the
-    # triptych draws all three models)
-    with renderer_prepared(("flat", "gouraud", "phong"), PROG):
+    # triptych draws all three models; a preset may use another)
+    models = {p.scene.config.render.shading.value for p in presets}
+    with renderer_prepared(("flat", "gouraud", "phong", *sorted(models - TRIPTYCH_MODELS)), PROG):
         for k, preset in enumerate(presets, 1):
             entries.append(_export_preset(k, len(presets), preset, out, args))
     existing = page.read_text(encoding="utf-8") if page.exists() else None

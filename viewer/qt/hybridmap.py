@@ -139,7 +139,11 @@ class HybridMethodLayer:
         p.resetTransform()
         p.setFont(QFont(vp.font()))
         fm = p.fontMetrics()
+        model = getattr(vp, "shading", None) or self.tools.controller.scene.config.render.shading
+        shown = model is Shading.HYBRID  # (a view of the quad or the triptych: its own model)
         title = "hybrid: the method of each triangle (share of pixels)"
+        if not shown:  # the tints are what hybrid would do, not what drew this picture
+            title = "hybrid would give each triangle (share of pixels)"
         rows = [f"{100 * s:4.0f}%  {text}" for s, text in zip(self.shares, LEGEND, strict=True)]
         pad, sw = 8, fm.height() - 4
         w = max(fm.horizontalAdvance(t) for t in [title, *rows]) + 3 * pad + sw
