@@ -174,8 +174,15 @@ def test_the_sweep_reports_hybrid_and_fast_phong_beside_phong(tmp_path, monkeypa
     # the coarse fast Phong is further from Phong than the fine one: its expansion at work
     fp = {r["resolution"]: r["phong_rmse"] for r in rows if r["model"] == "fast-phong"}
     assert fp[10] > fp[40]
+    # paired with Phong frame for frame (a quick run: one tessellation)
+    paired = section["paired"]
+    assert set(paired) == {"hybrid sphere res 10 512x512", "fast-phong sphere res 10 512x512"}
+    for p in paired.values():
+        for kind in ("full", "relight"):
+            assert 0 < p[kind]["ratio_q1"] <= p[kind]["ratio"] <= p[kind]["ratio_q3"]
     out = capsys.readouterr().out
     assert "issue 20: hybrid and fast Phong beside Phong" in out
+    assert "paired with Phong, hybrid sphere res 10 512x512" in out
     assert "hybrid against exact Phong: RMSE at most" in out and "fast Phong against" in out
 
 

@@ -283,6 +283,47 @@ def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 4
     return out
 
 
+def paired_with_phong(source: str, resolution: int, size, model: str, repeats: int = 21) -> dict:
+    """``model`` (hybrid or fast Phong) against our Phong, frame for frame, on one scene.
+
+    As :func:`paired` does for VTK: each camera move (then each light move)
+    drawn by both renderers back to back, the median of the per-frame ratios
+    with its quartiles, so that a drift of the machine's speed cancels.
+    """
+    scenes = [bench_scene(source, resolution, size, m) for m in (model, "phong")]
+    rs = [Renderer(s) for s in scenes]
+    for r in rs:
+        r.render()
+    moves = [(_camera_moves(s), _light_moves(s)) for s in scenes]
+    out: dict = {"triangles": rs[0].stats["triangles"], "pairs": repeats}
+    for kind, which in (("full", 0), ("relight", 1)):
+        t = np.empty((2, repeats))
+        for i in range(repeats):
+            for k, r in enumerate(rs):
+                moves[k][which]()
+                t0 = time.perf_counter()
+                r.render()
+                t[k, i] = (time.perf_counter() - t0) * 1e3
+        ratio = t[0] / t[1]
+        out[kind] = {
+            "model_ms": float(np.median(t[0])),
+            "phong_ms": float(np.median(t[1])),
+            "ratio": float(np.median(ratio)),
+            "ratio_q1": float(np.percentile(ratio, 25)),
+            "ratio_q3": float(np.percentile(ratio, 75)),
+        }
+    covered = rs[0].stats["covered_pixels"]
+    out["px_per_triangle"] = covered / max(rs[0].stats["triangles_visible"], 1)
+    if model == "hybrid":
+        out["interpolated"] = rs[0].stats["pixels_interpolated"] / max(covered, 1)
+    return out
+
+
+#: the configurations hybrid and fast Phong are paired with Phong on (resolution, size)
+PAIRED_MODELS = ((10, (512, 512)), (24, (512, 512)), (64, (512, 512)), (142, (512, 512)),
+                 (320, (512, 512)), (142, (1280, 720)))  # fmt: skip
+
+
 # ------------------------------------------------------------------ extras
 def big_mesh_frame(size=(1280, 720), resolution=1000, repeats=5) -> dict:
     """A ~1M-triangle sphere (resolution 1000) at 1280x720: full-frame time and memory."""
@@ -863,6 +904,16 @@ def main(argv: list[str] | None = None) -> int:
         _progress(2, 3, "first start, empty numba cache")
         report["first_start"] = first_start(runs=1 if args.quick else 3)
         _progress(3, 3, "done")
+    cases = PAIRED_MODELS[:1] if args.quick else PAIRED_MODELS
+    paired_models = {}
+    for i, (res, size) in enumerate(cases):
+        _progress(i, len(cases), f"paired with Phong: res {res} {size[0]}x{size[1]}")
+        for model in FAST_MODELS:
+            for src in sources:
+                key = f"{model} {src} res {res} {size[0]}x{size[1]}"
+                paired_models[key] = paired_with_phong(src, res, size, model)
+    _progress(len(cases), len(cases), "done")
+    report["fast_models"]["paired"] = paired_models
     report["targets"] = targets(report)
 
     out = Path(args.out)

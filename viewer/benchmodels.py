@@ -106,6 +106,8 @@ def findings(rows: list[dict]) -> dict:
         for r in broken
     )
     out["fast_phong_least_px_broken"] = min((r["px_per_triangle"] for r in broken), default=None)
+    fine = [r["px_per_triangle"] for r in fp if r["phong_rmse"] <= BREAKDOWN]
+    out["fast_phong_most_px_within"] = max(fine, default=None)
     return out
 
 
@@ -151,12 +153,27 @@ def summary(section: dict) -> list[str]:
         f"in {f['hybrid_full_faster_over_20_px']} of {n} configurations, relight in "
         f"{f['hybrid_relight_faster_over_20_px']} of {n}",
     ]
+    for key, p in section.get("paired", {}).items():
+        share = f", {100 * p['interpolated']:.0f}% interpolated" if "interpolated" in p else ""
+        lines.append(
+            f"paired with Phong, {key} ({p['triangles']} tris, {p['px_per_triangle']:.0f} px/tri"
+            f"{share}): full {p['full']['ratio']:.2f}x ({p['full']['ratio_q1']:.2f}-"
+            f"{p['full']['ratio_q3']:.2f}), relight {p['relight']['ratio']:.2f}x "
+            f"({p['relight']['ratio_q1']:.2f}-{p['relight']['ratio_q3']:.2f})"
+        )
     lo, hi = f["fast_phong_rmse_vs_phong"]
     if lo is not None:
         broken = f["fast_phong_broken"]
-        where = ", ".join(f"{s} res {res} {size} ({px} px/tri)" for s, res, size, px in broken)
-        lines.append(
-            f"fast Phong against exact Phong: RMSE {lo:.2f} to {hi:.2f} levels; over "
-            f"{BREAKDOWN:g} level (the expansion breaks down) at: {where or 'none'}"
-        )
+        least, most = f["fast_phong_least_px_broken"], f["fast_phong_most_px_within"]
+        line = f"fast Phong against exact Phong: RMSE {lo:.2f} to {hi:.2f} levels; "
+        if broken:
+            line += (
+                f"over {BREAKDOWN:g} level (the expansion breaks down) in {len(broken)} "
+                f"configurations, each with {least:.0f} px per triangle or more"
+            )
+        else:
+            line += f"within {BREAKDOWN:g} level everywhere"
+        if most is not None:
+            line += f"; within {BREAKDOWN:g} level up to {most:.0f} px per triangle"
+        lines.append(line)
     return lines
