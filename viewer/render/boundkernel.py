@@ -109,6 +109,10 @@ def _power_rates(e, n_int, s_lo, s_hi, s1, s2):
 G_D, G_DP, G_N1, G_N2, G_V1, G_V2, G_V, G_NV = 0, 1, 2, 3, 4, 5, 6, 15
 GEOMETRY_COLUMNS = 18
 CHUNK = 256  # triangles per parallel task: one scratch array each
+# the rows of _one's scratch (15, 3): per corner (x, y, z) V, L and a point light's offset
+# W (three rows each, from R_V, R_L, R_W), then per corner N.L (R_A), R.V or N.H (R_S) and
+# L.V (R_C), then per channel (r, g, b) the bound G (R_G) and the colour's range (R_HI, R_LO)
+R_V, R_L, R_W, R_A, R_S, R_C, R_G, R_HI, R_LO = 0, 3, 6, 9, 10, 11, 12, 13, 14
 
 
 @nb.njit(cache=True)
@@ -152,51 +156,59 @@ def bound_geometry(P, N):
     return out
 
 
-@nb.njit(cache=True)
-def _one(P, N, g, lk, lv, lc, mat, n_int, blinn, out):
-    """The bound (levels) and reason of one triangle from its geometry g (``bound_geometry``);
-    ``out`` (15, 3) is scratch (one allocation for many triangles, not seven per triangle)."""
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def _one(P, N, g, t, lk, lv, lc, mat, n_int, blinn, out):
+    """The bound (levels) and reason of triangle t of P, N from its geometry g[t, t]
+    (``bound_geometry``); ``out`` (15, 3) is scratch (one allocation for many triangles,
+    not seven per triangle)."""
     e = mat[MAT_N]
-    D, DP = g[G_D], g[G_DP]
-    n1, n2, v1, v2 = g[G_N1], g[G_N2], g[G_V1], g[G_V2]
+    D, DP = g[t, G_D], g[t, G_DP]
+    n1, n2, v1, v2 = g[t, G_N1], g[t, G_N2], g[t, G_V1], g[t, G_V2]
     if not math.isfinite(n2 + v2):
         return math.inf, ZERO_LENGTH
-    V, L, W = out[0:3], out[3:6], out[6:9]  # per corner: V, L, a point light's offset
-    a, s, c = out[9], out[10], out[11]  # per corner: N.L, R.V or N.H, L.V
-    G, hi, lo = out[12], out[13], out[14]  # per channel: the bound, the colour's range
+    # out's rows (R_* above) are indexed directly: a view of each would cost more than
+    # the arithmetic (numba counts references to every view)
     for i in range(3):
         for k in range(3):
-            V[i, k] = g[G_V + 3 * i + k]
+            out[R_V + i, k] = g[t, G_V + 3 * i + k]
     for k in range(3):
-        G[k] = 0.0
-        hi[k] = lo[k] = mat[MAT_KA] * mat[MAT_CR + k]
+        out[R_G, k] = 0.0
+        out[R_HI, k] = out[R_LO, k] = mat[MAT_KA] * mat[MAT_CR + k]
     kd, ks = mat[MAT_KD], mat[MAT_KS]
     for j in range(lk.shape[0]):
         if not (lc[j, 0] > 0.0 or lc[j, 1] > 0.0 or lc[j, 2] > 0.0):
             continue
         if lk[j] == 0:
             for i in range(3):
-                L[i, 0], L[i, 1], L[i, 2] = lv[j, 0], lv[j, 1], lv[j, 2]
+                out[R_L + i, 0], out[R_L + i, 1], out[R_L + i, 2] = lv[j, 0], lv[j, 1], lv[j, 2]
             l1 = l2 = 0.0
         else:
             for i in range(3):
                 for k in range(3):
-                    W[i, k] = lv[j, k] - P[i, k]
-                d = math.sqrt(W[i, 0] ** 2 + W[i, 1] ** 2 + W[i, 2] ** 2)
+                    out[R_W + i, k] = lv[j, k] - P[t, i, k]
+                d = math.sqrt(out[R_W + i, 0] ** 2 + out[R_W + i, 1] ** 2 + out[R_W + i, 2] ** 2)
                 for k in range(3):
-                    L[i, k] = W[i, k] / d if d > 0.0 else 0.0
-            l1, l2 = _rates(DP, 0.0, _min_length(W))
+                    out[R_L + i, k] = out[R_W + i, k] / d if d > 0.0 else 0.0
+            l1, l2 = _rates(DP, 0.0, _min_length(out[R_W : R_W + 3]))
             if not math.isfinite(l2):
                 return math.inf, LIGHT_CLOSE
         for i in range(3):
-            a[i] = N[i, 0] * L[i, 0] + N[i, 1] * L[i, 1] + N[i, 2] * L[i, 2]
-            c[i] = L[i, 0] * V[i, 0] + L[i, 1] * V[i, 1] + L[i, 2] * V[i, 2]
+            out[R_A, i] = (
+                N[t, i, 0] * out[R_L + i, 0]
+                + N[t, i, 1] * out[R_L + i, 1]
+                + N[t, i, 2] * out[R_L + i, 2]
+            )
+            out[R_C, i] = (
+                out[R_L + i, 0] * out[R_V + i, 0]
+                + out[R_L + i, 1] * out[R_V + i, 1]
+                + out[R_L + i, 2] * out[R_V + i, 2]
+            )
         a1, a2 = n1 + l1, n2 + 2.0 * n1 * l1 + l2
-        a_lo, a_hi = _range(a[0], a[1], a[2], a1, a2)
+        a_lo, a_hi = _range(out[R_A, 0], out[R_A, 1], out[R_A, 2], a1, a2)
         if lk[j] == 0:
-            if a[0] <= 0.0 and a[1] <= 0.0 and a[2] <= 0.0:
+            if out[R_A, 0] <= 0.0 and out[R_A, 1] <= 0.0 and out[R_A, 2] <= 0.0:
                 continue
-            if not (a[0] > 0.0 and a[1] > 0.0 and a[2] > 0.0):
+            if not (out[R_A, 0] > 0.0 and out[R_A, 1] > 0.0 and out[R_A, 2] > 0.0):
                 return math.inf, SIGN
         elif a_hi <= 0.0:
             continue
@@ -204,45 +216,56 @@ def _one(P, N, g, lk, lv, lc, mat, n_int, blinn, out):
             return math.inf, MAY_SIGN
         a_lo, a_hi = max(a_lo, 0.0), min(a_hi, 1.0)
         if blinn:
-            c_lo, _ = _range(c[0], c[1], c[2], l1 + v1, l2 + 2.0 * l1 * v1 + v2)
+            c_lo, _ = _range(
+                out[R_C, 0], out[R_C, 1], out[R_C, 2], l1 + v1, l2 + 2.0 * l1 * v1 + v2
+            )
             h1, h2 = _rates(l1 + v1, l2 + v2, math.sqrt(max(2.0 + 2.0 * c_lo, 0.0)))
             if not math.isfinite(h2):
                 return math.inf, HALFWAY
             for i in range(3):
-                hx, hy, hz = L[i, 0] + V[i, 0], L[i, 1] + V[i, 1], L[i, 2] + V[i, 2]
+                hx, hy, hz = (
+                    out[R_L + i, 0] + out[R_V + i, 0],
+                    out[R_L + i, 1] + out[R_V + i, 1],
+                    out[R_L + i, 2] + out[R_V + i, 2],
+                )
                 h = math.sqrt(hx * hx + hy * hy + hz * hz)
-                s[i] = (N[i, 0] * hx + N[i, 1] * hy + N[i, 2] * hz) / h if h > 0.0 else 0.0
+                out[R_S, i] = (
+                    (N[t, i, 0] * hx + N[t, i, 1] * hy + N[t, i, 2] * hz) / h if h > 0.0 else 0.0
+                )
             s1, s2 = n1 + h1, n2 + 2.0 * n1 * h1 + h2
         else:
             R1, R2 = 2.0 * n1 + l1, 4.0 * n2 + 4.0 * n1 * n1 + 4.0 * n1 * l1 + l2
             for i in range(3):
-                s[i] = 2.0 * a[i] * g[G_NV + i] - c[i]
+                out[R_S, i] = 2.0 * out[R_A, i] * g[t, G_NV + i] - out[R_C, i]
             s1, s2 = R1 + v1, R2 + 2.0 * R1 * v1 + v2
-        s_lo, s_hi = _range(s[0], s[1], s[2], s1, s2)
+        s_lo, s_hi = _range(out[R_S, 0], out[R_S, 1], out[R_S, 2], s1, s2)
         S2 = _power_rates(e, n_int, s_lo, s_hi, s1, s2) if ks > 0.0 else 0.0
         if not math.isfinite(S2):
             return math.inf, POWER
         if lk[j] == 0:
             if D * D >= 3.0:
                 return math.inf, APART
-            diffuse = max(a[0], a[1], a[2]) * (1.0 / math.sqrt(1.0 - D * D / 3.0) - 1.0)
+            diffuse = max(out[R_A, 0], out[R_A, 1], out[R_A, 2]) * (
+                1.0 / math.sqrt(1.0 - D * D / 3.0) - 1.0
+            )
         else:
             diffuse = 2.0 / 9.0 * a2
+        p_hi, p_lo = _power(s_hi, e, n_int), _power(s_lo, e, n_int)
         for k in range(3):
             C, Cs, Il = mat[MAT_CR + k], mat[MAT_SR + k], lc[j, k]
-            G[k] += Il * (kd * C * diffuse + ks * Cs * 2.0 / 9.0 * S2)
-            hi[k] += Il * (kd * C * a_hi + ks * Cs * _power(s_hi, e, n_int))
-            lo[k] += Il * (kd * C * a_lo + ks * Cs * _power(s_lo, e, n_int))
+            out[R_G, k] += Il * (kd * C * diffuse + ks * Cs * 2.0 / 9.0 * S2)
+            out[R_HI, k] += Il * (kd * C * a_hi + ks * Cs * p_hi)
+            out[R_LO, k] += Il * (kd * C * a_lo + ks * Cs * p_lo)
     worst = 0.0
     for k in range(3):
-        if hi[k] > 1.0 and lo[k] < 1.0:
+        if out[R_HI, k] > 1.0 and out[R_LO, k] < 1.0:
             return math.inf, CLAMP
-        if lo[k] < 1.0:  # white throughout: interpolation is exact
-            worst = max(worst, G[k])
+        if out[R_LO, k] < 1.0:  # white throughout: interpolation is exact
+            worst = max(worst, out[R_G, k])
     return 255.0 * worst, BOUNDED
 
 
-@parallel()
+@parallel(error_model="numpy")
 def light_bounds(P, N, geometry, lk, lv, lc, mat, n_int, blinn):
     """Levels (t,) and reason codes (t,) of triangles P, N (t, 3, 3) with their
     ``bound_geometry``, N facing the viewer: the part a light or material change redoes.
@@ -261,9 +284,7 @@ def light_bounds(P, N, geometry, lk, lv, lc, mat, n_int, blinn):
     for chunk in nb.prange(n_chunks):
         scratch = np.empty((15, 3))
         for i in range(chunk * CHUNK, min(chunk * CHUNK + CHUNK, t)):
-            levels[i], reasons[i] = _one(
-                P[i], N[i], geometry[i], lk, lv, lc, mat, n_int, blinn, scratch
-            )
+            levels[i], reasons[i] = _one(P, N, geometry, i, lk, lv, lc, mat, n_int, blinn, scratch)
     return levels, reasons
 
 

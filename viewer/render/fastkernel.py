@@ -90,6 +90,65 @@ def _unit(x, y, z):
     return 0.0, 0.0, 0.0
 
 
+CHUNK = 256  # triangles per parallel task of triangle_jets: one scratch array each
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def _jets(tris, screen, P, N, front, lk, lv, blinn, i, out, w):
+    """Row i of ``triangle_jets``' table into ``out``; ``w`` (10, 6) is scratch: rows
+    0-2 the jets of u's x, y, z, then u.u, a product, 1/|u|, 1/u.u, u.L, u.V (or u.H)
+    and 2 (u.L)(u.V)."""
+    v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
+    ex1, ey1 = screen[v1, 0] - screen[v0, 0], screen[v1, 1] - screen[v0, 1]
+    ex2, ey2 = screen[v2, 0] - screen[v0, 0], screen[v2, 1] - screen[v0, 1]
+    det = ex1 * ey2 - ey1 * ex2
+    if det == 0.0:
+        return
+    out[i, 0] = (screen[v0, 0] + screen[v1, 0] + screen[v2, 0]) / 3.0
+    out[i, 1] = (screen[v0, 1] + screen[v1, 1] + screen[v2, 1]) / 3.0
+    sign = 1.0 if front[i] else -1.0
+    u, uu, tmp, inv_len, inv_sq, uL, uV, prod = w[0:3], w[3], w[4], w[5], w[6], w[7], w[8], w[9]
+    # u = u0 + ux x + uy y: the screen-space interpolated normal, from its corners
+    for q in range(3):
+        n0, n1, n2 = sign * N[v0, q], sign * N[v1, q], sign * N[v2, q]
+        u[q, 0] = (n0 + n1 + n2) / 3.0
+        u[q, 1] = ((n1 - n0) * ey2 - (n2 - n0) * ey1) / det
+        u[q, 2] = (ex1 * (n2 - n0) - ex2 * (n1 - n0)) / det
+        u[q, 3] = u[q, 4] = u[q, 5] = 0.0
+    uu[:] = 0.0
+    for q in range(3):
+        _mul(u[q], u[q], tmp)
+        uu += tmp
+    if not uu[0] > 0.0:
+        out[i, 0] = out[i, 1] = 0.0
+        return
+    _power(uu, -0.5, inv_len)
+    _power(uu, -1.0, inv_sq)
+    cx = (P[v0, 0] + P[v1, 0] + P[v2, 0]) / 3.0
+    cy = (P[v0, 1] + P[v1, 1] + P[v2, 1]) / 3.0
+    cz = (P[v0, 2] + P[v1, 2] + P[v2, 2]) / 3.0
+    vx, vy, vz = _unit(-cx, -cy, -cz)
+    for j in range(lk.shape[0]):
+        if lk[j] == 0:
+            lx, ly, lz = lv[j, 0], lv[j, 1], lv[j, 2]
+        else:
+            lx, ly, lz = _unit(lv[j, 0] - cx, lv[j, 1] - cy, lv[j, 2] - cz)
+        at = JET_AT + 2 * JET * j
+        _dot_jets(u, lx, ly, lz, uL)
+        _mul(uL, inv_len, out[i, at : at + JET])
+        if blinn:
+            hx, hy, hz = _unit(lx + vx, ly + vy, lz + vz)
+            _dot_jets(u, hx, hy, hz, uV)
+            _mul(uV, inv_len, out[i, at + JET : at + 2 * JET])
+        else:
+            _dot_jets(u, vx, vy, vz, uV)
+            _mul(uL, uV, prod)
+            for q in range(6):
+                prod[q] *= 2.0
+            _mul(prod, inv_sq, out[i, at + JET : at + 2 * JET])
+            out[i, at + JET] -= lx * vx + ly * vy + lz * vz
+
+
 @parallel(error_model="numpy")
 def triangle_jets(tris, screen, P, N, front, visible, lk, lv, blinn):
     """(t, 2 + 12 k) float64: each visible triangle's expansion (the table above).
@@ -102,60 +161,13 @@ def triangle_jets(tris, screen, P, N, front, visible, lk, lv, blinn):
     scalars in one parallel loop over the visible triangles, the jets as rows of a table.
     """
     t = tris.shape[0]
-    k = lk.shape[0]
-    out = np.zeros((t, 2 + 12 * k))
-    for i in nb.prange(t):
-        if not visible[i]:
-            continue
-        v0, v1, v2 = tris[i, 0], tris[i, 1], tris[i, 2]
-        ex1, ey1 = screen[v1, 0] - screen[v0, 0], screen[v1, 1] - screen[v0, 1]
-        ex2, ey2 = screen[v2, 0] - screen[v0, 0], screen[v2, 1] - screen[v0, 1]
-        det = ex1 * ey2 - ey1 * ex2
-        if det == 0.0:
-            continue
-        out[i, 0] = (screen[v0, 0] + screen[v1, 0] + screen[v2, 0]) / 3.0
-        out[i, 1] = (screen[v0, 1] + screen[v1, 1] + screen[v2, 1]) / 3.0
-        sign = 1.0 if front[i] else -1.0
-        # u = u0 + ux x + uy y: the screen-space interpolated normal, from its corners
-        u = np.zeros((3, 6))
-        for q in range(3):
-            n0, n1, n2 = sign * N[v0, q], sign * N[v1, q], sign * N[v2, q]
-            u[q, 0] = (n0 + n1 + n2) / 3.0
-            u[q, 1] = ((n1 - n0) * ey2 - (n2 - n0) * ey1) / det
-            u[q, 2] = (ex1 * (n2 - n0) - ex2 * (n1 - n0)) / det
-        uu, tmp = np.zeros(6), np.zeros(6)
-        for q in range(3):
-            _mul(u[q], u[q], tmp)
-            uu += tmp
-        if not uu[0] > 0.0:
-            continue
-        inv_len, inv_sq = np.empty(6), np.empty(6)
-        _power(uu, -0.5, inv_len)
-        _power(uu, -1.0, inv_sq)
-        cx = (P[v0, 0] + P[v1, 0] + P[v2, 0]) / 3.0
-        cy = (P[v0, 1] + P[v1, 1] + P[v2, 1]) / 3.0
-        cz = (P[v0, 2] + P[v1, 2] + P[v2, 2]) / 3.0
-        vx, vy, vz = _unit(-cx, -cy, -cz)
-        uL, uV, prod = np.empty(6), np.empty(6), np.empty(6)
-        for j in range(k):
-            if lk[j] == 0:
-                lx, ly, lz = lv[j, 0], lv[j, 1], lv[j, 2]
-            else:
-                lx, ly, lz = _unit(lv[j, 0] - cx, lv[j, 1] - cy, lv[j, 2] - cz)
-            at = 2 + 12 * j  # JET_AT + 2 JET j (literals in a parallel loop: raster.py)
-            _dot_jets(u, lx, ly, lz, uL)
-            _mul(uL, inv_len, out[i, at : at + 6])
-            if blinn:
-                hx, hy, hz = _unit(lx + vx, ly + vy, lz + vz)
-                _dot_jets(u, hx, hy, hz, uV)
-                _mul(uV, inv_len, out[i, at + 6 : at + 12])
-            else:
-                _dot_jets(u, vx, vy, vz, uV)
-                _mul(uL, uV, prod)
-                for q in range(6):
-                    prod[q] *= 2.0
-                _mul(prod, inv_sq, out[i, at + 6 : at + 12])
-                out[i, at + 6] -= lx * vx + ly * vy + lz * vz
+    out = np.zeros((t, 2 + 12 * lk.shape[0]))
+    n_chunks = (t + CHUNK - 1) // CHUNK
+    for chunk in nb.prange(n_chunks):
+        w = np.empty((10, 6))
+        for i in range(chunk * CHUNK, min(chunk * CHUNK + CHUNK, t)):
+            if visible[i]:
+                _jets(tris, screen, P, N, front, lk, lv, blinn, i, out, w)
     return out
 
 
