@@ -29,7 +29,11 @@ MODEL_COLORS = {
     Shading.FLAT: QColor(100, 175, 255),
     Shading.GOURAUD: QColor(255, 170, 60),
     Shading.PHONG: QColor(110, 215, 120),
+    Shading.HYBRID: QColor(235, 215, 70),
+    Shading.FAST_PHONG: QColor(80, 210, 220),
 }
+#: What the panels, legends and curves call each shading model.
+MODEL_NAMES = {m: m.title for m in Shading}
 CHANNEL_COLORS = {"r": QColor(245, 90, 90), "g": QColor(95, 215, 95), "b": QColor(100, 150, 255)}
 PERCEIVED = QColor(240, 110, 240)
 LUMINANCE = QColor(240, 240, 240)

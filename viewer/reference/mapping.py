@@ -109,6 +109,15 @@ DEFAULT_FOR_SHADING: dict[Shading, RefModel] = {
     Shading.FLAT: RefModel.FLAT,
     Shading.GOURAUD: RefModel.TRUE_GOURAUD,
     Shading.PHONG: RefModel.PHONG,
+    # VTK has neither of issue 20's models: the reference is the Phong they approximate
+    Shading.HYBRID: RefModel.PHONG,
+    Shading.FAST_PHONG: RefModel.PHONG,
+}
+
+#: What the caption says of a shading model VTK does not have (its reference is Phong).
+NOT_IN_VTK: dict[Shading, str] = {
+    Shading.HYBRID: "VTK has no hybrid shading: this is exact per-pixel Phong",
+    Shading.FAST_PHONG: "VTK has no fast Phong: this is exact per-pixel Phong",
 }
 
 
@@ -141,6 +150,8 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
     parts = [f"{setup.label}: {setup.note}"]
     if scene_or_config is not None:
         cfg = _config(scene_or_config)
+        if m is RefModel.PHONG and cfg.render.shading in NOT_IN_VTK:
+            parts.append(NOT_IN_VTK[cfg.render.shading])
         # every object's material counts (a scene without objects has one)
         shiny = [o.material for o in cfg.effective_objects if o.material.specular > 0.0]
         specular = bool(shiny)
