@@ -190,6 +190,8 @@ class Raster:
         self._phong_shaded: set[Any] = set()
         self._phong_kept: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._owners: dict[str, np.ndarray] = {}
+        self._bound_corners: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._jets: dict[tuple[bool, bytes], np.ndarray] = {}
 
     # Which object each clipped triangle and each pixel belongs to (scene indices)
 
@@ -212,8 +214,6 @@ class Raster:
             readonly(out)
             self._owners["pixel"] = out
         return self._owners["pixel"]
-        self._bound_corners: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
-        self._jets: dict[tuple[bool, bytes], np.ndarray] = {}
 
     # What flat and Gouraud shading light depends on the G-buffer only, not on the
     # lights: worked out once per G-buffer, so a light drag only evaluates the equation
@@ -404,6 +404,9 @@ class Frame:
     objects: SceneObjects | None = None
     object_names: tuple[str, ...] = ()  # per scene object, as drawn
     object_materials: tuple[MaterialConfig, ...] = ()  # per scene object, as shaded
+    # hybrid: per clipped triangle its departure bound (levels; NaN: not visible) and
+    # reason code (bounds.REASONS; -1: not visible). Interpolated where under THRESHOLD
+    bounds: tuple[np.ndarray, np.ndarray] | None = None
 
     def object_at(self, row: int, col: int) -> int:
         """The scene index of the object pixel (row, col) shows, or -1 (background)."""
@@ -414,10 +417,6 @@ class Frame:
     def pixel_objects(self) -> np.ndarray:
         """(H, W) int32 the object each pixel shows (scene index; -1 background)."""
         return _need(self.raster, "raster").pixel_objects()
-
-    # hybrid: per clipped triangle its departure bound (levels; NaN: not visible) and
-    # reason code (bounds.REASONS; -1: not visible). Interpolated where under THRESHOLD
-    bounds: tuple[np.ndarray, np.ndarray] | None = None
 
 
 def _snapshot(work: _Stages, shaded: _Shaded) -> Frame:
