@@ -46,7 +46,7 @@ def test_keys_4_and_5_the_panel_and_the_menu_choose_hybrid_and_fast_phong(make_w
         # VTK has neither model: the reference is Phong, and its caption says so
         ref = w.page.viewports()[1]
         assert "Phong" in ref.label and "exact per-pixel Phong" in ref.caption
-        assert model.title in w.page.viewports()[0].label
+        assert model.label in w.page.viewports()[0].label
     panel.shading_buttons[Shading.PHONG].click()
     assert w.controller.scene.config.render.shading is Shading.PHONG
     panel.shading_buttons[Shading.HYBRID].click()
@@ -132,7 +132,7 @@ def test_the_inspector_dock_says_how_the_pixel_was_drawn(make_window, model):
         assert "Hybrid" in how and insp.hybrid.method in how and insp.hybrid.why in how
     else:
         assert "Fast Phong" in how and "forward differences" in how
-    assert Shading(model).title in panel.header.text()
+    assert Shading(model).label in panel.header.text()
 
 
 def test_the_profile_offers_both_models_off_by_default(make_window):

@@ -415,7 +415,7 @@ class Inspection:
     def R_or_H_label(self) -> str:
         return "R" if self.illumination is Illumination.PHONG else "H"
 
-    def evaluation(self, shading=None) -> PointEval | GouraudEval | None:
+    def evaluation(self, shading=None) -> PointEval | GouraudEval | FastEval | None:
         """The evaluation behind ``shading`` (default: the inspected model)."""
         m = self.shading if shading is None else Shading.parse("shading", shading)
         if m is Shading.HYBRID and self.hybrid is not None:

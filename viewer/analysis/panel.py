@@ -62,7 +62,7 @@ def software_label(cfg, shading: Shading | None = None, prefix: str = "Software"
     between them rather than cut a word.
     """
     shading = shading or cfg.render.shading
-    parts = [prefix, shading.title] if prefix else [shading.title]
+    parts = [prefix, shading.label] if prefix else [shading.label]
     if shading is Shading.FAST_PHONG:  # the 1986 expansion is in screen space, always
         parts.append("parallel" if cfg.camera.projection is Projection.PARALLEL else "screen-space")
     elif shading is not Shading.FLAT:

@@ -33,7 +33,7 @@ MODEL_COLORS = {
     Shading.FAST_PHONG: QColor(80, 210, 220),
 }
 #: What the panels, legends and curves call each shading model.
-MODEL_NAMES = {m: m.title for m in Shading}
+MODEL_NAMES = {m: m.label for m in Shading}
 CHANNEL_COLORS = {"r": QColor(245, 90, 90), "g": QColor(95, 215, 95), "b": QColor(100, 150, 255)}
 PERCEIVED = QColor(240, 110, 240)
 LUMINANCE = QColor(240, 240, 240)

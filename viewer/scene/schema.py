@@ -50,7 +50,7 @@ class Shading(Choice):
     FAST_PHONG = "fast-phong"  # Bishop and Weimer 1986: second order, forward differences
 
     @property
-    def title(self) -> str:
+    def label(self) -> str:
         """The model's name in a label or a sentence: "Gouraud", "Fast Phong"."""
         return "Fast Phong" if self is Shading.FAST_PHONG else self.value.capitalize()
 

@@ -261,7 +261,7 @@ class CodePanel(BottomPanel):
         if t.pieces > 1:
             parts[-1] += f" (piece {t.piece + 1} of {t.pieces}: cut by the clipper)"
         parts.append("front face" if t.front else "back face: N flipped (two-sided)")
-        model = t.shading.title
+        model = t.shading.label
         if t.method is not None and t.method is not t.shading:
             model += f" (this pixel: the textbook's {t.method.value})"
         parts.append(f"{model}, {t.illumination.value} illumination")

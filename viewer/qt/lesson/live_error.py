@@ -176,7 +176,7 @@ class LiveError(QObject):
     def text(self, html: bool = True) -> str:
         if not self.figures:
             return ""
-        parts = [f"{Shading(m).title} <b>{v:.1f}</b>" for m, v in self.figures.items()]
+        parts = [f"{Shading(m).label} <b>{v:.1f}</b>" for m, v in self.figures.items()]
         text = "vs ideal: " + " · ".join(parts)
         return text if html else text.replace("<b>", "").replace("</b>", "")
 

@@ -105,7 +105,7 @@ class LessonPanel(Panel):
         if not figures:
             self.error.hide()
             return
-        parts = ", ".join(f"{Shading(m).title} <b>{v:.1f}</b>" for m, v in figures.items())
+        parts = ", ".join(f"{Shading(m).label} <b>{v:.1f}</b>" for m, v in figures.items())
         self.error.setText(
             f"Error against the ideal surface: {parts} levels "
             "<span style='color:#a0a6ae'>(RMSE over the interior, 8-bit)</span>"
