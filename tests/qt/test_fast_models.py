@@ -71,6 +71,13 @@ def test_the_quad_view_draws_phong_and_its_three_approximations(make_window):
     phong = vps[1].image_array().astype(int)
     covered = r.frame.raster.gbuffer.tri >= 0
     assert np.abs(vps[2].image_array().astype(int) - phong)[covered].max() <= 1
+    # hybrid's methods tint the hybrid view only: the others stay to be compared
+    before = [painted(vp) for vp in vps]
+    w.tools.hybrid_methods.toggle(True)
+    settle(w)
+    after = [painted(vp) for vp in vps]
+    changed = [bool(np.any(a != b)) for a, b in zip(after, before, strict=True)]
+    assert changed == [False, False, True, False]
 
 
 def test_the_hybrid_methods_overlay_tints_each_triangle_by_its_method(make_window, qtbot):

@@ -14,8 +14,10 @@ tints every triangle by what it got:
 
 While the view shows hybrid the tints are the very choices of the frame on
 show (``Frame.bounds``); with another model they are the choices hybrid
-would make on the same G-buffer. A legend gives each method's share of the
-covered pixels.
+would make on the same G-buffer. In a page of several models (the quad
+view, the triptych) only a hybrid view is tinted: the others are there to
+be compared untouched. A legend gives each method's share of the covered
+pixels.
 """
 
 from __future__ import annotations
@@ -40,9 +42,9 @@ RGBA = np.array(
     [(60, 140, 255, 115), (255, 160, 30, 125), (235, 45, 45, 140)], np.uint8
 )  # per method, over the image
 LEGEND = (
-    f"interpolated (Gouraud): bound < {THRESHOLD:g} level",
-    f"per pixel (Phong): bound ≥ {THRESHOLD:g} level",
-    "per pixel (Phong): no bound (terminator, clamping)",
+    f"interpolated: bound < {THRESHOLD:g} level",
+    f"per pixel: bound ≥ {THRESHOLD:g} level",
+    "per pixel: no bound",
 )
 
 
@@ -122,6 +124,9 @@ class HybridMethodLayer:
     def draw(self, p: QPainter, vp) -> None:
         if not self.enabled:
             return
+        shown = getattr(vp, "shading", None)  # a view of several (quad, triptych): its model
+        if shown is not None and shown is not Shading.HYBRID:
+            return  # the tints would hide what the other models' views are there to show
         size = tuple(self.tools.controller.scene.config.render.size)
         f = self.tools.controller.renderer.frame
         if vp.image_size() != size or f.raster is None:
@@ -140,10 +145,9 @@ class HybridMethodLayer:
         p.setFont(QFont(vp.font()))
         fm = p.fontMetrics()
         model = getattr(vp, "shading", None) or self.tools.controller.scene.config.render.shading
-        shown = model is Shading.HYBRID  # (a view of the quad or the triptych: its own model)
-        title = "hybrid: the method of each triangle (share of pixels)"
-        if not shown:  # the tints are what hybrid would do, not what drew this picture
-            title = "hybrid would give each triangle (share of pixels)"
+        title = "hybrid's method per triangle (of the pixels)"
+        if model is not Shading.HYBRID:  # the tints are what hybrid would do, not this picture
+            title = "hybrid would give each triangle (of the pixels)"
         rows = [f"{100 * s:4.0f}%  {text}" for s, text in zip(self.shares, LEGEND, strict=True)]
         pad, sw = 8, fm.height() - 4
         w = max(fm.horizontalAdvance(t) for t in [title, *rows]) + 3 * pad + sw
