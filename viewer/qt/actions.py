@@ -180,6 +180,16 @@ ACTIONS: tuple[ActionSpec, ...] = (
         "Where the intensity's slope jumps across a triangle edge: where Mach bands appear",
     ),
     ActionSpec(
+        "hybrid_methods",
+        "Hybrid's &methods",
+        "M",
+        "tools.hybrid_methods.toggle",
+        "View",
+        True,
+        "Each triangle tinted by the method hybrid shading gives it: interpolated (blue), "
+        "per pixel (orange), per pixel without a bound (red)",
+    ),
+    ActionSpec(
         "tool:navigate",
         "&Navigate",
         "Esc",
@@ -209,6 +219,10 @@ ACTIONS: tuple[ActionSpec, ...] = (
     ActionSpec("flat", "&Flat", "1", "set_flat", "Shading", True),
     ActionSpec("gouraud", "&Gouraud", "2", "set_gouraud", "Shading", True),
     ActionSpec("phong", "&Phong", "3", "set_phong", "Shading", True),
+    ActionSpec(
+        "hybrid", "H&ybrid (Gouraud or Phong per triangle)", "4", "set_hybrid", "Shading", True
+    ),
+    ActionSpec("fast-phong", "Fast Phong (Bishop-&Weimer)", "5", "set_fast_phong", "Shading", True),
     ActionSpec("blinn", "&Blinn-Phong illumination", "B", "toggle_blinn", "Shading", True),
     ActionSpec("shortcuts", "&Keyboard shortcuts", "F1", "show_shortcuts", "Help"),
     ActionSpec("about", "&About", "", "show_about", "Help"),
@@ -286,12 +300,13 @@ def build_menus(window) -> dict[str, QAction]:
     for key in ("reset", "parallel", "presentation", "lesson_sheet", "panels", "code"):
         menu.addAction(actions[key])
     menu.addSeparator()
-    for key in ("wireframe", "silhouette", "vertex_normals", "light_handles", "slope_breaks"):
+    for key in ("wireframe", "silhouette", "vertex_normals", "light_handles", "slope_breaks",
+                "hybrid_methods"):  # fmt: skip
         menu.addAction(actions[key])
     menu.addSeparator()
     window.panels_menu = menu.addMenu("&Panels")
 
-    for key in ("flat", "gouraud", "phong"):
+    for key in ("flat", "gouraud", "phong", "hybrid", "fast-phong"):
         menus["Shading"].addAction(actions[key])
     menus["Shading"].addSeparator()
     menus["Shading"].addAction(actions["blinn"])

@@ -41,7 +41,11 @@ import numpy as np
 from ..scene.mesh import Mesh, NormalMesh
 from ..scene.schema import Illumination, MaterialConfig, ObjectConfig, SceneError, Shading
 from . import geometry as geo
+from .boundkernel import bound_geometry, light_bounds
+from .bounds import NOT_RENORMALISED, THRESHOLD
 from .clip import Clipped, clip_triangles, extend, guard_factor
+from .fastkernel import power_table, shade_fast_phong, triangle_jets
+from .hybridshade import fill_gouraud, hide_triangles
 from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly, readonly_view
 from .objects import SceneObjects, combine, combine_meshes, scene_objects
@@ -62,6 +66,7 @@ from .shading import (
     COLOR_COLUMNS,
     FLAT,
     GOURAUD,
+    MAT_N,
     color_planes,
     material_vector,
     shade_colors,
@@ -185,6 +190,8 @@ class Raster:
         self._phong_shaded: set[Any] = set()
         self._phong_kept: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._owners: dict[str, np.ndarray] = {}
+        self._bound_corners: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._jets: dict[tuple[bool, bytes], np.ndarray] = {}
 
     # Which object each clipped triangle and each pixel belongs to (scene indices)
 
@@ -230,6 +237,32 @@ class Raster:
             ids = np.flatnonzero(marks(self.clipped.triangles[sel].ravel(), k))
             self._points[facing] = (ids, self.P[ids], self.N[ids], np.full(ids.size, not facing))
         return self._points[facing]
+
+    def bound_corners(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Hybrid's bound's part that the G-buffer alone decides: the visible triangles
+        (ids), their corners' P and N (t, 3, 3), N facing the viewer, and their
+        ``bound_geometry``. A light drag then redoes only ``light_bounds``."""
+        if self._bound_corners is None:
+            ids = np.flatnonzero(self.visible)
+            corners = self.clipped.triangles[ids]
+            sign = np.where(self.front[ids], 1.0, -1.0)[:, None, None]
+            P = np.ascontiguousarray(self.P[corners])
+            N = np.ascontiguousarray(sign * self.N[corners])
+            self._bound_corners = (ids, P, N, bound_geometry(P, N))
+        return self._bound_corners
+
+    def jets(self, lights: ViewLights, blinn: bool) -> np.ndarray:
+        """Fast Phong's per-triangle expansions for these lights (the last few kept)."""
+        key = (blinn, lights.kind.tobytes() + lights.vec.tobytes())
+        if key not in self._jets:
+            if len(self._jets) >= 4:  # a light drag makes a new key every frame
+                self._jets.clear()
+            self._jets[key] = triangle_jets(
+                readonly_view(self.clipped.triangles), readonly_view(self.screen),
+                readonly_view(self.P), readonly_view(self.N), readonly_view(self.front),
+                readonly_view(self.visible), lights.kind, lights.vec, blinn,
+            )  # fmt: skip
+        return self._jets[key]
 
     def phong_geometry(self, key) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
         """What the Phong kernel does with each pixel's P and N this time, and the arrays.
@@ -339,6 +372,7 @@ class _Shaded:
     tri_colors: np.ndarray | None = None
     names: tuple[str, ...] = ()  # per scene object, as shaded
     materials: tuple[MaterialConfig, ...] = ()
+    bounds: tuple[np.ndarray, np.ndarray] | None = None
 
 
 @dataclass(frozen=True, eq=False)  # frames are compared by identity (or serial)
@@ -370,6 +404,9 @@ class Frame:
     objects: SceneObjects | None = None
     object_names: tuple[str, ...] = ()  # per scene object, as drawn
     object_materials: tuple[MaterialConfig, ...] = ()  # per scene object, as shaded
+    # hybrid: per clipped triangle its departure bound (levels; NaN: not visible) and
+    # reason code (bounds.REASONS; -1: not visible). Interpolated where under THRESHOLD
+    bounds: tuple[np.ndarray, np.ndarray] | None = None
 
     def object_at(self, row: int, col: int) -> int:
         """The scene index of the object pixel (row, col) shows, or -1 (background)."""
@@ -384,12 +421,13 @@ class Frame:
 
 def _snapshot(work: _Stages, shaded: _Shaded) -> Frame:
     """A new Frame of ``shaded`` on the G-buffer in ``work``, its own arrays read-only."""
-    own = [shaded.image, *(shaded.vertex_colors or ()), shaded.tri_colors]
+    own = [shaded.image, *(shaded.vertex_colors or ()), shaded.tri_colors, *(shaded.bounds or ())]
     readonly(*(a for a in own if a is not None))
     return Frame(
         next(_SERIALS), work.geometry_serial, shaded.shading, work.mesh, work.normal_mesh,
         work.view, work.raster, shaded.lights, shaded.vertex_colors, shaded.tri_colors,
         shaded.image, shaded.counts, work.objects, shaded.names, shaded.materials,
+        shaded.bounds,
     )  # fmt: skip
 
 
@@ -741,20 +779,32 @@ class Renderer:
         if shading is Shading.FLAT:
             img, counts, tri_colors = self._shade_flat(ras, view, light_args, mats_one, blinn, bg)
             return _Shaded(shading, img, lights, counts, None, tri_colors, names, materials)
-        img, counts, vertex_colors = self._shade_gouraud(
-            ras, light_args, mats_one, blinn, bg, persp
-        )
-        return _Shaded(shading, img, lights, counts, vertex_colors, None, names, materials)
+        if shading is Shading.GOURAUD:
+            img, counts, vertex_colors = self._shade_gouraud(
+                ras, light_args, mats_one, blinn, bg, persp
+            )
+            return _Shaded(shading, img, lights, counts, vertex_colors, None, names, materials)
+        if shading is Shading.HYBRID:
+            img, counts, vertex_colors, bounds = self._shade_hybrid(
+                ras, view, lights, light_args, mats_one, blinn, bg, persp
+            )
+            return _Shaded(shading, img, lights, counts, vertex_colors, None, names, materials,
+                           bounds)  # fmt: skip
+        if shading is Shading.FAST_PHONG:
+            img, counts = self._shade_fast_phong(ras, lights, mats_one, blinn, bg)
+            return _Shaded(shading, img, lights, counts, names=names, materials=materials)
+        raise ValueError(f"no shade stage for the shading model {shading!r}")
 
     def _shade_phong(self, ras: Raster, view: ViewGeometry, lights: ViewLights, mats_one,
-                     blinn, bg, persp, record: bool):  # fmt: skip
+                     blinn, bg, persp, record: bool, tri_buf=None):  # fmt: skip
         # the per-pixel kernel: P and N interpolated (or reused) at every covered pixel
+        # (of ``tri_buf``: hybrid hands it the G-buffer without its interpolated triangles)
         r = self.scene.config.render
         gb = ras.gbuffer
         ray = ras.rays(persp, view.proj, r.size)
         planes = ras.planes(persp, positions=bool(ray[RAY_KX] == 0.0))
         key = (persp, r.renormalize)
-        if record:
+        if record and tri_buf is None:
             geometry, *kept = ras.phong_geometry(key)
         else:  # interpolate, and remember nothing
             geometry, kept = INTERPOLATE, [_NO_STARTS, _NO_PIX, _NO_COLS]
@@ -769,8 +819,9 @@ class Renderer:
                 np.array([n for _, n in mats], np.int64),
             )
         img, n = shade_phong(
-            gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
-            lights.color, mat, n_int, blinn, bg, geometry, *kept, *table,
+            gb.tri if tri_buf is None else tri_buf, gb.extent, planes, r.renormalize, ray,
+            lights.kind, lights.vec, ras.unit, lights.color, mat, n_int, blinn, bg, geometry,
+            *kept, *table,
         )  # fmt: skip
         if geometry == KEEP:
             ras.keep_phong_geometry(key, *kept)
@@ -840,6 +891,95 @@ class Renderer:
         )  # fmt: skip
         img = shade_colors(gb.tri, gb.extent, GOURAUD, _NO_COLORS, colors, bg)
         return img, _point_counts(n_spec, n_lit), (vc_front, vc_back)
+
+    def _shade_hybrid(self, ras: Raster, view: ViewGeometry, lights: ViewLights, light_args,
+                      mats_one, blinn, bg, persp):  # fmt: skip
+        # the bound for the visible triangles; those under THRESHOLD interpolate the colours
+        # of their corners, lit per vertex as Gouraud lights them, the rest go per pixel
+        r = self.scene.config.render
+        gb = ras.gbuffer
+        so: SceneObjects = _need(ras.objects, "transform")
+        mats, one = mats_one
+        t = ras.front.shape[0]
+        ids, P, N, geometry = ras.bound_corners()
+        levels = np.full(t, np.nan)
+        reasons = np.full(t, -1, np.int64)
+        if not r.renormalize:
+            levels[ids], reasons[ids] = np.inf, NOT_RENORMALISED
+        elif ids.size:
+            # each triangle's bound with its own object's material
+            owners = ras.triangle_objects()[ids] if not one else np.full(ids.size, so.drawn[0])
+            for i in np.unique(owners):
+                sel = np.flatnonzero(owners == i)
+                part = (P, N, geometry) if sel.size == ids.size else (P[sel], N[sel], geometry[sel])
+                levels[ids[sel]], reasons[ids[sel]] = light_bounds(
+                    *part, *light_args, *mats[i], blinn
+                )
+        interpolated = levels < THRESHOLD  # (NaN, not visible: False)
+        k = ras.P.shape[0]
+        vc_front = np.zeros((k, 3), np.float32)
+        vc_back = np.zeros((k, 3), np.float32)
+        n_spec = n_lit = 0
+        for facing, out in ((True, vc_front), (False, vc_back)):
+            sel = interpolated & (ras.front == facing)
+            vid = np.flatnonzero(marks(ras.clipped.triangles[sel].ravel(), k))
+            if vid.size:
+                owners = None if so.single else so.of_vertices(vid, ras.clipped.new_source)
+                flip = np.full(vid.size, not facing)
+                out[vid], n = self._light_points(
+                    ras, owners, ras.P[vid], ras.N[vid], flip, light_args, mats_one, blinn
+                )
+                n_spec += n
+                n_lit += vid.size
+        colors = color_planes(
+            readonly_view(ras.clipped.triangles), gb.planes, ras.inv_w, ras.inv_w_top, persp,
+            ras.front, vc_front, vc_back,
+        )  # fmt: skip
+        phong_tri = hide_triangles(gb.tri, gb.extent, interpolated)
+        img, counts = self._shade_phong(ras, view, lights, mats_one, blinn, bg, persp, False,
+                                        phong_tri)  # fmt: skip
+        n_interpolated = int(fill_gouraud(img, gb.tri, gb.extent, interpolated, colors))
+        counts = {
+            "specular_evaluations": counts["specular_evaluations"] + int(n_spec),
+            "points_lit": gb.covered - n_interpolated + n_lit,
+            "phong_geometry": counts["phong_geometry"],
+            "triangles_interpolated": int(np.count_nonzero(interpolated)),
+            "pixels_interpolated": n_interpolated,
+        }
+        return img, counts, (vc_front, vc_back), (levels, reasons)
+
+    def _shade_fast_phong(self, ras: Raster, lights: ViewLights, mats_one, blinn, bg):
+        # per triangle the quadratics of d and s for each light; per pixel two additions each
+        gb = ras.gbuffer
+        so: SceneObjects = _need(ras.objects, "transform")
+        mats, one = mats_one
+        jets = ras.jets(lights, blinn)
+        if one:
+            mat = mats[so.drawn[0]][0]
+            img, n = shade_fast_phong(
+                gb.tri, gb.extent, jets, lights.color, mat, power_table(float(mat[MAT_N])), bg
+            )
+        else:
+            # objects of different materials: one pass per material over its own
+            # triangles (the others hidden), each pass's pixels copied into the image
+            owner = ras.triangle_objects()
+            img = np.empty((*gb.tri.shape, 3), np.uint8)
+            img[:] = bg
+            n = 0
+            for i in so.drawn:
+                mine = owner == i
+                if not mine.any():
+                    continue
+                mat = mats[i][0]
+                tri = hide_triangles(gb.tri, gb.extent, ~mine)
+                part, k = shade_fast_phong(
+                    tri, gb.extent, jets, lights.color, mat, power_table(float(mat[MAT_N])), bg
+                )
+                pixels = tri >= 0
+                img[pixels] = part[pixels]
+                n += k
+        return img, {"specular_evaluations": int(n), "points_lit": gb.covered,
+                     "phong_geometry": None}  # fmt: skip
 
     # ----------------------------------------------------------- stats
     def _update_stats(self, run: list[str], ms: dict[str, float]) -> None:

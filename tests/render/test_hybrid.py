@@ -1,0 +1,292 @@
+"""Hybrid shading (issue 20): the departure bound is conservative, the picture is Phong's.
+
+``test_the_bound_is_never_below_the_departure`` generates triangles (normals
+in a cone, positions in front of the eye, directional and point lights,
+exponents 1..200, both illumination models) and measures the departure of
+the exact colour from the interpolated corner colours on a dense grid of
+barycentric weights: it must never exceed the bound.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+from tests.conftest import make_scene
+from viewer.render import textbook as tb
+from viewer.render.boundkernel import departure_bounds_kernel
+from viewer.render.bounds import REASONS, departure_bounds, frame_bounds
+from viewer.render.hybrid import THRESHOLD, departure_bound, draw_hybrid
+from viewer.render.pipeline import Renderer
+from viewer.render.shading import material_vector
+from viewer.scene.schema import Illumination, LightKind, MaterialConfig
+
+
+def grid(k: int) -> np.ndarray:
+    """Barycentric weights (m, 3) on a grid of step 1/k over the triangle, corners included."""
+    return np.array(
+        [(i / k, j / k, 1 - (i + j) / k) for i in range(k + 1) for j in range(k + 1 - i)]
+    )
+
+
+def departure(P, N, lights, material, illumination, k=40) -> float:
+    """The largest departure (levels) of the exact colour from the interpolated corners."""
+    lam = grid(k)
+    light = [tb.illuminate(P[i], N[i], lights, material, illumination) for i in range(3)]
+    exact = np.array(
+        [tb.illuminate(w @ P, tb.unit(w @ N), lights, material, illumination) for w in lam]
+    )
+    return float(255.0 * np.max(np.abs(exact - lam @ np.array(light))))
+
+
+def unit(v) -> np.ndarray:
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
+@st.composite
+def triangles(draw):
+    """A triangle, its lights and its material, generated."""
+    f = st.floats(-1.0, 1.0)
+    axis = unit([draw(f), draw(f), draw(st.floats(0.2, 1.0))])  # faces the eye, roughly
+    cone = draw(st.floats(0.0, 0.4))  # half-angle, radians
+    N = np.array([unit(axis + cone * np.array([draw(f), draw(f), draw(f)])) for _ in range(3)])
+    centre = np.array([draw(f), draw(f), -draw(st.floats(2.0, 10.0))])
+    size = draw(st.floats(0.01, 1.0))
+    P = centre + size * np.array([[draw(f), draw(f), draw(f)] for _ in range(3)])
+    lights = []
+    for _ in range(draw(st.integers(1, 2))):
+        Il = np.array([draw(st.floats(0.0, 2.0)) for _ in range(3)])  # over 1: clamping
+        if draw(st.booleans()):
+            lights.append((LightKind.DIRECTIONAL, unit([draw(f), draw(f), draw(f) + 1.5]), Il))
+        else:
+            lights.append((LightKind.POINT, 5.0 * np.array([draw(f), draw(f), draw(f)]), Il))
+    material = MaterialConfig(
+        color=(draw(st.floats(0, 1)), draw(st.floats(0, 1)), draw(st.floats(0, 1))),
+        ambient=draw(st.floats(0.0, 0.2)),
+        diffuse=draw(st.floats(0.0, 0.6)),
+        specular=draw(st.floats(0.0, 0.4)),
+        shininess=float(draw(st.integers(1, 200))),
+    )
+    illumination = draw(st.sampled_from([Illumination.PHONG, Illumination.BLINN_PHONG]))
+    return P, N, lights, material, illumination
+
+
+@settings(
+    max_examples=300,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(triangles())
+def test_the_bound_is_never_below_the_departure(case):
+    P, N, lights, material, illumination = case
+    bound = departure_bound(P, N, lights, material, illumination)
+    event(bound.reason)
+    if math.isfinite(bound.levels):
+        event("under half a level" if bound.levels < THRESHOLD else "over half a level")
+        assert departure(P, N, lights, material, illumination) <= bound.levels + 1e-9
+
+
+def test_the_bound_is_finite_and_small_on_a_gentle_triangle():
+    """A small triangle with nearly equal normals, lit from the front: interpolation is fine."""
+    P = np.array([[0.0, 0.0, -5.0], [0.05, 0.0, -5.0], [0.0, 0.05, -5.0]])
+    N = np.array([unit([0, 0, 1]), unit([0.01, 0, 1]), unit([0, 0.01, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([1.0, 1.0, 1.0]), np.ones(3))]
+    bound = departure_bound(P, N, lights, MaterialConfig(), Illumination.PHONG)
+    assert bound.reason == "bounded"
+    assert departure(P, N, lights, MaterialConfig(), Illumination.PHONG) <= bound.levels
+    assert bound.levels < THRESHOLD
+
+
+def test_a_highlight_inside_makes_the_bound_large():
+    """Gouraud's miss (lesson 2): a highlight between the corners is a large departure."""
+    P = np.array([[-0.5, -0.5, -3.0], [0.5, -0.5, -3.0], [0.0, 0.5, -3.0]])
+    N = np.array([unit([-0.5, -0.5, 1]), unit([0.5, -0.5, 1]), unit([0, 0.5, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([0.0, 0.0, 1.0]), np.ones(3))]
+    material = MaterialConfig(shininess=50.0)
+    real = departure(P, N, lights, material, Illumination.PHONG)
+    bound = departure_bound(P, N, lights, material, Illumination.PHONG)
+    assert real > 10.0  # the highlight is missed by interpolation
+    assert bound.levels >= real
+
+
+def test_a_triangle_white_throughout_interpolates_exactly():
+    """Clamped at 1 everywhere (a bright light on a pale surface): the departure is 0."""
+    P = np.array([[0.0, 0.0, -5.0], [0.2, 0.0, -5.0], [0.0, 0.2, -5.0]])
+    N = np.array([unit([0, 0, 1]), unit([0.1, 0, 1]), unit([0, 0.1, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([0.0, 0.0, 1.0]), np.full(3, 5.0))]
+    material = MaterialConfig(color=(1.0, 1.0, 1.0), diffuse=0.9)
+    bound = departure_bound(P, N, lights, material, Illumination.PHONG)
+    assert (bound.levels, bound.reason) == (0.0, "bounded")
+    assert departure(P, N, lights, material, Illumination.PHONG) <= 1e-9  # weights round
+
+
+def test_no_bound_where_the_colour_may_clamp_inside():
+    P = np.array([[0.0, 0.0, -5.0], [0.2, 0.0, -5.0], [0.0, 0.2, -5.0]])
+    N = np.array([unit([0, 0, 1]), unit([0.1, 0, 1]), unit([0, 0.1, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([0.0, 0.0, 1.0]), np.full(3, 1.0))]
+    material = MaterialConfig(color=(1.0, 1.0, 1.0), ambient=0.0, diffuse=0.6, specular=0.5)
+    bound = departure_bound(P, N, lights, material, Illumination.PHONG)
+    assert bound.levels == math.inf and "clamp" in bound.reason
+
+
+def test_no_bound_where_the_light_crosses_the_terminator():
+    P = np.array([[0.0, 0.0, -5.0], [0.1, 0.0, -5.0], [0.0, 0.1, -5.0]])
+    N = np.array([unit([1, 0, 0.1]), unit([-1, 0, 0.1]), unit([0, 0, 1])])
+    lights = [(LightKind.DIRECTIONAL, unit([1.0, 0.0, 0.0]), np.ones(3))]
+    bound = departure_bound(P, N, lights, MaterialConfig(), Illumination.PHONG)
+    assert bound.levels == math.inf and "sign" in bound.reason
+
+
+def rmse(a: np.ndarray, b: np.ndarray, covered: np.ndarray) -> float:
+    d = a.astype(float) - b.astype(float)
+    return float(np.sqrt(np.mean(d[covered] ** 2)))
+
+
+@pytest.mark.parametrize(
+    ("kind", "resolution"), [("sphere", 24), ("sphere", 48), ("torus", 24), ("torus", 48)]
+)
+def test_the_hybrid_picture_is_phong_within_half_a_level(kind, resolution):
+    """Sphere and torus: hybrid within 0.5 levels RMSE of exact (textbook) Phong."""
+    scene = make_scene(
+        mesh={"source": kind, "resolution": resolution},
+        render={"size": [64, 64], "shading": "phong"},
+    )
+    phong = tb.draw(scene)
+    hybrid = draw_hybrid(scene)
+    covered = phong.ids >= 0
+    assert np.array_equal(hybrid.picture.ids, phong.ids)
+    assert rmse(hybrid.picture.image, phong.image, covered) <= 0.5
+    drawn = np.unique(phong.ids[covered])
+    # both methods are used on these meshes: the choice is not all-or-nothing
+    assert 0 < hybrid.interpolated[drawn].sum() < drawn.size
+
+
+@settings(
+    max_examples=150,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(triangles(), st.integers(0, 3))
+def test_the_vectorised_bound_is_the_textbook_bound(case, shift):
+    """bounds.departure_bounds on a batch: per triangle, hybrid.departure_bound's value and reason.
+
+    The batch is the generated triangle beside copies of it moved and turned
+    (``shift``), so that one array holds triangles of different outcomes.
+    """
+    P, N, lights, material, illumination = case
+    Ps = [P, P + shift * 0.3, P * (1.0 + shift)]
+    Ns = [N, N[::-1], np.array([N[0], N[0], N[1]])]
+    levels, reasons = departure_bounds(np.array(Ps), np.array(Ns), lights, material, illumination)
+    for i in range(3):
+        one = departure_bound(Ps[i], Ns[i], lights, material, illumination)
+        event(one.reason)
+        assert REASONS[reasons[i]] == one.reason
+        if math.isfinite(one.levels):
+            assert levels[i] == pytest.approx(one.levels, rel=1e-9, abs=1e-12)
+        else:
+            assert levels[i] == math.inf
+
+
+@pytest.mark.parametrize(
+    ("kind", "resolution"),
+    [("sphere", 8), ("sphere", 24), ("sphere", 64), ("sphere", 160), ("torus", 12),
+     ("torus", 48), ("torus", 128)],
+)  # fmt: skip
+def test_hybrid_on_the_fast_renderer_is_phong_within_half_a_level(kind, resolution):
+    """The fast renderer's hybrid: within 0.5 levels RMSE of its Phong, never 2 levels off."""
+    scene = make_scene(mesh={"source": kind, "resolution": resolution}, render={"size": [256, 256]})
+    r = Renderer(scene)
+    phong = r.render("phong")
+    hybrid = r.render("hybrid")
+    covered = r.frame.raster.gbuffer.tri >= 0
+    assert rmse(hybrid, phong, covered) <= 0.5
+    d = np.abs(hybrid.astype(int) - phong.astype(int))
+    assert d[covered].max() <= 1
+    assert np.array_equal(hybrid[~covered], phong[~covered])  # the background
+
+
+@pytest.mark.parametrize(("kind", "resolution"), [("sphere", 64), ("torus", 128)])
+def test_hybrid_draws_each_pixel_with_its_triangles_method(kind, resolution):
+    """Each pixel is Gouraud's or Phong's, bit for bit, as its triangle's bound decides;
+    the bound is the numpy one, and it is computed for the visible triangles only."""
+    scene = make_scene(mesh={"source": kind, "resolution": resolution}, render={"size": [200, 160]})
+    r = Renderer(scene)
+    gouraud = r.render("gouraud")
+    phong = r.shade_as("phong").image
+    hybrid = r.shade_as("hybrid")
+    levels, reasons = hybrid.bounds
+    ras = r.frame.raster
+    want, why = frame_bounds(r.frame, scene.config)
+    vis = ras.visible
+    np.testing.assert_allclose(levels[vis], want[vis], rtol=1e-9, atol=1e-12)
+    assert np.array_equal(reasons[vis], why[vis])
+    assert np.all(np.isnan(levels[~vis])) and np.all(reasons[~vis] == -1)
+    tri = ras.gbuffer.tri
+    covered = tri >= 0
+    interpolated = np.zeros(covered.shape, bool)
+    interpolated[covered] = levels[tri[covered]] < THRESHOLD
+    assert 0.2 < interpolated[covered].mean() < 1.0  # both methods are used
+    assert np.array_equal(hybrid.image, np.where(interpolated[..., None], gouraud, phong))
+    counts = hybrid.shade_counts
+    assert counts["pixels_interpolated"] == interpolated.sum()
+    # every covered pixel lit once: per pixel by Phong, or through its corners
+    assert counts["points_lit"] < ras.gbuffer.covered
+
+
+def test_a_light_drag_redoes_only_the_lights_part_of_the_bound():
+    """The geometry part of the bound is kept per G-buffer; the result follows the light."""
+    scene = make_scene(mesh={"source": "sphere", "resolution": 48}, render={"size": [128, 128]})
+    r = Renderer(scene)
+    r.render("hybrid")
+    kept = r.frame.raster.bound_corners()
+    first = r.frame.bounds[0].copy()
+    scene.update({"lights": [{"kind": "directional", "position": [1.0, 0.0, 1.0]}]})
+    r.render("hybrid")
+    assert r.stats["stages_run"] == ["shade"]
+    assert r.frame.raster.bound_corners() is kept
+    fresh = Renderer(scene)
+    fresh.render("hybrid")
+    np.testing.assert_array_equal(r.frame.bounds[0], fresh.frame.bounds[0])
+    assert not np.array_equal(np.nan_to_num(first), np.nan_to_num(r.frame.bounds[0]))
+
+
+def test_hybrid_without_renormalisation_is_phong():
+    """No bound without renormalised normals: every triangle per pixel."""
+    scene = make_scene(render={"size": [64, 64], "renormalize": False})
+    r = Renderer(scene)
+    assert np.array_equal(r.render("hybrid"), r.render("phong"))
+
+
+@settings(
+    max_examples=150,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(triangles(), st.integers(0, 3))
+def test_the_bound_kernel_is_the_numpy_bound(case, shift):
+    """boundkernel.departure_bounds_kernel: bounds.departure_bounds' values and reasons."""
+    P, N, lights, material, illumination = case
+    Ps = np.array([P, P + shift * 0.3, P * (1.0 + shift)])
+    Ns = np.array([N, N[::-1], np.array([N[0], N[0], N[1]])])
+    want, why = departure_bounds(Ps, Ns, lights, material, illumination)
+    lk = np.array([0 if k is LightKind.DIRECTIONAL else 1 for k, _, _ in lights], np.int32)
+    lv = np.array([v for _, v, _ in lights], float)
+    lc = np.array([c for _, _, c in lights], float)
+    mat, _ = material_vector(material, illumination)
+    blinn = illumination is Illumination.BLINN_PHONG
+    got, reasons = departure_bounds_kernel(Ps, Ns, lk, lv, lc, mat, blinn, True)
+    assert list(reasons) == list(why)
+    finite = np.isfinite(want)
+    assert np.array_equal(np.isfinite(got), finite)
+    np.testing.assert_allclose(got[finite], want[finite], rtol=1e-9, atol=1e-12)
