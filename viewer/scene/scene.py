@@ -14,6 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from .schema import (
+    BUMP_NAMES,
+    TEXTURE_NAMES,
+    ObjectConfig,
     SceneConfig,
     SceneError,
     diff,
@@ -24,6 +27,12 @@ from .schema import (
 )
 
 Listener = Callable[[set[str]], None]
+
+
+def _texture_needs(obj: ObjectConfig) -> tuple:
+    """What the texture check of one object reads: a change of it is checked again."""
+    m = obj.material
+    return (obj.mesh, m.texture, m.bump)
 
 
 class Scene:
@@ -45,6 +54,7 @@ class Scene:
         elif isinstance(config, dict):
             config = parse_scene(config)
         self._check_mesh(config)
+        self._check_textures(config)
         self._config = config
         self._listeners: list[Listener] = []
 
@@ -120,6 +130,9 @@ class Scene:
         old_meshes = {o.mesh for o in self._config.effective_objects}
         if any(o.mesh not in old_meshes for o in new.effective_objects):
             self._check_mesh(new)
+        old_maps = {_texture_needs(o) for o in self._config.effective_objects}
+        if any(_texture_needs(o) not in old_maps for o in new.effective_objects):
+            self._check_textures(new)
         changed = diff(self._config, new)
         self._config = new
         if changed:
@@ -142,6 +155,41 @@ class Scene:
                 raise SceneError(
                     f"objects[{i}].{msg}" if msg.startswith("mesh.") else msg
                 ) from None
+
+    def _check_textures(self, config: SceneConfig) -> None:
+        """Every object's texture and bump image readable, and its mesh with (u, v) to map them.
+
+        Checked here, as a missing mesh file is, so that a bad value is refused
+        before the scene changes (the renderer then finds the image in its cache).
+        """
+        from . import images
+        from .sources import load_mesh
+        from .uv import corner_uv
+
+        for i, obj in enumerate(config.effective_objects):
+            m = obj.material
+            where = f"objects[{i}]." if config.objects else ""
+            for name, names in (("texture", TEXTURE_NAMES), ("bump", BUMP_NAMES)):
+                value = getattr(m, name)
+                if value and value not in names:
+                    key = f"{where}material.{name}"
+                    path = images.resolve(value, self.base_dir)
+                    if not path.exists():
+                        raise SceneError(
+                            f"{key} = {value!r}: not one of {', '.join(names)} and no such file "
+                            f"({path}); allowed: {images.ALLOWED}, or one of the names"
+                        )
+                    images.read_image(path, key, value)
+            if not (m.texture or m.bump):
+                continue
+            mesh = load_mesh(obj.mesh, self.base_dir)
+            if corner_uv(mesh, obj.mesh.source, obj.mesh.resolution, obj.mesh.uv.value) is None:
+                what = "texture" if m.texture else "bump"
+                raise SceneError(
+                    f"{where}material.{what} = {getattr(m, what)!r}: the mesh "
+                    f"{obj.mesh.source!r} has no texture coordinates with {where}mesh.uv = "
+                    f"{obj.mesh.uv.value!r}; choose 'spherical', 'cylindrical' or 'planar'"
+                )
 
     def connect(self, listener: Listener) -> None:
         """Call ``listener(changed_keys)`` after every change."""

@@ -84,6 +84,30 @@ class NormalsMode(Choice):
     ANALYTIC = "analytic"
 
 
+class UVMapping(Choice):
+    """Where texture coordinates come from (``mesh.uv``; :mod:`viewer.scene.uv`)."""
+
+    AUTO = "auto"  # the built-in's own parametrisation, or the file's coordinates
+    SPHERICAL = "spherical"
+    CYLINDRICAL = "cylindrical"
+    PLANAR = "planar"
+    NONE = "none"
+
+
+class TextureFilter(Choice):
+    """How a texture is looked up (``material.texture_filter``)."""
+
+    NEAREST = "nearest"
+    BILINEAR = "bilinear"
+    MIPMAP = "mipmap"  # trilinear: the level from the screen-space derivatives of u, v
+
+
+#: ``material.texture`` values that name a texture rather than an image file ("" is none)
+TEXTURE_NAMES: tuple[str, ...] = ("checker", "uv-grid", "bricks", "earth")
+#: ``material.bump`` values that name a height field rather than a height image ("" is none)
+BUMP_NAMES: tuple[str, ...] = ("bumps", "ripples", "bricks", "noise")
+
+
 class NormalMatrix(Choice):
     """How normals follow the model transform (lesson 10)."""
 
@@ -135,6 +159,8 @@ class MeshConfig:
     crease_angle: float = 180.0
     normal_weighting: NormalWeighting = NormalWeighting.UNIFORM
     normals: NormalsMode = NormalsMode.COMPUTED
+    #: texture coordinates: the built-in's (or the file's), a projection, or none
+    uv: UVMapping = UVMapping.AUTO
 
 
 @dataclass(frozen=True)
@@ -176,6 +202,31 @@ class MaterialConfig:
     #: Blinn-Phong's exponent is ``blinn_factor * shininess`` (lesson 12: about 4
     #: makes its highlight match Phong's at ``shininess``); Phong's is ``shininess``.
     blinn_factor: float = 1.0
+    #: "" none, a name in TEXTURE_NAMES, or an image path (relative to the scene file);
+    #: the texel replaces ``color`` in the ambient and diffuse terms
+    texture: str = ""
+    texture_scale: tuple[float, float] = (1.0, 1.0)  # repeats in u and v
+    texture_filter: TextureFilter = TextureFilter.MIPMAP
+    #: "" none, a name in BUMP_NAMES, or a height image path: Blinn's perturbed normal
+    bump: str = ""
+    bump_height: float = 0.02  # of the height field, object units (< 0: dents)
+    #: true: the vertices are moved by the same height field (true geometry), no bump
+    displace: bool = False
+
+    @property
+    def textured(self) -> bool:
+        """True when a texel replaces the colour."""
+        return self.texture != ""
+
+    @property
+    def bumped(self) -> bool:
+        """True when the shade stage perturbs the normal (a field, not displaced)."""
+        return self.bump != "" and not self.displace
+
+    @property
+    def displaced(self) -> bool:
+        """True when the geometry stage moves the vertices by the height field."""
+        return self.bump != "" and self.displace
 
     def exponent(self, illumination: Illumination) -> float:
         """The specular exponent n the illumination model uses."""
@@ -464,6 +515,20 @@ def _check_section(section: str, obj: Any) -> None:
         for name in ("ambient", "diffuse", "specular", "shininess"):
             _nonneg(f"{section}.{name}", getattr(obj, name))
         _require(obj.blinn_factor > 0.0, f"{section}.blinn_factor", obj.blinn_factor, "must be > 0")
+        _require(
+            all(s > 0.0 for s in obj.texture_scale),
+            f"{section}.texture_scale",
+            list(obj.texture_scale),
+            "both repeats must be > 0",
+        )
+        for name, names in (("texture", TEXTURE_NAMES), ("bump", BUMP_NAMES)):
+            value = getattr(obj, name)
+            _require(
+                value == "" or bool(value.strip()),
+                f"{section}.{name}",
+                value,
+                f'must be "" (none), one of {", ".join(names)}, or an image path',
+            )
 
 
 # ------------------------------------------------------------ whole scene
