@@ -94,7 +94,7 @@ def test_image_path_relative_to_the_scene_file(tmp_path):
     scene = viewer.load_scene(tmp_path / "s.toml")
     assert scene.config.material.texture == "wood.png"
     (tmp_path / "bad.png").write_text("not an image")
-    with pytest.raises(SceneError, match="material.texture = 'bad.png'"):
+    with pytest.raises(SceneError, match=r"material\.texture = 'bad\.png'"):
         scene.update({"material": {"texture": "bad.png"}})
 
 
