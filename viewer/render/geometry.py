@@ -9,12 +9,14 @@ swap in the (wrong) model matrix to show why.
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 from pathlib import Path
 
 import numpy as np
 
 from ..scene.mesh import Mesh, NormalMesh, build_normals
-from ..scene.schema import MeshConfig, NormalMatrix, TransformConfig
+from ..scene.schema import MeshConfig, NormalMatrix, NormalsMode, ObjectConfig, TransformConfig
 from ..scene.sources import load_mesh
 from .transform import model_matrix, normal_matrix, normalize
 
@@ -24,9 +26,58 @@ def geometry(config: MeshConfig, base_dir: Path) -> Mesh:
     return load_mesh(config, base_dir)
 
 
-def normals(mesh: Mesh, config: MeshConfig) -> NormalMesh:
-    """Stage 2: vertex normals, split at creases, in object space."""
-    return build_normals(mesh, config.crease_angle, config.normal_weighting, config.normals)
+def displacement_key(obj: ObjectConfig) -> tuple | None:
+    """What ``material.displace`` makes the geometry depend on; None when not displaced."""
+    m = obj.material
+    if not m.displaced:
+        return None
+    return (m.bump, m.bump_height, m.texture_scale, obj.mesh.uv)
+
+
+def object_mesh(obj: ObjectConfig, base_dir: Path) -> Mesh:
+    """Stage 1 for one object: its mesh, moved by its height field when ``displace = true``."""
+    mesh = geometry(obj.mesh, base_dir)
+    key = displacement_key(obj)
+    if key is None:
+        return mesh
+    return _displaced(obj.mesh, key, str(base_dir), mesh)
+
+
+@functools.lru_cache(maxsize=8)
+def _displaced(config: MeshConfig, key: tuple, base_dir: str, mesh: Mesh) -> Mesh:
+    r"""The mesh with every vertex moved along its normal by :math:`h = b f(s_u u, s_v v)`.
+
+    True geometry, the surface bump mapping imitates (``material.displace``):
+    the normals are the mesh's own, unsplit (crease angle 180), so the surface
+    stays closed; the texture coordinates are the undisplaced mesh's (kept as
+    the mesh's corner uv, so a texture sits where it sat). The normals stage
+    then computes the moved surface's normals (``"analytic"`` ones would be
+    the undisplaced surface's: computed instead, see :func:`normals`).
+    """
+    from ..scene.uv import corner_uv
+    from .bumpfield import displace, field
+
+    bump, height, scale, uv_mode = key
+    uv = corner_uv(mesh, config.source, config.resolution, uv_mode.value)
+    f = field(bump, base_dir)
+    if uv is None or f is None:  # the scene refuses both; nothing to move
+        return mesh
+    smooth = build_normals(mesh, 180.0, config.normal_weighting, "computed")
+    moved = displace(mesh.positions, smooth.normals, mesh.triangles, uv, f, height, scale)
+    return dataclasses.replace(
+        mesh, positions=moved, file_normals=None, corner_normals=None,
+        file_corner_normals=None, file_corner_uv=uv,
+    )  # fmt: skip
+
+
+def normals(mesh: Mesh, config: MeshConfig, displaced: bool = False) -> NormalMesh:
+    """Stage 2: vertex normals, split at creases, in object space.
+
+    A ``displaced`` mesh (:func:`object_mesh`) has no file or analytic normals:
+    its normals are computed, whatever ``mesh.normals`` says.
+    """
+    mode = NormalsMode.COMPUTED if displaced else config.normals
+    return build_normals(mesh, config.crease_angle, config.normal_weighting, mode)
 
 
 def to_world(
@@ -62,7 +113,8 @@ def object_world_mesh(
     """:func:`world_mesh` of object ``index`` of the scene (``effective_objects``)."""
     cfg = scene.config
     obj = cfg.effective_objects[index]
-    nm = normals(geometry(obj.mesh, scene.base_dir), obj.mesh)
+    displaced = displacement_key(obj) is not None
+    nm = normals(object_mesh(obj, scene.base_dir), obj.mesh, displaced)
     if true_normals:
         p, n = to_world(nm, obj.transform)
     else:

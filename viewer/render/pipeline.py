@@ -39,8 +39,16 @@ from typing import Any
 import numpy as np
 
 from ..scene.mesh import Mesh, NormalMesh
-from ..scene.schema import Illumination, MaterialConfig, ObjectConfig, SceneError, Shading
+from ..scene.schema import (
+    Illumination,
+    MaterialConfig,
+    ObjectConfig,
+    SceneError,
+    Shading,
+    UVMapping,
+)
 from . import geometry as geo
+from . import texstage
 from .clip import Clipped, clip_triangles, extend, guard_factor
 from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly, readonly_view
@@ -185,6 +193,8 @@ class Raster:
         self._phong_shaded: set[Any] = set()
         self._phong_kept: dict[Any, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._owners: dict[str, np.ndarray] = {}
+        #: the texture passes of this G-buffer (``texstage.TexturePass``), by their settings
+        self.textures: dict[Any, Any] = {}
 
     # Which object each clipped triangle and each pixel belongs to (scene indices)
 
@@ -339,6 +349,7 @@ class _Shaded:
     tri_colors: np.ndarray | None = None
     names: tuple[str, ...] = ()  # per scene object, as shaded
     materials: tuple[MaterialConfig, ...] = ()
+    texture: Any = None  # the texstage.TexturePass the image was textured with, or None
 
 
 @dataclass(frozen=True, eq=False)  # frames are compared by identity (or serial)
@@ -370,6 +381,9 @@ class Frame:
     objects: SceneObjects | None = None
     object_names: tuple[str, ...] = ()  # per scene object, as drawn
     object_materials: tuple[MaterialConfig, ...] = ()  # per scene object, as shaded
+    #: the texture pass (``texstage.TexturePass``: per-pixel u, v planes, texel, mip level,
+    #: bump slopes) when a drawn object is textured or bump-mapped; None otherwise
+    texture: Any = None
 
     def object_at(self, row: int, col: int) -> int:
         """The scene index of the object pixel (row, col) shows, or -1 (background)."""
@@ -390,6 +404,7 @@ def _snapshot(work: _Stages, shaded: _Shaded) -> Frame:
         next(_SERIALS), work.geometry_serial, shaded.shading, work.mesh, work.normal_mesh,
         work.view, work.raster, shaded.lights, shaded.vertex_colors, shaded.tri_colors,
         shaded.image, shaded.counts, work.objects, shaded.names, shaded.materials,
+        shaded.texture,
     )  # fmt: skip
 
 
@@ -444,8 +459,10 @@ class Renderer:
     def _object_keys(self, obj: ObjectConfig) -> tuple[Any, Any, Any]:
         """One object's geometry, normals and transform keys (what each result depends on)."""
         r = self.scene.config.render
-        k_geo = (obj.mesh.source, obj.mesh.resolution, str(self.scene.base_dir))
-        k_nrm = (k_geo, obj.mesh)
+        # mesh.uv is read by the shade stage only (a displaced mesh's geometry is keyed on it)
+        k_geo = (obj.mesh.source, obj.mesh.resolution, str(self.scene.base_dir),
+                 geo.displacement_key(obj))  # fmt: skip
+        k_nrm = (k_geo, replace(obj.mesh, uv=UVMapping.AUTO))
         k_xf = (k_nrm, obj.transform, self.scene.config.camera, r.size, r.normal_matrix,
                 r.renormalize)  # fmt: skip
         return k_geo, k_nrm, k_xf
@@ -462,7 +479,7 @@ class Renderer:
         k_sh = (
             k_ras,
             c.lights,
-            tuple((o.name, o.material) for o in objects),
+            tuple((o.name, o.material, o.mesh.uv) for o in objects),
             shading or r.shading,
             r.illumination,
             r.perspective_correct,
@@ -527,7 +544,7 @@ class Renderer:
             runs = []
             mesh = kept.get(key) or self._meshes.get(key)
             if mesh is None:
-                mesh = geo.geometry(obj.mesh, self.scene.base_dir)
+                mesh = geo.object_mesh(obj, self.scene.base_dir)
                 runs.append("geometry")
             kept[key] = mesh
             self._objects.append(_ObjectStages(mesh))
@@ -542,7 +559,7 @@ class Renderer:
             key = self._object_keys(obj)[1]
             made = kept.get(key) or self._normal_meshes.get(key)
             if made is None:
-                nm = geo.normals(work.mesh, obj.mesh)
+                nm = geo.normals(work.mesh, obj.mesh, geo.displacement_key(obj) is not None)
                 # once per mesh, so that a camera move tells each triangle's facing in one
                 # product
                 made = (nm, object_face_planes(nm.positions, nm.triangles))
@@ -735,6 +752,14 @@ class Renderer:
         bg = _background_bytes(tuple(r.background))
         persp = r.perspective_correct and not view.parallel
         light_args = (lights.kind, lights.vec, lights.color)
+        if texstage.needed(c.effective_objects, so.drawn, shading):
+            img, counts, colors, tp = texstage.shade(
+                self, shading, ras, view, lights, mats_one, blinn, bg, persp, record
+            )
+            vertex_colors = colors if shading is Shading.GOURAUD else None
+            tri_colors = colors if shading is Shading.FLAT else None
+            return _Shaded(shading, img, lights, counts, vertex_colors, tri_colors, names,
+                           materials, tp)  # fmt: skip
         if shading is Shading.PHONG:
             img, counts = self._shade_phong(ras, view, lights, mats_one, blinn, bg, persp, record)
             return _Shaded(shading, img, lights, counts, names=names, materials=materials)
@@ -780,6 +805,10 @@ class Renderer:
             "phong_geometry": GEOMETRY_NAMES[geometry],
         }
         return img, counts
+
+    def object_meshes(self) -> list[Mesh]:
+        """Each scene object's object-space mesh, as the geometry stage last made it."""
+        return [o.mesh for o in self._objects]
 
     @staticmethod
     def _light_points(ras: Raster, owners, P, N, flip, light_args, mats_one, blinn):

@@ -1,0 +1,210 @@
+r"""Shading with a texture: the texel replaces C in the ambient and diffuse terms.
+
+With the texel T at a pixel, the contract's equation becomes
+
+.. math:: I = T \underbrace{\Big(k_a + \sum_l k_d \max(N\cdot L_l, 0)\, I_l\Big)}_{A}
+          + \underbrace{\sum_l k_s\, S_l\, C_s\, I_l}_{S},
+
+so each model lights the same two parts, A (the equation with C = 1 and
+no specular term) and S (only the specular term), where it lights, and
+multiplies by the texel *per pixel*, where the texture varies:
+
+* **Phong** (:func:`shade_phong_textured`) lights A and S at every pixel
+  (the packed rows of :mod:`viewer.render.phong`, lit twice by its
+  ``_light_row``) and writes round(255 clamp(T A + S)). With bump mapping
+  each pixel's interpolated normal is first tilted by Blinn's perturbation
+  (:func:`viewer.render.bumpkernels.perturb_at`) from the height field's
+  slopes there and its triangle's tangents.
+* **Gouraud** lights A and S at the vertices (each clamped to [0, 1], as
+  Gouraud's colours are), interpolates both across the triangle, and
+  combines them with the texel at each pixel; **flat** does the same with
+  its one A and one S per face (:func:`shade_colors_textured`).
+
+An object without a texture in a scene with textured ones has T = 1 and
+its own colour in A. The untextured kernels (:mod:`viewer.render.phong`,
+:mod:`viewer.render.shading`) are not touched: a scene without a texture
+never runs this module.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from .bumpkernels import perturb_at
+from .jit import parallel
+from .phong import BAND, KEEP, REUSE, _byte, _gather_row, _light_row, _light_runs
+from .raster import ORIGIN_C, ORIGIN_R, PER_C, PER_R, PLANE
+from .shading import (
+    COLOR_R,
+    COLOR_W,
+    FLAT,
+    MAT_CB,
+    MAT_CG,
+    MAT_CR,
+    MAT_KA,
+    MAT_KD,
+    MAT_KS,
+    _to_byte,
+    fill_background,
+    row_span,
+)
+
+
+def split_material(mat: np.ndarray, textured: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The material vectors of A (C = 1 when textured, ks = 0) and S (ka = kd = 0)."""
+    a = np.array(mat, dtype=np.float64)
+    s = np.array(mat, dtype=np.float64)
+    if textured:
+        a[[MAT_CR, MAT_CG, MAT_CB]] = 1.0
+    a[MAT_KS] = 0.0
+    s[[MAT_KA, MAT_KD]] = 0.0
+    a.flags.writeable = s.flags.writeable = False
+    return a, s
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _bump_row(r, cnt, col, tri_buf, tri_src, tangents, slopes, nx, ny, nz):
+    """Tilt the ``cnt`` packed normals of row r by Blinn's perturbation (Phong's bump).
+
+    Textbook: :func:`viewer.render.textbook.bump`. Differs for speed: the slopes read from the
+    per-pixel image of :func:`viewer.render.texturing.bump_slopes`, in float32 rows.
+    """
+    for k in range(cnt):
+        c = col[k]
+        o = tri_src[tri_buf[r, c]]
+        x, y, z = perturb_at(
+            float(nx[k]), float(ny[k]), float(nz[k]),
+            tangents[o, 0], tangents[o, 1], tangents[o, 2],
+            tangents[o, 3], tangents[o, 4], tangents[o, 5],
+            float(slopes[r, c, 0]), float(slopes[r, c, 1]),
+        )  # fmt: skip
+        nx[k], ny[k], nz[k] = x, y, z
+
+
+@parallel(error_model="numpy")
+def shade_phong_textured(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat_a, mat_s,
+                         n_int, blinn, background, geometry, starts, pix, cols, tri_mat,
+                         mats_a, mats_s, n_ints, texel, bump, tri_src, tangents,
+                         slopes):  # fmt: skip
+    """Textured (and bump-mapped) Phong: (H, W, 3) uint8 and the specular evaluations.
+
+    The arguments of :func:`viewer.render.phong.shade_phong`, with the material
+    split into A and S (``mat_a``, ``mat_s``; ``mats_a``, ``mats_s`` for the
+    table of several objects, :func:`split_material`), then:
+
+    texel : (H, W, 3) float32, T at each covered pixel (1 for untextured objects)
+    bump : whether to perturb the normals; then ``tri_src`` (t,) the original
+        triangle of each drawn one, ``tangents`` (m, 6) its view-space P_u, P_v,
+        and ``slopes`` (H, W, 2) the height's (h_u, h_v) at each pixel.
+        A KEEP shade keeps the perturbed normals, so REUSE needs no bump.
+
+    Textbook: :func:`viewer.render.textbook.phong` with a texture. Differs for speed: as
+    ``shade_phong``; A and S lit by two passes of ``_light_row`` over the packed row.
+    """
+    h, w = tri_buf.shape
+    img = np.empty((h, w, 3), np.uint8)
+    n_bands = (h + BAND - 1) // BAND
+    spec = np.zeros(n_bands, np.int64)
+    bits = 0
+    while n_int >= 0 and (n_int >> bits) > 0:
+        bits += 1
+    for band in nb.prange(n_bands):
+        col = np.empty(w, np.int32)
+        work = np.empty((17, w), np.float32)
+        rgb = np.empty((3, w), np.uint8)
+        br, bg, bb = rgb[0], rgb[1], rgb[2]
+        px, py, pz, nx, ny, nz = work[0], work[1], work[2], work[3], work[4], work[5]
+        vx, vy, vz, s, pw = work[6], work[7], work[8], work[9], work[10]
+        ar, ag, ab = work[11], work[12], work[13]
+        sr, sg, sb = work[14], work[15], work[16]
+        for r in range(band * BAND, min(band * BAND + BAND, h)):
+            lo, hi = row_span(img, r, extent, background)
+            if geometry == REUSE:
+                fill_background(img, r, lo, hi + 1, background)
+                a, b = starts[r], starts[r + 1]
+                cnt = b - a
+                qx, qy, qz = pix[0, a:b], pix[1, a:b], pix[2, a:b]
+                mx, my, mz = pix[3, a:b], pix[4, a:b], pix[5, a:b]
+                at, first = cols, a
+            else:
+                cnt = _gather_row(r, lo, hi, tri_buf, planes, renorm, ray, background, img,
+                                  col, px, py, pz, nx, ny, nz, s)  # fmt: skip
+                if bump:
+                    _bump_row(r, cnt, col, tri_buf, tri_src, tangents, slopes, nx, ny, nz)
+                if geometry == KEEP:
+                    a = starts[r]
+                    for k in range(cnt):
+                        cols[a + k] = col[k]
+                        pix[0, a + k], pix[1, a + k], pix[2, a + k] = px[k], py[k], pz[k]
+                        pix[3, a + k], pix[4, a + k], pix[5, a + k] = nx[k], ny[k], nz[k]
+                qx, qy, qz, mx, my, mz = px, py, pz, nx, ny, nz
+                at, first = col, 0
+            if tri_mat.shape[0] == 0:  # one material
+                _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat_a, n_int, bits,
+                           blinn, vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
+                spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat_s,
+                                         n_int, bits, blinn, vx, vy, vz, s, pw,
+                                         sr, sg, sb)  # fmt: skip
+            else:
+                _light_runs(cnt, r, at, first, tri_buf, tri_mat, mats_a, n_ints, qx, qy, qz,
+                            mx, my, mz, lk, lv, unit, lc, blinn, vx, vy, vz, s, pw,
+                            ar, ag, ab)  # fmt: skip
+                spec[band] += _light_runs(cnt, r, at, first, tri_buf, tri_mat, mats_s, n_ints,
+                                          qx, qy, qz, mx, my, mz, lk, lv, unit, lc, blinn,
+                                          vx, vy, vz, s, pw, sr, sg, sb)  # fmt: skip
+            for k in range(cnt):  # I = T A + S at each pixel
+                c = at[first + k]
+                br[k] = _byte(texel[r, c, 0] * ar[k] + sr[k])
+                bg[k] = _byte(texel[r, c, 1] * ag[k] + sg[k])
+                bb[k] = _byte(texel[r, c, 2] * ab[k] + sb[k])
+            for k in range(cnt):
+                c = at[first + k]
+                img[r, c, 0] = br[k]
+                img[r, c, 1] = bg[k]
+                img[r, c, 2] = bb[k]
+    n_spec = 0
+    for b in range(n_bands):
+        n_spec += spec[b]
+    return img, n_spec
+
+
+@nb.njit(cache=True, inline="always")
+def _plane_color(colors, t, r, c, k):
+    """Channel k of a Gouraud colour plane (``color_planes``) at pixel (r, c)."""
+    dc = c - colors[t, ORIGIN_C]
+    dr = r - colors[t, ORIGIN_R]
+    q = colors[t, COLOR_W] + colors[t, COLOR_W + PER_C] * dc + colors[t, COLOR_W + PER_R] * dr
+    j = COLOR_R + PLANE * k
+    return (colors[t, j] + colors[t, j + PER_C] * dc + colors[t, j + PER_R] * dr) / q
+
+
+@parallel(error_model="numpy")
+def shade_colors_textured(tri_buf, extent, mode, tri_a, tri_s, colors_a, colors_s, texel,
+                          background):  # fmt: skip
+    """Flat or Gouraud with a texture: (H, W, 3) uint8 of round(255 clamp(T A + S)).
+
+    mode FLAT reads one A and one S per drawn triangle (``tri_a``, ``tri_s``,
+    (t, 3)); GOURAUD interpolates the vertex A and S from their planes
+    (``colors_a``, ``colors_s``: ``color_planes`` of each). ``texel`` (H, W, 3)
+    is T per pixel.
+
+    Textbook: :func:`viewer.render.textbook.gouraud` and ``flat`` with a texture. Differs for
+    speed: one parallel pass over the G-buffer's rows, each pixel from its triangle's planes.
+    """
+    h, w = tri_buf.shape
+    img = np.empty((h, w, 3), np.uint8)
+    for r in nb.prange(h):
+        lo, hi = row_span(img, r, extent, background)
+        for c in range(lo, hi + 1):
+            t = tri_buf[r, c]
+            if t < 0:
+                fill_background(img, r, c, c + 1, background)
+                continue
+            for k in range(3):
+                if mode == FLAT:
+                    a, s = tri_a[t, k], tri_s[t, k]
+                else:
+                    a, s = _plane_color(colors_a, t, r, c, k), _plane_color(colors_s, t, r, c, k)
+                img[r, c, k] = _to_byte(texel[r, c, k] * a + s)
+    return img
