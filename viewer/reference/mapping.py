@@ -134,7 +134,9 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
     Phong's R.V), a shininess above VTK's limit of 128, VTK flat with a
     point light or specular (lit per fragment), and the lecture switches the
     reference does not follow (the model matrix as normal matrix, no
-    renormalisation, screen-space interpolation).
+    renormalisation, screen-space interpolation), a texture (drawn as two
+    passes summed, ``docs/VTK_TEXTURES.md``) and a bump map (the reference
+    draws the displaced surface instead).
     """
     m = RefModel.parse("model", model)
     setup = MAPPING[m]
@@ -159,6 +161,14 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
         perspective = cfg.camera.projection is Projection.PERSPECTIVE
         if perspective and not cfg.render.perspective_correct:
             parts.append("VTK always interpolates perspective-correct")
+        drawn = [o.material for o in cfg.effective_objects if o.visible]
+        if any(mat.textured for mat in drawn):
+            parts.append("textured: two VTK passes summed (the texel scales ambient and diffuse)")
+        if any(mat.bumped for mat in drawn):
+            parts.append(
+                "bump-mapped: VTK has no bump mapping; this is the displaced surface "
+                "(the same height field as true geometry)"
+            )
     return "; ".join(parts)
 
 

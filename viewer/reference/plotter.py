@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import time
 import weakref
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -48,8 +49,16 @@ from vtkmodules.vtkCommonCore import vtkLogger
 from vtkmodules.vtkRenderingCore import vtkPolyDataMapper, vtkWindowToImageFilter
 
 from ..render.transform import camera_basis
-from ..scene.schema import LightConfig, LightKind, Projection, SceneConfig
+from ..scene.schema import (
+    LightConfig,
+    LightKind,
+    MaterialConfig,
+    ObjectConfig,
+    Projection,
+    SceneConfig,
+)
 from .mapping import MAPPING, RefModel, gouraud_vertex_colors, resolve_model
+from .texture import split_corners, vtk_texture
 
 # Off screen without a display VTK logs "bad X server connection" before it
 # falls back to EGL/OSMesa; keep stderr for errors, so a command-line failure
@@ -66,19 +75,53 @@ def _world_mesh(scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return world_mesh(scene, true_normals=True)  # VTK maps normals by the inverse transpose
 
 
+def reference_object(obj: ObjectConfig) -> ObjectConfig:
+    """The object as the reference draws it: a bump-mapped one displaced instead.
+
+    VTK has no bump mapping of ours; the surface it imitates is the one the
+    same height field displaces (``material.displace``), true geometry, so
+    that is the reference (``mapping.describe`` says so in the caption).
+    """
+    if obj.material.bumped:
+        return replace(obj, material=replace(obj.material, displace=True))
+    return obj
+
+
 def _object_world_mesh(scene, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`_world_mesh` of object ``index`` in a scene of several objects."""
-    if not scene.config.objects:
+    obj = scene.config.effective_objects[index]
+    ref = reference_object(obj)
+    if not scene.config.objects and ref is obj:
         return _world_mesh(scene)  # the one object: the hook tests replace
-    from ..render.geometry import object_world_mesh
+    from ..render import geometry as geo
 
-    return object_world_mesh(scene, index, true_normals=True)
+    nm = geo.normals(geo.object_mesh(ref, scene.base_dir), ref.mesh,
+                     geo.displacement_key(ref) is not None)  # fmt: skip
+    p, n = geo.to_world(nm, ref.transform)
+    return p, nm.triangles, n
+
+
+def _corner_uv(scene, index: int) -> np.ndarray:
+    """(m, 3, 2) object ``index``'s texture coordinates times ``texture_scale``."""
+    from ..render import geometry as geo
+    from ..scene.uv import corner_uv
+
+    obj = reference_object(scene.config.effective_objects[index])
+    mesh = geo.object_mesh(obj, scene.base_dir)
+    uv = corner_uv(mesh, obj.mesh.source, obj.mesh.resolution, obj.mesh.uv.value)
+    return np.asarray(uv) * np.asarray(obj.material.texture_scale)
 
 
 def _geometry_key(scene, index: int = 0) -> tuple:
     """Everything an object's world mesh reads: a change of any of it rebuilds the mesh."""
+    from ..render.geometry import displacement_key
+
     obj = scene.config.effective_objects[index]
-    return (obj.mesh, obj.transform, str(scene.base_dir))
+    m = obj.material
+    # a textured object's points are split by corner and carry its (scaled) tcoords
+    tcoords = (obj.mesh.uv, m.texture_scale) if m.textured else None
+    return (obj.mesh, obj.transform, str(scene.base_dir),
+            displacement_key(reference_object(obj)), tcoords)  # fmt: skip
 
 
 class _ObjectActors:
@@ -90,6 +133,9 @@ class _ObjectActors:
         self.unlit = unlit
         self.geometry_key: tuple | None = None
         self.colors_key: tuple | None = None
+        # a textured object's tcoords, attached only while its texture is: VTK draws
+        # point colours differently (measured: up to 72 levels) when tcoords are present
+        self.tcoords = mesh.GetPointData().GetTCoords()
 
 
 def _light_world(light: LightConfig, config: SceneConfig) -> tuple[np.ndarray, np.ndarray]:
@@ -149,6 +195,7 @@ class ReferenceRenderer:
         # and the unlit one showing our vertex colours (true-gouraud)
         self._objects: list[_ObjectActors] = []
         self._lights: list[pv.Light] = []
+        self._textures: dict[tuple, pv.Texture] = {}  # by (texture, filter, folder)
         self._image_key: tuple | None = None
         self._image: np.ndarray | None = None
         self.stats: dict[str, Any] = {"renders": 0, "rebuilds": 0, "cache_hits": 0, "ms": 0.0}
@@ -202,11 +249,14 @@ class ReferenceRenderer:
             self.stats["ms"] = 1e3 * (time.perf_counter() - t0)
             return self._image
         self._sync_geometry(scene)
-        self._sync_model(cfg, m)
         self._sync_lights(cfg)
         self._sync_camera(cfg)
-        self._sync_window(cfg, size)
-        image = self._draw()
+        if any(o.visible and o.material.textured for o in cfg.effective_objects):
+            image = self._draw_textured(scene, cfg, m, size)
+        else:
+            self._sync_model(cfg, m)
+            self._sync_window(cfg, size)
+            image = self._draw()
         self._image, self._image_key = image, key
         self.stats["ms"] = 1e3 * (time.perf_counter() - t0)
         return image
@@ -227,17 +277,21 @@ class ReferenceRenderer:
             if i < len(self._objects) and key == self._objects[i].geometry_key:
                 continue
             positions, triangles, normals = _object_world_mesh(scene, i)
-            mesh = pv.PolyData.from_regular_faces(
-                np.asarray(positions, dtype=np.float64), np.asarray(triangles, dtype=np.int64)
-            )
-            mesh.point_data["Normals"] = np.asarray(normals, dtype=np.float64)
-            mesh.point_data.active_normals_name = "Normals"
+            if objects[i].material.textured:  # one point per corner, with its tcoords
+                mesh = split_corners(positions, triangles, _corner_uv(scene, i), normals)
+            else:
+                mesh = pv.PolyData.from_regular_faces(
+                    np.asarray(positions, dtype=np.float64), np.asarray(triangles, dtype=np.int64)
+                )
+                mesh.point_data["Normals"] = np.asarray(normals, dtype=np.float64)
+                mesh.point_data.active_normals_name = "Normals"
             mesh.point_data[COLORS] = np.zeros((mesh.n_points, 3), dtype=np.uint8)
             if i == len(self._objects):
                 self._objects.append(_ObjectActors(mesh, *self._make_actors(mesh)))
             else:
                 o = self._objects[i]
                 o.mesh = mesh
+                o.tcoords = mesh.GetPointData().GetTCoords()
                 o.lit.mapper.SetInputData(mesh)
                 o.unlit.mapper.SetInputData(mesh)
             self._objects[i].geometry_key = key
@@ -268,11 +322,57 @@ class ReferenceRenderer:
             self.plotter.add_actor(actor, reset_camera=False, render=False)
         return lit, unlit
 
-    def _sync_model(self, cfg: SceneConfig, m: RefModel) -> None:
+    def _sync_model(self, cfg: SceneConfig, m: RefModel, textured_pass: int = 0) -> None:
         for obj, actors in zip(cfg.effective_objects, self._objects, strict=True):
-            self._sync_object(cfg, m, obj, actors)
+            mat, texture = obj.material, None
+            if textured_pass:
+                mat, texture = _pass_material(obj.material, textured_pass)
+            self._sync_object(cfg, m, obj, actors, mat)
+            self._sync_texture(actors, texture, obj.material)
 
-    def _sync_object(self, cfg: SceneConfig, m: RefModel, obj, actors: _ObjectActors) -> None:
+    def _sync_texture(self, actors: _ObjectActors, on: bool | None, mat) -> None:
+        """The object's texture on its two actors (pass 1 of a textured scene), or none."""
+        tex = None
+        if on:
+            key = (mat.texture, mat.texture_filter, str(self.scene.base_dir))
+            tex = self._textures.get(key)
+            if tex is None:
+                from ..render.texture import load_texture
+
+                image = load_texture(mat.texture, self.scene.base_dir).image
+                tex = self._textures[key] = vtk_texture(image, mat.texture_filter.value)
+        for actor in (actors.lit, actors.unlit):
+            actor.SetTexture(tex)
+        data = actors.mesh.GetPointData()
+        want = actors.tcoords if tex is not None else None
+        if data.GetTCoords() is not want:
+            data.SetTCoords(want)
+            actors.mesh.Modified()
+
+    def _draw_textured(self, scene, cfg: SceneConfig, m: RefModel, size) -> np.ndarray:
+        """Our textured model in two VTK passes, summed (``docs/VTK_TEXTURES.md``).
+
+        VTK multiplies its whole lit colour by the texel; ours replaces C in
+        the ambient and diffuse terms only. Pass 1 draws T (ka + kd sum df)
+        (the textured objects white, without specular; the others as they
+        are), pass 2 the specular term alone on a black background (the
+        textured objects untextured with ka = kd = 0, the others black, still
+        hiding what they hide); the image is the clamped sum.
+        """
+        self._sync_window(cfg, size)
+        self._sync_model(cfg, m, textured_pass=1)
+        first = self._draw().astype(np.int16)
+        bg = cfg.render.background
+        self._renderer.SetBackground(0.0, 0.0, 0.0)
+        self._sync_model(cfg, m, textured_pass=2)
+        second = self._draw()
+        self._renderer.SetBackground(*map(float, bg))
+        image = np.minimum(first + second, 255).astype(np.uint8)
+        image.flags.writeable = False
+        return image
+
+    def _sync_object(self, cfg: SceneConfig, m: RefModel, obj, actors: _ObjectActors,
+                     mat=None) -> None:  # fmt: skip
         """One object's actors: which is shown, and its material (or our vertex colours)."""
         setup = MAPPING[m]
         actors.lit.SetVisibility(obj.visible and setup.lit)
@@ -280,7 +380,7 @@ class ReferenceRenderer:
         for actor in (actors.lit, actors.unlit):
             # GL's rule, as ours: counter-clockwise on screen is the front
             actor.prop.SetBackfaceCulling(cfg.render.cull_backfaces)
-        mat = obj.material
+        mat = obj.material if mat is None else mat
         if setup.vertex_colors:
             ckey = (
                 actors.geometry_key,
@@ -362,6 +462,22 @@ class ReferenceRenderer:
         image = np.ascontiguousarray(rgb[::-1])  # VTK's rows start at the bottom
         image.flags.writeable = False
         return image
+
+
+def _pass_material(mat: MaterialConfig, which: int) -> tuple[MaterialConfig, bool]:
+    """An object's material in pass ``which`` (1 or 2) of a textured draw, and its texture.
+
+    Pass 1: a textured object white without specular, textured (VTK's T x lit colour
+    is then our T (ka + kd sum df)); an untextured one as it is. Pass 2: the specular
+    term alone (ka = kd = 0, untextured); an untextured object black.
+    """
+    if which == 1:
+        if mat.textured:
+            return replace(mat, color=(1.0, 1.0, 1.0), specular=0.0), True
+        return mat, False
+    if mat.textured:
+        return replace(mat, ambient=0.0, diffuse=0.0), False
+    return replace(mat, ambient=0.0, diffuse=0.0, specular=0.0), False
 
 
 _RENDERERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
