@@ -429,3 +429,54 @@ def test_the_fast_renderer_draws_the_textbook_picture(config):
 def test_the_fast_renderer_draws_the_textbook_picture_of_random_scenes(seed):
     config = random_scene(seed)
     record(config, compare(Scene(config)))
+
+
+TEXTURES = ("checker", "uv-grid", "bricks", "earth")
+FIELDS = ("bumps", "ripples", "bricks", "noise")
+
+
+def textured_scene(seed: int) -> dict:
+    """``random_scene`` with a texture (any filter, scale and mapping), often a bump map,
+    sometimes displaced: the fast path's texture pass held to the textbook's ``texel``."""
+    config = random_scene(seed)
+    rng = np.random.default_rng(seed + 2**32)
+    pick = lambda options: options[rng.integers(len(options))]  # noqa: E731
+    config["mesh"]["uv"] = pick(["auto", "spherical", "cylindrical", "planar"])
+    material = config["material"]
+    material.update(
+        texture=pick(TEXTURES) if rng.random() < 0.85 else "",
+        texture_filter=pick(["nearest", "bilinear", "mipmap"]),
+        texture_scale=[float(rng.uniform(0.5, 3.0)), float(rng.uniform(0.5, 3.0))],
+    )
+    if rng.random() < 0.6:
+        material.update(bump=pick(FIELDS), bump_height=float(rng.uniform(-0.06, 0.06)),
+                        displace=bool(rng.random() < 0.2))  # fmt: skip
+    return config
+
+
+@COMPARE
+@given(st.integers(0, 2**32 - 1))
+def test_the_fast_renderer_draws_the_textbook_picture_of_textured_scenes(seed):
+    config = textured_scene(seed)
+    event(f"texture {config['material']['texture'] or 'none'}")
+    event(f"bump {config['material'].get('bump', '') or 'none'}")
+    record(config, compare(Scene(config)))
+
+
+def test_the_textbook_textures_and_bumps_as_the_lecture_says():
+    # a face-on checker under ambient light: the texel itself; a bump tilts Phong's normal
+    s = Scene({"mesh": {"source": "plane", "resolution": 2},
+               "camera": {"projection": "parallel"},
+               "material": {"texture": "checker", "texture_filter": "nearest",
+                            "ambient": 1.0, "diffuse": 0.0, "specular": 0.0},
+               "render": {"size": [16, 16]}})  # fmt: skip
+    pic = tb.draw(s)
+    assert set(map(tuple, pic.image.reshape(-1, 3))) <= {(26, 26, 26), (229, 229, 229),
+                                                         (230, 230, 230)}  # fmt: skip
+    assert np.allclose(pic.uv[0, 0], (0.5 / 16, 1 - 0.5 / 16))
+    lit = {"ambient": 0.0, "diffuse": 1.0, "specular": 0.0, "texture": ""}
+    flat = tb.draw(Scene({**s.to_dict(), "material": lit})).image
+    bumped = tb.draw(Scene({**s.to_dict(), "material": {**lit, "bump": "ripples",
+                                                         "bump_height": 0.05}})).image  # fmt: skip
+    assert len(np.unique(flat.reshape(-1, 3), axis=0)) <= 2
+    assert len(np.unique(bumped.reshape(-1, 3), axis=0)) > 8

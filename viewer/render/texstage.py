@@ -23,7 +23,7 @@ running raster or transform.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -39,10 +39,11 @@ from .texshade import shade_colors_textured, shade_phong_textured, split_materia
 from .texture import load_texture
 from .texture.filtering import FILTERS
 from .texturing import bump_slopes, clipped_corner_uv, texel_image, uv_planes, view_tangents
+from .transform import normalize
 
 _GEOMETRY_NAMES = {INTERPOLATE: "interpolated", KEEP: "interpolated, kept", REUSE: "reused"}
 _NO_SLOPES = np.zeros((1, 1, 2), np.float32)
-_NO_TANGENTS = np.zeros((1, 6), np.float32)
+_NO_TANGENTS = np.zeros((1, 6), np.float64)
 _NO_TRI_SRC = np.zeros(1, np.int32)
 
 
@@ -76,8 +77,9 @@ class TexturePass:
     texel: np.ndarray  # (H, W, 3) float32 T per pixel; 1 where untextured
     lam: np.ndarray  # (H, W) float32 the mip level (NaN where not mipmapped or untextured)
     slopes: np.ndarray | None  # (H, W, 2) float32 (h_u, h_v) per pixel, or None: no bump
-    tangents: np.ndarray  # (m, 6) float32 view-space P_u, P_v per original triangle
+    tangents: np.ndarray  # (m, 6) float64 view-space P_u, P_v per original triangle
     object_uv: np.ndarray  # (m, 3, 2) per original triangle (zeros: an object without)
+    derived: dict = field(default_factory=dict)  # made from the above on first use
 
 
 def _object_uv(obj: ObjectConfig, mesh) -> np.ndarray:
@@ -263,38 +265,60 @@ def _flat(renderer, ras, v, light_args, mats_a, mats_s, blinn, bg, tp):
     return img, _point_counts(n, orig.size), np.minimum(tri_a + tri_s, 1.0)
 
 
-def vertex_bump(ras, view, objects, tp: TexturePass, base_dir, ids, N) -> np.ndarray:
-    """Gouraud's bump: the normals N (n, 3) of the extended vertices ``ids``, perturbed.
+def vertex_bump(ras, view, objects, tp: TexturePass, base_dir, ids, N, renorm: bool):
+    """Gouraud's bump: the normals (n, 3) of the extended vertices ``ids``, perturbed.
 
-    Each vertex takes the (u, v) and the tangents of the first drawn corner
-    that uses it (of its own triangle, for a vertex the clipper made), and
-    the height field's slopes there (:func:`viewer.render.bumpfield.height`).
+    Each original vertex is perturbed once (:func:`_perturbed_vertices`); a
+    vertex the clipper made blends its original triangle's perturbed normals
+    by its weights (renormalised), as it blends any other normal.
     """
+    perturbed = _perturbed_vertices(view, objects, tp, base_dir, ras.objects)
     cl = ras.clipped
-    tris = cl.triangles.ravel()
-    first = np.full(ras.P.shape[0], tris.size, np.int64)
-    np.minimum.at(first, tris, np.arange(tris.size))
-    corner = first[ids]
-    corner = np.where(corner < tris.size, corner, 0)
-    uv = tp.corner_uv.reshape(-1, 2)[corner]
-    t_drawn = corner // 3
-    orig = cl.source[t_drawn]
-    owner = ras.objects.triangle_object[orig]
+    n_orig = view.P.shape[0]
     out = np.array(N, dtype=np.float64)
+    orig = ids < n_orig
+    out[orig] = perturbed[ids[orig]]
+    if not orig.all():
+        j = ids[~orig] - n_orig
+        corners = view.triangles[cl.new_source[j]]
+        blend = np.einsum("vc,vcd->vd", cl.new_weights[j], perturbed[corners])
+        out[~orig] = normalize(blend) if renorm else blend
+    return out
+
+
+def _perturbed_vertices(view, objects, tp: TexturePass, base_dir, so) -> np.ndarray:
+    """(k, 3) every original vertex's normal perturbed at the (u, v) of its first corner.
+
+    A vertex takes the (u, v) and the tangents of the first mesh triangle that
+    uses it (the textbook's rule, :func:`viewer.render.textbook.bump_vertices`);
+    made once per texture pass (a light drag reuses it).
+    """
+    if "vertex_normals" in tp.derived:
+        return tp.derived["vertex_normals"]
+    tris = view.triangles.ravel()
+    k = view.P.shape[0]
+    first = np.full(k, tris.size, np.int64)
+    np.minimum.at(first, tris, np.arange(tris.size))
+    used = np.flatnonzero(first < tris.size)
+    corner = first[used]
+    uv = tp.object_uv.reshape(-1, 2)[corner]
+    t = corner // 3
+    owner = so.triangle_object[t]
+    out = np.array(view.N, dtype=np.float64)
     for i in np.unique(owner):
         m = objects[i].material
-        if not m.bumped:
-            continue
-        sel = owner == i
-        f = bumpfield.field(m.bump, base_dir)
+        f = bumpfield.field(m.bump, base_dir) if m.bumped else None
         if f is None:
             continue
-        scale = _object_scale(objects[i])
-        _h, hu, hv = bumpfield.height(f, uv[sel, 0], uv[sel, 1], m.bump_height * scale,
+        sel = owner == i
+        _h, hu, hv = bumpfield.height(f, uv[sel, 0], uv[sel, 1],
+                                      m.bump_height * _object_scale(objects[i]),
                                       m.texture_scale)  # fmt: skip
-        pu = tp.tangents[orig[sel], :3].astype(np.float64)
-        pv = tp.tangents[orig[sel], 3:].astype(np.float64)
-        out[sel] = bumpfield.perturb(out[sel], pu, pv, hu, hv)
+        pu = tp.tangents[t[sel], :3].astype(np.float64)
+        pv = tp.tangents[t[sel], 3:].astype(np.float64)
+        out[used[sel]] = bumpfield.perturb(out[used[sel]], pu, pv, hu, hv)
+    readonly(out)
+    tp.derived["vertex_normals"] = out
     return out
 
 
@@ -311,7 +335,8 @@ def _gouraud(renderer, ras, view, light_args, mats_a, mats_s, blinn, bg, persp, 
         if not ids.size:
             continue
         if bump:
-            N = vertex_bump(ras, view, objects, tp, renderer.scene.base_dir, ids, N)
+            N = vertex_bump(ras, view, objects, tp, renderer.scene.base_dir, ids, N,
+                            renderer.scene.config.render.renormalize)  # fmt: skip
         owners = None if so.single else so.of_vertices(ids, ras.clipped.new_source)
         va[facing][ids], _ = renderer._light_points(ras, owners, P, N, flip, light_args,
                                                     mats_a, blinn)  # fmt: skip

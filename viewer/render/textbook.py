@@ -17,7 +17,12 @@ is the lecture, one short function per stage:
 5. **shading** (:func:`flat`, :func:`gouraud`, :func:`phong`): where the
    model is evaluated, and how values travel along the edges and spans of
    the scanline algorithm (:func:`scanline`), in screen space or
-   perspective-correct (:func:`varyings`).
+   perspective-correct (:func:`varyings`);
+6. **textures and bump mapping** (:func:`texel`, :func:`textured`,
+   :func:`bump`): (u, v) interpolated like every other attribute, the
+   texel looked up with the level of detail from its screen-space
+   derivatives, and put in place of C in the ambient and diffuse terms;
+   Blinn's perturbed normal from a height field's slopes.
 
 A scene of several objects (:func:`draw`) runs stages 1 and 2 for each
 object, with its own model matrix, into one list of triangles that share
@@ -38,11 +43,24 @@ import math
 from dataclasses import dataclass
 from functools import partial
 from itertools import chain
+from pathlib import Path
 
 import numpy as np
 
-from ..scene.schema import Illumination, LightKind, NormalMatrix, Projection, Shading
-from .geometry import geometry, normals
+from ..scene.schema import (
+    Illumination,
+    LightKind,
+    MaterialConfig,
+    NormalMatrix,
+    Projection,
+    Shading,
+)
+from ..scene.uv import corner_uv
+from ..scene.uv import tangents as uv_tangents
+from . import bumpfield
+from .geometry import displacement_key, normals, object_mesh
+from .geometry import geometry as geometry  # the stage 1 the tests and the Code dock call
+from .texture import filtering, load_texture
 from .transform import model_matrix
 
 SUBPIXEL = 256  # corners are snapped to 1/256 pixel, a GPU's 8 sub-pixel bits
@@ -202,6 +220,8 @@ class Triangle:
     N: np.ndarray  # (3, 3) view normals of the corners
     obj: int = 0  # the scene object it belongs to (its material lights it)
     corners: np.ndarray | None = None  # (3, 3) view positions of the whole mesh triangle
+    uv: np.ndarray | None = None  # (3, 2) texture coordinates of the corners, if any
+    tangents: np.ndarray | None = None  # (2, 3) P_u, P_v of the mesh triangle, view space
 
 
 def viewport(clip: np.ndarray, width: int, height: int) -> np.ndarray:
@@ -443,6 +463,166 @@ def span(r: int, xP: float, AP, xQ: float, AQ, mine: np.ndarray):
         A = A + dA
 
 
+# --------------------------------------------------- 6. textures and bump mapping
+@dataclass
+class Surface:
+    """What a textured or bump-mapped object's pixels are shaded with."""
+
+    material: MaterialConfig  # texture, texture_scale, texture_filter, bump, bump_height
+    lights: list
+    illumination: Illumination
+    base_dir: Path | str
+    size: tuple[int, int]
+    perspective: bool
+    scale: tuple[float, float, float]  # the object's transform.scale (bump heights)
+
+
+def screen_gradient(tri: Triangle, q: np.ndarray) -> np.ndarray:
+    """(dq/dx, dq/dy) of a quantity q (3,) given at the corners and linear on the screen.
+
+    A linear function on the screen is a plane through the three corners
+    (x_i, y_i, q_i): its slopes solve [x1 - x0, y1 - y0; x2 - x0, y2 - y0] g = [q1 - q0; q2 - q0].
+    """
+    xy = tri.screen / SUBPIXEL
+    edges = np.array([xy[1] - xy[0], xy[2] - xy[0]])
+    return np.linalg.solve(edges, np.array([q[1] - q[0], q[2] - q[0]]))
+
+
+def texel(tri: Triangle, uv: np.ndarray, q: float, surface: Surface) -> np.ndarray:
+    """The texel T (3,) at a pixel whose interpolated (u, v) is ``uv`` and 1/w is q.
+
+    u/w and 1/w are linear on the screen (u itself, without perspective
+    correction), so by the quotient rule du/dx = (d(u/w)/dx - u d(1/w)/dx) / (1/w).
+    The level of detail is log2 of the pixel's larger step in texels
+    (``filtering.lod``), then ``texture_filter`` looks (u, v) up, both times
+    ``texture_scale`` (the number of repeats).
+    """
+    m = surface.material
+    tex = load_texture(m.texture, surface.base_dir)
+    assert tex is not None and tri.uv is not None  # a textured object's triangle
+    w = tri.inv_w if surface.perspective else np.ones(3)
+    dq = screen_gradient(tri, w)
+    du = (screen_gradient(tri, tri.uv[:, 0] * w) - uv[0] * dq) / q
+    dv = (screen_gradient(tri, tri.uv[:, 1] * w) - uv[1] * dq) / q
+    su, sv = m.texture_scale
+    h, wt = tex.image.shape[:2]
+    lam = filtering.lod(su * du[0], sv * dv[0], su * du[1], sv * dv[1], h, wt)
+    u, v = np.array([su * uv[0]]), np.array([sv * uv[1]])
+    return filtering.sample(tex.levels, u, v, m.texture_filter.value, np.array([lam]))[0]
+
+
+def lit_parts(P, N, surface: Surface, clamp: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The model split where a texel enters it: A (3,) and S (3,) at P with normal N.
+
+    ::
+
+        A = ka + sum over lights kd max(N.L, 0) Il      (what multiplies C, or the texel)
+        S = sum over lights ks S Cs Il                   (the specular term keeps Cs)
+
+    so that I = T A + S. Gouraud clamps each part at the corners (its colours
+    are clamped), Phong only their sum at the pixel (``clamp`` False).
+    """
+    m = surface.material
+    V = unit(-P)
+    A, S = np.full(3, m.ambient), np.zeros(3)
+    for kind, vec, Il in surface.lights:
+        L = vec if kind is LightKind.DIRECTIONAL else unit(vec - P)
+        NL = N @ L
+        if NL <= 0.0:
+            continue  # behind the surface: no diffuse, and S = 0
+        A = A + m.diffuse * NL * Il
+        n = m.exponent(surface.illumination)
+        S = (
+            S
+            + m.specular
+            * specular(N, L, V, NL, n, surface.illumination)
+            * np.asarray(m.specular_color)
+            * Il
+        )
+    return (np.clip(A, 0.0, 1.0), np.clip(S, 0.0, 1.0)) if clamp else (A, S)
+
+
+def bump(N, tri: Triangle, uv: np.ndarray, surface: Surface) -> np.ndarray:
+    """Blinn's perturbed normal at (u, v): N tilted by the height field's slopes.
+
+    h = b f(s_u u, s_v v) (b = ``bump_height`` in object units, times the
+    object's size factor in view space); the normal of the surface moved by h
+    along N is N + (h_u N x P_v - h_v N x P_u) / |P_u x P_v|
+    (:func:`viewer.render.bumpfield.perturb`).
+    """
+    m = surface.material
+    field = bumpfield.field(m.bump, surface.base_dir)
+    assert field is not None and tri.tangents is not None  # a bump-mapped object's triangle
+    size = abs(float(np.prod(surface.scale))) ** (1.0 / 3.0)
+    _, hu, hv = bumpfield.height(field, np.array([uv[0]]), np.array([uv[1]]),
+                                 m.bump_height * size, m.texture_scale)  # fmt: skip
+    pu, pv = tri.tangents
+    return bumpfield.perturb(N[None], pu[None], pv[None], hu, hv)[0]
+
+
+def bump_vertices(mesh, P, N, uv, surface: Surface) -> np.ndarray:
+    """Gouraud's bump: every vertex normal N (k, 3) perturbed once, before assembly.
+
+    A vertex has one normal, so it takes the (u, v) and the tangents of the
+    first triangle that uses it (a seam's other copy of u differs by a whole
+    repeat, where a whole-numbered ``texture_scale`` gives the same slopes).
+    """
+    out = np.array(N, dtype=float)
+    done = np.zeros(len(N), bool)
+    for t, corners in enumerate(mesh.triangles):
+        for k, i in enumerate(corners):
+            if done[i]:
+                continue
+            done[i] = True
+            tri = Triangle(t, True, np.zeros((3, 2), np.int64), np.ones(3), np.ones(3),
+                           P[corners], N[corners])  # fmt: skip
+            tri.tangents = np.array(uv_tangents(P[corners], [[0, 1, 2]], uv[t][None]))[:, 0]
+            out[i] = bump(N[i], tri, uv[t, k], surface)
+    return out
+
+
+def textured(image, ids, k, tri: Triangle, surface: Surface, shading, renormalize, uv_out):
+    """A textured (or bump-mapped) triangle: I = T A + S at every pixel it owns.
+
+    The texel varies across the triangle, so every model applies it per pixel:
+    Phong lights A and S at the pixel (its normal bumped first); Gouraud lights
+    them at the corners (their normals bumped per vertex, :func:`bump_vertices`)
+    and interpolates both; flat lights them once, at the centroid. Without a
+    texture (a bump map alone) T is the material colour C. (u, v) travels with
+    the other varyings along edges and spans.
+    """
+    m = surface.material
+    uv3, corners = tri.uv, tri.corners
+    assert uv3 is not None and corners is not None  # assembled with texture coordinates
+    sign = 1.0 if tri.front else -1.0
+    if shading is Shading.PHONG:
+        q = np.hstack([sign * tri.N, tri.P, uv3])
+    elif shading is Shading.GOURAUD:  # the corners' normals were bumped per vertex
+        parts = [lit_parts(tri.P[i], sign * tri.N[i], surface, True) for i in range(3)]
+        q = np.hstack([np.array([np.hstack(p) for p in parts]), uv3])
+    else:
+        n = unit(cross(corners[1] - corners[0], corners[2] - corners[0]))
+        flat_a, flat_s = lit_parts(corners.mean(axis=0), sign * n, surface, True)
+        q = uv3
+    for r, c, A_X in scanline(tri, varyings(q, tri, surface.perspective), ids, k):
+        X = A_X[:-1] / A_X[-1]
+        uv = X[-2:]
+        if shading is Shading.PHONG:
+            N = unit(X[:3]) if renormalize else X[:3]
+            if m.bumped:
+                N = bump(N, tri, uv, surface)
+            a, s = lit_parts(X[3:6], N, surface, False)
+        elif shading is Shading.GOURAUD:
+            a, s = X[:3], X[3:6]
+        else:
+            a, s = flat_a, flat_s
+        # the texel takes the place of C; a bump map without a texture keeps C
+        t = texel(tri, uv, A_X[-1], surface) if m.textured else np.asarray(m.color)
+        image[r, c] = to_8bit(t * a + s)
+        if uv_out is not None:
+            uv_out[r, c] = uv
+
+
 # ---------------------------------------------------------------------- the pipeline
 @dataclass
 class Picture:
@@ -454,14 +634,17 @@ class Picture:
     depth: np.ndarray  # (H, W) float64 the z-buffer (larger is nearer), -inf for the background
     triangles: list[Triangle]  # the clipped triangles, in the order they were drawn
     object: np.ndarray | None = None  # (H, W) int64 scene object at each pixel, -1: background
+    uv: np.ndarray | None = None  # (H, W, 2) (u, v) of each textured pixel, NaN elsewhere
 
 
-def assemble(mesh, P, N, clip, config, obj: int = 0, first: int = 0) -> list[Triangle]:
+def assemble(mesh, P, N, clip, config, obj: int = 0, first: int = 0,
+             uv=None) -> list[Triangle]:  # fmt: skip
     """Primitive assembly: each mesh triangle culled, clipped and put on the screen.
 
     ``obj`` is the scene object the mesh belongs to; ``first`` the number of
     the mesh's first triangle among all the scene's (the objects before it
-    hold the numbers below).
+    hold the numbers below). ``uv`` (m, 3, 2), the texture coordinates per
+    corner, are blended by the clipper's weights like P and N.
     """
     r = config.render
     parallel = config.camera.projection is Projection.PARALLEL
@@ -477,14 +660,20 @@ def assemble(mesh, P, N, clip, config, obj: int = 0, first: int = 0) -> list[Tri
             # the z-buffer's key: 1/w in perspective (the divide makes it linear on the
             # screen, view z is not); in parallel projection (w = 1) view z itself
             depth = P3[:, 2] if parallel else inv_w
-            out.append(Triangle(first + t, front, screen, depth, inv_w, P3, N3, obj, P[corners]))
+            tri = Triangle(first + t, front, screen, depth, inv_w, P3, N3, obj, P[corners])
+            if uv is not None:
+                tri.uv = weights @ uv[t]  # a new corner's (u, v): the same blend
+                tri.tangents = np.array(uv_tangents(P[corners], [[0, 1, 2]], uv[t][None]))[:, 0]
+            out.append(tri)
     return out
 
 
-def shade(triangles, ids, config) -> np.ndarray:
+def shade(triangles, ids, config, base_dir=".", uv_out=None) -> np.ndarray:
     """The shading pass: each triangle that won a pixel, shaded with the scene's model
-    and lit with its own object's material."""
+    and lit with its own object's material (textured: :func:`textured`; ``uv_out``
+    (H, W, 2), if given, receives each textured pixel's (u, v))."""
     c, r = config, config.render
+    objects = c.effective_objects
     width, height = r.size
     image = np.empty((height, width, 3), np.uint8)
     image[:] = to_8bit(np.asarray(r.background))
@@ -493,9 +682,13 @@ def shade(triangles, ids, config) -> np.ndarray:
     perspective = r.perspective_correct
     for k in np.unique(ids[ids >= 0]):  # after the z-buffer: a hidden triangle is never lit
         tri = triangles[k]
-        light = partial(
-            illuminate, lights=lights, material=materials[tri.obj], illumination=r.illumination
-        )
+        material = materials[tri.obj]
+        if material.textured or (material.bumped and r.shading is not Shading.FLAT):
+            surface = Surface(material, lights, r.illumination, base_dir, r.size, perspective,
+                              objects[tri.obj].transform.scale)  # fmt: skip
+            textured(image, ids, k, tri, surface, r.shading, r.renormalize, uv_out)
+            continue
+        light = partial(illuminate, lights=lights, material=material, illumination=r.illumination)
         if r.shading is Shading.FLAT:
             flat(image, ids, k, tri, light, tri.corners)
         elif r.shading is Shading.GOURAUD:
@@ -519,17 +712,28 @@ def draw(scene) -> Picture:
     for i, obj in enumerate(c.effective_objects):
         if not obj.visible:
             continue
-        mesh = normals(geometry(obj.mesh, scene.base_dir), obj.mesh)  # object space, creased
+        # object space (moved by its height field if displaced), creased
+        surface = object_mesh(obj, scene.base_dir)
+        mesh = normals(surface, obj.mesh, displacement_key(obj) is not None)
         mv, normal_matrix = model_view(obj.transform, c.camera, c.render.normal_matrix)
         P, N, clip = vertex_stage(mesh, mv, normal_matrix, proj, c.render.renormalize)
-        triangles += assemble(mesh, P, N, clip, c, i, first)
+        m = obj.material
+        uv = None
+        if m.textured or m.bumped:
+            uv = corner_uv(surface, obj.mesh.source, obj.mesh.resolution, obj.mesh.uv.value)
+        if m.bumped and c.render.shading is Shading.GOURAUD:  # per vertex, before clipping
+            look = Surface(m, [], c.render.illumination, scene.base_dir, c.render.size,
+                           c.render.perspective_correct, obj.transform.scale)  # fmt: skip
+            N = bump_vertices(mesh, P, N, uv, look)
+        triangles += assemble(mesh, P, N, clip, c, i, first, uv)
         first += len(mesh.triangles)
     ids, depth = rasterize(triangles, (height, width))
-    image = shade(triangles, ids, c)
+    uv_image = np.full((height, width, 2), np.nan)
+    image = shade(triangles, ids, c, scene.base_dir, uv_image)
     # index -1 (the background) picks the -1 appended at the end
     source = np.array([t.source for t in triangles] + [-1], dtype=np.int64)[ids]
     owner = np.array([t.obj for t in triangles] + [-1], dtype=np.int64)[ids]
-    return Picture(image, source, ids, depth, triangles, owner)
+    return Picture(image, source, ids, depth, triangles, owner, uv_image)
 
 
 def render_textbook(scene) -> np.ndarray:

@@ -173,14 +173,14 @@ def bump_slopes(tri_buf, extent, planes, tri_sel, which, kind, tables, texels, d
 
 
 def view_tangents(P: np.ndarray, triangles: np.ndarray, corner_uv: np.ndarray) -> np.ndarray:
-    """(m, 6) float32: each original triangle's P_u, P_v in view space (units of P).
+    """(m, 6) float64: each original triangle's P_u, P_v in view space (units of P).
 
     On a triangle P is affine in (u, v), in view space as in object space (the
     model-view map is affine), so the tangents follow from the view positions
     directly (:func:`viewer.scene.uv.tangents`).
     """
     pu, pv = tangents(P, triangles, corner_uv)
-    return np.ascontiguousarray(np.concatenate([pu, pv], axis=1), np.float32)
+    return np.ascontiguousarray(np.concatenate([pu, pv], axis=1), np.float64)
 
 
 def uv_image(tri: np.ndarray, planes: np.ndarray) -> np.ndarray:
