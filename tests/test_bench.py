@@ -148,3 +148,24 @@ def test_the_first_start_is_reported_and_judged():
     assert "the rasterizer 7.5, the vertex stage 4.2" in table
     lines = ["python -m viewer: first start", "python -m viewer:   [2/5] the vertex stage (4.1 s)"]
     assert bench._step_seconds(lines) == {"the vertex stage": 4.1}
+
+
+def test_the_textured_scenes_are_paired_with_vtks_textured_frame():
+    from viewer import benchtex
+
+    report = benchtex.textured(repeats=3, size=(64, 64))
+    assert set(report) == {"sphere", "floor", "sphere bump-mapped"}
+    assert report["sphere"]["triangles"] == 19880
+    for name, r in report.items():
+        kinds = ("relight",) if name.endswith("bump-mapped") else ("full", "relight")
+        for kind in kinds:
+            k = r[kind]
+            assert k["software_ms"] > 0 and k["vtk_ms"] > 0 and k["reference_two_pass_ms"] > 0
+            assert 0 < k["ratio_q1"] <= k["ratio"] <= k["ratio_q3"]
+    lines = benchtex.lines(report)
+    assert len(lines) == 5 and all("x (" in line for line in lines)
+    judged = {t["target"]: t for t in bench.targets({"textured": report})}
+    bumped = judged["bump-mapped relight, Phong, 512x512"]
+    assert bumped["measured"] == report["sphere bump-mapped"]["relight"]["ratio"]
+    full = judged["textured full frame, Phong, 512x512"]["measured"]
+    assert full == max(report["sphere"]["full"]["ratio"], report["floor"]["full"]["ratio"])

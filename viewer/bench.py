@@ -52,6 +52,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import benchtex
 from .analysis.metrics import compare
 from .render.analytic import render_analytic
 from .render.geometry import world_mesh
@@ -647,6 +648,13 @@ TARGETS = (
      lambda rep: _first(rep, "headless_cold_first_line_s", "app_cold_indicator_s")),
     ("first start: first image (empty cache)", 15.0, "s",
      lambda rep: _first(rep, "headless_cold_image_s", "app_cold_first_frame_s")),
+    # issue 19: the textured scenes of viewer/benchtex.py, worse of sphere and floor
+    ("textured full frame, Phong, 512x512", 0.25, "x VTK",
+     lambda rep: (benchtex.worst(rep.get("textured", {}), "full", False), None)),
+    ("textured relight, Phong, 512x512", 0.1, "x VTK",
+     lambda rep: (benchtex.worst(rep.get("textured", {}), "relight", False), None)),
+    ("bump-mapped relight, Phong, 512x512", 0.15, "x VTK",
+     lambda rep: (benchtex.worst(rep.get("textured", {}), "relight", True), None)),
 )  # fmt: skip
 
 
@@ -744,6 +752,7 @@ def summary(report: dict) -> str:
         )
     if "textbook_speedup" in report:
         out.append(textbook_line(report["textbook_speedup"]))
+    out.extend(benchtex.lines(report.get("textured", {})))
     for key, c in report["cheapest_at_1_level"].items():
         out.append(
             f"cheapest {key} at RMSE <= 1: {c['source']} res {c['resolution']} "
@@ -832,6 +841,10 @@ def main(argv: list[str] | None = None) -> int:
             _progress(i, len(cases), f"paired with VTK: {src} {size[0]}x{size[1]}")
             report["paired_phong_20k"][f"{src} {size[0]}x{size[1]}"] = paired(src, 142, size)
         _progress(len(cases), len(cases), "done")
+    if not args.no_vtk and not args.no_extras:  # issue 19's textured scenes, at 512x512
+        _progress(0, 1, "textured sphere and floor, paired with VTK's textured frame")
+        report["textured"] = benchtex.textured(repeats=9 if args.quick else 41)
+        _progress(1, 1, "done")
     if not args.no_extras:
         _progress(0, 3, "1M triangles at 1280x720")
         report["big_mesh"] = big_mesh_frame(resolution=300 if args.quick else 1000)
