@@ -75,7 +75,7 @@ class TexturePass:
     corner_uv: np.ndarray  # (t, 3, 2) per drawn triangle's corners
     planes: np.ndarray  # (t, 11) u, v (over w) and 1/w as planes
     texel: np.ndarray  # (H, W, 3) float32 T per pixel; 1 where untextured
-    lam: np.ndarray  # (H, W) float32 the mip level (NaN where not mipmapped or untextured)
+    lam: np.ndarray  # (H, W) float32 the mip level lambda, whatever the filter (NaN: untextured)
     slopes: np.ndarray | None  # (H, W, 2) float32 (h_u, h_v) per pixel, or None: no bump
     tangents: np.ndarray  # (m, 6) float64 view-space P_u, P_v per original triangle
     object_uv: np.ndarray  # (m, 3, 2) per original triangle (zeros: an object without)

@@ -397,6 +397,15 @@ def _rest_frames() -> list[tuple[Scene, tuple[str, ...]]]:
         (Scene(), every),
         (load_scene(SCENES / "14_near_clipping.toml"), every),  # the near plane cuts it
         (Scene({"mesh": {"source": "torus"}}), ("phong",)),
+        # a texture and a bump map (the texture pass, the textured kernels), and a
+        # textured object beside an untextured one (their material table)
+        (Scene({"material": {"texture": "checker", "bump": "bumps"}}), every),
+        (
+            Scene(
+                {"objects": [{"material": {"texture": "uv-grid"}}, {"mesh": {"source": "floor"}}]}
+            ),
+            every,
+        ),
         # several objects, several materials: Phong's per-object material runs
         (load_scene(SCENES / "cornell-box.toml"), every),
     ]
@@ -420,8 +429,8 @@ def compile_rest(alive: Callable[[], bool] = lambda: True) -> None:
             assert r.frame.raster is not None  # rendered above
             gb = r.frame.raster.gbuffer
             gb.depth, gb.b1  # noqa: B018 (computed on first use)
-            if scene.config.mesh.source in SOURCES:
-                render_analytic(scene.config)
+            if not scene.config.objects and scene.config.mesh.source in SOURCES:
+                render_analytic(scene.config)  # (it draws one object: not a scene of them)
 
 
 # ------------------------------------------------------------------ the helper
