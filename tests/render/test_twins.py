@@ -31,7 +31,9 @@ def _frames(scene: Scene) -> list[np.ndarray]:
             out.append(r.render(model).copy())
     gb = r.frame.raster.gbuffer
     out += [gb.tri.copy(), gb.depth.copy(), gb.b1.copy(), gb.b2.copy()]
-    if scene.config.mesh.source in ("sphere", "torus", "plane", "cylinder"):
+    # the ideal surface of one built-in (a scene of objects has none: render_analytic refuses)
+    if not scene.config.objects and scene.config.mesh.source in ("sphere", "torus", "plane",
+                                                                 "cylinder"):  # fmt: skip
         out += list(render_analytic(scene.config))
     return out
 
@@ -59,6 +61,25 @@ def test_a_mesh_cut_by_the_near_plane_and_seen_from_inside(kernels):
             kernels(serial)
             scene = Scene({"camera": {"position": position}, "render": {"size": [96, 72]}})
             drawn[serial] = _frames(scene)
+        for parallel, twin in zip(drawn[False], drawn[True], strict=True):
+            np.testing.assert_array_equal(twin, parallel)
+
+
+def test_the_textured_kernels_twins_draw_the_same_bytes(kernels):
+    # the texture pass, a bump map per pixel and per vertex, a textured object beside one
+    # without (the material table), mipmapped and in screen-space interpolation
+    tables = [
+        {"material": {"texture": "uv-grid", "bump": "bumps"}, "render": {"size": [96, 72]}},
+        {"objects": [{"material": {"texture": "checker", "texture_filter": "bilinear"}},
+                     {"mesh": {"source": "floor"}, "transform": {"translate": [0, -1, 0]}}],
+         "camera": {"position": [0.0, 1.5, 5.0]},
+         "render": {"size": [96, 72], "perspective_correct": False}},
+    ]  # fmt: skip
+    for table in tables:
+        drawn = {}
+        for serial in (False, True):
+            kernels(serial)
+            drawn[serial] = _frames(Scene(table))
         for parallel, twin in zip(drawn[False], drawn[True], strict=True):
             np.testing.assert_array_equal(twin, parallel)
 
