@@ -64,6 +64,25 @@ def test_a_mesh_cut_by_the_near_plane_and_seen_from_inside(kernels):
             np.testing.assert_array_equal(twin, parallel)
 
 
+def test_the_textured_kernels_twins_draw_the_same_bytes(kernels):
+    # the texture pass, a bump map per pixel and per vertex, a textured object beside one
+    # without (the material table), mipmapped and in screen-space interpolation
+    tables = [
+        {"material": {"texture": "uv-grid", "bump": "bumps"}, "render": {"size": [96, 72]}},
+        {"objects": [{"material": {"texture": "checker", "texture_filter": "bilinear"}},
+                     {"mesh": {"source": "floor"}, "transform": {"translate": [0, -1, 0]}}],
+         "camera": {"position": [0.0, 1.5, 5.0]},
+         "render": {"size": [96, 72], "perspective_correct": False}},
+    ]  # fmt: skip
+    for table in tables:
+        drawn = {}
+        for serial in (False, True):
+            kernels(serial)
+            drawn[serial] = _frames(Scene(table))
+        for parallel, twin in zip(drawn[False], drawn[True], strict=True):
+            np.testing.assert_array_equal(twin, parallel)
+
+
 def test_a_twin_calls_twins_and_is_compiled_without_parallel():
     fast, twin = raster._draw.dispatcher(serial=False), raster._draw.dispatcher(serial=True)
     assert fast.targetoptions["parallel"] and "parallel" not in twin.targetoptions

@@ -63,7 +63,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..scene.schema import Shading
+from ..scene.schema import Shading, untextured_only
 from .inspector import _cross, _model, model_colors, pixels, render_models, screen_xy
 from .perception import DEFAULT, LateralInhibition, luminance
 from .slopebreak import edge_breaks
@@ -311,6 +311,8 @@ def sample_line(
     """
     cfg = renderer.scene.config
     cur = _model(shading, renderer)
+    # hybrid and fast Phong draw untextured scenes only: on a textured one they have no curve
+    overlays = [m for m in overlays if untextured_only(cfg, _model(m, renderer)) is None]
     images = render_models(renderer, overlays, cur)  # snapshots: the frame is left as it is
     w, h = cfg.render.size
     scale = (w, h) if fractions else (1.0, 1.0)

@@ -28,6 +28,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
 from PySide6.QtCore import QRectF, Qt
 from PySide6.QtGui import QColor, QPen
 from PySide6.QtWidgets import QGridLayout, QHBoxLayout, QSplitter, QVBoxLayout, QWidget
@@ -35,7 +36,7 @@ from PySide6.QtWidgets import QGridLayout, QHBoxLayout, QSplitter, QVBoxLayout, 
 from ..analysis.panel import software_label  # the labels: one definition for the views
 from ..analysis.preview import STALE_NOTE, preview_note, preview_size, resample
 from ..pictures import reference_label  # and every exported picture
-from ..scene.schema import Shading
+from ..scene.schema import Shading, untextured_only
 from . import theme
 from .viewport import ImageViewport
 
@@ -186,8 +187,15 @@ class ViewPage(QWidget):
     def _render_software(self, vp: ImageViewport) -> dict:
         r = self.controller.renderer
         vp.backdrop = QColor.fromRgbF(*self.controller.scene.config.render.background)
+        cfg = self.controller.scene.config
+        why = untextured_only(cfg, vp.shading) if vp.shading is not None else None
+        if why is not None:  # the quad view's hybrid or fast Phong on a textured scene
+            w, h = cfg.render.size
+            vp.set_image(np.zeros((h, w, 3), np.uint8))
+            vp.set_label(f"{vp.shading.label}: untextured scenes only")
+            return dict(r.stats)
         vp.set_image(r.render(vp.shading))
-        vp.set_label(software_label(self.controller.scene.config, vp.shading, vp.label_prefix))
+        vp.set_label(software_label(cfg, vp.shading, vp.label_prefix))
         return dict(r.stats)
 
     def _render_reference(self, vp: ImageViewport):

@@ -91,6 +91,30 @@ class NormalsMode(Choice):
     ANALYTIC = "analytic"
 
 
+class UVMapping(Choice):
+    """Where texture coordinates come from (``mesh.uv``; :mod:`viewer.scene.uv`)."""
+
+    AUTO = "auto"  # the built-in's own parametrisation, or the file's coordinates
+    SPHERICAL = "spherical"
+    CYLINDRICAL = "cylindrical"
+    PLANAR = "planar"
+    NONE = "none"
+
+
+class TextureFilter(Choice):
+    """How a texture is looked up (``material.texture_filter``)."""
+
+    NEAREST = "nearest"
+    BILINEAR = "bilinear"
+    MIPMAP = "mipmap"  # trilinear: the level from the screen-space derivatives of u, v
+
+
+#: ``material.texture`` values that name a texture rather than an image file ("" is none)
+TEXTURE_NAMES: tuple[str, ...] = ("checker", "uv-grid", "bricks", "earth")
+#: ``material.bump`` values that name a height field rather than a height image ("" is none)
+BUMP_NAMES: tuple[str, ...] = ("bumps", "ripples", "bricks", "noise")
+
+
 class NormalMatrix(Choice):
     """How normals follow the model transform (lesson 10)."""
 
@@ -143,6 +167,8 @@ class MeshConfig:
     crease_angle: float = 180.0
     normal_weighting: NormalWeighting = NormalWeighting.UNIFORM
     normals: NormalsMode = NormalsMode.COMPUTED
+    #: texture coordinates: the built-in's (or the file's), a projection, or none
+    uv: UVMapping = UVMapping.AUTO
 
 
 @dataclass(frozen=True)
@@ -184,6 +210,31 @@ class MaterialConfig:
     #: Blinn-Phong's exponent is ``blinn_factor * shininess`` (lesson 12: about 4
     #: makes its highlight match Phong's at ``shininess``); Phong's is ``shininess``.
     blinn_factor: float = 1.0
+    #: "" none, a name in TEXTURE_NAMES, or an image path (relative to the scene file);
+    #: the texel replaces ``color`` in the ambient and diffuse terms
+    texture: str = ""
+    texture_scale: tuple[float, float] = (1.0, 1.0)  # repeats in u and v
+    texture_filter: TextureFilter = TextureFilter.MIPMAP
+    #: "" none, a name in BUMP_NAMES, or a height image path: Blinn's perturbed normal
+    bump: str = ""
+    bump_height: float = 0.02  # of the height field, object units (< 0: dents)
+    #: true: the vertices are moved by the same height field (true geometry), no bump
+    displace: bool = False
+
+    @property
+    def textured(self) -> bool:
+        """True when a texel replaces the colour."""
+        return self.texture != ""
+
+    @property
+    def bumped(self) -> bool:
+        """True when the shade stage perturbs the normal (a field, not displaced)."""
+        return self.bump != "" and not self.displace
+
+    @property
+    def displaced(self) -> bool:
+        """True when the geometry stage moves the vertices by the height field."""
+        return self.bump != "" and self.displace
 
     def exponent(self, illumination: Illumination) -> float:
         """The specular exponent n the illumination model uses."""
@@ -472,6 +523,20 @@ def _check_section(section: str, obj: Any) -> None:
         for name in ("ambient", "diffuse", "specular", "shininess"):
             _nonneg(f"{section}.{name}", getattr(obj, name))
         _require(obj.blinn_factor > 0.0, f"{section}.blinn_factor", obj.blinn_factor, "must be > 0")
+        _require(
+            all(s > 0.0 for s in obj.texture_scale),
+            f"{section}.texture_scale",
+            list(obj.texture_scale),
+            "both repeats must be > 0",
+        )
+        for name, names in (("texture", TEXTURE_NAMES), ("bump", BUMP_NAMES)):
+            value = getattr(obj, name)
+            _require(
+                value == "" or bool(value.strip()),
+                f"{section}.{name}",
+                value,
+                f'must be "" (none), one of {", ".join(names)}, or an image path',
+            )
 
 
 # ------------------------------------------------------------ whole scene
@@ -515,7 +580,33 @@ def parse_scene(data: Any, base: SceneConfig | None = None) -> SceneConfig:
                 )
         # the single object's sections moved into objects[0]; kept at their defaults
         values["mesh"], values["transform"] = MeshConfig(), TransformConfig()
-    return SceneConfig(**values)
+    config = SceneConfig(**values)
+    why = untextured_only(config, config.render.shading)
+    if why is not None:
+        raise SceneError(why)
+    return config
+
+
+#: the models that draw untextured scenes only: hybrid's bound and fast Phong's
+#: expansion are of the lighting alone, and neither knows texels or bumps yet
+UNTEXTURED_MODELS = (Shading.HYBRID, Shading.FAST_PHONG)
+
+
+def untextured_only(config: SceneConfig, shading: Shading) -> str | None:
+    """Why ``shading`` cannot draw ``config`` (a texture or bump under hybrid or fast
+    Phong), as one line naming the key and the value; None when it can."""
+    if shading not in UNTEXTURED_MODELS:
+        return None
+    for i, obj in enumerate(config.effective_objects):
+        m = obj.material
+        if m.textured or m.bumped:
+            key = f"objects[{i}].material" if config.objects else "material"
+            what = f"{key}.texture = {m.texture!r}" if m.textured else f"{key}.bump = {m.bump!r}"
+            return (
+                f"render.shading = {shading.value!r}: draws untextured scenes only, and {what}; "
+                "choose phong, gouraud or flat, or remove the texture and bump"
+            )
+    return None
 
 
 OBJECT_KEYS = {f.name for f in fields(ObjectConfig)}
