@@ -210,6 +210,38 @@ ACTIONS: tuple[ActionSpec, ...] = (
     ActionSpec("gouraud", "&Gouraud", "2", "set_gouraud", "Shading", True),
     ActionSpec("phong", "&Phong", "3", "set_phong", "Shading", True),
     ActionSpec("blinn", "&Blinn-Phong illumination", "B", "toggle_blinn", "Shading", True),
+    ActionSpec(
+        "next_texture",
+        "Next &texture",
+        "T",
+        "controller.next_texture",
+        "Shading",
+        tip="The selected object's texture: none, checker, uv-grid, bricks, earth, none, ...",
+    ),
+    ActionSpec(
+        "next_texture_filter",
+        "Next texture &filter",
+        "F",
+        "controller.next_texture_filter",
+        "Shading",
+        tip="Nearest, bilinear, mipmapped (trilinear), nearest, ...",
+    ),
+    ActionSpec(
+        "next_bump",
+        "Next b&ump field",
+        "Shift+B",
+        "controller.next_bump",
+        "Shading",
+        tip="The selected object's height field: none, bumps, ripples, bricks, noise, ...",
+    ),
+    ActionSpec(
+        "displace",
+        "&Displace instead of bump",
+        "D",
+        "controller.toggle_displace",
+        "Shading",
+        tip="Move the vertices by the height field (true geometry), or tilt the normal only",
+    ),
     ActionSpec("shortcuts", "&Keyboard shortcuts", "F1", "show_shortcuts", "Help"),
     ActionSpec("about", "&About", "", "show_about", "Help"),
 )
@@ -295,6 +327,9 @@ def build_menus(window) -> dict[str, QAction]:
         menus["Shading"].addAction(actions[key])
     menus["Shading"].addSeparator()
     menus["Shading"].addAction(actions["blinn"])
+    menus["Shading"].addSeparator()
+    for key in ("next_texture", "next_texture_filter", "next_bump", "displace"):
+        menus["Shading"].addAction(actions[key])
     for key in ("tool:navigate", "tool:profile", "tool:inspect"):
         menus["Tools"].addAction(actions[key])
     for key in ("shortcuts", "about"):

@@ -56,9 +56,12 @@ from ..scene import Scene, SceneError, load_scene
 from ..scene.camera import frame_camera
 from ..scene.opening import SCENE_SUFFIXES
 from ..scene.schema import (
+    BUMP_NAMES,
+    TEXTURE_NAMES,
     CameraConfig,
     NormalsMode,
     ObjectConfig,
+    TextureFilter,
     TransformConfig,
     parse_scene,
     replace_objects,
@@ -340,6 +343,31 @@ class SceneController(QObject):
     def _edit_object(self, index: int, table: dict, title: str) -> bool:
         objects = [{} for _ in range(index)] + [table]
         return self._edit(lambda: self.scene.update({"objects": objects}), title)
+
+    # ------------------------------------------------------------- textures
+    def step_material(self, key: str, values: tuple) -> bool:
+        """The selected object's ``material.<key>`` set to the value after its own in
+        ``values``, round the list (a value not in it, such as an image file: the first)."""
+        current = getattr(self.object.material, key)
+        current = getattr(current, "value", current)
+        i = values.index(current) + 1 if current in values else 0
+        return self.apply({"material": {key: values[i % len(values)]}})
+
+    def next_texture(self) -> bool:
+        """T: none, checker, uv-grid, bricks, earth, none, ..."""
+        return self.step_material("texture", ("", *TEXTURE_NAMES))
+
+    def next_texture_filter(self) -> bool:
+        """F: nearest, bilinear, mipmap, nearest, ..."""
+        return self.step_material("texture_filter", tuple(f.value for f in TextureFilter))
+
+    def next_bump(self) -> bool:
+        """Shift+B: none, bumps, ripples, bricks, noise, none, ..."""
+        return self.step_material("bump", ("", *BUMP_NAMES))
+
+    def toggle_displace(self) -> bool:
+        """D: the vertices displaced by the height field, or the normal bumped."""
+        return self.apply({"material": {"displace": not self.object.material.displace}})
 
     # ------------------------------------------------------------------ undo
     def undo(self) -> bool:
