@@ -34,6 +34,14 @@ Phong computes in float32). The vectorised half (:func:`pixels`,
 :func:`model_colors`, :func:`exact_image`) serves the profile and the
 slope-break map too: it gives the colour *before* rounding to 8 bits.
 
+On a textured or bump-mapped object the pixel also gets its texture lookup
+(:attr:`Inspection.texture`: u, v, the texel, the mip level) and Blinn's
+perturbed normal beside the interpolated one (:attr:`Inspection.bump`),
+computed from the scene and the frame's geometry by :mod:`.texel`; the
+Phong evaluation at the pixel then lights with the texel in place of the
+material colour (ambient and diffuse) and with the perturbed normal, as
+the contract says per-pixel shading does.
+
 In a scene of several objects each pixel belongs to the object of its
 triangle (``Frame.pixel_objects``), and is evaluated with that object's
 material; :attr:`Inspection.object` and :attr:`Inspection.object_name` say
@@ -48,7 +56,7 @@ make sure of it themselves. Other models are shaded with
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -56,6 +64,7 @@ from ..render.illumination import DIRECTIONAL, Terms, terms, to_8bit, view_light
 from ..render.raster import SUBPIXEL
 from ..render.transform import camera_basis, normalize
 from ..scene.schema import Illumination, MaterialConfig, Shading
+from .texel import BumpEval, TexelEval, bump_at, texel_at
 
 MODELS = (Shading.FLAT, Shading.GOURAUD, Shading.PHONG)
 
@@ -408,6 +417,8 @@ class Inspection:
     pixel: PointEval | None = None  # the equation at (P, N): Phong's evaluation
     flat: PointEval | None = None  # at the centroid with the face normal
     gouraud: GouraudEval | None = None
+    texture: TexelEval | None = None  # the lookup, on a textured object
+    bump: BumpEval | None = None  # Blinn's normal, on a bump-mapped (not displaced) object
     reference_pixel: np.ndarray | None = field(default=None)  # (3,) uint8, filled by the caller
 
     @property
@@ -463,6 +474,47 @@ def _point_rows(group, p: PointEval, label, digits) -> list[tuple[str, str, str]
     return out
 
 
+def _texture_rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
+    rows = []
+    t = s.texture
+    if t is not None:
+        rows += [
+            ("texture", "texture", t.texture),
+            ("texture", "u, v", f"{t.u:.{d}f}, {t.v:.{d}f}"),
+            ("texture", "repeats (scale)", f"{t.scale[0]:g}, {t.scale[1]:g}"),
+            ("texture", "du/dx, dv/dx", f"{t.derivatives[0]:.3g}, {t.derivatives[1]:.3g}"),
+            ("texture", "du/dy, dv/dy", f"{t.derivatives[2]:.3g}, {t.derivatives[3]:.3g}"),
+            ("texture", "filter", t.filter.value),
+            ("texture", "mip lambda (log2 footprint)", f"{t.lod:.3f}"),
+            ("texture", "mip level", _level(t)),
+            ("texture", "texel (row, column)", f"{t.row}, {t.col} of {t.size[0]}x{t.size[1]}"),
+            ("texture", "texel colour", _col(t.texel, to_8bit(t.texel), d)),
+            ("texture", "filtered colour (C)", _col(t.color, to_8bit(t.color), d)),
+        ]
+    b = s.bump
+    if b is not None:
+        rows += [
+            ("bump", "height field", b.bump),
+            ("bump", "h (object units)", f"{b.height:.{d}f}"),
+            ("bump", "h_u, h_v", _vec(b.slopes, d)),
+            ("bump", "P_u (view)", _vec(b.Pu, d)),
+            ("bump", "P_v (view)", _vec(b.Pv, d)),
+            ("bump", "N (interpolated)", _vec(b.N, d)),
+            ("bump", "N' (perturbed)", _vec(b.N_bumped, d)),
+            ("bump", "tilt (degrees)", f"{b.tilt_deg:.2f}"),
+        ]
+    return rows
+
+
+def _level(t: TexelEval) -> str:
+    if t.filter.value != "mipmap":
+        return f"0 of {t.levels} ({t.filter.value}: level 0 only)"
+    if t.level_mix == 0.0:
+        return f"{t.level} of {t.levels}"
+    mix = f"{1 - t.level_mix:.2f} : {t.level_mix:.2f}"
+    return f"{t.level} and {t.level + 1} of {t.levels}, mixed {mix}"
+
+
 def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
     rows = [
         ("pixel", "x, y", f"{s.x}, {s.y}"),
@@ -505,6 +557,7 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
         ("interpolation", "P (world)", _vec(s.P_world, d)),
         ("interpolation", "N (interpolated)", _vec(s.N, d)),
     ]
+    rows += _texture_rows(s, d)
     label = s.R_or_H_label
     rows += _point_rows("phong (pixel)", s.pixel, label, d)
     rows += _point_rows("flat (centroid)", s.flat, label, d)
@@ -548,7 +601,11 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
     src = int(px.source[0])
     sign = 1.0 if px.front[0] else -1.0
     ids = px.ids[0]
-    pixel = _point(px.P[0], px.N[0], lights, mat, illum)
+    texture, bump = texel_at(renderer, px), bump_at(renderer, px)
+    # Phong at the pixel: the texel for C (ambient, diffuse), Blinn's normal for N
+    lit = mat if texture is None else replace(mat, color=tuple(float(c) for c in texture.color))
+    n_lit = px.N[0] if bump is None else bump.N_bumped
+    pixel = _point(px.P[0], n_lit, lights, lit, illum)
     flat = _point(view.centroids[src], sign * view.face_normals[src], lights, mat, illum)
     verts = tuple(_point(ras.P[i], sign * ras.N[i], lights, mat, illum) for i in ids)
     g_col = np.einsum("i,ic->c", px.weights[0], np.array([v.color for v in verts]))
@@ -591,5 +648,7 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
         pixel=pixel,
         flat=flat,
         gouraud=gouraud,
+        texture=texture,
+        bump=bump,
     )
     return out

@@ -307,7 +307,8 @@ class InspectorPanel(Panel):
         groups: dict[str, QTreeWidgetItem] = {}
         bold = QFont(self.tree.font())
         bold.setWeight(QFont.DemiBold)
-        open_groups = {"pixel", "triangle", "interpolation", MODEL_GROUPS[current]}
+        open_groups = {"pixel", "triangle", "interpolation", "texture", "bump"}
+        open_groups.add(MODEL_GROUPS[current])
         for g, q, _v in rows:
             parent = groups.get(g)
             if parent is None:
