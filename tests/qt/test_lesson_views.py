@@ -217,3 +217,19 @@ def test_live_error_waits_for_the_drag_to_end(make_window, qtbot):
     settle(w)
     qtbot.waitUntil(lambda: live.figures == {}, timeout=20000)
     assert not live.label.isVisibleTo(w)
+
+
+def test_live_error_of_a_texture_is_against_the_exactly_textured_floor(make_window):
+    """Lesson 19: the affine checkerboard is far from the exact one, the corrected one is not;
+    a bump map has no ideal surface, so no figure."""
+    w = make_window({"view": {"mode": "software"}})
+    open_from_lesson_panel(w, preset("19_*.toml"))
+    live = w.live_error
+    affine = live.flush()["phong"]
+    w.controller.apply({"render": {"perspective_correct": True}})
+    settle(w)
+    correct = live.flush()["phong"]
+    assert affine > 60 and correct < 2, (affine, correct)
+    w.controller.apply({"material": {"bump": "bumps"}})
+    settle(w)
+    assert not live.supported() and live.flush() == {} and not live.label.isVisibleTo(w)

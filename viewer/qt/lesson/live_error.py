@@ -8,6 +8,12 @@ over the *interior* (object in both, away from either silhouette,
 quote. The triptych shows one figure per model; the other views the one
 model they draw.
 
+A textured object is compared with the exactly textured ideal surface
+(:func:`viewer.render.analytic_texture.render_analytic_textured`: the
+texel at the exact (u, v), by the same filter), so lesson 19's error of
+affine texture coordinates is this figure. A bump map has no ideal
+surface here (nor has a projected mapping), so no figure is shown for it.
+
 It is slow work (the ray cast takes several frames' time at a window's size), so it is
 deferred like the VTK reference: it runs :data:`DELAY_MS` after the last
 frame, never while a drag is held (a resolution slider, an orbit), and the
@@ -32,7 +38,9 @@ from PySide6.QtWidgets import QLabel
 
 from ...analysis.metrics import interior_mask, stats
 from ...render.analytic import SOURCES, render_analytic
-from ...scene.schema import SceneError
+from ...render.analytic_texture import render_analytic_textured
+from ...render.texture import load_texture
+from ...scene.schema import SceneError, UVMapping
 from .. import theme
 
 DELAY_MS = 150
@@ -77,7 +85,10 @@ class LiveError(QObject):
     def supported(self) -> bool:
         cfg = self.controller.scene.config
         # the ideal surface is one built-in's: a scene of several objects has none yet
-        return not cfg.objects and cfg.mesh.source in SOURCES
+        if cfg.objects or cfg.mesh.source not in SOURCES or cfg.material.bump:
+            return False
+        # the exact (u, v) is the built-in's own parametrisation's
+        return not cfg.material.textured or cfg.mesh.uv is UVMapping.AUTO
 
     def _images(self) -> dict[str, np.ndarray]:
         """Shading model -> the software image on show, for the current page."""
@@ -145,7 +156,13 @@ class LiveError(QObject):
             c.render.background,
         )
         if key != self._ideal_key:
-            self._ideal = render_analytic(c)
+            m = c.material
+            if m.textured:
+                texture = load_texture(m.texture, self.controller.scene.base_dir)
+                filt = m.texture_filter.value
+                self._ideal = render_analytic_textured(c, texture, filt, m.texture_scale)
+            else:
+                self._ideal = render_analytic(c)
             self._ideal_key = key
         return self._ideal
 
