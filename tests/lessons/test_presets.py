@@ -57,9 +57,11 @@ def sentences(markdown: str) -> list[str]:
 
 
 # ------------------------------------------------------------------ all
-def test_seventeen_presets_in_lecture_order():
+def test_the_presets_in_lecture_order():
+    """01-17 the shading lecture, 19-24 textures and bumps (issue 19); 18 is issue 20's."""
     numbers = [int(p.name[:2]) for p in LECTURE]
-    assert numbers == list(range(1, 18))
+    expected = [*range(1, 18), *([18] if 18 in numbers else []), *range(19, 25)]
+    assert numbers == expected
 
 
 @pytest.mark.parametrize("path", LECTURE, ids=lambda p: p.stem)
@@ -784,6 +786,9 @@ def test_one_preset_per_title():
 #: Lessons whose object runs out of the picture on purpose, and why.
 CUT_ON_PURPOSE = {
     "09_perspective_interpolation": "a floor receding to the horizon, wider than the view",
+    "19_checkerboard_floor": "a floor receding to the horizon, wider than the view",
+    "20_texture_filtering": "a floor receding to the horizon, wider than the view",
+    "24_several_objects": "the objects stand on a floor wider than the view",
 }
 
 
