@@ -40,8 +40,8 @@ def test_19_affine_texture_coordinates_are_far_from_the_exact_floor():
 
     Against the exactly textured ideal floor (``render_analytic_textured``:
     the texel at the ray-cast (u, v), the same bilinear filter), over the
-    pixels both cover: RMSE 124 levels affine, half of them off by more
-    than 64 levels (a light square where a dark one belongs); 0.07
+    pixels both cover (8676): RMSE 123 levels affine, half of them off by
+    more than 64 levels (a light square where a dark one belongs); 0.12
     perspective-correct (the rasterizer's 1/256-pixel snapping moves a few
     texel edges by a pixel).
     """
@@ -68,9 +68,9 @@ def test_20_only_the_mipmap_greys_the_distant_checkerboard():
 
     In the far third of the floor's rows the checker's squares are smaller
     than a pixel: the picture there should be the squares' average grey.
-    Measured standard deviation of green over those 2318 pixels: nearest 99
-    levels, bilinear 97 (the moiré: light and dark at random), mipmapped 0
-    (the 124 of the averaged level), all three with the same mean, 124.
+    Measured standard deviation of green over those 3484 pixels: nearest 99
+    levels, bilinear 98 (the moiré: light and dark at random), mipmapped 3.1
+    (the grey of the averaged levels), all three with the same mean, 124.
     """
     scene = load("20_*.toml")
     assert scene.config.material.texture_filter.value == "nearest"
@@ -156,9 +156,9 @@ def test_24_each_object_is_drawn_with_its_own_material():
     """Four objects in one z-buffer, each pixel lit with its own object's material.
 
     Measured over each object's pixels (``Frame.pixel_objects``): the red
-    sphere's mean is (141, 19, 19) over 986 pixels, the green cube's
-    (25, 82, 32) over 1306, the brick teapot's the bricks' red-brown
-    (94, 49, 38) over 1380, and the floor's 6936 are the checker's greys
+    sphere's mean is (142, 19, 19) over 611 pixels, the green cube's
+    (26, 84, 32) over 772, the brick teapot's the bricks' red-brown
+    (94, 49, 38) over 931, and the floor's 10512 are the checker's greys
     from 23 to 253 with all three channels equal at every pixel.
     """
     scene = load("24_*.toml")
@@ -179,3 +179,10 @@ def test_24_each_object_is_drawn_with_its_own_material():
     floor = img[owner == 0]
     assert np.ptp(floor, axis=-1).max() <= 1
     assert floor[:, 1].min() < 60 and floor[:, 1].max() > 180  # dark and light squares
+    # in the narrowest panel (square) the floor runs out of the picture, the objects do not
+    square = load("24_*.toml", (120, 120))
+    r = viewer.Renderer(square)
+    r.render()
+    on_it = np.asarray(r.frame.pixel_objects()) > 0
+    assert on_it.any()
+    assert not (on_it[0].any() or on_it[-1].any() or on_it[:, 0].any() or on_it[:, -1].any())
