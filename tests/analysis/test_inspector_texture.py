@@ -134,3 +134,21 @@ def test_no_texture_no_rows_and_a_displaced_object_has_no_bump():
     assert not any(g in ("texture", "bump") for g, _q, _v in plain.as_rows())
     shown = inspect(Renderer(plane_scene(material={"bump": "ripples", "displace": True})), 90, 90)
     assert shown.texture is not None and shown.bump is None
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_the_textured_colour_of_each_model_is_the_rendered_pixel(shading):
+    """T A + S (texshade's rule) where each model lights, against the renderer's pixel:
+    within one level (float32 kernels) at texel centres on a tilted, shiny checkerboard."""
+    scene = plane_scene("perspective", {"texture_filter": "bilinear", "specular": 0.6})
+    scene.update({"transform": {"rotate": [-35.0, 20.0, 0.0]}, "render": {"shading": shading}})
+    r = Renderer(scene)
+    img = r.render()
+    mask = r.frame.raster.gbuffer.mask
+    rows, cols = np.nonzero(mask)
+    worst = 0
+    for k in np.linspace(0, len(rows) - 1, 25).astype(int):
+        s = inspect(r, cols[k], rows[k])
+        assert s.texture is not None
+        worst = max(worst, int(np.abs(s.color_8bit.astype(int) - img[rows[k], cols[k]]).max()))
+    assert worst <= 1

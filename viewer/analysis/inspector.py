@@ -40,7 +40,11 @@ perturbed normal beside the interpolated one (:attr:`Inspection.bump`),
 computed from the scene and the frame's geometry by :mod:`.texel`; the
 Phong evaluation at the pixel then lights with the texel in place of the
 material colour (ambient and diffuse) and with the perturbed normal, as
-the contract says per-pixel shading does.
+the contract says per-pixel shading does; flat and Gouraud light
+:math:`A` (the equation with C = 1, no specular) and :math:`S` (the
+specular term) where they light, each clamped, and the pixel's colour is
+:math:`T A + S` (Gouraud interpolating A and S), as the renderer's
+``texshade`` does. Their listed terms stay the untextured material's.
 
 In a scene of several objects each pixel belongs to the object of its
 triangle (``Frame.pixel_objects``), and is evaluated with that object's
@@ -64,7 +68,7 @@ from ..render.illumination import DIRECTIONAL, Terms, terms, to_8bit, view_light
 from ..render.raster import SUBPIXEL
 from ..render.transform import camera_basis, normalize
 from ..scene.schema import Illumination, MaterialConfig, Shading
-from .texel import BumpEval, TexelEval, bump_at, texel_at
+from .texel import BumpEval, TexelEval, bump_at, split_colors, texel_at
 
 MODELS = (Shading.FLAT, Shading.GOURAUD, Shading.PHONG)
 
@@ -609,6 +613,17 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
     flat = _point(view.centroids[src], sign * view.face_normals[src], lights, mat, illum)
     verts = tuple(_point(ras.P[i], sign * ras.N[i], lights, mat, illum) for i in ids)
     g_col = np.einsum("i,ic->c", px.weights[0], np.array([v.color for v in verts]))
+    if texture is not None:
+        # flat and Gouraud light A (C = 1, no specular) and S (the specular) where they light,
+        # each clamped, and the texel multiplies A at the pixel: I = T A + S
+        T = texture.color
+        a_f, s_f = split_colors(flat.P, flat.N, lights, mat, illum)
+        f_col = np.clip(T * a_f + s_f, 0.0, 1.0)
+        flat = replace(flat, color=f_col, color_8bit=to_8bit(f_col))
+        parts = [split_colors(v.P, v.N, lights, mat, illum) for v in verts]
+        a_g = np.einsum("i,ic->c", px.weights[0], np.array([a for a, _ in parts]))
+        s_g = np.einsum("i,ic->c", px.weights[0], np.array([b for _, b in parts]))
+        g_col = np.clip(T * a_g + s_g, 0.0, 1.0)
     gouraud = GouraudEval(verts, px.weights[0].copy(), g_col, to_8bit(g_col))
     by_model: dict[Shading, PointEval | GouraudEval] = {
         Shading.FLAT: flat, Shading.GOURAUD: gouraud, Shading.PHONG: pixel

@@ -106,6 +106,20 @@ class BumpEval:
     tilt_deg: float  # the angle between them
 
 
+def split_colors(P, N, lights, material, illumination) -> tuple[np.ndarray, np.ndarray]:
+    """(A, S) at one point, each clamped to [0, 1]: the equation with C = 1 and no specular
+    term, and the specular term alone (the parts a texel multiplies and does not)."""
+    from dataclasses import replace
+
+    from ..render.illumination import terms
+
+    white = replace(material, color=(1.0, 1.0, 1.0), specular=0.0)
+    a = terms(P, N, lights, white, illumination).total
+    shiny = replace(material, ambient=0.0, diffuse=0.0)
+    s = terms(P, N, lights, shiny, illumination).total
+    return np.clip(a, 0.0, 1.0), np.clip(s, 0.0, 1.0)
+
+
 def _frozen(*arrays) -> None:
     for a in arrays:
         a.flags.writeable = False
