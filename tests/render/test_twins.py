@@ -31,7 +31,13 @@ def _frames(scene: Scene) -> list[np.ndarray]:
             out.append(r.render(model).copy())
     gb = r.frame.raster.gbuffer
     out += [gb.tri.copy(), gb.depth.copy(), gb.b1.copy(), gb.b2.copy()]
-    if scene.config.mesh.source in ("sphere", "torus", "plane", "cylinder"):
+    # the ideal surface of one built-in (a scene of objects has none; its [mesh] is a template)
+    if not scene.config.has_objects and scene.config.mesh.source in (
+        "sphere",
+        "torus",
+        "plane",
+        "cylinder",
+    ):
         out += list(render_analytic(scene.config))
     return out
 
