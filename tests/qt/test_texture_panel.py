@@ -223,3 +223,27 @@ def test_the_keys_step_through_the_choices(make_window):
     p = panel(w)
     assert "[T" in p.texture.property("tip") and "[F" in p.filter.toolTip()
     assert "[Shift+B" in p.bump.property("tip") and "[D]" in p.displace.text()
+
+
+def test_the_inspector_dock_shows_the_texel_and_the_bumped_normal(make_window):
+    """A textured, bumped pixel in the window: the dock's tree has the texture and bump
+    groups, open, with u, v, the texel and N' beside N; the software pixel is reproduced."""
+    from viewer.qt.inspector.panel import InspectorPanel
+
+    w = make_window({"mesh": {"source": "plane", "resolution": 4},
+                     "material": {"texture": "uv-grid", "bump": "ripples"}})  # fmt: skip
+    width, height = w.controller.scene.config.render.size
+    w.tools.inspector.inspect(width // 2 + 7, height // 2 - 5)
+    settle(w)
+    insp = w.tools.inspector.inspection
+    assert insp.texture is not None and insp.bump is not None
+    dock = w.panel(InspectorPanel)
+    shown = {(item.text(0), item.text(1)) for item in dock.value_items}
+    assert ("u, v", f"{insp.texture.u:.4f}, {insp.texture.v:.4f}") in shown
+    assert any(q == "texel (row, column)" for q, _v in shown)
+    assert any(q == "N' (perturbed)" for q, _v in shown)
+    groups = {dock.tree.topLevelItem(k).text(0): dock.tree.topLevelItem(k)
+              for k in range(dock.tree.topLevelItemCount())}  # fmt: skip
+    assert groups["texture"].isExpanded() and groups["bump"].isExpanded()
+    image = w.page.viewports()[0].image_array()
+    assert np.abs(insp.color_8bit.astype(int) - image[insp.y, insp.x]).max() <= 1
