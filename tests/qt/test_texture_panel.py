@@ -247,3 +247,29 @@ def test_the_inspector_dock_shows_the_texel_and_the_bumped_normal(make_window):
     assert groups["texture"].isExpanded() and groups["bump"].isExpanded()
     image = w.page.viewports()[0].image_array()
     assert np.abs(insp.color_8bit.astype(int) - image[insp.y, insp.x]).max() <= 1
+
+
+def test_a_saved_scene_finds_its_images_from_wherever_it_is_saved(make_window, tmp_path):
+    """A texture named relative to its scene's folder: saved beside it, still relative;
+    saved into another folder, absolute, so the copy opens with the same image."""
+    import tomllib
+
+    here, there = tmp_path / "here", tmp_path / "there"
+    here.mkdir()
+    there.mkdir()
+    pixels = np.zeros((4, 4, 3), dtype=np.uint8)
+    pixels[::2] = 200
+    Image.fromarray(pixels).save(here / "stripes.png")
+    (here / "scene.toml").write_text(
+        '[material]\ntexture = "stripes.png"\nbump = "stripes.png"\n[mesh]\nresolution = 8\n'
+    )
+    w = make_window()
+    c = w.controller
+    assert w.open_path(here / "scene.toml")
+    assert c.save(here / "again.toml") and c.save(there / "copy.toml")
+    beside = tomllib.loads((here / "again.toml").read_text())["material"]
+    assert beside["texture"] == beside["bump"] == "stripes.png"
+    away = tomllib.loads((there / "copy.toml").read_text())["material"]
+    assert away["texture"] == away["bump"] == str((here / "stripes.png").resolve())
+    assert w.open_path(there / "copy.toml")
+    assert c.scene.config.material.texture == str((here / "stripes.png").resolve())

@@ -589,9 +589,26 @@ class SceneController(QObject):
                 mesh["source"] = mesh_path.relative_to(folder.resolve()).as_posix()
             else:
                 mesh["source"] = str(mesh_path)
+        # texture and height images likewise (a name such as "checker" is not a path)
+        materials = [o["material"] for o in data["objects"]] if "objects" in data else []
+        for mat in [data["material"], *materials]:
+            for key, names in (("texture", TEXTURE_NAMES), ("bump", BUMP_NAMES)):
+                value = mat.get(key, "")
+                if value and value not in names:
+                    mat[key] = self._portable(value, folder)
         from ..scene.scene import dumps_toml
 
         return dumps_toml(data)
+
+    def _portable(self, value: str, folder: Path | None) -> str:
+        """An image path as a scene saved into ``folder`` must write it: relative inside it,
+        absolute elsewhere (the scene's own folder may not be the one it is saved to)."""
+        from ..scene.images import resolve
+
+        path = resolve(value, self.scene.base_dir).resolve()
+        if folder is not None and path.is_relative_to(folder.resolve()):
+            return path.relative_to(folder.resolve()).as_posix()
+        return str(path)
 
     def save(self, path: str | Path) -> bool:
         """Write the scene (atomically) so that opening it reproduces this image exactly."""
