@@ -55,9 +55,12 @@ from ..scene import Scene, SceneError, load_scene
 from ..scene.camera import frame_camera
 from ..scene.opening import SCENE_SUFFIXES
 from ..scene.schema import (
+    BUMP_NAMES,
+    TEXTURE_NAMES,
     CameraConfig,
     NormalsMode,
     ObjectConfig,
+    TextureFilter,
     TransformConfig,
     parse_scene,
     replace_objects,
@@ -326,6 +329,31 @@ class SceneController(QObject):
         objects = [{} for _ in range(index)] + [table]
         return self._edit(lambda: self.scene.update({"objects": objects}), title)
 
+    # ------------------------------------------------------------- textures
+    def step_material(self, key: str, values: tuple) -> bool:
+        """The selected object's ``material.<key>`` set to the value after its own in
+        ``values``, round the list (a value not in it, such as an image file: the first)."""
+        current = getattr(self.object.material, key)
+        current = getattr(current, "value", current)
+        i = values.index(current) + 1 if current in values else 0
+        return self.apply({"material": {key: values[i % len(values)]}})
+
+    def next_texture(self) -> bool:
+        """T: none, checker, uv-grid, bricks, earth, none, ..."""
+        return self.step_material("texture", ("", *TEXTURE_NAMES))
+
+    def next_texture_filter(self) -> bool:
+        """F: nearest, bilinear, mipmap, nearest, ..."""
+        return self.step_material("texture_filter", tuple(f.value for f in TextureFilter))
+
+    def next_bump(self) -> bool:
+        """Shift+B: none, bumps, ripples, bricks, noise, none, ..."""
+        return self.step_material("bump", ("", *BUMP_NAMES))
+
+    def toggle_displace(self) -> bool:
+        """D: the vertices displaced by the height field, or the normal bumped."""
+        return self.apply({"material": {"displace": not self.object.material.displace}})
+
     # ------------------------------------------------------------------ undo
     def undo(self) -> bool:
         """Go back one edit (False: nothing to undo)."""
@@ -546,9 +574,26 @@ class SceneController(QObject):
                 mesh["source"] = mesh_path.relative_to(folder.resolve()).as_posix()
             else:
                 mesh["source"] = str(mesh_path)
+        # texture and height images likewise (a name such as "checker" is not a path)
+        materials = [o["material"] for o in data["objects"]] if "objects" in data else []
+        for mat in [data["material"], *materials]:
+            for key, names in (("texture", TEXTURE_NAMES), ("bump", BUMP_NAMES)):
+                value = mat.get(key, "")
+                if value and value not in names:
+                    mat[key] = self._portable(value, folder)
         from ..scene.scene import dumps_toml
 
         return dumps_toml(data)
+
+    def _portable(self, value: str, folder: Path | None) -> str:
+        """An image path as a scene saved into ``folder`` must write it: relative inside it,
+        absolute elsewhere (the scene's own folder may not be the one it is saved to)."""
+        from ..scene.images import resolve
+
+        path = resolve(value, self.scene.base_dir).resolve()
+        if folder is not None and path.is_relative_to(folder.resolve()):
+            return path.relative_to(folder.resolve()).as_posix()
+        return str(path)
 
     def save(self, path: str | Path) -> bool:
         """Write the scene (atomically) so that opening it reproduces this image exactly."""

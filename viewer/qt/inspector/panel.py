@@ -331,7 +331,8 @@ class InspectorPanel(Panel):
         groups: dict[str, QTreeWidgetItem] = {}
         bold = QFont(self.tree.font())
         bold.setWeight(QFont.DemiBold)
-        open_groups = {"pixel", "triangle", "interpolation", MODEL_GROUPS[current]}
+        open_groups = {"pixel", "triangle", "interpolation", "texture", "bump"}
+        open_groups.add(MODEL_GROUPS[current])
         if current is Shading.HYBRID:  # and the group of the method it chose here
             chosen = next((v for g, q, v in rows if g == "hybrid" and q == "method"), "")
             open_groups.add("gouraud" if "Gouraud" in chosen else "phong (pixel)")
