@@ -2,21 +2,41 @@
 
 As in ``test_presets.py``: 160 x 120, 8-bit levels, tolerances with their
 reasons. "Interior" here is the covered pixels two or three pixels inside
-the outline (``scipy.ndimage.binary_erosion``), where shading, not coverage,
+the outline (a binary erosion by the 4-neighbour cross), where shading, not coverage,
 is compared.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy import ndimage
 
 import viewer
+from tests.render.test_occlusion import erode
 from viewer.assets import SCENES
 from viewer.render.analytic_texture import render_analytic_textured
 from viewer.render.texture import load_texture
 
 SIZE = (160, 120)
+
+
+def count_regions(mask: np.ndarray) -> int:
+    """How many 4-connected regions ``mask`` has (a flood fill from each unvisited pixel)."""
+    seen = np.zeros(mask.shape, bool)
+    h, w = mask.shape
+    n = 0
+    for r0, c0 in zip(*np.nonzero(mask), strict=True):
+        if seen[r0, c0]:
+            continue
+        n += 1
+        seen[r0, c0] = True
+        stack = [(r0, c0)]
+        while stack:
+            r, c = stack.pop()
+            for rr, cc in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
+                if 0 <= rr < h and 0 <= cc < w and mask[rr, cc] and not seen[rr, cc]:
+                    seen[rr, cc] = True
+                    stack.append((rr, cc))
+    return n
 
 
 def load(pattern: str, size=SIZE):
@@ -102,10 +122,10 @@ def test_21_bumps_change_the_shading_not_the_outline():
     bumped, mask_b = render(scene)
     smooth, mask_s = render(scene, {"bump": ""})
     assert np.array_equal(mask_b, mask_s)
-    inside = ndimage.binary_erosion(mask_s, iterations=2)
+    inside = erode(mask_s, 2)
     d = np.abs(bumped - smooth).max(axis=-1)[inside]
     assert d.mean() > 4 and np.percentile(d, 95) > 12
-    glints = {k: ndimage.label(img[..., 2] > 120)[1] for k, img in (("b", bumped), ("s", smooth))}
+    glints = {k: count_regions(img[..., 2] > 120) for k, img in (("b", bumped), ("s", smooth))}
     assert glints["s"] == 1 and glints["b"] >= 5
 
 
@@ -125,7 +145,7 @@ def test_22_the_displaced_silhouette_is_wavy_the_bumped_one_is_not():
     smooth, mask_s = render(scene, {"displace": False, "bump": ""})
     assert np.array_equal(mask_b, mask_s)
     assert (mask_d ^ mask_s).sum() > 200
-    inside = ndimage.binary_erosion(mask_b & mask_d, iterations=3)
+    inside = erode(mask_b & mask_d, 3)
     to_true = np.abs(bumped - displaced).max(axis=-1)[inside].mean()
     smooth_to_true = np.abs(smooth - displaced).max(axis=-1)[inside].mean()
     assert to_true < 2.5 and smooth_to_true > 2 * to_true
