@@ -69,7 +69,6 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..render.illumination import DIRECTIONAL, Terms, terms, to_8bit, view_lights, view_vectors
-from ..render.raster import SUBPIXEL
 from ..render.transform import camera_basis, normalize
 from ..scene.schema import Illumination, MaterialConfig, Shading
 from .fastmodels import (
@@ -80,6 +79,8 @@ from .fastmodels import (
     hybrid_choice,
     hybrid_eval,
 )
+from .frames import current_frame as _frame
+from .frames import screen_xy
 from .texel import BumpEval, TexelEval, bump_at, split_colors, texel_at
 
 MODELS = (Shading.FLAT, Shading.GOURAUD, Shading.PHONG)
@@ -133,25 +134,6 @@ class PixelSet:
     P: np.ndarray  # (p, 3) view-space position
     N: np.ndarray  # (p, 3) interpolated normal: renormalised (per config), flipped on back faces
     perspective: bool  # the weights are perspective-correct
-
-
-def _frame(renderer):
-    if renderer.frame.raster is None:
-        renderer.render()
-    return renderer.frame
-
-
-def screen_xy(renderer, snapped: bool = True) -> np.ndarray:
-    """(v, 2) screen positions of the extended vertices (pixels, y down).
-
-    As the raster stage computed them from the clip coordinates; ``snapped``
-    rounds them to the rasterizer's 1/256-pixel grid (halves up), the
-    positions its edge functions, coverage and barycentrics are exact for.
-    """
-    xy = _frame(renderer).raster.screen
-    if snapped:
-        xy = np.floor(xy * SUBPIXEL + 0.5) / SUBPIXEL
-    return xy
 
 
 def _resolve(renderer, tri, bary, rows, cols) -> PixelSet:

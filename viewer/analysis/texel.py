@@ -69,6 +69,7 @@ from ..render.transform import camera_basis, model_matrix
 from ..scene.schema import ObjectConfig, TextureFilter
 from ..scene.sources import load_mesh
 from ..scene.uv import corner_uv, tangents
+from .frames import screen_xy
 
 
 @dataclass(frozen=True)
@@ -178,8 +179,6 @@ def screen_derivatives(frame, tri: int, xy_corners: np.ndarray, bary, values, pe
 def texel_at(renderer, px, index: int = 0, xy_corners=None) -> TexelEval | None:
     """The texture lookup at pixel ``index`` of the inspector's PixelSet ``px``; None if the
     pixel's object has no texture."""
-    from .inspector import screen_xy
-
     f, cfg = renderer.frame, renderer.scene.config
     tri = int(px.tri[index])
     src, W = vertex_weights(f, tri)
@@ -247,6 +246,8 @@ def bump_at(renderer, px, index: int = 0) -> BumpEval | None:
     uv_corners, mesh = object_corner_uv(obj, renderer.scene.base_dir)
     u, v = np.asarray(px.weights[index], dtype=np.float64) @ W @ uv_corners[local]
     field = bumpfield.field(m.bump, renderer.scene.base_dir)
+    if field is None:  # (m.bumped: bump is not "", so there is a field)
+        return None
     h, hu, hv = bumpfield.height(field, u, v, m.bump_height, m.texture_scale)
     tri_vertices = mesh.triangles[local : local + 1]
     pu, pv = tangents(mesh.positions, tri_vertices, uv_corners[local : local + 1])
