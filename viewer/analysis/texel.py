@@ -176,14 +176,21 @@ def screen_derivatives(frame, tri: int, xy_corners: np.ndarray, bary, values, pe
     return (Ad - np.outer(Bd, A / B)) / B
 
 
-def texel_at(renderer, px, index: int = 0, xy_corners=None) -> TexelEval | None:
-    """The texture lookup at pixel ``index`` of the inspector's PixelSet ``px``; None if the
-    pixel's object has no texture."""
-    f, cfg = renderer.frame, renderer.scene.config
+def _pixel_object(renderer, px, index: int):
+    """What both lookups start from at pixel ``index`` of ``px``: the frame, the pixel's
+    clipped triangle, its vertices' weights over the original corners, the original
+    triangle's number in its object's mesh, and the object."""
+    f = renderer.frame
     tri = int(px.tri[index])
     src, W = vertex_weights(f, tri)
     obj_index, local = _local(f, src)
-    obj = cfg.effective_objects[obj_index]
+    return f, tri, W, local, renderer.scene.config.effective_objects[obj_index]
+
+
+def texel_at(renderer, px, index: int = 0, xy_corners=None) -> TexelEval | None:
+    """The texture lookup at pixel ``index`` of the inspector's PixelSet ``px``; None if the
+    pixel's object has no texture."""
+    f, tri, W, local, obj = _pixel_object(renderer, px, index)
     m = obj.material
     if not m.textured:
         return None
@@ -235,11 +242,8 @@ def texel_at(renderer, px, index: int = 0, xy_corners=None) -> TexelEval | None:
 def bump_at(renderer, px, index: int = 0) -> BumpEval | None:
     """Blinn's normal at pixel ``index`` of ``px``; None if its object has no bump map
     (or is displaced: then the geometry itself carries the bumps)."""
-    f, cfg = renderer.frame, renderer.scene.config
-    tri = int(px.tri[index])
-    src, W = vertex_weights(f, tri)
-    obj_index, local = _local(f, src)
-    obj = cfg.effective_objects[obj_index]
+    _f, _tri, W, local, obj = _pixel_object(renderer, px, index)
+    cfg = renderer.scene.config
     m = obj.material
     if not m.bumped:
         return None
