@@ -199,6 +199,19 @@ def test_tangents_of_the_plane():
     np.testing.assert_allclose(pv, np.broadcast_to([0.0, 2.0, 0.0], pv.shape), atol=1e-14)
 
 
+def test_a_triangle_whose_uv_collapses_has_no_tangents():
+    # two corners 1e-17 apart in (u, v), as a planar mapping gives a triangle seen edge-on:
+    # 1/d would give tangents of ~1e16 that rounding alone decides (the textbook and the
+    # float32 kernel then bumped one pixel 3 levels apart, hypothesis seed 15247)
+    p = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]])
+    t = np.array([[0, 1, 2], [1, 3, 2]])
+    coords = np.array([[[0.3, 0.6], [0.25, 0.5], [0.3 + 1e-17, 0.6]],
+                       [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]])  # fmt: skip
+    pu, pv = uv.tangents(p, t, coords)
+    assert np.array_equal(pu[0], [0.0, 0.0, 0.0]) and np.array_equal(pv[0], [0.0, 0.0, 0.0])
+    assert np.all(np.isfinite(pu[1])) and np.linalg.norm(np.cross(pu[1], pv[1])) > 0.5
+
+
 # ---------------------------------------------------------------- files
 def expected_sphere_corner_uv(ns: int, nb: int, quads_split: bool = True) -> np.ndarray:
     """The writer's vt per triangle corner, fanned like the reader fans polygons."""

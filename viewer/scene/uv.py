@@ -466,7 +466,10 @@ def tangents(positions, triangles, uv) -> tuple[np.ndarray, np.ndarray]:
               P_v = \frac{\Delta u_1 e_2 - \Delta u_2 e_1}{d},
 
     :math:`d = \Delta u_1 \Delta v_2 - \Delta u_2 \Delta v_1`. Zero vectors
-    where d = 0 (a triangle its (u, v) collapses, such as a pole's).
+    where the triangle's (u, v) collapses (a pole's, or one a planar mapping
+    sees edge-on): d = 0, or d below 1e-9 of the square of the longest (u, v)
+    edge, where 1/d would make tangents of 1e16 that rounding alone decides
+    (Blinn's perturbation is then n itself).
 
     Returns
     -------
@@ -480,7 +483,10 @@ def tangents(positions, triangles, uv) -> tuple[np.ndarray, np.ndarray]:
     du1, dv1 = (uv[:, 1] - uv[:, 0]).T
     du2, dv2 = (uv[:, 2] - uv[:, 0]).T
     d = du1 * dv2 - du2 * dv1
-    ok = d != 0.0
+    longest = np.maximum.reduce(
+        [du1**2 + dv1**2, du2**2 + dv2**2, (du2 - du1) ** 2 + (dv2 - dv1) ** 2]
+    )
+    ok = np.abs(d) > 1e-9 * longest
     inv = np.where(ok, 1.0 / np.where(ok, d, 1.0), 0.0)[:, None]
     pu = (dv2[:, None] * e1 - dv1[:, None] * e2) * inv
     pv = (du1[:, None] * e2 - du2[:, None] * e1) * inv
