@@ -9,7 +9,7 @@ always was, by the kernels of :mod:`viewer.render.phong` and
 
 * the texture coordinates of every drawn triangle's corners, clipped ones
   included, and their planes over the screen (:mod:`viewer.render.texturing`);
-* the texel and the mip level at every covered pixel, and the bump field's
+* the texel at every covered pixel, and the bump field's
   slopes there (Phong);
 * the triangles' view-space tangents (Phong's bump) and, for Gouraud's,
   the perturbed normal at each vertex.
@@ -75,7 +75,6 @@ class TexturePass:
     corner_uv: np.ndarray  # (t, 3, 2) per drawn triangle's corners
     planes: np.ndarray  # (t, 11) u, v (over w) and 1/w as planes
     texel: np.ndarray  # (H, W, 3) float32 T per pixel; 1 where untextured
-    lam: np.ndarray  # (H, W) float32 the mip level lambda, whatever the filter (NaN: untextured)
     slopes: np.ndarray | None  # (H, W, 2) float32 (h_u, h_v) per pixel, or None: no bump
     tangents: np.ndarray  # (m, 6) float64 view-space P_u, P_v per original triangle
     object_uv: np.ndarray  # (m, 3, 2) per original triangle (zeros: an object without)
@@ -120,7 +119,6 @@ def texture_pass(ras, view, objects, meshes, persp: bool, bump: bool, base_dir) 
     gb = ras.gbuffer
     h, w = gb.tri.shape
     texel = np.ones((h, w, 3), np.float32)
-    lam = np.full((h, w), np.nan, np.float32)
     slopes = np.zeros((h, w, 2), np.float32) if bump else None
     tri_obj = ras.triangle_objects()
     args = (gb.tri, gb.extent, readonly_view(planes))
@@ -132,17 +130,17 @@ def texture_pass(ras, view, objects, meshes, persp: bool, bump: bool, base_dir) 
             texels, dims = tex.packed
             mode = FILTERS[m.texture_filter.value]
             su, sv = m.texture_scale
-            texel_image(*args, sel, i, texels, dims, mode, su, sv, texel, lam)
+            texel_image(*args, sel, i, texels, dims, mode, su, sv, texel)
         if bump and m.bumped:
             kind, tables, texels, dims = _field_args(m.bump, Path(base_dir))
             su, sv = m.texture_scale
             bump_slopes(*args, sel, i, kind, tables, texels, dims, su, sv,
                         m.bump_height * _object_scale(objects[i]), slopes)  # fmt: skip
     tangents = view_tangents(view.P, view.triangles, uv_o) if bump else _NO_TANGENTS
-    readonly(cuv, planes, texel, lam, tangents, uv_o)
+    readonly(cuv, planes, texel, tangents, uv_o)
     if slopes is not None:
         readonly(slopes)
-    out = TexturePass(cuv, planes, texel, lam, slopes, tangents, uv_o)
+    out = TexturePass(cuv, planes, texel, slopes, tangents, uv_o)
     ras.textures[key] = out
     return out
 

@@ -39,6 +39,7 @@ from .bumpkernels import field_at
 from .clip import Clipped
 from .jit import parallel
 from .raster import B1, B2, ORIGIN_C, ORIGIN_R, PER_C, PER_R, VALUE
+from .texture.filtering import MIPMAP
 from .texture.sampling import lod, perspective_derivatives, sample
 
 # uv_planes, (t, 11) float64: per drawn triangle its pixel origin, then the planes of
@@ -122,12 +123,13 @@ def pixel_uv(planes, t, r, c):
 
 
 @parallel(error_model="numpy")
-def texel_image(tri_buf, extent, planes, tri_sel, which, texels, dims, mode, su, sv, out, lam):
+def texel_image(tri_buf, extent, planes, tri_sel, which, texels, dims, mode, su, sv, out):
     """Write the texel of every pixel whose triangle t has ``tri_sel[t] == which`` into ``out``.
 
-    ``out`` (H, W, 3) float32 and ``lam`` (H, W) float32 (the mip level, for
-    the inspector) are filled in place; other pixels are left as they are,
-    so a scene of several textures calls this once per texture. (u, v) is
+    ``out`` (H, W, 3) float32 is filled in place; other pixels are left as
+    they are, so a scene of several textures calls this once per texture.
+    The mip level is taken only for MIPMAP (nearest and bilinear read level
+    0; the inspector computes λ itself, :mod:`viewer.analysis.texel`). (u, v) is
     multiplied by the scale (su, sv) before the lookup, and so are its
     derivatives before the level is taken.
 
@@ -142,10 +144,9 @@ def texel_image(tri_buf, extent, planes, tri_sel, which, texels, dims, mode, su,
             if t < 0 or tri_sel[t] != which:
                 continue
             u, ux, uy, v, vx, vy = pixel_uv(planes, t, r, c)
-            level = lod(su * ux, sv * vx, su * uy, sv * vy, h0, w0)
+            level = lod(su * ux, sv * vx, su * uy, sv * vy, h0, w0) if mode == MIPMAP else 0.0
             red, green, blue = sample(texels, dims, mode, su * u, sv * v, level)
             out[r, c, 0], out[r, c, 1], out[r, c, 2] = red, green, blue
-            lam[r, c] = level
 
 
 @parallel(error_model="numpy")

@@ -83,11 +83,16 @@ def bilinear(level: np.ndarray, u, v) -> np.ndarray:
 
 
 def lod(dudx, dvdx, dudy, dvdy, h: int, w: int) -> np.ndarray:
-    """The level of detail log2(rho) (module docstring); -inf where the footprint is 0."""
-    rho = np.maximum(np.hypot(w * np.asarray(dudx), h * np.asarray(dvdx)),
-                     np.hypot(w * np.asarray(dudy), h * np.asarray(dvdy)))  # fmt: skip
+    """The level of detail log2(rho) (module docstring); -inf where the footprint is 0.
+
+    Computed as half the log2 of the larger squared step (no square roots),
+    the arithmetic of the kernels' ``sampling.lod``.
+    """
+    a, b = w * np.asarray(dudx, dtype=np.float64), h * np.asarray(dvdx, dtype=np.float64)
+    c, d = w * np.asarray(dudy, dtype=np.float64), h * np.asarray(dvdy, dtype=np.float64)
+    rho2 = np.maximum(a * a + b * b, c * c + d * d)
     with np.errstate(divide="ignore"):
-        return np.log2(rho)
+        return 0.5 * np.log2(rho2)
 
 
 def trilinear(levels, u, v, lam) -> np.ndarray:

@@ -33,11 +33,25 @@ import numpy as np
 from .filtering import BILINEAR, NEAREST
 
 
+@nb.njit(cache=True, inline="always")
+def wrap(i, n):
+    """i modulo n (repeat addressing), without a division where it can: a bilinear
+    lookup's index is at most one texel past an edge, and an integer division per
+    texel was most of a mipmapped lookup's cost."""
+    if i >= n:
+        i -= n
+    elif i < 0:
+        i += n
+    if 0 <= i < n:
+        return i
+    return i % n  # far outside (a huge or garbage coordinate): numba's % is never negative
+
+
 @nb.njit(cache=True)
 def texel(texels, dims, level, row, col):
     """Texel (row, col) of ``level``, both wrapped (repeat addressing); three floats."""
     start, h, w = dims[level, 0], dims[level, 1], dims[level, 2]
-    k = start + (row % h) * w + (col % w)  # numba's % on integers is Python's: never negative
+    k = start + wrap(row, h) * w + wrap(col, w)
     # np.float64, not float(): numba keeps float(float32) a float32
     return np.float64(texels[k, 0]), np.float64(texels[k, 1]), np.float64(texels[k, 2])
 
@@ -89,10 +103,15 @@ def sample_trilinear(texels, dims, u, v, lam):
 
 @nb.njit(cache=True)
 def lod(dudx, dvdx, dudy, dvdy, h, w):
-    """log2 of the pixel's footprint in level-0 texels (``filtering`` docstring); -inf if 0."""
-    rho = max(math.hypot(w * dudx, h * dvdx), math.hypot(w * dudy, h * dvdy))
-    if rho > 0.0:
-        return math.log2(rho)
+    """log2 of the pixel's footprint in level-0 texels (``filtering`` docstring); -inf if 0.
+
+    Half the log2 of the larger squared step: the same number as log2 of the
+    larger hypot, without two square roots (``filtering.lod`` computes it so too).
+    """
+    a, b, c, d = w * dudx, h * dvdx, w * dudy, h * dvdy
+    rho2 = max(a * a + b * b, c * c + d * d)
+    if rho2 > 0.0:
+        return 0.5 * math.log2(rho2)
     return -math.inf
 
 
