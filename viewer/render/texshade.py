@@ -10,8 +10,9 @@ no specular term) and S (only the specular term), where it lights, and
 multiplies by the texel *per pixel*, where the texture varies:
 
 * **Phong** (:func:`shade_phong_textured`) lights A and S at every pixel
-  (the packed rows of :mod:`viewer.render.phong`, lit twice by its
-  ``_light_row``) and writes round(255 clamp(T A + S)). With bump mapping
+  (the packed rows of :mod:`viewer.render.phong`, lit by :func:`_light_parts`:
+  ``_light_row``'s arithmetic, the two sums kept apart) and writes
+  round(255 clamp(T A + S)). With bump mapping
   each pixel's interpolated normal is first tilted by Blinn's perturbation
   (:func:`viewer.render.bumpkernels.perturb_at`) from the height field's
   slopes there and its triangle's tangents.
@@ -28,12 +29,14 @@ never runs this module.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
 from .bumpkernels import perturb_at
 from .jit import parallel
-from .phong import BAND, KEEP, REUSE, _byte, _gather_row, _light_row, _light_runs
+from .phong import _FAST, BAND, KEEP, REUSE, _byte, _gather_row
 from .raster import ORIGIN_C, ORIGIN_R, PER_C, PER_R, PLANE
 from .shading import (
     COLOR_R,
@@ -45,6 +48,10 @@ from .shading import (
     MAT_KA,
     MAT_KD,
     MAT_KS,
+    MAT_N,
+    MAT_SB,
+    MAT_SG,
+    MAT_SR,
     _to_byte,
     fill_background,
     row_span,
@@ -61,6 +68,120 @@ def split_material(mat: np.ndarray, textured: bool) -> tuple[np.ndarray, np.ndar
     s[[MAT_KA, MAT_KD]] = 0.0
     a.flags.writeable = s.flags.writeable = False
     return a, s
+
+
+@nb.njit(cache=True, error_model="numpy", fastmath=_FAST)
+def _light_parts(cnt, px, py, pz, nx, ny, nz, lk, lv, unit, lc, mat_a, mat_s, n_int, bits,
+                 blinn, vx, vy, vz, s, pw, ar, ag, ab, sr, sg, sb):  # fmt: skip
+    """A and S for ``cnt`` packed pixels in one pass over the lights; the specular evaluations.
+
+    ``phong._light_row``'s arithmetic, pixel for pixel, with its two sums kept
+    apart: the ambient and diffuse terms (colours from ``mat_a``) into A, the
+    specular term (``mat_s``'s ks, Cs and n) into S. V and each light's L
+    and N·L are computed once for both (lighting A and S as two materials
+    would compute them twice: a textured light drag cost 1.5 times an
+    untextured one).
+
+    Textbook: :func:`viewer.render.textbook.illuminate` with a texture (``textbook.phong``).
+    Differs for speed: as ``_light_row``; float32, branch-free loops over a row's packed pixels.
+    """
+    f32 = np.float32
+    cr, cg, cb = f32(mat_a[MAT_CR]), f32(mat_a[MAT_CG]), f32(mat_a[MAT_CB])
+    ka, kd = f32(mat_a[MAT_KA]), f32(mat_a[MAT_KD])
+    csr, csg, csb = f32(mat_s[MAT_SR]), f32(mat_s[MAT_SG]), f32(mat_s[MAT_SB])
+    ks, n = f32(mat_s[MAT_KS]), mat_s[MAT_N]
+    zero, one = f32(0.0), f32(1.0)
+    for k in range(cnt):
+        d = math.sqrt(px[k] * px[k] + py[k] * py[k] + pz[k] * pz[k])
+        inv = one / d if d > zero else zero
+        vx[k], vy[k], vz[k] = -px[k] * inv, -py[k] * inv, -pz[k] * inv
+        ar[k], ag[k], ab[k] = ka * cr, ka * cg, ka * cb
+        sr[k], sg[k], sb[k] = zero, zero, zero
+    n_spec = 0
+    spec = ks > zero  # ks = 0: no R (or H), no s, no power
+    for j in range(lk.shape[0]):
+        ir, ig, ib = f32(lc[j, 0]), f32(lc[j, 1]), f32(lc[j, 2])
+        fr, fg, fb = kd * cr * ir, kd * cg * ig, kd * cb * ib
+        point = lk[j] != 0
+        qx, qy, qz = f32(lv[j, 0]), f32(lv[j, 1]), f32(lv[j, 2])
+        if point:  # positions in the kernel's units (directions are unit vectors)
+            qx, qy, qz = f32(lv[j, 0] / unit), f32(lv[j, 1] / unit), f32(lv[j, 2] / unit)
+        lit = 0
+        for k in range(cnt):
+            if point:  # L = normalize(position - P)
+                ex, ey, ez = qx - px[k], qy - py[k], qz - pz[k]
+                d = math.sqrt(ex * ex + ey * ey + ez * ez)
+                inv = one / d if d > zero else zero
+                ux, uy, uz = ex * inv, ey * inv, ez * inv
+            else:
+                ux, uy, uz = qx, qy, qz
+            nd = nx[k] * ux + ny[k] * uy + nz[k] * uz
+            dd = max(nd, zero)
+            ar[k] += dd * fr
+            ag[k] += dd * fg
+            ab[k] += dd * fb
+            if spec:
+                if blinn:
+                    hx, hy, hz = ux + vx[k], uy + vy[k], uz + vz[k]
+                    d = math.sqrt(hx * hx + hy * hy + hz * hz)
+                    dot = (nx[k] * hx + ny[k] * hy + nz[k] * hz) / d if d > zero else zero
+                else:
+                    two = f32(2.0) * nd
+                    rx, ry, rz = two * nx[k] - ux, two * ny[k] - uy, two * nz[k] - uz
+                    dot = rx * vx[k] + ry * vy[k] + rz * vz[k]
+                # S = 0 wherever N.L <= 0 (the contract), clamped to 1 as in _light_row
+                s[k] = min(max(dot, zero), one) if nd > zero else zero
+                lit += nd > zero
+        if spec:
+            n_spec += lit
+            if n_int >= 0:
+                for k in range(cnt):
+                    pw[k] = one
+                for b in range(bits):
+                    if (n_int >> b) & 1:
+                        for k in range(cnt):
+                            pw[k] *= s[k]
+                    for k in range(cnt):
+                        s[k] *= s[k]
+            else:
+                for k in range(cnt):
+                    pw[k] = f32(math.pow(s[k], n))
+            gr, gg, gb = ks * csr * ir, ks * csg * ig, ks * csb * ib
+            for k in range(cnt):
+                sr[k] += pw[k] * gr
+                sg[k] += pw[k] * gg
+                sb[k] += pw[k] * gb
+    return n_spec
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _light_parts_runs(cnt, r, at, first, tri_buf, tri_mat, mats_a, mats_s, n_ints, px, py, pz,
+                      nx, ny, nz, lk, lv, unit, lc, blinn, vx, vy, vz, s, pw,
+                      ar, ag, ab, sr, sg, sb):  # fmt: skip
+    """``_light_parts`` for a row of several objects' pixels: each run of one object's pixels
+    with its own materials (as ``phong._light_runs`` does for ``_light_row``).
+
+    Textbook: :func:`viewer.render.textbook.shade`. Differs for speed: the material is looked
+    up once per run of pixels of one object, not once per triangle.
+    """
+    n_spec = 0
+    k0 = 0
+    while k0 < cnt:
+        m = tri_mat[tri_buf[r, at[first + k0]]]
+        k1 = k0 + 1
+        while k1 < cnt and tri_mat[tri_buf[r, at[first + k1]]] == m:
+            k1 += 1
+        n_int = n_ints[m]
+        bits = 0
+        while n_int >= 0 and (n_int >> bits) > 0:
+            bits += 1
+        n_spec += _light_parts(k1 - k0, px[k0:k1], py[k0:k1], pz[k0:k1], nx[k0:k1], ny[k0:k1],
+                               nz[k0:k1], lk, lv, unit, lc, mats_a[m], mats_s[m], n_int, bits,
+                               blinn, vx[k0:k1], vy[k0:k1], vz[k0:k1], s[k0:k1], pw[k0:k1],
+                               ar[k0:k1], ag[k0:k1], ab[k0:k1], sr[k0:k1], sg[k0:k1],
+                               sb[k0:k1])  # fmt: skip
+        k0 = k1
+    return n_spec
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -100,7 +221,7 @@ def shade_phong_textured(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc,
         A KEEP shade keeps the perturbed normals, so REUSE needs no bump.
 
     Textbook: :func:`viewer.render.textbook.phong` with a texture. Differs for speed: as
-    ``shade_phong``; A and S lit by two passes of ``_light_row`` over the packed row.
+    ``shade_phong``; A and S lit together by ``_light_parts`` over the packed row.
     """
     h, w = tri_buf.shape
     img = np.empty((h, w, 3), np.uint8)
@@ -141,18 +262,14 @@ def shade_phong_textured(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc,
                 qx, qy, qz, mx, my, mz = px, py, pz, nx, ny, nz
                 at, first = col, 0
             if tri_mat.shape[0] == 0:  # one material
-                _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat_a, n_int, bits,
-                           blinn, vx, vy, vz, s, pw, ar, ag, ab)  # fmt: skip
-                spec[band] += _light_row(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc, mat_s,
-                                         n_int, bits, blinn, vx, vy, vz, s, pw,
-                                         sr, sg, sb)  # fmt: skip
+                spec[band] += _light_parts(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc,
+                                           mat_a, mat_s, n_int, bits, blinn, vx, vy, vz, s, pw,
+                                           ar, ag, ab, sr, sg, sb)  # fmt: skip
             else:
-                _light_runs(cnt, r, at, first, tri_buf, tri_mat, mats_a, n_ints, qx, qy, qz,
-                            mx, my, mz, lk, lv, unit, lc, blinn, vx, vy, vz, s, pw,
-                            ar, ag, ab)  # fmt: skip
-                spec[band] += _light_runs(cnt, r, at, first, tri_buf, tri_mat, mats_s, n_ints,
-                                          qx, qy, qz, mx, my, mz, lk, lv, unit, lc, blinn,
-                                          vx, vy, vz, s, pw, sr, sg, sb)  # fmt: skip
+                spec[band] += _light_parts_runs(cnt, r, at, first, tri_buf, tri_mat, mats_a,
+                                                mats_s, n_ints, qx, qy, qz, mx, my, mz, lk, lv,
+                                                unit, lc, blinn, vx, vy, vz, s, pw,
+                                                ar, ag, ab, sr, sg, sb)  # fmt: skip
             for k in range(cnt):  # I = T A + S at each pixel
                 c = at[first + k]
                 br[k] = _byte(texel[r, c, 0] * ar[k] + sr[k])

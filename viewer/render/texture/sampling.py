@@ -68,16 +68,22 @@ def sample_nearest(texels, dims, level, u, v):
 @nb.njit(cache=True)
 def sample_bilinear(texels, dims, level, u, v):
     """The four texels of ``level`` around (u, v), bilinearly weighted."""
-    h, w = dims[level, 1], dims[level, 2]
+    start, h, w = dims[level, 0], dims[level, 1], dims[level, 2]
     x = (u - math.floor(u)) * w - 0.5
     y = (1.0 - (v - math.floor(v))) * h - 0.5
     fx0, fy0 = math.floor(x), math.floor(y)
     fx, fy = x - fx0, y - fy0
     c, r = int(fx0), int(fy0)
-    a0, a1, a2 = texel(texels, dims, level, r, c)
-    b0, b1, b2 = texel(texels, dims, level, r, c + 1)
-    c0, c1, c2 = texel(texels, dims, level, r + 1, c)
-    d0, d1, d2 = texel(texels, dims, level, r + 1, c + 1)
+    # the two rows and two columns, wrapped once (not once per texel)
+    top, bottom = start + wrap(r, h) * w, start + wrap(r + 1, h) * w
+    left, right = wrap(c, w), wrap(c + 1, w)
+    f64 = np.float64
+    a0, a1, a2 = f64(texels[top + left, 0]), f64(texels[top + left, 1]), f64(texels[top + left, 2])
+    b0, b1, b2 = f64(texels[top + right, 0]), f64(texels[top + right, 1]), f64(texels[top + right, 2])
+    c0, c1, c2 = (f64(texels[bottom + left, 0]), f64(texels[bottom + left, 1]),
+                  f64(texels[bottom + left, 2]))  # fmt: skip
+    d0, d1, d2 = (f64(texels[bottom + right, 0]), f64(texels[bottom + right, 1]),
+                  f64(texels[bottom + right, 2]))  # fmt: skip
     gx = 1.0 - fx
     top0, top1, top2 = gx * a0 + fx * b0, gx * a1 + fx * b1, gx * a2 + fx * b2
     bot0, bot1, bot2 = gx * c0 + fx * d0, gx * c1 + fx * d1, gx * c2 + fx * d2
