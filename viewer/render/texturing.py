@@ -61,22 +61,33 @@ def clipped_corner_uv(
     cl : the clipper's output; its triangles index the extended vertex list:
         the ``n_orig`` original vertices, then the ones it made.
     """
-    src = cl.source
-    tris = cl.triangles
-    out = np.empty((tris.shape[0], 3, 2))
-    if tris.shape[0] == 0:
-        return out
-    orig = triangles[src]  # (t, 3) the source triangle's vertices
-    uv_src = corner_uv[src]  # (t, 3, 2)
-    # an original corner: which corner of its source triangle it is
-    k = np.argmax(orig[:, None, :] == tris[:, :, None], axis=2)  # (t, 3)
-    out[:] = np.take_along_axis(uv_src, k[:, :, None], axis=1)
-    made = tris >= n_orig
-    if np.any(made):
-        # a corner the clipper made: the weighted sum over its original triangle's corners
-        new_uv = np.einsum("vc,vcd->vd", cl.new_weights, corner_uv[cl.new_source])
-        out[made] = new_uv[tris[made] - n_orig]
+    out = np.empty((cl.triangles.shape[0], 3, 2))
+    _corner_uv(np.ascontiguousarray(corner_uv, np.float64), np.ascontiguousarray(triangles),
+               cl.triangles, cl.source, cl.new_source, cl.new_weights, n_orig, out)  # fmt: skip
     return out
+
+
+@nb.njit(cache=True)
+def _corner_uv(corner_uv, triangles, tris, source, new_source, new_weights, n_orig, out):
+    """:func:`clipped_corner_uv` one drawn triangle at a time (a numpy version took 0.9 ms
+    a frame on a 20k-triangle sphere)."""
+    for t in range(tris.shape[0]):
+        o = source[t]
+        for k in range(3):
+            v = tris[t, k]
+            if v < n_orig:  # an original corner: which corner of its source triangle it is
+                j = 0
+                while j < 2 and triangles[o, j] != v:
+                    j += 1
+                out[t, k, 0], out[t, k, 1] = corner_uv[o, j, 0], corner_uv[o, j, 1]
+            else:  # made by the clipper: the weighted sum over its original triangle's corners
+                i = v - n_orig
+                s = new_source[i]
+                for d in range(2):
+                    acc = 0.0
+                    for c in range(3):
+                        acc += new_weights[i, c] * corner_uv[s, c, d]
+                    out[t, k, d] = acc
 
 
 def uv_planes(cuv: np.ndarray, weights: np.ndarray, tris: np.ndarray, inv_w: np.ndarray,
@@ -89,21 +100,31 @@ def uv_planes(cuv: np.ndarray, weights: np.ndarray, tris: np.ndarray, inv_w: np.
     column and per row. 1/w is taken in units of ``inv_w_top`` (any common
     factor cancels in the ratio).
     """
-    t = tris.shape[0]
-    out = np.empty((t, UV_COLUMNS))
-    out[:, ORIGIN_C], out[:, ORIGIN_R] = weights[:, ORIGIN_C], weights[:, ORIGIN_R]
-    if persp and inv_w_top > 0.0:
-        w = np.minimum(inv_w[tris] / inv_w_top, 1.0)  # (t, 3)
-    else:
-        w = np.ones(tris.shape)
-    b1 = weights[:, B1 : B1 + 3]  # (t, 3): value, per column, per row
-    b2 = weights[:, B2 : B2 + 3]
-    for col, q in ((UV_U, cuv[:, :, 0] * w), (UV_V, cuv[:, :, 1] * w), (UV_Q, w)):
-        e1, e2 = (q[:, 1] - q[:, 0])[:, None], (q[:, 2] - q[:, 0])[:, None]
-        plane = b1 * e1 + b2 * e2
-        plane[:, VALUE] += q[:, 0]
-        out[:, col : col + 3] = plane
+    out = np.empty((tris.shape[0], UV_COLUMNS))
+    _uv_planes(cuv, weights, tris, inv_w, inv_w_top, persp and inv_w_top > 0.0, out)
     return out
+
+
+@nb.njit(cache=True)
+def _uv_planes(cuv, weights, tris, inv_w, inv_w_top, persp, out):
+    """:func:`uv_planes`, one drawn triangle at a time."""
+    for t in range(tris.shape[0]):
+        out[t, ORIGIN_C], out[t, ORIGIN_R] = weights[t, ORIGIN_C], weights[t, ORIGIN_R]
+        w0 = w1 = w2 = 1.0
+        if persp:
+            w0 = min(inv_w[tris[t, 0]] / inv_w_top, 1.0)
+            w1 = min(inv_w[tris[t, 1]] / inv_w_top, 1.0)
+            w2 = min(inv_w[tris[t, 2]] / inv_w_top, 1.0)
+        for col in (UV_U, UV_V, UV_Q):
+            if col == UV_Q:
+                q0, q1, q2 = w0, w1, w2
+            else:
+                d = 0 if col == UV_U else 1
+                q0, q1, q2 = cuv[t, 0, d] * w0, cuv[t, 1, d] * w1, cuv[t, 2, d] * w2
+            e1, e2 = q1 - q0, q2 - q0
+            for j in (VALUE, PER_C, PER_R):
+                out[t, col + j] = weights[t, B1 + j] * e1 + weights[t, B2 + j] * e2
+            out[t, col + VALUE] += q0
 
 
 @nb.njit(cache=True, inline="always")

@@ -47,16 +47,20 @@ def wrap(i, n):
     return i % n  # far outside (a huge or garbage coordinate): numba's % is never negative
 
 
-@nb.njit(cache=True)
-def texel(texels, dims, level, row, col):
-    """Texel (row, col) of ``level``, both wrapped (repeat addressing); three floats."""
-    start, h, w = dims[level, 0], dims[level, 1], dims[level, 2]
-    k = start + wrap(row, h) * w + wrap(col, w)
-    # np.float64, not float(): numba keeps float(float32) a float32
+@nb.njit(cache=True, inline="always")
+def _rgb(texels, k):
+    """Packed texel k as three float64 (np.float64: numba keeps float(float32) a float32)."""
     return np.float64(texels[k, 0]), np.float64(texels[k, 1]), np.float64(texels[k, 2])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
+def texel(texels, dims, level, row, col):
+    """Texel (row, col) of ``level``, both wrapped (repeat addressing); three floats."""
+    start, h, w = dims[level, 0], dims[level, 1], dims[level, 2]
+    return _rgb(texels, start + wrap(row, h) * w + wrap(col, w))
+
+
+@nb.njit(cache=True, inline="always")
 def sample_nearest(texels, dims, level, u, v):
     """The texel of ``level`` that contains (u, v)."""
     h, w = dims[level, 1], dims[level, 2]
@@ -65,7 +69,7 @@ def sample_nearest(texels, dims, level, u, v):
     return texel(texels, dims, level, row, col)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def sample_bilinear(texels, dims, level, u, v):
     """The four texels of ``level`` around (u, v), bilinearly weighted."""
     start, h, w = dims[level, 0], dims[level, 1], dims[level, 2]
@@ -77,13 +81,10 @@ def sample_bilinear(texels, dims, level, u, v):
     # the two rows and two columns, wrapped once (not once per texel)
     top, bottom = start + wrap(r, h) * w, start + wrap(r + 1, h) * w
     left, right = wrap(c, w), wrap(c + 1, w)
-    f64 = np.float64
-    a0, a1, a2 = f64(texels[top + left, 0]), f64(texels[top + left, 1]), f64(texels[top + left, 2])
-    b0, b1, b2 = f64(texels[top + right, 0]), f64(texels[top + right, 1]), f64(texels[top + right, 2])
-    c0, c1, c2 = (f64(texels[bottom + left, 0]), f64(texels[bottom + left, 1]),
-                  f64(texels[bottom + left, 2]))  # fmt: skip
-    d0, d1, d2 = (f64(texels[bottom + right, 0]), f64(texels[bottom + right, 1]),
-                  f64(texels[bottom + right, 2]))  # fmt: skip
+    a0, a1, a2 = _rgb(texels, top + left)
+    b0, b1, b2 = _rgb(texels, top + right)
+    c0, c1, c2 = _rgb(texels, bottom + left)
+    d0, d1, d2 = _rgb(texels, bottom + right)
     gx = 1.0 - fx
     top0, top1, top2 = gx * a0 + fx * b0, gx * a1 + fx * b1, gx * a2 + fx * b2
     bot0, bot1, bot2 = gx * c0 + fx * d0, gx * c1 + fx * d1, gx * c2 + fx * d2
@@ -91,7 +92,7 @@ def sample_bilinear(texels, dims, level, u, v):
     return gy * top0 + fy * bot0, gy * top1 + fy * bot1, gy * top2 + fy * bot2
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def sample_trilinear(texels, dims, u, v, lam):
     """Bilinear on the mip levels floor(lam) and floor(lam) + 1, mixed by the fraction."""
     top = dims.shape[0] - 1
@@ -107,7 +108,7 @@ def sample_trilinear(texels, dims, u, v, lam):
     return g * a0 + f * b0, g * a1 + f * b1, g * a2 + f * b2
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def lod(dudx, dvdx, dudy, dvdy, h, w):
     """log2 of the pixel's footprint in level-0 texels (``filtering`` docstring); -inf if 0.
 
@@ -121,7 +122,7 @@ def lod(dudx, dvdx, dudy, dvdy, h, w):
     return -math.inf
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def sample(texels, dims, mode, u, v, lam):
     """NEAREST, BILINEAR (both on level 0, ``lam`` unused) or MIPMAP (trilinear at ``lam``)."""
     if mode == NEAREST:
@@ -131,7 +132,7 @@ def sample(texels, dims, mode, u, v, lam):
     return sample_trilinear(texels, dims, u, v, lam)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def perspective_derivatives(p, px, py, q, qx, qy):
     r"""An attribute interpolated perspective-correctly, and its screen-space derivatives.
 
