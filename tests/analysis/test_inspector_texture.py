@@ -152,3 +152,41 @@ def test_the_textured_colour_of_each_model_is_the_rendered_pixel(shading):
         assert s.texture is not None
         worst = max(worst, int(np.abs(s.color_8bit.astype(int) - img[rows[k], cols[k]]).max()))
     assert worst <= 1
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud"])
+def test_flat_and_gouraud_list_the_parts_the_texel_multiplies(shading):
+    """On a textured pixel the rows of flat and Gouraud are the parts they light, A (C = 1,
+    no specular) and S, and the colour is T A + S; the terms listed are C = 1's, not the
+    material colour's (which the texel replaces)."""
+    mat = {"texture_filter": "nearest", "specular": 0.6, "color": [0.9, 0.2, 0.1],
+           "ambient": 0.3}  # fmt: skip
+    scene = plane_scene("perspective", mat)
+    scene.update({"transform": {"rotate": [-35.0, 20.0, 0.0]}, "render": {"shading": shading}})
+    r = Renderer(scene)
+    img = r.render()
+    rows, cols = np.nonzero(r.frame.raster.gbuffer.mask)
+    k = len(rows) // 2
+    s = inspect(r, cols[k], rows[k])
+    assert s.texture is not None and s.texture_parts is not None
+    T = s.texture.color
+    np.testing.assert_allclose(s.flat.ambient, [0.3, 0.3, 0.3])  # ka times C = 1
+    a_f, s_f = s.texture_parts["flat"]
+    np.testing.assert_allclose(s.flat.color, np.clip(T * a_f + s_f, 0, 1))
+    vertex_a = np.array([s.texture_parts[f"vertex {i}"][0] for i in range(3)])
+    vertex_s = np.array([s.texture_parts[f"vertex {i}"][1] for i in range(3)])
+    a_g, s_g = s.texture_parts["gouraud"]
+    np.testing.assert_allclose(a_g, s.gouraud.weights @ vertex_a)
+    np.testing.assert_allclose(s_g, s.gouraud.weights @ vertex_s)
+    np.testing.assert_allclose(s.gouraud.color, np.clip(T * a_g + s_g, 0, 1))
+    assert np.abs(s.color_8bit.astype(int) - img[rows[k], cols[k]]).max() <= 1
+    table = s.as_rows()
+    group = "flat (centroid)" if shading == "flat" else "gouraud"
+    named = {(g, q) for g, q, _ in table}
+    assert (group, "A (ambient + diffuse, C = 1)") in named and (group, "S (specular)") in named
+    assert ("gouraud", "T A + S") in named and ("gouraud · vertex 2", "S (specular)") in named
+    # an untextured pixel keeps its rows as they were
+    plain = Renderer(plane_scene("perspective", {"texture": ""}))
+    plain.render()
+    u = inspect(plain, 100, 100)
+    assert u.texture_parts is None and ("gouraud", "colour") in {(g, q) for g, q, _ in u.as_rows()}

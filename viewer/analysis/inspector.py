@@ -48,7 +48,9 @@ the contract says per-pixel shading does; flat and Gouraud light
 :math:`A` (the equation with C = 1, no specular) and :math:`S` (the
 specular term) where they light, each clamped, and the pixel's colour is
 :math:`T A + S` (Gouraud interpolating A and S), as the renderer's
-``texshade`` does. Their listed terms stay the untextured material's.
+``texshade`` does. Their listed terms are then those of C = 1 (what is
+lit before the texel is known) and :attr:`Inspection.texture_parts` gives
+A and S at the centroid, at each vertex and interpolated to the pixel.
 
 In a scene of several objects each pixel belongs to the object of its
 triangle (``Frame.pixel_objects``), and is evaluated with that object's
@@ -433,6 +435,9 @@ class Inspection:
     hybrid: HybridEval | None = None  # what hybrid decided for the triangle, and why
     fast: FastEval | None = None  # fast Phong's expansion (when it is the model inspected)
     texture: TexelEval | None = None  # the lookup, on a textured object
+    # on a textured object, (A, S) per place flat and Gouraud light: "flat" (the centroid),
+    # "vertex 0".."vertex 2", and "gouraud" (the two interpolated to the pixel)
+    texture_parts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None
     bump: BumpEval | None = None  # Blinn's normal, on a bump-mapped (not displaced) object
     reference_pixel: np.ndarray | None = field(default=None)  # (3,) uint8, filled by the caller
 
@@ -579,14 +584,32 @@ def _rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
     rows += _texture_rows(s, d)
     label = s.R_or_H_label
     rows += _point_rows("phong (pixel)", s.pixel, label, d)
-    rows += _point_rows("flat (centroid)", s.flat, label, d)
+    parts = s.texture_parts
+    flat_rows = _point_rows("flat (centroid)", s.flat, label, d)
+    if parts is not None:  # the colour row last: T A + S
+        flat_rows[-1:-1] = _part_rows("flat (centroid)", parts["flat"], d)
+    rows += flat_rows
     for i, v in enumerate(g.vertices):
-        rows.append((f"gouraud · vertex {i}", "colour", _col(v.color, v.color_8bit, d)))
-    rows += [
-        ("gouraud", "weights", _vec(g.weights, d)),
-        ("gouraud", "colour", _col(g.color, g.color_8bit, d)),
-    ]
+        if parts is not None:
+            rows += _part_rows(f"gouraud · vertex {i}", parts[f"vertex {i}"], d)
+        else:
+            rows.append((f"gouraud · vertex {i}", "colour", _col(v.color, v.color_8bit, d)))
+    rows.append(("gouraud", "weights", _vec(g.weights, d)))
+    if parts is not None:
+        rows += _part_rows("gouraud", parts["gouraud"], d)
+    rows.append(
+        ("gouraud", "colour" if parts is None else "T A + S", _col(g.color, g.color_8bit, d))
+    )
     return rows + _model_rows(s, d)
+
+
+def _part_rows(group, parts, d: int) -> list[tuple[str, str, str]]:
+    """A textured model's two parts at one place (the texel multiplies A only)."""
+    a, s = parts
+    return [
+        (group, "A (ambient + diffuse, C = 1)", _vec(a, d)),
+        (group, "S (specular)", _vec(s, d)),
+    ]
 
 
 def _model_rows(s: Inspection, d: int) -> list[tuple[str, str, str]]:
@@ -653,9 +676,12 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
     lit = mat if texture is None else replace(mat, color=tuple(float(c) for c in texture.color))
     n_lit = px.N[0] if bump is None else bump.N_bumped
     pixel = _point(px.P[0], n_lit, lights, lit, illum)
-    flat = _point(view.centroids[src], sign * view.face_normals[src], lights, mat, illum)
-    verts = tuple(_point(ras.P[i], sign * ras.N[i], lights, mat, illum) for i in ids)
+    # flat and Gouraud light before the texel is known: with C = 1 on a textured object
+    unlit = mat if texture is None else replace(mat, color=(1.0, 1.0, 1.0))
+    flat = _point(view.centroids[src], sign * view.face_normals[src], lights, unlit, illum)
+    verts = tuple(_point(ras.P[i], sign * ras.N[i], lights, unlit, illum) for i in ids)
     g_col = np.einsum("i,ic->c", px.weights[0], np.array([v.color for v in verts]))
+    texture_parts = None
     if texture is not None:
         # flat and Gouraud light A (C = 1, no specular) and S (the specular) where they light,
         # each clamped, and the texel multiplies A at the pixel: I = T A + S
@@ -667,6 +693,8 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
         a_g = np.einsum("i,ic->c", px.weights[0], np.array([a for a, _ in parts]))
         s_g = np.einsum("i,ic->c", px.weights[0], np.array([b for _, b in parts]))
         g_col = np.clip(T * a_g + s_g, 0.0, 1.0)
+        texture_parts = {"flat": (a_f, s_f), "gouraud": (a_g, s_g)}
+        texture_parts.update({f"vertex {i}": p for i, p in enumerate(parts)})
     gouraud = GouraudEval(verts, px.weights[0].copy(), g_col, to_8bit(g_col))
     hybrid = hybrid_eval(renderer, tri)
     fast = fast_eval(renderer, r, c, tri) if cur is Shading.FAST_PHONG else None
@@ -714,6 +742,7 @@ def inspect(renderer, x, y, shading=None) -> Inspection:
         hybrid=hybrid,
         fast=fast,
         texture=texture,
+        texture_parts=texture_parts,
         bump=bump,
     )
     return out
