@@ -8,6 +8,7 @@ The dialog's answer is scripted by replacing ``LargeMeshDialog.ask``.
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -218,6 +219,44 @@ def test_a_scene_naming_a_large_mesh_gets_the_decimated_copy(window, answer, tmp
     assert window.controller.path == scene.resolve()
     out = window.opener.folder / lm.decimated_name(big_ply, 700)
     assert cfg.mesh.source == str(out.resolve())
+
+
+def test_a_scene_of_objects_naming_a_large_mesh_decimates_that_object(
+    window, answer, tmp_path, big_ply
+):
+    # the large file is the second object's; the first is a built-in and stays as it is
+    small_ply = save_mesh(sphere(8), tmp_path / "small.ply")
+    scene = tmp_path / "objects.toml"
+    scene.write_text(
+        'title = "Objects"\n'
+        '[[objects]]\nname = "ball"\n[objects.mesh]\nsource = "sphere"\n'
+        '[[objects]]\nname = "big one"\n[objects.mesh]\nsource = "big.ply"\n'
+        "[objects.material]\ncolor = [0.9, 0.1, 0.1]\n"
+        '[[objects]]\nname = "small one"\n[objects.mesh]\nsource = "small.ply"\n'
+    )
+    asked = answer(lm.Choice.DECIMATE, target=700)
+    assert window.open_path(scene)
+    settle(window)
+    assert [q["name"] for q in asked] == ["big.ply"]  # the small file is not announced
+    objs = window.controller.scene.config.effective_objects
+    out = window.opener.folder / lm.decimated_name(big_ply, 700)
+    assert [o.name for o in objs] == ["ball", "big one", "small one"]
+    assert objs[0].mesh.source == "sphere"
+    assert objs[1].mesh.source == str(out.resolve())
+    assert objs[1].mesh.normals.value == "computed"
+    assert objs[1].material.color == (0.9, 0.1, 0.1)  # the rest of the object is kept
+    assert Path(objs[2].mesh.source).name == small_ply.name
+    assert window.controller.path == scene.resolve()
+
+
+def test_cancel_for_an_objects_large_mesh_keeps_the_scene(window, answer, tmp_path, big_ply):
+    settle(window)
+    before = state(window)
+    scene = tmp_path / "objects.toml"
+    scene.write_text('[[objects]]\n[objects.mesh]\nsource = "big.ply"\n')
+    asked = answer(lm.Choice.CANCEL)
+    assert not window.open_path(scene)
+    assert len(asked) == 1 and state(window)[0] == before[0]
 
 
 def test_a_failed_decimation_says_so_and_keeps_the_scene(window, answer, tmp_path, big_ply, errors):

@@ -4,8 +4,9 @@ Every open (File > Open, Open mesh, a recent file, a preset, a dropped file,
 the command line) goes through :meth:`MeshOpener.open`, which, before the
 controller touches the scene:
 
-1. finds the mesh file the path names (the path itself, or a scene's
-   ``mesh.source``; a built-in source is never large);
+1. finds the mesh files the path names (the path itself, or a scene's
+   ``mesh.source`` and every ``[[objects]]`` table's; a built-in source is
+   never large), and for each of them:
 2. loads it into the mesh cache of :mod:`viewer.scene.sources`, on a worker
    thread behind a busy dialog when the file is big (the controller's own
    load is then a cache hit);
@@ -19,7 +20,9 @@ controller touches the scene:
    :class:`QProgressDialog` showing how far it got; Cancel stops VTK and
    leaves the scene as it was;
 5. opens the decimated binary PLY (written to :func:`cache_folder`, and
-   reused while the source file is unchanged) as ``mesh.source``.
+   reused while the source file is unchanged) as ``mesh.source``: of the
+   scene, or of the object that named the file (the other objects, and the
+   rest of that object, as the scene says).
 
 A file that fails to load is handed to the controller anyway, which
 reports it the usual way (one dialog, one line) and keeps the scene.
@@ -229,6 +232,25 @@ class LargeMeshDialog(QDialog):
             dlg.deleteLater()
 
 
+def _pointing_at(decimated: dict) -> dict:
+    """The scene edit that points each decimated mesh's object at its copy (computed
+    normals: the file's belong to vertices decimation removed)."""
+
+    def table(small: Path) -> dict:
+        return {"mesh": {"source": str(small), "normals": NormalsMode.COMPUTED.value}}
+
+    out: dict = {}
+    if None in decimated:
+        out.update(table(decimated[None]))
+    indices = [i for i in decimated if i is not None]
+    if indices:
+        objects: list[dict] = [{} for _ in range(max(indices) + 1)]
+        for i in indices:
+            objects[i] = table(decimated[i])
+        out["objects"] = objects
+    return out
+
+
 class MeshOpener:
     """Opens files for a MainWindow, announcing large meshes (see the module docstring)."""
 
@@ -263,54 +285,71 @@ class MeshOpener:
 
     def _open(self, path: Path) -> bool:
         is_scene = path.suffix.lower() == ".toml"
-        source = self._scene_mesh_file(path) if is_scene else path
-        if source is None or not source.is_file():
-            return self.controller.open(path)  # a built-in, or an error it reports
-        try:
-            mesh = self._load(source)
-        except (SceneError, OSError, ValueError, RuntimeError):
-            return self.controller.open(path)  # fails again, and says why, the usual way
-        n = mesh.n_triangles
-        big = source.stat().st_size > BACKGROUND_BYTES
-        if not dec.needs_decimation(n, self.threshold()):
-            if big:
-                return self._open_busy(path, f"Opening {source.name}: {n:,} triangles...")
-            return self.controller.open(path)
-        choice, target, threshold = LargeMeshDialog.ask(
-            self.window, source.name, n, self.threshold(), self.target(n)
-        )
-        self.settings.set(THRESHOLD_KEY, int(threshold))
-        if choice is Choice.CANCEL:
-            return False
-        if choice is Choice.AS_IS:
-            return self._open_busy(path, f"Opening {source.name}: {n:,} triangles...")
-        self.settings.set(TARGET_KEY, int(target))
-        small = self._decimate(source, mesh, int(target))
-        if small is None:
-            return False
+        named = self._scene_mesh_files(path) if is_scene else [(None, path)]
+        files = [(index, source) for index, source in named if source.is_file()]
+        if not files:
+            return self.controller.open(path)  # built-ins only, or an error it reports
+        decimated: dict[int | None, Path] = {}  # object index (None: [mesh]) -> its copy
+        busy = None  # what the busy dialog says, when a file is big enough to need one
+        for index, source in files:
+            try:
+                mesh = self._load(source)
+            except (SceneError, OSError, ValueError, RuntimeError):
+                return self.controller.open(path)  # fails again, and says why, the usual way
+            n = mesh.n_triangles
+            opening = f"Opening {source.name}: {n:,} triangles..."
+            if not dec.needs_decimation(n, self.threshold()):
+                if source.stat().st_size > BACKGROUND_BYTES:
+                    busy = busy or opening
+                continue
+            choice, target, threshold = LargeMeshDialog.ask(
+                self.window, source.name, n, self.threshold(), self.target(n)
+            )
+            self.settings.set(THRESHOLD_KEY, int(threshold))
+            if choice is Choice.CANCEL:
+                return False
+            if choice is Choice.AS_IS:
+                busy = busy or opening
+                continue
+            self.settings.set(TARGET_KEY, int(target))
+            small = self._decimate(source, mesh, int(target))
+            if small is None:
+                return False
+            decimated[index] = small
+        if not decimated:
+            return self._open_busy(path, busy) if busy else self.controller.open(path)
         if not is_scene:
-            return self.controller.open(small)
+            return self.controller.open(decimated[None])
         if not self.controller.open(path):
             return False
         return self.controller.apply(
-            {"mesh": {"source": str(small), "normals": NormalsMode.COMPUTED.value}},
-            title=f"Cannot use the decimated {source.name}",
+            _pointing_at(decimated),
+            title=f"Cannot use the decimated {', '.join(p.name for _, p in files)}",
         )
 
-    def _scene_mesh_file(self, path: Path) -> Path | None:
-        """The mesh file a scene names, if it is a file (None: built-in, or unreadable)."""
+    def _scene_mesh_files(self, path: Path) -> list[tuple[int | None, Path]]:
+        """The mesh files a scene names: (object index, or None for its ``[mesh]``, path).
+
+        Built-ins are left out; an unreadable scene names none (opening it says why).
+        """
         from ..scene.sources import BUILTINS
 
         try:
             data = tomllib.loads(path.read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-            return None
-        mesh = data.get("mesh")
-        src = mesh.get("source") if isinstance(mesh, dict) else None
-        if not isinstance(src, str) or not src or src in BUILTINS:
-            return None
-        p = Path(os.path.expanduser(src))
-        return p if p.is_absolute() else path.parent / p
+            return []
+        tables: list[tuple[int | None, object]] = [(None, data.get("mesh"))]
+        objects = data.get("objects")
+        if isinstance(objects, list):
+            tables += [(i, o.get("mesh")) for i, o in enumerate(objects) if isinstance(o, dict)]
+        out = []
+        for index, mesh in tables:
+            src = mesh.get("source") if isinstance(mesh, dict) else None
+            if not isinstance(src, str) or not src or src in BUILTINS:
+                continue
+            p = Path(os.path.expanduser(src))
+            out.append((index, p if p.is_absolute() else path.parent / p))
+        return out
 
     def _load(self, source: Path):
         """The mesh of ``source``, through the cache the controller reads; big files threaded."""
