@@ -96,6 +96,46 @@ def test_decimate_file_writes_a_mesh_the_scene_can_load(tmp_path, big_sphere):
     assert (img.sum(axis=2) > 0).sum() > 500
 
 
+def textured(source, size=96) -> np.ndarray:
+    """The uv-grid on ``source`` lit by ambient light alone: each pixel is its texel."""
+    return Renderer(Scene({
+        "mesh": {"source": str(source)},
+        "material": {"texture": "uv-grid", "texture_filter": "nearest", "ambient": 1.0,
+                     "diffuse": 0.0, "specular": 0.0},
+        "camera": {"position": [0.0, 0.0, 3.2], "view_angle": 30.0},
+        "render": {"size": [size, size], "shading": "phong"},
+    })).render()  # fmt: skip
+
+
+def test_a_textured_file_keeps_its_texture_coordinates_when_decimated(tmp_path):
+    from dataclasses import replace
+
+    from viewer.scene.uv import builtin_uv
+
+    # a sphere whose file carries (u, v), seam included (the built-in's parametrisation)
+    mesh = replace(sphere(128), file_corner_uv=builtin_uv("sphere", 128))
+    src = save_mesh(mesh, tmp_path / "scan.ply")
+    np.testing.assert_allclose(load_file(src).file_corner_uv, mesh.file_corner_uv, atol=1e-7)
+    out = decimate_file(src, tmp_path / "small.ply", 4000)
+    small = load_file(out)
+    assert small.file_corner_uv is not None and abs(small.n_triangles - 4000) <= 200
+    # no triangle spans the seam: every corner near its first (but at the poles, where the
+    # azimuth u is singular and a pole's own triangles span all of it)
+    p = small.positions[small.triangles]
+    away = (np.abs(p[..., 1]) < 0.9 * np.linalg.norm(p, axis=-1)).all(axis=1)
+    spread = np.abs(small.file_corner_uv - small.file_corner_uv[:, :1])[away].max()
+    assert away.mean() > 0.8 and spread < 0.1
+    before, after = textured(src), textured(out)
+    covered = (before.sum(axis=2) > 0) & (after.sum(axis=2) > 0)
+    diff = np.abs(before.astype(int) - after.astype(int)).max(axis=2)[covered]
+    # the same texels, but at cell edges and digits (the surface moved by decimation)
+    assert covered.sum() > 4000 and np.mean(diff > 12) < 0.02  # measured 0.003
+    # without them (what the copy had before) the textured scene could not use it at all
+    plain = save_mesh(replace(small, file_corner_uv=None), tmp_path / "plain.ply")
+    with pytest.raises(SceneError, match="has no texture coordinates"):
+        textured(plain)
+
+
 def test_decimate_file_of_a_bad_file_writes_nothing(tmp_path):
     bad = tmp_path / "bad.obj"
     bad.write_text("not a mesh\n")

@@ -15,7 +15,11 @@ point ``mesh.source`` at it like any other file.
 
 The decimated mesh has no ``file_normals`` and no ``corner_normals``: both
 belong to vertices that decimation removed or moved, so only
-``mesh.normals = "computed"`` applies to it.
+``mesh.normals = "computed"`` applies to it. The file's texture
+coordinates are carried over (:func:`carried_uv`): each new vertex takes
+the (u, v) of the closest point of the original surface, interpolated in
+the triangle it lies in, and :func:`save_mesh` writes them per corner, so
+a textured object looks the same on the copy.
 
 pyvista (VTK) is imported only when a function here is called. The module
 sits beside the scene package rather than in it because ``viewer.scene`` and
@@ -148,18 +152,80 @@ def decimate(
         )
     triangles = conn.reshape(-1, 3)
     name = f"{mesh.name} (decimated)" if mesh.name else "decimated"
-    result = Mesh(points, triangles, name=name, closed=is_solid(points, triangles))
+    uv = carried_uv(mesh, points, triangles)
+    result = Mesh(points, triangles, name=name, closed=is_solid(points, triangles),
+                  file_corner_uv=uv)  # fmt: skip
     _report(progress, 1.0)
     return result
 
 
+def carried_uv(mesh: Mesh, points: np.ndarray, triangles: np.ndarray) -> np.ndarray | None:
+    """(k, 3, 2) the texture coordinates of ``mesh`` carried to a decimated copy, or None.
+
+    Decimation moves vertices off the original ones, so a new vertex's (u, v)
+    is that of the closest point of the original surface (VTK's cell locator):
+    its barycentric weights in that triangle times the triangle's corner (u, v).
+
+    A vertex on a UV seam (u = 0 and u = 1 at one position) takes one side's;
+    so each corner of a new triangle is moved by whole repeats to within half
+    a repeat of its first corner (repeat addressing: the same texels for
+    whole ``texture_scale``), and a seam does not smear the texture across a
+    triangle. A copy whose triangles span more than half the texture is then
+    wrong there, which a decimation to a few hundred thousand triangles of a
+    textured scan does not make.
+    """
+    if mesh.file_corner_uv is None:
+        return None
+    import pyvista as pv
+
+    cells = np.hstack([np.full((mesh.n_triangles, 1), 3, np.int64), mesh.triangles]).ravel()
+    surface = pv.PolyData(mesh.positions, cells)
+    cell, closest = surface.find_closest_cell(points, return_closest_point=True)
+    cell = np.atleast_1d(cell)
+    closest = np.atleast_2d(closest)
+    corners = mesh.positions[mesh.triangles[cell]]  # (n, 3, 3)
+    w = _barycentric(closest, corners)
+    vertex_uv = np.einsum("nc,ncd->nd", w, mesh.file_corner_uv[cell])
+    uv = vertex_uv[triangles]  # (k, 3, 2)
+    uv[:, 1:] -= np.round(uv[:, 1:] - uv[:, :1])
+    return uv
+
+
+def _barycentric(p: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """(n, 3) the weights of points ``p`` (n, 3) in triangles ``corners`` (n, 3, 3), from
+    the normal equations of p - a = s (b - a) + t (c - a); (1, 0, 0) for a degenerate one."""
+    a = corners[:, 0]
+    e1, e2, d = corners[:, 1] - a, corners[:, 2] - a, p - a
+    d11, d12, d22 = (e1 * e1).sum(1), (e1 * e2).sum(1), (e2 * e2).sum(1)
+    r1, r2 = (d * e1).sum(1), (d * e2).sum(1)
+    det = d11 * d22 - d12 * d12
+    ok = det > 1e-300
+    safe = np.where(ok, det, 1.0)
+    s = np.where(ok, (d22 * r1 - d12 * r2) / safe, 0.0)
+    t = np.where(ok, (d11 * r2 - d12 * r1) / safe, 0.0)
+    w = np.stack([1.0 - s - t, s, t], axis=1)
+    return np.clip(w, 0.0, 1.0) / np.clip(w, 0.0, 1.0).sum(1, keepdims=True)
+
+
 def save_mesh(mesh: Mesh, path: str | Path) -> Path:
-    """Write ``mesh`` as a binary PLY, atomically (nothing partial is ever left at ``path``)."""
+    """Write ``mesh`` as a binary PLY, atomically (nothing partial is ever left at ``path``).
+
+    With ``file_corner_uv`` each triangle gets three points of its own, each
+    with its corner's (u, v) (PLY's u, v are per point; a seam needs two at one
+    position): the reader takes them per corner and welds the positions
+    again (``sources._tcoords``). float32, as VTK's PLY writer requires.
+    """
     import pyvista as pv
 
     path = Path(path)
-    cells = np.hstack([np.full((mesh.n_triangles, 1), 3, np.int64), mesh.triangles]).ravel()
-    poly = pv.PolyData(mesh.positions, cells)
+    n = mesh.n_triangles
+    if mesh.file_corner_uv is None:
+        cells = np.hstack([np.full((n, 1), 3, np.int64), mesh.triangles]).ravel()
+        poly = pv.PolyData(mesh.positions, cells)
+    else:
+        cells = np.hstack([np.full((n, 1), 3, np.int64), np.arange(3 * n).reshape(n, 3)])
+        poly = pv.PolyData(mesh.positions[mesh.triangles].reshape(-1, 3), cells.ravel())
+        poly.active_texture_coordinates = mesh.file_corner_uv.reshape(-1, 2).astype(np.float32)
     try:
         return atomic_write(path, lambda tmp: poly.save(tmp, binary=True))
     except ExportError as e:
