@@ -155,3 +155,28 @@ def test_bilinear_at_texel_edges_and_mipmap_are_close():
         diff = np.abs(ours.astype(int) - ref)[mask].max(axis=1)
         assert diff.max() <= worst, (texture, filt, diff.max())
         assert (diff > 1).mean() < share, (texture, filt, (diff > 1).mean())
+
+
+def test_a_bump_maps_reference_is_the_finely_displaced_surface():
+    """The reference of a bump-mapped sphere of 24 segments is the displaced sphere of 384:
+    our Phong of that surface within 1 level inside (measured: 1 pixel of 6480 at 2, where
+    VTK and we pick different ones of the sub-pixel triangles), and its silhouette is wavy
+    where the coarse displaced one is too coarse to show the bumps."""
+    from viewer.reference.plotter import DISPLACED_RESOLUTION
+
+    base = {"mesh": {"source": "sphere", "resolution": 24},
+            "material": {"bump": "bumps", "bump_height": 0.04, "texture_scale": [4.0, 2.0]},
+            "render": {"size": [160, 120]}}  # fmt: skip
+    ref = render_reference(viewer.load_scene(base))
+    fine = dict(base, mesh={"source": "sphere", "resolution": DISPLACED_RESOLUTION["sphere"]})
+    fine["material"] = {**base["material"], "displace": True}
+    r = Renderer(viewer.load_scene(fine))
+    ours = r.render()
+    inside = _eroded(r.frame.raster.gbuffer.tri >= 0)
+    diff = np.abs(ours.astype(int) - ref).max(axis=-1)[inside]
+    assert diff.max() <= 2 and np.mean(diff > 1) < 0.001
+    coarse = dict(base, material={**base["material"], "displace": True})
+    rc = Renderer(viewer.load_scene(coarse))
+    rc.render()
+    covered_ref = (ref != np.asarray(ref[0, 0])).any(axis=-1)
+    assert ((rc.frame.raster.gbuffer.tri >= 0) != covered_ref).sum() > 50

@@ -178,7 +178,7 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
         if any(mat.bumped for mat in drawn):
             parts.append(
                 "bump-mapped: VTK has no bump mapping; this is the displaced surface "
-                "(the same height field as true geometry)"
+                "(the same height field as true geometry, finely tessellated)"
             )
     return "; ".join(parts)
 

@@ -75,16 +75,30 @@ def _world_mesh(scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return world_mesh(scene, true_normals=True)  # VTK maps normals by the inverse transpose
 
 
+# the tessellation the reference displaces a bump-mapped built-in at (~65k-150k triangles):
+# true geometry resolves the height field only where the triangles are smaller than its
+# features, and a lesson's sphere of 48 segments is not
+DISPLACED_RESOLUTION = {"sphere": 384, "torus": 384, "plane": 256, "floor": 256,
+                        "corrugated": 256, "teapot": 32, "icosphere": 256}  # fmt: skip
+
+
 def reference_object(obj: ObjectConfig) -> ObjectConfig:
     """The object as the reference draws it: a bump-mapped one displaced instead.
 
     VTK has no bump mapping of ours; the surface it imitates is the one the
     same height field displaces (``material.displace``), true geometry, so
-    that is the reference (``mapping.describe`` says so in the caption).
+    that is the reference (``mapping.describe`` says so in the caption). A
+    built-in is displaced at :data:`DISPLACED_RESOLUTION` (or the scene's, if
+    finer): the same surface, finely enough tessellated to follow the bumps.
+    A file is displaced as it is.
     """
-    if obj.material.bumped:
-        return replace(obj, material=replace(obj.material, displace=True))
-    return obj
+    if not obj.material.bumped:
+        return obj
+    mesh = obj.mesh
+    fine = DISPLACED_RESOLUTION.get(mesh.source)
+    if fine is not None and mesh.resolution < fine:
+        mesh = replace(mesh, resolution=fine)
+    return replace(obj, mesh=mesh, material=replace(obj.material, displace=True))
 
 
 def _object_world_mesh(scene, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
