@@ -93,9 +93,12 @@ def test_bump_stages_and_reuse():
 
 def test_the_reference_of_a_bump_map_is_the_displaced_surface():
     from viewer.reference import render_reference
+    from viewer.reference.plotter import DISPLACED_RESOLUTION
 
     bumped = render_reference(viewer.load_scene(_scene(resolution=48)))
-    displaced = render_reference(viewer.load_scene(_scene(resolution=48, displace=True)))
+    # displaced at the reference's fine tessellation, not the scene's 48 segments
+    fine = DISPLACED_RESOLUTION["sphere"]
+    displaced = render_reference(viewer.load_scene(_scene(resolution=fine, displace=True)))
     smooth = render_reference(viewer.load_scene(_scene(resolution=48, bump="")))
     assert np.array_equal(bumped, displaced)
     assert not np.array_equal(bumped, smooth)
