@@ -151,8 +151,9 @@ def perspective_derivatives(p, px, py, q, qx, qy):
     -------
     a, ax, ay : float
     """
-    a = p / q
-    return a, (px - a * qx) / q, (py - a * qy) / q
+    r = 1.0 / q  # one division, not three (a kernel calls this twice per pixel)
+    a = p * r
+    return a, (px - a * qx) * r, (py - a * qy) * r
 
 
 @nb.njit(cache=True)
