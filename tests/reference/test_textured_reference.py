@@ -180,3 +180,11 @@ def test_a_bump_maps_reference_is_the_finely_displaced_surface():
     rc.render()
     covered_ref = (ref != np.asarray(ref[0, 0])).any(axis=-1)
     assert ((rc.frame.raster.gbuffer.tri >= 0) != covered_ref).sum() > 50
+    assert "finely tessellated" in describe("phong", viewer.load_scene(base))
+    # flat and Gouraud picture the mesh's faces and vertices: their reference keeps it
+    for shading in ("flat", "gouraud"):
+        scene = viewer.load_scene(dict(base, render={**base["render"], "shading": shading}))
+        coarse_ref = viewer.load_scene(dict(coarse, render=scene.to_dict()["render"]))
+        assert np.array_equal(render_reference(scene), render_reference(coarse_ref))
+        model = "flat" if shading == "flat" else "true-gouraud"
+        assert "on the scene's mesh" in describe(model, scene)

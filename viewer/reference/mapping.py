@@ -176,9 +176,10 @@ def describe(model: str | RefModel, scene_or_config=None) -> str:
         if any(mat.textured for mat in drawn):
             parts.append("textured: two VTK passes summed (the texel scales ambient and diffuse)")
         if any(mat.bumped for mat in drawn):
+            mesh = "finely tessellated" if m is RefModel.PHONG else "on the scene's mesh"
             parts.append(
                 "bump-mapped: VTK has no bump mapping; this is the displaced surface "
-                "(the same height field as true geometry, finely tessellated)"
+                f"(the same height field as true geometry, {mesh})"
             )
     return "; ".join(parts)
 

@@ -82,29 +82,33 @@ DISPLACED_RESOLUTION = {"sphere": 384, "torus": 384, "plane": 256, "floor": 256,
                         "corrugated": 256, "teapot": 32, "icosphere": 256}  # fmt: skip
 
 
-def reference_object(obj: ObjectConfig) -> ObjectConfig:
+def reference_object(obj: ObjectConfig, per_pixel: bool = True) -> ObjectConfig:
     """The object as the reference draws it: a bump-mapped one displaced instead.
 
     VTK has no bump mapping of ours; the surface it imitates is the one the
     same height field displaces (``material.displace``), true geometry, so
-    that is the reference (``mapping.describe`` says so in the caption). A
-    built-in is displaced at :data:`DISPLACED_RESOLUTION` (or the scene's, if
-    finer): the same surface, finely enough tessellated to follow the bumps.
-    A file is displaced as it is.
+    that is the reference (``mapping.describe`` says so in the caption).
+    Lit per pixel (``per_pixel``: VTK's Phong) a built-in is displaced at
+    :data:`DISPLACED_RESOLUTION` (or the scene's, if finer): the same
+    surface, finely enough tessellated to follow the bumps. Flat and Gouraud
+    are pictures of the mesh's faces and vertices, so their reference keeps
+    the scene's tessellation, and so does a file.
     """
     if not obj.material.bumped:
         return obj
     mesh = obj.mesh
     fine = DISPLACED_RESOLUTION.get(mesh.source)
-    if fine is not None and mesh.resolution < fine:
+    if per_pixel and fine is not None and mesh.resolution < fine:
         mesh = replace(mesh, resolution=fine)
     return replace(obj, mesh=mesh, material=replace(obj.material, displace=True))
 
 
-def _object_world_mesh(scene, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _object_world_mesh(
+    scene, index: int, per_pixel: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`_world_mesh` of object ``index`` in a scene of several objects."""
     obj = scene.config.effective_objects[index]
-    ref = reference_object(obj)
+    ref = reference_object(obj, per_pixel)
     if not scene.config.objects and ref is obj:
         return _world_mesh(scene)  # the one object: the hook tests replace
     from ..render import geometry as geo
@@ -115,27 +119,27 @@ def _object_world_mesh(scene, index: int) -> tuple[np.ndarray, np.ndarray, np.nd
     return p, nm.triangles, n
 
 
-def _corner_uv(scene, index: int) -> np.ndarray:
+def _corner_uv(scene, index: int, per_pixel: bool = True) -> np.ndarray:
     """(m, 3, 2) object ``index``'s texture coordinates times ``texture_scale``."""
     from ..render import geometry as geo
     from ..scene.uv import corner_uv
 
-    obj = reference_object(scene.config.effective_objects[index])
+    obj = reference_object(scene.config.effective_objects[index], per_pixel)
     mesh = geo.object_mesh(obj, scene.base_dir)
     uv = corner_uv(mesh, obj.mesh.source, obj.mesh.resolution, obj.mesh.uv.value)
     return np.asarray(uv) * np.asarray(obj.material.texture_scale)
 
 
-def _geometry_key(scene, index: int = 0) -> tuple:
+def _geometry_key(scene, index: int = 0, per_pixel: bool = True) -> tuple:
     """Everything an object's world mesh reads: a change of any of it rebuilds the mesh."""
     from ..render.geometry import displacement_key
 
     obj = scene.config.effective_objects[index]
     m = obj.material
+    ref = reference_object(obj, per_pixel)
     # a textured object's points are split by corner and carry its (scaled) tcoords
     tcoords = (obj.mesh.uv, m.texture_scale) if m.textured else None
-    return (obj.mesh, obj.transform, str(scene.base_dir),
-            displacement_key(reference_object(obj)), tcoords)  # fmt: skip
+    return (ref.mesh, obj.transform, str(scene.base_dir), displacement_key(ref), tcoords)
 
 
 class _ObjectActors:
@@ -262,7 +266,7 @@ class ReferenceRenderer:
             self.stats["cache_hits"] += 1
             self.stats["ms"] = 1e3 * (time.perf_counter() - t0)
             return self._image
-        self._sync_geometry(scene)
+        self._sync_geometry(scene, m is RefModel.PHONG)
         self._sync_lights(cfg)
         self._sync_camera(cfg)
         if any(o.visible and o.material.textured for o in cfg.effective_objects):
@@ -280,19 +284,20 @@ class ReferenceRenderer:
         self._finalizer()
 
     # --------------------------------------------------------------- stages
-    def _sync_geometry(self, scene) -> None:
+    def _sync_geometry(self, scene, per_pixel: bool) -> None:
         objects = scene.config.effective_objects
         while len(self._objects) > len(objects):  # objects removed: their actors go
             gone = self._objects.pop()
             for actor in (gone.lit, gone.unlit):
                 self.plotter.remove_actor(actor, render=False)
         for i in range(len(objects)):
-            key = _geometry_key(scene, i)
+            key = _geometry_key(scene, i, per_pixel)
             if i < len(self._objects) and key == self._objects[i].geometry_key:
                 continue
-            positions, triangles, normals = _object_world_mesh(scene, i)
+            positions, triangles, normals = _object_world_mesh(scene, i, per_pixel)
             if objects[i].material.textured:  # one point per corner, with its tcoords
-                mesh = split_corners(positions, triangles, _corner_uv(scene, i), normals)
+                uv = _corner_uv(scene, i, per_pixel)
+                mesh = split_corners(positions, triangles, uv, normals)
             else:
                 mesh = pv.PolyData.from_regular_faces(
                     np.asarray(positions, dtype=np.float64), np.asarray(triangles, dtype=np.int64)
