@@ -259,6 +259,47 @@ def test_a_light_drag_redoes_only_the_lights_part_of_the_bound():
     assert not np.array_equal(np.nan_to_num(first), np.nan_to_num(r.frame.bounds[0]))
 
 
+@pytest.mark.parametrize("perspective_correct", [True, False])
+def test_a_light_drag_keeps_and_reuses_the_pixel_geometry_as_phong_does(perspective_correct):
+    """Over a light drag hybrid interpolates P and N, then keeps them, then reuses them
+    (the arrays Phong keeps: either model's drag reuses the other's); every frame is the
+    image a fresh renderer draws, bit for bit, though each frame interpolates other
+    triangles."""
+    render = {"size": [160, 128], "perspective_correct": perspective_correct}
+    scene = make_scene(mesh={"source": "sphere", "resolution": 40}, render=render)
+    r = Renderer(scene)
+    seen, shares = [], set()
+    for k, (model, y) in enumerate(
+        [("hybrid", 1.0), ("hybrid", 0.6), ("hybrid", 0.2), ("phong", -0.2), ("hybrid", -0.6)]
+    ):
+        scene.update({"lights": [{"kind": "directional", "position": [1.0, y, 1.0]}]})
+        image = r.render(model)
+        if k:
+            assert r.stats["stages_run"] == ["shade"]
+        seen.append(r.stats["phong_geometry"])
+        if model == "hybrid":
+            shares.add(r.stats["pixels_interpolated"])
+        fresh = Renderer(scene)
+        assert np.array_equal(image, fresh.render(model))
+    assert seen == ["interpolated", "interpolated, kept", "reused", "reused", "reused"]
+    assert len(shares) > 1 and 0 not in shares  # the interpolated pixels follow the light
+
+
+def test_shade_as_hybrid_reads_the_kept_geometry_and_keeps_nothing():
+    """``shade_as("hybrid")`` reuses a kept geometry if there is one, and otherwise
+    leaves the renderer's keep-or-reuse sequence exactly as it was."""
+    scene = make_scene(mesh={"source": "torus", "resolution": 48}, render={"size": [128, 96]})
+    r = Renderer(scene)
+    r.render("phong")
+    assert r.shade_as("hybrid").shade_counts["phong_geometry"] == "interpolated"
+    scene.update({"lights": [{"kind": "directional", "position": [1.0, 0.5, 1.0]}]})
+    r.render("phong")  # the second shade of the G-buffer: shade_as took no turn
+    assert r.stats["phong_geometry"] == "interpolated, kept"
+    again = r.shade_as("hybrid")
+    assert again.shade_counts["phong_geometry"] == "reused"
+    assert np.array_equal(again.image, Renderer(scene).render("hybrid"))
+
+
 def test_hybrid_without_renormalisation_is_phong():
     """No bound without renormalised normals: every triangle per pixel."""
     scene = make_scene(render={"size": [64, 64], "renormalize": False})

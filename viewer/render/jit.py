@@ -34,6 +34,9 @@ import numba as nb
 
 _twins_in_use = False
 
+#: items of work (triangles, vertices) under which ``ParallelKernel.sized`` runs the twin
+SMALL_WORK = 8192
+
 
 def use_serial_twins(on: bool) -> None:
     """From now on, in this process, every call of a parallel kernel runs its serial twin
@@ -67,6 +70,16 @@ class ParallelKernel:
         if d is None:
             d = self.dispatcher(serial=_twins_in_use)
         return d(*args)
+
+    def sized(self, n: int):
+        """The kernel to call for ``n`` items of work: the serial twin when ``n`` is under
+        :data:`SMALL_WORK` (or the twins are in use), else the parallel kernel.
+
+        A parallel loop wakes the pool's threads and waits for the last; on a loaded
+        machine a thread may wait a millisecond for a core, more than a few thousand
+        items cost on the calling thread. The twin draws the same, bit for bit.
+        """
+        return self.dispatcher(serial=_twins_in_use or n < SMALL_WORK)
 
     def dispatcher(self, serial: bool = False):
         """The numba dispatcher of the parallel kernel, or of its serial twin."""

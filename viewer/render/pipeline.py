@@ -54,7 +54,7 @@ from .boundkernel import bound_geometry, light_bounds
 from .bounds import NOT_RENORMALISED, THRESHOLD
 from .clip import Clipped, clip_triangles, extend, guard_factor
 from .fastkernel import power_table, shade_fast_phong, triangle_jets
-from .hybridshade import fill_gouraud, hide_triangles
+from .hybridshade import hide_triangles, shade_hybrid
 from .illumination import ViewLights, view_lights
 from .memo import by_value, readonly, readonly_view
 from .objects import SceneObjects, combine, combine_meshes, scene_objects
@@ -259,7 +259,7 @@ class Raster:
             sign = np.where(self.front[ids], 1.0, -1.0)[:, None, None]
             P = np.ascontiguousarray(self.P[corners])
             N = np.ascontiguousarray(sign * self.N[corners])
-            self._bound_corners = (ids, P, N, bound_geometry(P, N))
+            self._bound_corners = (ids, P, N, bound_geometry.sized(ids.size)(P, N))
         return self._bound_corners
 
     def jets(self, lights: ViewLights, blinn: bool) -> np.ndarray:
@@ -297,6 +297,10 @@ class Raster:
             return KEEP, starts, np.empty((KEPT_ROWS, n), np.float32), np.empty(n, np.int32)
         self._phong_shaded.add(key)
         return INTERPOLATE, _NO_STARTS, _NO_PIX, _NO_COLS
+
+    def kept_phong_geometry(self, key) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The arrays a ``KEEP`` shade filled for ``key``, or None; asking changes nothing."""
+        return self._phong_kept.get(key)
 
     def keep_phong_geometry(self, key, starts, pix, cols) -> None:
         """Remember the arrays a ``KEEP`` shade filled, for the next shades.
@@ -814,7 +818,7 @@ class Renderer:
             return _Shaded(shading, img, lights, counts, vertex_colors, None, names, materials)
         if shading is Shading.HYBRID:
             img, counts, vertex_colors, bounds = self._shade_hybrid(
-                ras, view, lights, light_args, mats_one, blinn, bg, persp
+                ras, view, lights, light_args, mats_one, blinn, bg, persp, record
             )
             return _Shaded(shading, img, lights, counts, vertex_colors, None, names, materials,
                            bounds)  # fmt: skip
@@ -824,30 +828,22 @@ class Renderer:
         raise ValueError(f"no shade stage for the shading model {shading!r}")
 
     def _shade_phong(self, ras: Raster, view: ViewGeometry, lights: ViewLights, mats_one,
-                     blinn, bg, persp, record: bool, tri_buf=None):  # fmt: skip
+                     blinn, bg, persp, record: bool):  # fmt: skip
         # the per-pixel kernel: P and N interpolated (or reused) at every covered pixel
-        # (of ``tri_buf``: hybrid hands it the G-buffer without its interpolated triangles)
         r = self.scene.config.render
         gb = ras.gbuffer
         ray = ras.rays(persp, view.proj, r.size)
         planes = ras.planes(persp, positions=bool(ray[RAY_KX] == 0.0))
         key = (persp, r.renormalize)
-        if record and tri_buf is None:
+        if record:
             geometry, *kept = ras.phong_geometry(key)
         else:  # interpolate, and remember nothing
             geometry, kept = INTERPOLATE, [_NO_STARTS, _NO_PIX, _NO_COLS]
         so: SceneObjects = _need(ras.objects, "transform")
-        mats, one = mats_one
-        mat, n_int = mats[so.drawn[0]]
-        table: tuple[np.ndarray, np.ndarray, np.ndarray] = (_NO_TRI_MAT, _NO_MATS, _NO_N_INTS)
-        if not one:  # the kernel's material table
-            table = (
-                np.ascontiguousarray(ras.triangle_objects(), np.int32),
-                np.stack([m for m, _ in mats]),
-                np.array([n for _, n in mats], np.int64),
-            )
+        mat, n_int = mats_one[0][so.drawn[0]]
+        table = self._material_table(ras, mats_one)
         img, n = shade_phong(
-            gb.tri if tri_buf is None else tri_buf, gb.extent, planes, r.renormalize, ray,
+            gb.tri, gb.extent, planes, r.renormalize, ray,
             lights.kind, lights.vec, ras.unit, lights.color, mat, n_int, blinn, bg, geometry,
             *kept, *table,
         )  # fmt: skip
@@ -860,12 +856,26 @@ class Renderer:
         }
         return img, counts
 
+    @staticmethod
+    def _material_table(ras: Raster, mats_one) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The per-pixel kernels' material table: empty for one material, else each
+        triangle's object (``tri_mat``), the objects' materials and their exponents."""
+        mats, one = mats_one
+        if one:
+            return _NO_TRI_MAT, _NO_MATS, _NO_N_INTS
+        return (
+            np.ascontiguousarray(ras.triangle_objects(), np.int32),
+            np.stack([m for m, _ in mats]),
+            np.array([n for _, n in mats], np.int64),
+        )
+
     def object_meshes(self) -> list[Mesh]:
         """Each scene object's object-space mesh, as the geometry stage last made it."""
         return [o.mesh for o in self._objects]
 
     @staticmethod
-    def _light_points(ras: Raster, owners, P, N, flip, light_args, mats_one, blinn):
+    def _light_points(ras: Raster, owners, P, N, flip, light_args, mats_one, blinn,
+                      kernel=shade_points):  # fmt: skip
         """``shade_points`` with each point's object's material: colours (n, 3), evaluations.
 
         ``owners`` is None when every point belongs to the one drawn object,
@@ -875,12 +885,12 @@ class Renderer:
         so: SceneObjects = _need(ras.objects, "transform")
         mats, one = mats_one
         if owners is None or one:
-            return shade_points(P, N, flip, *light_args, *mats[so.drawn[0]], blinn)
+            return kernel(P, N, flip, *light_args, *mats[so.drawn[0]], blinn)
         out = np.empty((P.shape[0], 3), np.float32)
         n = 0
         for i in np.unique(owners):
             sel = np.flatnonzero(owners == i)
-            out[sel], k = shade_points(P[sel], N[sel], flip[sel], *light_args, *mats[i], blinn)
+            out[sel], k = kernel(P[sel], N[sel], flip[sel], *light_args, *mats[i], blinn)
             n += k
         return out, n
 
@@ -925,7 +935,7 @@ class Renderer:
         return img, _point_counts(n_spec, n_lit), (vc_front, vc_back)
 
     def _shade_hybrid(self, ras: Raster, view: ViewGeometry, lights: ViewLights, light_args,
-                      mats_one, blinn, bg, persp):  # fmt: skip
+                      mats_one, blinn, bg, persp, record: bool):  # fmt: skip
         # the bound for the visible triangles; those under THRESHOLD interpolate the colours
         # of their corners, lit per vertex as Gouraud lights them, the rest go per pixel
         r = self.scene.config.render
@@ -933,7 +943,7 @@ class Renderer:
         so: SceneObjects = _need(ras.objects, "transform")
         mats, one = mats_one
         t = ras.front.shape[0]
-        ids, P, N, geometry = ras.bound_corners()
+        ids, P, N, corners = ras.bound_corners()
         levels = np.full(t, np.nan)
         reasons = np.full(t, -1, np.int64)
         if not r.renormalize:
@@ -943,8 +953,8 @@ class Renderer:
             owners = ras.triangle_objects()[ids] if not one else np.full(ids.size, so.drawn[0])
             for i in np.unique(owners):
                 sel = np.flatnonzero(owners == i)
-                part = (P, N, geometry) if sel.size == ids.size else (P[sel], N[sel], geometry[sel])
-                levels[ids[sel]], reasons[ids[sel]] = light_bounds(
+                part = (P, N, corners) if sel.size == ids.size else (P[sel], N[sel], corners[sel])
+                levels[ids[sel]], reasons[ids[sel]] = light_bounds.sized(sel.size)(
                     *part, *light_args, *mats[i], blinn
                 )
         interpolated = levels < THRESHOLD  # (NaN, not visible: False)
@@ -959,22 +969,44 @@ class Renderer:
                 owners = None if so.single else so.of_vertices(vid, ras.clipped.new_source)
                 flip = np.full(vid.size, not facing)
                 out[vid], n = self._light_points(
-                    ras, owners, ras.P[vid], ras.N[vid], flip, light_args, mats_one, blinn
+                    ras,
+                    owners,
+                    ras.P[vid],
+                    ras.N[vid],
+                    flip,
+                    light_args,
+                    mats_one,
+                    blinn,
+                    shade_points.sized(vid.size),
                 )
                 n_spec += n
                 n_lit += vid.size
-        colors = color_planes(
+        colors = color_planes.sized(t)(
             readonly_view(ras.clipped.triangles), gb.planes, ras.inv_w, ras.inv_w_top, persp,
             ras.front, vc_front, vc_back,
         )  # fmt: skip
-        phong_tri = hide_triangles(gb.tri, gb.extent, interpolated)
-        img, counts = self._shade_phong(ras, view, lights, mats_one, blinn, bg, persp, False,
-                                        phong_tri)  # fmt: skip
-        n_interpolated = int(fill_gouraud(img, gb.tri, gb.extent, interpolated, colors))
+        ray = ras.rays(persp, view.proj, r.size)
+        planes = ras.planes(persp, positions=bool(ray[RAY_KX] == 0.0))
+        # Phong's per-pixel geometry, shared with Phong: kept over a light drag
+        key = (persp, r.renormalize)
+        if record:
+            geometry, *kept = ras.phong_geometry(key)
+        else:  # reuse what is kept, and remember nothing
+            kept = ras.kept_phong_geometry(key)
+            geometry = INTERPOLATE if kept is None else REUSE
+            kept = kept or [_NO_STARTS, _NO_PIX, _NO_COLS]
+        img, n, n_interpolated = shade_hybrid(
+            gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
+            lights.color, *mats[so.drawn[0]], blinn, bg, geometry, *kept,
+            *self._material_table(ras, mats_one), interpolated, colors,
+        )  # fmt: skip
+        if geometry == KEEP:
+            ras.keep_phong_geometry(key, *kept)
+        n_interpolated = int(n_interpolated)
         counts = {
-            "specular_evaluations": counts["specular_evaluations"] + int(n_spec),
+            "specular_evaluations": int(n) + int(n_spec),
             "points_lit": gb.covered - n_interpolated + n_lit,
-            "phong_geometry": counts["phong_geometry"],
+            "phong_geometry": GEOMETRY_NAMES[geometry],
             "triangles_interpolated": int(np.count_nonzero(interpolated)),
             "pixels_interpolated": n_interpolated,
         }
