@@ -992,9 +992,9 @@ class Renderer:
         if record:
             geometry, *kept = ras.phong_geometry(key)
         else:  # reuse what is kept, and remember nothing
-            kept = ras.kept_phong_geometry(key)
-            geometry = INTERPOLATE if kept is None else REUSE
-            kept = kept or [_NO_STARTS, _NO_PIX, _NO_COLS]
+            held = ras.kept_phong_geometry(key)
+            geometry = INTERPOLATE if held is None else REUSE
+            kept = list(held) if held is not None else [_NO_STARTS, _NO_PIX, _NO_COLS]
         img, n, n_interpolated = shade_hybrid(
             gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
             lights.color, *mats[so.drawn[0]], blinn, bg, geometry, *kept,
