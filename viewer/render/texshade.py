@@ -184,6 +184,30 @@ def _light_parts_runs(cnt, r, at, first, tri_buf, tri_mat, mats_a, mats_s, n_int
     return n_spec
 
 
+ALL_ONE = -2  # _one_material: the scene has one material
+
+
+@nb.njit(cache=True)
+def _one_material(cnt, r, at, first, tri_buf, tri_mat):
+    """The material of all ``cnt`` packed pixels of row r, or -1 when they have several,
+    or :data:`ALL_ONE` when the scene has one (``tri_mat`` empty).
+
+    A row of one object's pixels is lit by ``_light_parts`` at once, not run by run:
+    the runs' slices are of any layout to numba and their loops do not vectorise
+    (measured: a floor with a ball on it relit 1.6 times slower run by run, though
+    most of its rows show the floor alone).
+    """
+    if tri_mat.shape[0] == 0:
+        return ALL_ONE
+    if cnt == 0:
+        return -1
+    m = tri_mat[tri_buf[r, at[first]]]
+    for k in range(1, cnt):
+        if tri_mat[tri_buf[r, at[first + k]]] != m:
+            return -1
+    return m
+
+
 @nb.njit(cache=True, error_model="numpy")
 def _bump_row(r, cnt, col, tri_buf, tri_src, tangents, slopes, nx, ny, nz):
     """Tilt the ``cnt`` packed normals of row r by Blinn's perturbation (Phong's bump).
@@ -261,10 +285,19 @@ def shade_phong_textured(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc,
                         pix[3, a + k], pix[4, a + k], pix[5, a + k] = nx[k], ny[k], nz[k]
                 qx, qy, qz, mx, my, mz = px, py, pz, nx, ny, nz
                 at, first = col, 0
-            if tri_mat.shape[0] == 0:  # one material
+            m = _one_material(cnt, r, at, first, tri_buf, tri_mat)
+            if m == ALL_ONE:  # one material
                 spec[band] += _light_parts(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc,
                                            mat_a, mat_s, n_int, bits, blinn, vx, vy, vz, s, pw,
                                            ar, ag, ab, sr, sg, sb)  # fmt: skip
+            elif m >= 0:  # a row of one object's pixels in a scene of several: lit at once
+                n_m = n_ints[m]
+                b_m = 0
+                while n_m >= 0 and (n_m >> b_m) > 0:
+                    b_m += 1
+                spec[band] += _light_parts(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc,
+                                           mats_a[m], mats_s[m], n_m, b_m, blinn, vx, vy, vz,
+                                           s, pw, ar, ag, ab, sr, sg, sb)  # fmt: skip
             else:
                 spec[band] += _light_parts_runs(cnt, r, at, first, tri_buf, tri_mat, mats_a,
                                                 mats_s, n_ints, qx, qy, qz, mx, my, mz, lk, lv,
