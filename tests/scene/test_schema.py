@@ -141,6 +141,16 @@ def test_scene_file_errors(tmp_path):
         load_scene(wrong)
 
 
+def test_a_scene_of_a_path_or_a_number_says_what_it_takes(tmp_path):
+    # Scene("lesson.toml") used to fail deep inside with an AttributeError
+    with pytest.raises(TypeError, match=r"a dict in the schema or a SceneConfig \(a scene file: "
+                       r"viewer\.load_scene\(path\)\)"):  # fmt: skip
+        Scene(str(tmp_path / "lesson.toml"))
+    with pytest.raises(TypeError, match=r"Scene\(42\): allowed: a dict"):
+        Scene(42)  # type: ignore[arg-type]
+    assert Scene(SceneConfig()).config == Scene({}).config
+
+
 def test_relative_mesh_paths_resolve_against_the_scene_file(tmp_path):
     (tmp_path / "sub").mkdir()
     (tmp_path / "sub" / "s.toml").write_text('[mesh]\nsource = "missing.obj"\n')

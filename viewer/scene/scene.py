@@ -53,6 +53,13 @@ class Scene:
             config = SceneConfig()
         elif isinstance(config, dict):
             config = parse_scene(config)
+        elif not isinstance(config, SceneConfig):
+            hint = (
+                " (a scene file: viewer.load_scene(path))" if isinstance(config, str | Path) else ""
+            )
+            raise TypeError(
+                f"Scene({config!r}): allowed: a dict in the schema or a SceneConfig{hint}"
+            )
         self._check_mesh(config)
         self._check_textures(config)
         self._config = config
