@@ -18,21 +18,20 @@ by what numba itself finds (:mod:`viewer.render.warmup`).
 
 from __future__ import annotations
 
-import hashlib
 import os
 import sys
-import tempfile
 import time
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+
+from .render.kernelcache import kernel_cache_folder
 
 #: what the first start says, before anything is compiled
 ANNOUNCEMENT = (
     "first start on this computer: compiling the renderer's kernels for it (numba). "
     "This happens once; later starts take about a second."
 )
-RENDER_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), "render"))
 
 _first_call = 0.0
 
@@ -49,34 +48,6 @@ def seconds_since_process_start() -> float:
         global _first_call
         _first_call = _first_call or time.perf_counter()
         return time.perf_counter() - _first_call
-
-
-def kernel_cache_folder() -> str | None:
-    """The folder numba keeps the renderer's compiled kernels in, found without numba.
-
-    numba's rules, in its order: ``NUMBA_CACHE_DIR``; else ``__pycache__``
-    beside the sources, if a file can be made there; else the user's cache
-    folder (Linux and macOS here; None, not known, elsewhere). Below
-    ``NUMBA_CACHE_DIR`` and the user's folder, numba names the sources'
-    folder and the SHA-1 of its path.
-    """
-    sub = f"{os.path.basename(RENDER_DIR)}_{hashlib.sha1(RENDER_DIR.encode()).hexdigest()}"
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        return os.path.join(os.environ["NUMBA_CACHE_DIR"], sub)
-    in_tree = os.path.join(RENDER_DIR, "__pycache__")
-    try:
-        os.makedirs(in_tree, exist_ok=True)
-        tempfile.TemporaryFile(dir=in_tree).close()
-        return in_tree
-    except OSError:
-        pass
-    if sys.platform.startswith("linux"):
-        user = os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache")
-    elif sys.platform == "darwin":
-        user = os.path.expanduser("~/Library/Caches")
-    else:
-        return None
-    return os.path.join(user, "numba", sub)
 
 
 def surely_cold() -> bool:

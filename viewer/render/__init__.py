@@ -11,6 +11,12 @@ would shadow each other; instead this package
 import sys
 import types
 
+from .kernelcache import forget_stale_kernels
+
+# before any kernel loads: compiled code of changed sources is deleted (numba itself does
+# not notice a change in a helper another file inlines; kernelcache.forget_stale_kernels)
+forget_stale_kernels()
+
 
 class _CallablePackage(types.ModuleType):
     def __call__(self, scene, shading=None):
