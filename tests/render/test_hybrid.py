@@ -331,3 +331,20 @@ def test_the_bound_kernel_is_the_numpy_bound(case, shift):
     finite = np.isfinite(want)
     assert np.array_equal(np.isfinite(got), finite)
     np.testing.assert_allclose(got[finite], want[finite], rtol=1e-9, atol=1e-12)
+
+
+def test_hybrid_with_no_triangle_to_interpolate_is_the_phong_kernel(monkeypatch):
+    """Where the bound keeps every triangle per pixel (8 triangles, each over a highlight
+    or a terminator), hybrid calls Phong's kernel itself: the same bytes, no split pass."""
+    from viewer.render import pipeline
+
+    def split_pass(*args):
+        raise AssertionError("shade_hybrid called with nothing to interpolate")
+
+    scene = make_scene(mesh={"source": "sphere", "resolution": 4}, render={"size": [96, 96]})
+    r = Renderer(scene)
+    phong = r.render("phong")
+    monkeypatch.setattr(pipeline, "shade_hybrid", split_pass)
+    hybrid = r.render("hybrid")
+    assert r.stats["pixels_interpolated"] == 0 and r.stats["triangles_interpolated"] == 0
+    assert np.array_equal(hybrid, phong)

@@ -958,9 +958,37 @@ class Renderer:
                     *part, *light_args, *mats[i], blinn
                 )
         interpolated = levels < THRESHOLD  # (NaN, not visible: False)
+        ray = ras.rays(persp, view.proj, r.size)
+        planes = ras.planes(persp, positions=bool(ray[RAY_KX] == 0.0))
+        # Phong's per-pixel geometry, shared with Phong: kept over a light drag
+        key = (persp, r.renormalize)
+        if record:
+            geometry, *kept = ras.phong_geometry(key)
+        else:  # reuse what is kept, and remember nothing
+            held = ras.kept_phong_geometry(key)
+            geometry = INTERPOLATE if held is None else REUSE
+            kept = list(held) if held is not None else [_NO_STARTS, _NO_PIX, _NO_COLS]
         k = ras.P.shape[0]
         vc_front = np.zeros((k, 3), np.float32)
         vc_back = np.zeros((k, 3), np.float32)
+        table = self._material_table(ras, mats_one)
+        if not interpolated.any():
+            # every triangle per pixel: Phong's own kernel, the same bytes, without the
+            # pass that splits each row between the methods (~2 ns a pixel)
+            img, n = shade_phong(
+                gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec,
+                ras.unit, lights.color, *mats[so.drawn[0]], blinn, bg, geometry, *kept, *table,
+            )  # fmt: skip
+            if geometry == KEEP:
+                ras.keep_phong_geometry(key, *kept)
+            counts = {
+                "specular_evaluations": int(n),
+                "points_lit": gb.covered,
+                "phong_geometry": GEOMETRY_NAMES[geometry],
+                "triangles_interpolated": 0,
+                "pixels_interpolated": 0,
+            }
+            return img, counts, (vc_front, vc_back), (levels, reasons)
         n_spec = n_lit = 0
         for facing, out in ((True, vc_front), (False, vc_back)):
             sel = interpolated & (ras.front == facing)
@@ -985,20 +1013,10 @@ class Renderer:
             readonly_view(ras.clipped.triangles), gb.planes, ras.inv_w, ras.inv_w_top, persp,
             ras.front, vc_front, vc_back,
         )  # fmt: skip
-        ray = ras.rays(persp, view.proj, r.size)
-        planes = ras.planes(persp, positions=bool(ray[RAY_KX] == 0.0))
-        # Phong's per-pixel geometry, shared with Phong: kept over a light drag
-        key = (persp, r.renormalize)
-        if record:
-            geometry, *kept = ras.phong_geometry(key)
-        else:  # reuse what is kept, and remember nothing
-            held = ras.kept_phong_geometry(key)
-            geometry = INTERPOLATE if held is None else REUSE
-            kept = list(held) if held is not None else [_NO_STARTS, _NO_PIX, _NO_COLS]
         img, n, n_interpolated = shade_hybrid(
             gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
-            lights.color, *mats[so.drawn[0]], blinn, bg, geometry, *kept,
-            *self._material_table(ras, mats_one), interpolated, colors,
+            lights.color, *mats[so.drawn[0]], blinn, bg, geometry, *kept, *table,
+            interpolated, colors,
         )  # fmt: skip
         if geometry == KEEP:
             ras.keep_phong_geometry(key, *kept)
