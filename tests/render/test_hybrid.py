@@ -348,3 +348,82 @@ def test_hybrid_with_no_triangle_to_interpolate_is_the_phong_kernel(monkeypatch)
     hybrid = r.render("hybrid")
     assert r.stats["pixels_interpolated"] == 0 and r.stats["triangles_interpolated"] == 0
     assert np.array_equal(hybrid, phong)
+
+
+@st.composite
+def diffuse_edge_triangles(draw):
+    """Triangles where the diffuse bound is nearly tight: one light (mostly a point light)
+    along the normals' axis, the normals a right or an equilateral triangle about it
+    (where the plane of the normals or sqrt(1 - D^2/3) decides |u|'s floor), no or a faint
+    highlight, so that the departure is mostly the a (1 - |u|) part the bound makes exact."""
+    f = st.floats(-1.0, 1.0)
+    axis = unit([draw(f), draw(f), draw(st.floats(0.5, 1.0))])
+    side = unit(np.cross(axis, [0.3, 1.0, 0.1]))
+    up = np.cross(axis, side)
+    t = draw(st.floats(0.01, 0.5))  # the normals' spread
+    if draw(st.booleans()):  # a right triangle, as a split quad's normals
+        offsets = [(-t / 3, -t / 3), (2 * t / 3, -t / 3), (-t / 3, 2 * t / 3)]
+    else:
+        offsets = [(t * math.cos(a), t * math.sin(a)) for a in (0.0, 2.1, 4.2)]
+    jitter = draw(st.floats(0.0, 0.2)) * t
+    N = np.array(
+        [unit(axis + (x + jitter * draw(f)) * side + (y + jitter * draw(f)) * up)
+         for x, y in offsets]
+    )  # fmt: skip
+    centre = np.array([draw(f), draw(f), -draw(st.floats(2.0, 10.0))])
+    size = draw(st.floats(0.01, 1.0))
+    P = centre + size * np.array([[draw(f), draw(f), 0.2 * draw(f)] for _ in range(3)])
+    Il = np.full(3, draw(st.floats(0.1, 1.0)))
+    towards = unit(axis + draw(st.floats(0.0, 0.3)) * np.array([draw(f), draw(f), draw(f)]))
+    if draw(st.integers(0, 3)):
+        distance = draw(st.floats(1.0, 1000.0))
+        lights = [(LightKind.POINT, P.mean(axis=0) + distance * towards, Il)]
+    else:
+        lights = [(LightKind.DIRECTIONAL, towards, Il)]
+    material = MaterialConfig(
+        color=(1.0, draw(st.floats(0, 1)), draw(st.floats(0, 1))),
+        ambient=draw(st.floats(0.0, 0.1)),
+        diffuse=draw(st.floats(0.3, 0.9)),
+        specular=draw(st.sampled_from([0.0, 0.0, 0.05])),
+        shininess=float(draw(st.integers(2, 64))),
+    )
+    illumination = draw(st.sampled_from([Illumination.PHONG, Illumination.BLINN_PHONG]))
+    return P, N, lights, material, illumination
+
+
+@settings(
+    max_examples=200,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(diffuse_edge_triangles())
+def test_the_diffuse_bound_is_never_below_the_departure_near_its_edge(case):
+    """The diffuse terms' bound (a (1 - |u|) split, |u|'s floor from the normals' plane) on
+    triangles where it is close to the departure: still never below it."""
+    P, N, lights, material, illumination = case
+    bound = departure_bound(P, N, lights, material, illumination)
+    event(bound.reason)
+    if math.isfinite(bound.levels):
+        real = departure(P, N, lights, material, illumination, k=48)
+        event("within 10% of the departure" if bound.levels <= 1.1 * real else "looser")
+        assert real <= bound.levels + 1e-9
+
+
+@pytest.mark.parametrize("kind", [LightKind.POINT, LightKind.DIRECTIONAL])
+def test_the_diffuse_bound_is_tight_for_a_far_light_on_the_normals_axis(kind):
+    """A right triangle of normals lit along its axis, without a highlight: the departure
+    is a (1 - |u|) at the hypotenuse's midpoint, and the bound is within 1% of it (the
+    normals' plane gives |u|'s floor exactly there; sqrt(1 - D^2/3) alone was 4/3 of it)."""
+    t = 0.12
+    offsets = ([-t / 3, -t / 3, 0.0], [2 * t / 3, -t / 3, 0.0], [-t / 3, 2 * t / 3, 0.0])
+    N = np.array([unit(np.array([0.0, 0.0, 1.0]) + o) for o in offsets])
+    P = np.array([[0.0, 0.0, -5.0], [0.3, 0.0, -5.0], [0.0, 0.3, -5.0]])
+    far = P.mean(axis=0) + np.array([0.0, 0.0, 1000.0])
+    vec = far if kind is LightKind.POINT else unit([0, 0, 1])
+    lights = [(kind, np.asarray(vec, float), np.ones(3))]
+    material = MaterialConfig(color=(1.0, 1.0, 1.0), ambient=0.0, diffuse=1.0, specular=0.0)
+    bound = departure_bound(P, N, lights, material, Illumination.PHONG)
+    real = departure(P, N, lights, material, Illumination.PHONG, k=60)
+    assert real <= bound.levels <= 1.01 * real

@@ -49,6 +49,20 @@ def _min_length(W):
 
 
 @nb.njit(cache=True, inline="always")
+def _u_floor(N, D):
+    """A lower bound of |u| over a triangle of unit normals N (3, 3), as hybrid._u_floor:
+    the larger of sqrt(1 - D^2/3) and the distance from the origin to the normals' plane."""
+    rho = math.sqrt(max(1.0 - D * D / 3.0, 0.0))
+    ax, ay, az = N[1, 0] - N[0, 0], N[1, 1] - N[0, 1], N[1, 2] - N[0, 2]
+    bx, by, bz = N[2, 0] - N[0, 0], N[2, 1] - N[0, 1], N[2, 2] - N[0, 2]
+    cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+    area = math.sqrt(cx * cx + cy * cy + cz * cz)
+    if area > 0.0:
+        rho = max(rho, abs(N[0, 0] * cx + N[0, 1] * cy + N[0, 2] * cz) / area)
+    return rho
+
+
+@nb.njit(cache=True, inline="always")
 def _rates(speed, accel, m):
     if m <= 0.0:
         return math.inf, math.inf
@@ -102,12 +116,12 @@ def _power_rates(e, n_int, s_lo, s_hi, s1, s2):
     return e * abs(e - 1.0) * _pow(low, e, n_int, 2) * s1 * s1 + e * _pow(hi1, e, n_int, 1) * s2
 
 
-# bound_geometry, (t, 18) float64: what the bound of a triangle takes from its corners
+# bound_geometry, (t, 19) float64: what the bound of a triangle takes from its corners
 # alone, kept per G-buffer so that a light drag redoes only the light's part
-#   column  0  1   2   3   4   5   6-14                 15-17
-#           D  DP  n1  n2  v1  v2  V of corner 0, 1, 2  N.V at corner 0, 1, 2
-G_D, G_DP, G_N1, G_N2, G_V1, G_V2, G_V, G_NV = 0, 1, 2, 3, 4, 5, 6, 15
-GEOMETRY_COLUMNS = 18
+#   column  0  1   2   3   4   5   6-14                 15-17                  18
+#           D  DP  n1  n2  v1  v2  V of corner 0, 1, 2  N.V at corner 0, 1, 2  rho <= |u|
+G_D, G_DP, G_N1, G_N2, G_V1, G_V2, G_V, G_NV, G_RHO = 0, 1, 2, 3, 4, 5, 6, 15, 18
+GEOMETRY_COLUMNS = 19
 CHUNK = 256  # triangles per parallel task: one scratch array each
 # the rows of _one's scratch (15, 3): per corner (x, y, z) V, L and a point light's offset
 # W (three rows each, from R_V, R_L, R_W), then per corner N.L (R_A), R.V or N.H (R_S) and
@@ -117,7 +131,7 @@ R_V, R_L, R_W, R_A, R_S, R_C, R_G, R_HI, R_LO = 0, 3, 6, 9, 10, 11, 12, 13, 14
 
 @nb.njit(cache=True)
 def _geometry(P, N, g):
-    """Fill g (18,) with triangle (P, N)'s corner-only quantities (the table above)."""
+    """Fill g (19,) with triangle (P, N)'s corner-only quantities (the table above)."""
     D, DP = 0.0, 0.0
     for i in range(3):
         j = (i + 1) % 3
@@ -139,18 +153,19 @@ def _geometry(P, N, g):
             g[G_V + 3 * i + k] = v
             nv += N[i, k] * v
         g[G_NV + i] = nv
+    g[G_RHO] = _u_floor(N, D)
 
 
 @parallel()
 def bound_geometry(P, N):
-    """(t, 18) float64: the light-independent part of the bound of triangles P, N (t, 3, 3).
+    """(t, 19) float64: the light-independent part of the bound of triangles P, N (t, 3, 3).
 
     Textbook: :func:`viewer.render.hybrid.departure_bound`. Differs for speed: the lengths
     (D, D_P), the turning rates of n and V and the corners' V and N.V, worked out once per
     G-buffer.
     """
     t = P.shape[0]
-    out = np.empty((t, 18))  # GEOMETRY_COLUMNS (a literal: see raster.py)
+    out = np.empty((t, 19))  # GEOMETRY_COLUMNS (a literal: see raster.py)
     for i in nb.prange(t):
         _geometry(P[i], N[i], out[i])
     return out
@@ -245,11 +260,9 @@ def _one(P, N, g, t, lk, lv, lc, mat, n_int, blinn, out):
         if lk[j] == 0:
             if D * D >= 3.0:
                 return math.inf, APART
-            diffuse = max(out[R_A, 0], out[R_A, 1], out[R_A, 2]) * (
-                1.0 / math.sqrt(1.0 - D * D / 3.0) - 1.0
-            )
-        else:
-            diffuse = 2.0 / 9.0 * a2
+            diffuse = max(out[R_A, 0], out[R_A, 1], out[R_A, 2]) * (1.0 / g[t, G_RHO] - 1.0)
+        else:  # a (1 - |u|), then u.L's departure (hybrid's module docstring)
+            diffuse = a_hi * (1.0 - g[t, G_RHO]) + 2.0 / 9.0 * (2.0 * D * l1 + l2)
         p_hi, p_lo = _power(s_hi, e, n_int), _power(s_lo, e, n_int)
         for k in range(3):
             C, Cs, Il = mat[MAT_CR + k], mat[MAT_SR + k], lc[j, k]

@@ -48,6 +48,17 @@ def _min_length(W: np.ndarray) -> np.ndarray:
     return np.min(_dot(W, c[:, None, :]), axis=1)
 
 
+def _u_floor(N: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """(t,) lower bounds of |u| over each triangle of unit normals N (t, 3, 3), as
+    hybrid._u_floor: the larger of sqrt(1 - D^2/3) and the distance of the normals' plane."""
+    rho = np.sqrt(np.maximum(1.0 - D * D / 3.0, 0.0))
+    cross = np.cross(N[:, 1] - N[:, 0], N[:, 2] - N[:, 0])
+    area = np.linalg.norm(cross, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        plane = np.where(area > 0.0, np.abs(_dot(N[:, 0], cross)) / area, 0.0)
+    return np.maximum(rho, plane)
+
+
 def _unit_rates(speed, accel, m):
     """(t,) speed and acceleration bounds of w/|w|; inf where m <= 0."""
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -108,6 +119,7 @@ def departure_bounds(P, N, lights, material, illumination, renormalize: bool = T
     v1, v2 = _unit_rates(DP, 0.0, _min_length(-P))
     fail(~np.isfinite(n2 + v2), ZERO_LENGTH)
     V = _unit(-P)
+    rho = _u_floor(N, D)
     G = np.zeros((t, 3))
     hi = np.broadcast_to(material.ambient * C, (t, 3)).copy()
     lo = hi.copy()
@@ -150,10 +162,9 @@ def departure_bounds(P, N, lights, material, illumination, renormalize: bool = T
             fail(~off & ~np.isfinite(S2), POWER)
             if kind is LightKind.DIRECTIONAL:
                 fail(~off & (D * D >= 3.0), APART)
-                root = np.sqrt(np.maximum(1.0 - D * D / 3.0, 1e-300))
-                diffuse = a.max(axis=1) * (1.0 / root - 1.0)
+                diffuse = a.max(axis=1) * (1.0 / np.maximum(rho, 1e-300) - 1.0)
             else:
-                diffuse = 2.0 / 9.0 * a2
+                diffuse = a_hi * (1.0 - rho) + 2.0 / 9.0 * (2.0 * D * l1 + l2)
             on = (~off)[:, None]
             spec = (
                 material.specular * Cs * (2.0 / 9.0) * np.where(np.isfinite(S2), S2, 0.0)[:, None]

@@ -57,7 +57,21 @@ of its corner values). Then, by the product rule with unit-bounded factors:
   sharper: :math:`u \cdot L` is linear in the weights, so the departure is
   exactly :math:`(u \cdot L)(1/|u| - 1)`, and
   :math:`1 - |u|^2 = \tfrac12 \sum_{ij} \lambda_i \lambda_j |N_i - N_j|^2
-  \le D^2/3`: at most :math:`\max_i (N_i\cdot L)\,(1/\sqrt{1 - D^2/3} - 1)`;
+  \le D^2/3`: at most :math:`\max_i (N_i\cdot L)\,(1/\rho - 1)` with
+  :math:`\rho` a lower bound of :math:`|u|` (:func:`_u_floor`: the larger of
+  :math:`\sqrt{1 - D^2/3}` and the distance from the origin to the plane
+  through the three normals, which holds every u);
+* a point light's diffuse term has the same split:
+  :math:`a - \sum_i \lambda_i a_i = a (1 - |u|) + (g - \sum_i \lambda_i g(e_i))`
+  with :math:`g = u \cdot L` (at the corners g is :math:`a_i = N_i \cdot L_i`, and
+  :math:`a = g/|u|`). The first part lies in :math:`[0, a_{hi} (1 - \rho)]` (a > 0
+  inside, or there is no bound). The second is this module's bound applied to g:
+  u is linear (:math:`u'' = 0`, :math:`|u'| \le (1 - \lambda_i) D`, :math:`|u| \le 1`),
+  so :math:`|g''| = |2 u' \cdot L' + u \cdot L''| \le (1 - \lambda_i)^2 (2 D l_1 + l_2)`,
+  and the departure is at most
+  :math:`a_{hi} (1 - \rho) + \tfrac29 (2 D l_1 + l_2)`: about a third of the
+  product rule's :math:`\tfrac29 (n_2 + 2 n_1 l_1 + l_2)`, whose
+  :math:`n_2 \approx 2 D^2` the split replaces by :math:`\approx D^2/6`;
 * Phong :math:`s = R \cdot V`, R = 2 (n.L) n - L, the reflection of L:
   :math:`|R'| \le 2 n_1 + l_1` (the two parts of
   :math:`n'(n\cdot L) + n(n' \cdot L)` are orthogonal),
@@ -102,6 +116,22 @@ def _min_length(W: np.ndarray) -> float:
     """A lower bound of |w| over the triangle whose corners w are the rows of W (3, 3)."""
     c = tb.unit(W.sum(axis=0))
     return float(np.min(W @ c))
+
+
+def _u_floor(N: np.ndarray, D: float) -> float:
+    """A lower bound of |u| over the triangle, u = sum lambda_i N_i, from unit normals N (3, 3).
+
+    Two bounds, the larger kept: sqrt(1 - D^2/3) (the module docstring), and the distance
+    from the origin to the plane through N_0, N_1, N_2, since every u lies in that plane
+    (sharper where the triangle of normals is not equilateral: D/2 instead of D/sqrt(3)
+    for a right one, as a split quad gives).
+    """
+    rho = math.sqrt(max(1.0 - D * D / 3.0, 0.0))
+    cross = np.cross(N[1] - N[0], N[2] - N[0])
+    area = float(np.linalg.norm(cross))
+    if area > 0.0:
+        rho = max(rho, abs(float(N[0] @ cross)) / area)
+    return rho
 
 
 def _unit_rates(speed: float, accel: float, m: float) -> tuple[float, float]:
@@ -166,6 +196,7 @@ def departure_bound(P, N, lights, material, illumination, renormalize: bool = Tr
     if not math.isfinite(n2 + v2):
         return Bound(math.inf, "the normals or the eye too close to a zero length")
     V = tb.unit(-P)
+    rho = _u_floor(N, D)  # |u| >= rho inside
     G = np.zeros(3)  # the departure bound per channel, in [0, 1] units
     hi = np.full(3, material.ambient) * C  # an upper bound of the unclamped colour
     lo = hi.copy()  # and a lower bound
@@ -215,9 +246,10 @@ def departure_bound(P, N, lights, material, illumination, renormalize: bool = Tr
             # |N_i - N_j|^2 <= D^2 / 3 (as in the module docstring)
             if D * D >= 3.0:
                 return Bound(math.inf, "the normals too far apart")
-            diffuse = float(a.max()) * (1.0 / math.sqrt(1.0 - D * D / 3.0) - 1.0)
+            diffuse = float(a.max()) * (1.0 / rho - 1.0)
         else:
-            diffuse = 2.0 / 9.0 * a2
+            # n.L = (u.L)/|u|: a (1 - |u|), then u.L's departure (the module docstring)
+            diffuse = a_hi * (1.0 - rho) + 2.0 / 9.0 * (2.0 * D * l1 + l2)
         G = G + Il * (material.diffuse * C * diffuse + material.specular * Cs * 2.0 / 9.0 * S2)
         hi = hi + Il * (material.diffuse * C * a_hi + material.specular * Cs * _power(s_hi, e))
         lo = lo + Il * (material.diffuse * C * a_lo + material.specular * Cs * _power(s_lo, e))
