@@ -1,9 +1,23 @@
-"""Shared test helpers: scenes from dicts, meshes written to OBJ files, strict numpy."""
+"""Shared test helpers: scenes from dicts, meshes written to OBJ files, strict numpy.
+
+Without a display (no ``DISPLAY`` or ``WAYLAND_DISPLAY``, on Linux) the Qt
+tests draw off screen, so the README's ``python -m pytest -q`` runs on a
+headless machine as it is (Qt would abort at the first window otherwise);
+``.ci/run`` sets the same.
+"""
 
 from __future__ import annotations
 
+import os
+import sys
+
 import numpy as np
 import pytest
+
+if sys.platform.startswith("linux") and not (
+    os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+):
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 from viewer.scene import Scene
 
