@@ -1,5 +1,7 @@
 """The command line: headless export, and one clear line with exit status 2 for bad input."""
 
+import os
+import stat
 import subprocess
 import sys
 
@@ -16,6 +18,18 @@ def test_screenshot_writes_a_png_of_the_requested_size(tmp_path):
     img = np.asarray(Image.open(out))
     assert img.shape == (80, 120, 3)
     assert (img.sum(axis=2) > 0).sum() > 1000
+
+
+def test_an_exported_png_is_an_ordinary_file_not_a_private_one(tmp_path):
+    # the atomic write goes through mkstemp, which makes files 0600; a screenshot for slides
+    # is read by others (a web folder, a shared drive): 0666 less the umask, as open() does
+    out = tmp_path / "shot.png"
+    old = os.umask(0o022)
+    try:
+        assert main(["--screenshot", str(out), "--size", "32x24"]) == 0
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o644
 
 
 @pytest.mark.parametrize("model", ["hybrid", "fast-phong"])

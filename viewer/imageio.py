@@ -38,6 +38,11 @@ def atomic_write(path: str | Path, write: Callable[[Path], object]) -> Path:
         raise ExportError(f"export path {str(path)!r}: cannot write there ({e.strerror})") from None
     try:
         write(Path(tmp))
+        # mkstemp makes the file private (0600); an export is an ordinary file, as open()
+        # would make it: 0666 less the umask (read once: os.umask sets as it reads)
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
         os.replace(tmp, path)
     except BaseException as e:
         Path(tmp).unlink(missing_ok=True)
