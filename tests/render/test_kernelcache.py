@@ -58,4 +58,3 @@ def test_kernels_of_a_changed_helper_are_compiled_again(tmp_path):
     before = stamp.read_text()
     _import_render(site)
     assert not any(k.exists() for k in kernels) and stamp.read_text() != before
-
