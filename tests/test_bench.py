@@ -226,3 +226,13 @@ def test_the_textured_scenes_are_paired_with_vtks_textured_frame():
     assert bumped["measured"] == report["sphere bump-mapped"]["relight"]["ratio"]
     full = judged["textured full frame, Phong, 512x512"]["measured"]
     assert full == max(report["sphere"]["full"]["ratio"], report["floor"]["full"]["ratio"])
+
+
+def test_pair_ratios_are_the_median_of_the_per_pair_ratios():
+    from viewer.benchtex import pair_ratios
+
+    # pair 3 is slow on both sides (the machine stalled): the per-pair ratio stays 2
+    ours, theirs = [2.0, 4.0, 60.0, 8.0], [1.0, 2.0, 30.0, 2.0]
+    r = pair_ratios(ours, theirs, "a_ms", "b_ms")
+    assert r["a_ms"] == 6.0 and r["b_ms"] == 2.0
+    assert r["ratio"] == 2.0 and r["ratio_q1"] == 2.0 and r["ratio_q3"] == 2.5

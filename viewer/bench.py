@@ -270,14 +270,7 @@ def paired(source: str, resolution: int, size: tuple[int, int], repeats: int = 4
             ref.render("phong")
             t2 = time.perf_counter()
             t_sw[i], t_vtk[i] = (t1 - t0) * 1e3, (t2 - t1) * 1e3
-        ratio = t_sw / t_vtk
-        out[name] = {
-            "software_ms": float(np.median(t_sw)),
-            "vtk_ms": float(np.median(t_vtk)),
-            "ratio": float(np.median(ratio)),
-            "ratio_q1": float(np.percentile(ratio, 25)),
-            "ratio_q3": float(np.percentile(ratio, 75)),
-        }
+        out[name] = benchtex.pair_ratios(t_sw, t_vtk, "software_ms", "vtk_ms")
     out["triangles"] = sw.stats["triangles"]
     ref.close()
     return out
@@ -304,14 +297,7 @@ def paired_with_phong(source: str, resolution: int, size, model: str, repeats: i
                 t0 = time.perf_counter()
                 r.render()
                 t[k, i] = (time.perf_counter() - t0) * 1e3
-        ratio = t[0] / t[1]
-        out[kind] = {
-            "model_ms": float(np.median(t[0])),
-            "phong_ms": float(np.median(t[1])),
-            "ratio": float(np.median(ratio)),
-            "ratio_q1": float(np.percentile(ratio, 25)),
-            "ratio_q3": float(np.percentile(ratio, 75)),
-        }
+        out[kind] = benchtex.pair_ratios(t[0], t[1], "model_ms", "phong_ms")
     covered = rs[0].stats["covered_pixels"]
     out["px_per_triangle"] = covered / max(rs[0].stats["triangles_visible"], 1)
     if model == "hybrid":

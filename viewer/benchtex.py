@@ -166,6 +166,20 @@ def _moves(scene: Scene, kind: str):
     return move
 
 
+def pair_ratios(ours, theirs, ours_key: str, theirs_key: str) -> dict:
+    """Frames drawn in pairs (ms): each side's median, and the median of the per-pair
+    ratios ours / theirs with its quartiles. The benchmark's paired runs all report this."""
+    ours, theirs = np.asarray(ours, float), np.asarray(theirs, float)
+    ratio = ours / theirs
+    return {
+        ours_key: float(np.median(ours)),
+        theirs_key: float(np.median(theirs)),
+        "ratio": float(np.median(ratio)),
+        "ratio_q1": float(np.percentile(ratio, 25)),
+        "ratio_q3": float(np.percentile(ratio, 75)),
+    }
+
+
 def paired_textured(scene: Scene, kinds=("full", "relight"), repeats: int = 41) -> dict:
     """Our textured frame against VTK's, move by move: per kind the medians and the ratio."""
     from .reference import reference_renderer
@@ -192,15 +206,8 @@ def paired_textured(scene: Scene, kinds=("full", "relight"), repeats: int = 41) 
             t_sw[i], t_vtk[i], t_ref[i] = (t1 - t0) * 1e3, (t2 - t1) * 1e3, (t3 - t2) * 1e3
         if kind != "full":
             assert sw.stats["stages_run"] == ["shade"]  # a relight runs the shade stage only
-        ratio = t_sw / t_vtk
-        out[kind] = {
-            "software_ms": float(np.median(t_sw)),
-            "vtk_ms": float(np.median(t_vtk)),
-            "reference_two_pass_ms": float(np.median(t_ref)),
-            "ratio": float(np.median(ratio)),
-            "ratio_q1": float(np.percentile(ratio, 25)),
-            "ratio_q3": float(np.percentile(ratio, 75)),
-        }
+        out[kind] = pair_ratios(t_sw, t_vtk, "software_ms", "vtk_ms")
+        out[kind]["reference_two_pass_ms"] = float(np.median(t_ref))
     out["triangles"] = sw.stats["triangles"]
     vtk.close()
     ref.close()

@@ -107,13 +107,11 @@ def decimate(
         _report(progress, 1.0)
         return mesh
 
-    import pyvista as pv
     from vtkmodules.util.numpy_support import vtk_to_numpy
     from vtkmodules.vtkCommonCore import vtkCommand
     from vtkmodules.vtkFiltersCore import vtkQuadricDecimation
 
-    cells = np.hstack([np.full((mesh.n_triangles, 1), 3, np.int64), mesh.triangles]).ravel()
-    poly = pv.PolyData(mesh.positions, cells)
+    poly = _polydata(mesh.positions, mesh.triangles)
 
     alg = vtkQuadricDecimation()
     alg.SetTargetReduction(reduction)
@@ -152,14 +150,16 @@ def decimate(
         )
     triangles = conn.reshape(-1, 3)
     name = f"{mesh.name} (decimated)" if mesh.name else "decimated"
-    uv = carried_uv(mesh, points, triangles)
+    uv = carried_uv(mesh, points, triangles, surface=poly)
     result = Mesh(points, triangles, name=name, closed=is_solid(points, triangles),
                   file_corner_uv=uv)  # fmt: skip
     _report(progress, 1.0)
     return result
 
 
-def carried_uv(mesh: Mesh, points: np.ndarray, triangles: np.ndarray) -> np.ndarray | None:
+def carried_uv(
+    mesh: Mesh, points: np.ndarray, triangles: np.ndarray, surface=None
+) -> np.ndarray | None:
     """(k, 3, 2) the texture coordinates of ``mesh`` carried to a decimated copy, or None.
 
     Decimation moves vertices off the original ones, so a new vertex's (u, v)
@@ -172,14 +172,13 @@ def carried_uv(mesh: Mesh, points: np.ndarray, triangles: np.ndarray) -> np.ndar
     whole ``texture_scale``), and a seam does not smear the texture across a
     triangle. A copy whose triangles span more than half the texture is then
     wrong there, which a decimation to a few hundred thousand triangles of a
-    textured scan does not make.
+    textured scan does not make. ``surface``: ``mesh`` as VTK's PolyData, if
+    the caller has it (:func:`decimate` does), else it is built here.
     """
     if mesh.file_corner_uv is None:
         return None
-    import pyvista as pv
-
-    cells = np.hstack([np.full((mesh.n_triangles, 1), 3, np.int64), mesh.triangles]).ravel()
-    surface = pv.PolyData(mesh.positions, cells)
+    if surface is None:
+        surface = _polydata(mesh.positions, mesh.triangles)
     cell, closest = surface.find_closest_cell(points, return_closest_point=True)
     cell = np.atleast_1d(cell)
     closest = np.atleast_2d(closest)
@@ -189,6 +188,14 @@ def carried_uv(mesh: Mesh, points: np.ndarray, triangles: np.ndarray) -> np.ndar
     uv = vertex_uv[triangles]  # (k, 3, 2)
     uv[:, 1:] -= np.round(uv[:, 1:] - uv[:, :1])
     return uv
+
+
+def _polydata(positions: np.ndarray, triangles: np.ndarray):
+    """VTK's PolyData of the triangles (k, 3) over ``positions`` (n, 3)."""
+    import pyvista as pv
+
+    cells = np.hstack([np.full((len(triangles), 1), 3, np.int64), triangles]).ravel()
+    return pv.PolyData(positions, cells)
 
 
 def _barycentric(p: np.ndarray, corners: np.ndarray) -> np.ndarray:
@@ -215,16 +222,14 @@ def save_mesh(mesh: Mesh, path: str | Path) -> Path:
     position): the reader takes them per corner and welds the positions
     again (``sources._tcoords``). float32, as VTK's PLY writer requires.
     """
-    import pyvista as pv
 
     path = Path(path)
     n = mesh.n_triangles
     if mesh.file_corner_uv is None:
-        cells = np.hstack([np.full((n, 1), 3, np.int64), mesh.triangles]).ravel()
-        poly = pv.PolyData(mesh.positions, cells)
+        poly = _polydata(mesh.positions, mesh.triangles)
     else:
-        cells = np.hstack([np.full((n, 1), 3, np.int64), np.arange(3 * n).reshape(n, 3)])
-        poly = pv.PolyData(mesh.positions[mesh.triangles].reshape(-1, 3), cells.ravel())
+        corners = mesh.positions[mesh.triangles].reshape(-1, 3)
+        poly = _polydata(corners, np.arange(3 * n).reshape(n, 3))
         poly.active_texture_coordinates = mesh.file_corner_uv.reshape(-1, 2).astype(np.float32)
     try:
         return atomic_write(path, lambda tmp: poly.save(tmp, binary=True))

@@ -28,7 +28,7 @@ from .bounds import (
     ZERO_LENGTH,
 )
 from .jit import parallel
-from .shading import MAT_CR, MAT_KA, MAT_KD, MAT_KS, MAT_N, MAT_SR
+from .shading import MAT_CR, MAT_KA, MAT_KD, MAT_KS, MAT_N, MAT_SR, ipow
 
 
 @nb.njit(cache=True, inline="always")
@@ -78,22 +78,10 @@ def _range(g0, g1v, g2v, g1, g2):
 
 
 @nb.njit(cache=True, inline="always")
-def _ipow(x, k):
-    """x ** k for a whole k >= 0, by repeated squaring (as ``shading._spec_pow``)."""
-    result, base = 1.0, x
-    while k > 0:
-        if k & 1:
-            result *= base
-        base *= base
-        k >>= 1
-    return result
-
-
-@nb.njit(cache=True, inline="always")
 def _pow(x, e, n_int, k):
     """x ** (e - k): by squaring when the exponent e is whole (n_int >= k), else pow."""
     if n_int >= k:
-        return _ipow(x, n_int - k)
+        return ipow(x, n_int - k)
     return x ** (e - k)
 
 

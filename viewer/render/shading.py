@@ -61,9 +61,18 @@ def _spec_pow(x, n, n_int):
     """
     if n_int < 0:
         return math.pow(x, n)
+    return ipow(x, n_int)
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def ipow(x, k):
+    """x ** k for a whole k >= 0, by repeated squaring: about log2(k) multiplications.
+
+    Shared by the lighting kernels (:func:`_spec_pow`) and hybrid's bound
+    (``boundkernel``), so both raise to a power with the same operations.
+    """
     result = 1.0
     base = x
-    k = n_int
     while k > 0:
         if k & 1:
             result *= base
