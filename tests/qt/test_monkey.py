@@ -19,12 +19,17 @@ It fails on
 - any dialog that reports a failure of the app rather than of the input:
   "Rendering failed", "The VTK reference failed", an export to a good
   path that failed;
-- more than :data:`RSS_LIMIT` of resident-memory growth between the end
-  of the warm-up (about 70 interactions: every kind once, then every
-  preset, source, view mode and export, so that caches, kernels and
-  view pages exist) and the end of :data:`RANDOM` random ones, both
-  read in one state (:meth:`Monkey.canonical`) after ``gc.collect()``
-  and ``malloc_trim``.
+- resident memory that keeps climbing: more than :data:`RSS_LIMIT` of
+  growth over the second half of :data:`RANDOM` random interactions
+  (a leak climbs all along; a cache filling up, or kernels loaded from
+  numba's cache the first time a model or filter is picked, level off),
+  or more than :data:`RSS_CEILING` from the end of the warm-up (about 70
+  interactions: every kind once, then every preset, source, view mode
+  and export, so that caches, kernels and view pages exist) to the end.
+  Each reading is taken in one state (:meth:`Monkey.canonical`) after
+  ``gc.collect()`` and ``malloc_trim``. Measured: in the whole suite the
+  run grows a few MB; alone (nothing loaded before it) it grows 75-100
+  MB over its first 400 interactions, then stays level.
 
 Every blocking dialog is answered at once (file, colour and message
 boxes, ``QDialog.exec``), so nothing waits for a human. The numba kernels
@@ -75,7 +80,8 @@ from viewer.qt.view_modes import VIEW_MODES
 SEED = int(os.environ.get("MONKEY_SEED", 20240607))
 TRACE = os.environ.get("MONKEY_TRACE", "")  # "1": each step on stderr; "rss": with the RSS
 RANDOM = int(os.environ.get("MONKEY_RANDOM", 800))  # after the warm-up (about 70)
-RSS_LIMIT = 50 * 2**20
+RSS_LIMIT = 25 * 2**20  # over the second half of the random run
+RSS_CEILING = 150 * 2**20  # over the whole random run
 WINDOW = (900, 560)
 DATA = Path(__file__).resolve().parents[1] / "data"
 BAD_FILES = ("garbage.ply", "nan_coordinates.obj", "scene_unknown_key.toml", "empty.stl")
@@ -584,4 +590,6 @@ def test_monkey(make_window, errors, monkeypatch, tmp_path, mesh_files, one_numb
     assert monkey.step >= 500 + warm
     assert w.page.primary().image_array() is not None  # still drawing
     assert not monkey.failures, summary + "\n\n" + "\n\n".join(monkey.failures[:20])
-    assert growth < RSS_LIMIT, summary
+    half = len(series) // 2
+    assert after - series[half] < RSS_LIMIT, summary  # levelled off: no leak
+    assert growth < RSS_CEILING, summary
