@@ -15,6 +15,25 @@ import pytest
 SIZE = (1180, 720)
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_teardown(item):
+    """After each test's fixtures are torn down, delete the widgets it closed.
+
+    pytest-qt and ``make_window`` close a test's windows and call
+    ``deleteLater``, which only an event loop acts on; these tests run none,
+    so every window of the run stayed alive (36,000 widgets in 1,850 windows
+    by the end of one file). Qt then re-polishes all of them whenever a test
+    sets the style sheet: ``apply_theme`` took 10-35 s a call late in the
+    suite, against milliseconds at its start. Sending the deferred deletions
+    explicitly frees them between tests.
+    """
+    yield
+    from PySide6.QtCore import QCoreApplication, QEvent
+
+    if QCoreApplication.instance() is not None:
+        QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+
+
 @pytest.fixture
 def errors(monkeypatch):
     """Every QMessageBox.warning(parent, title, text) call, as (title, text)."""
