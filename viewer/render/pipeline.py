@@ -146,9 +146,9 @@ _NO_PIX = np.zeros((KEPT_ROWS, 0), np.float32)
 _NO_COLS = np.zeros(0, np.int32)
 _NO_RAYS = np.zeros(RAY_SIZE, np.float32)  # the kernel interpolates P instead of following rays
 # what shade_phong is handed in a scene of one object: no material table (never read)
-_NO_TRI_MAT = np.zeros(0, np.int32)
-_NO_MATS = np.zeros((0, 10))
-_NO_N_INTS = np.zeros(0, np.int64)
+_NO_TRI_MAT = readonly_view(np.zeros(0, np.int32))
+_NO_MATS = readonly_view(np.zeros((0, 10)))
+_NO_N_INTS = readonly_view(np.zeros(0, np.int64))
 GEOMETRY_NAMES = {INTERPOLATE: "interpolated", KEEP: "interpolated, kept", REUSE: "reused"}
 # what shade_colors is handed for the model it does not draw (never read)
 _NO_PLANES = np.zeros((0, COLOR_COLUMNS))
@@ -863,10 +863,10 @@ class Renderer:
         mats, one = mats_one
         if one:
             return _NO_TRI_MAT, _NO_MATS, _NO_N_INTS
-        return (
-            np.ascontiguousarray(ras.triangle_objects(), np.int32),
-            np.stack([m for m, _ in mats]),
-            np.array([n for _, n in mats], np.int64),
+        return (  # read-only, as the empty table: one compiled type for one and several
+            readonly_view(np.ascontiguousarray(ras.triangle_objects(), np.int32)),
+            readonly_view(np.stack([m for m, _ in mats])),
+            readonly_view(np.array([n for _, n in mats], np.int64)),
         )
 
     def object_meshes(self) -> list[Mesh]:

@@ -632,7 +632,7 @@ def rasterize(
     count_writes : also count, per pixel, the fragments that passed the coverage test
     """
     X, Y = _snap(np.ascontiguousarray(screen_xy, dtype=np.float64))
-    tris = np.ascontiguousarray(triangles, dtype=np.int32)
+    tris = readonly_view(np.ascontiguousarray(triangles, dtype=np.int32))  # as rasterize_clip
     out = _raster(
         X, Y, np.ascontiguousarray(key, dtype=np.float64), 1.0, tris, int(width), int(height),
         bool(count_writes),

@@ -218,7 +218,9 @@ def _phong(renderer, ras, view, lights, mats_a, mats_s, blinn, bg, persp, record
             np.stack([m for m, _ in s_list]),
             np.array([n for _, n in a_list], np.int64),
         )
-    slopes = tp.slopes if tp.slopes is not None else _NO_SLOPES
+    # every input read-only: one compiled type for one object and several, bumped or not
+    table = tuple(readonly_view(a) for a in table)
+    slopes = readonly_view(tp.slopes if tp.slopes is not None else _NO_SLOPES)
     tri_src = ras.clipped.source if bump else _NO_TRI_SRC
     img, n = shade_phong_textured(
         gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,

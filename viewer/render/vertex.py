@@ -33,7 +33,7 @@ import numpy as np
 from ..scene.schema import CameraConfig, NormalMatrix, Projection, TransformConfig
 from .clip import outcode
 from .jit import parallel
-from .memo import by_value, readonly
+from .memo import by_value, readonly, readonly_view
 from .transform import camera_basis, model_matrix, normal_matrix, projection_matrix
 
 # object_face_planes, (m, 4) float64: each triangle's plane n . x = d in object space
@@ -294,12 +294,14 @@ def transform_vertices(
     rot, eye = camera_basis(camera)
     proj = projection_matrix(camera, aspect)
     parallel = camera.projection is Projection.PARALLEL
-    tris = np.ascontiguousarray(triangles, dtype=np.int32)
-    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    # read-only inputs: one compiled type whether the mesh comes cached or freshly made
+    tris = readonly_view(np.ascontiguousarray(triangles, dtype=np.int32))
+    positions = readonly_view(np.ascontiguousarray(positions, dtype=np.float64))
+    normals = readonly_view(np.ascontiguousarray(normals, dtype=np.float64))
     if planes is None:
         planes = object_face_planes(positions, tris)
     P, N, clip, codes, front, extent, near = _view_space(
-        positions, np.ascontiguousarray(normals, dtype=np.float64), tris, planes, rot, eye,
+        positions, normals, tris, planes, rot, eye,
         linear, translate, g, proj, bool(renormalize), parallel, float(guard),
     )  # fmt: skip
     readonly(P, N, clip, codes, front)
