@@ -192,10 +192,11 @@ def _one_material(cnt, r, at, first, tri_buf, tri_mat):
     """The material of all ``cnt`` packed pixels of row r, or -1 when they have several,
     or :data:`ALL_ONE` when the scene has one (``tri_mat`` empty).
 
-    A row of one object's pixels is lit by ``_light_parts`` at once, not run by run:
-    the runs' slices are of any layout to numba and their loops do not vectorise
+    A row of one object's pixels is lit by ``_light_parts`` at once, not run by run
     (measured: a floor with a ball on it relit 1.6 times slower run by run, though
-    most of its rows show the floor alone).
+    most of its rows show the floor alone). Why runs cost more is not known: not the
+    slices' layout, since copying each run to contiguous rows first was slower still
+    (``docs/PERFORMANCE.md``, "Textures").
     """
     if tri_mat.shape[0] == 0:
         return ALL_ONE

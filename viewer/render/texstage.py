@@ -219,12 +219,12 @@ def _phong(renderer, ras, view, lights, mats_a, mats_s, blinn, bg, persp, record
             np.array([n for _, n in a_list], np.int64),
         )
     # every input read-only: one compiled type for one object and several, bumped or not
-    table = tuple(readonly_view(a) for a in table)
+    table_ro = [readonly_view(a) for a in table]
     slopes = readonly_view(tp.slopes if tp.slopes is not None else _NO_SLOPES)
     tri_src = ras.clipped.source if bump else _NO_TRI_SRC
     img, n = shade_phong_textured(
         gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
-        lights.color, mat_a, mat_s, n_int, blinn, bg, geometry, *kept, *table, tp.texel,
+        lights.color, mat_a, mat_s, n_int, blinn, bg, geometry, *kept, *table_ro, tp.texel,
         bump, readonly_view(np.ascontiguousarray(tri_src, np.int32)), tp.tangents, slopes,
     )  # fmt: skip
     if geometry == KEEP:
