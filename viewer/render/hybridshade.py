@@ -34,7 +34,7 @@ from .phong import (
     _light_runs,
 )
 from .raster import ORIGIN_C, ORIGIN_R, PER_C, PER_R, PLANE
-from .shading import COLOR_R, COLOR_W, _to_byte, fill_background, row_span
+from .shading import COLOR_R, COLOR_W, _to_byte, fill_background, power_bits, row_span
 
 
 @parallel()
@@ -178,9 +178,7 @@ def shade_hybrid(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_
     n_bands = (h + BAND - 1) // BAND
     spec = np.zeros(n_bands, np.int64)
     interpolated = np.zeros(n_bands, np.int64)
-    bits = 0
-    while n_int >= 0 and (n_int >> bits) > 0:
-        bits += 1
+    bits = power_bits(n_int)
     for band in nb.prange(n_bands):
         col = np.empty(w, np.int32)
         work = np.empty((14, w), np.float32)

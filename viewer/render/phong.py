@@ -43,6 +43,7 @@ from .shading import (
     MAT_SG,
     MAT_SR,
     fill_background,
+    power_bits,
     relative_inv_w,
     row_span,
     write_plane,
@@ -317,9 +318,7 @@ def _light_runs(cnt, r, at, first, tri_buf, tri_mat, mats, n_ints, px, py, pz, n
         while k1 < cnt and tri_mat[tri_buf[r, at[first + k1]]] == m:
             k1 += 1
         n_int = n_ints[m]
-        bits = 0
-        while n_int >= 0 and (n_int >> bits) > 0:
-            bits += 1
+        bits = power_bits(n_int)
         n_spec += _light_row(k1 - k0, px[k0:k1], py[k0:k1], pz[k0:k1], nx[k0:k1], ny[k0:k1],
                              nz[k0:k1], lk, lv, unit, lc, mats[m], n_int, bits, blinn,
                              vx[k0:k1], vy[k0:k1], vz[k0:k1], s[k0:k1], pw[k0:k1],
@@ -397,9 +396,7 @@ def shade_phong(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc, mat, n_i
     img = np.empty((h, w, 3), np.uint8)
     n_bands = (h + BAND - 1) // BAND
     spec = np.zeros(n_bands, np.int64)
-    bits = 0
-    while n_int >= 0 and (n_int >> bits) > 0:
-        bits += 1
+    bits = power_bits(n_int)
     for band in nb.prange(n_bands):
         col = np.empty(w, np.int32)
         work = np.empty((14, w), np.float32)

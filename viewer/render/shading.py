@@ -64,6 +64,16 @@ def _spec_pow(x, n, n_int):
     return ipow(x, n_int)
 
 
+@nb.njit(cache=True, inline="always")
+def power_bits(n_int):
+    """How many bits the whole exponent n_int has (0 for n_int <= 0, or when it is not
+    whole, n_int < 0): the squarings a row's vectorised power loop runs."""
+    bits = 0
+    while n_int >= 0 and (n_int >> bits) > 0:
+        bits += 1
+    return bits
+
+
 @nb.njit(cache=True, inline="always", error_model="numpy")
 def ipow(x, k):
     """x ** k for a whole k >= 0, by repeated squaring: about log2(k) multiplications.

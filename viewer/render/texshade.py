@@ -54,6 +54,7 @@ from .shading import (
     MAT_SR,
     _to_byte,
     fill_background,
+    power_bits,
     row_span,
 )
 
@@ -172,9 +173,7 @@ def _light_parts_runs(cnt, r, at, first, tri_buf, tri_mat, mats_a, mats_s, n_int
         while k1 < cnt and tri_mat[tri_buf[r, at[first + k1]]] == m:
             k1 += 1
         n_int = n_ints[m]
-        bits = 0
-        while n_int >= 0 and (n_int >> bits) > 0:
-            bits += 1
+        bits = power_bits(n_int)
         n_spec += _light_parts(k1 - k0, px[k0:k1], py[k0:k1], pz[k0:k1], nx[k0:k1], ny[k0:k1],
                                nz[k0:k1], lk, lv, unit, lc, mats_a[m], mats_s[m], n_int, bits,
                                blinn, vx[k0:k1], vy[k0:k1], vz[k0:k1], s[k0:k1], pw[k0:k1],
@@ -252,9 +251,7 @@ def shade_phong_textured(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc,
     img = np.empty((h, w, 3), np.uint8)
     n_bands = (h + BAND - 1) // BAND
     spec = np.zeros(n_bands, np.int64)
-    bits = 0
-    while n_int >= 0 and (n_int >> bits) > 0:
-        bits += 1
+    bits = power_bits(n_int)
     for band in nb.prange(n_bands):
         col = np.empty(w, np.int32)
         work = np.empty((17, w), np.float32)
@@ -293,12 +290,10 @@ def shade_phong_textured(tri_buf, extent, planes, renorm, ray, lk, lv, unit, lc,
                                            ar, ag, ab, sr, sg, sb)  # fmt: skip
             elif m >= 0:  # a row of one object's pixels in a scene of several: lit at once
                 n_m = n_ints[m]
-                b_m = 0
-                while n_m >= 0 and (n_m >> b_m) > 0:
-                    b_m += 1
                 spec[band] += _light_parts(cnt, qx, qy, qz, mx, my, mz, lk, lv, unit, lc,
-                                           mats_a[m], mats_s[m], n_m, b_m, blinn, vx, vy, vz,
-                                           s, pw, ar, ag, ab, sr, sg, sb)  # fmt: skip
+                                           mats_a[m], mats_s[m], n_m, power_bits(n_m), blinn,
+                                           vx, vy, vz, s, pw, ar, ag, ab, sr, sg,
+                                           sb)  # fmt: skip
             else:
                 spec[band] += _light_parts_runs(cnt, r, at, first, tri_buf, tri_mat, mats_a,
                                                 mats_s, n_ints, qx, qy, qz, mx, my, mz, lk, lv,

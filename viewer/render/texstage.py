@@ -209,23 +209,17 @@ def _phong(renderer, ras, view, lights, mats_a, mats_s, blinn, bg, persp, record
     (a_list, one), (s_list, _) = mats_a, mats_s
     mat_a, n_int = a_list[so.drawn[0]]
     mat_s = s_list[so.drawn[0]][0]
-    no_mats = np.zeros((0, 10))
-    table = (np.zeros(0, np.int32), no_mats, no_mats, np.zeros(0, np.int64))
-    if not one:
-        table = (
-            np.ascontiguousarray(ras.triangle_objects(), np.int32),
-            np.stack([m for m, _ in a_list]),
-            np.stack([m for m, _ in s_list]),
-            np.array([n for _, n in a_list], np.int64),
-        )
-    # every input read-only: one compiled type for one object and several, bumped or not
-    table_ro = [readonly_view(a) for a in table]
+    # Phong's read-only table (each triangle's object, the objects' A materials, their
+    # exponents), with the S materials beside it: one compiled type for one object and several
+    tri_mat, table_a, n_ints = renderer._material_table(ras, mats_a)
+    table_s = table_a if one else readonly_view(np.stack([m for m, _ in s_list]))
     slopes = readonly_view(tp.slopes if tp.slopes is not None else _NO_SLOPES)
     tri_src = ras.clipped.source if bump else _NO_TRI_SRC
     img, n = shade_phong_textured(
         gb.tri, gb.extent, planes, r.renormalize, ray, lights.kind, lights.vec, ras.unit,
-        lights.color, mat_a, mat_s, n_int, blinn, bg, geometry, *kept, *table_ro, tp.texel,
-        bump, readonly_view(np.ascontiguousarray(tri_src, np.int32)), tp.tangents, slopes,
+        lights.color, mat_a, mat_s, n_int, blinn, bg, geometry, *kept, tri_mat, table_a,
+        table_s, n_ints, tp.texel, bump, readonly_view(np.ascontiguousarray(tri_src, np.int32)),
+        tp.tangents, slopes,
     )  # fmt: skip
     if geometry == KEEP:
         ras.keep_phong_geometry(gkey, *kept)
